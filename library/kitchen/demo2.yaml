@@ -1,0 +1,88 @@
+# Demo 2 of the CATs paper (Table II): the microwave is closed with the mug inside;
+# goal: the mug on the table. Executed in shared control.
+#
+# Frames: as in demo1.yaml (the three demo files share every instance; only the mug's pose,
+# init and goal differ).
+description: "Demo 2: closed microwave with the mug inside -> (on red_mug lab_table)"
+
+classes:
+  _object: null
+  _manipulator: _object
+  _surface: _object
+  _table: _surface
+  _microwave: _surface
+  _container: _object
+  _mug: _container
+
+instances:
+  edan_arm:
+    class: _manipulator
+    robot: panda_wheelchair
+    pose: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+    frames:
+      hand: {link: panda_hand}
+
+  lab_table:
+    class: _table
+    pose: {xyz: [0.80, 0.0, 0.0], rpy: [0, 0, 0]}
+    properties: {height: 0.72, depth: 0.60, width: 1.20}
+    sets:
+      place:
+        edan_arm:
+          pre_place: {xyz: [-0.305, -0.25, 0.875], rpy: [0, 1.5708, 0]}
+          place: {xyz: [-0.305, -0.25, 0.765], rpy: [0, 1.5708, 0]}
+          open_hand: {fingers: [0.04, 0.04]}
+          touch_force: 2.0
+
+  lab_microwave:
+    class: _microwave
+    pose: {xyz: [0.85, 0.05, 0.72], rpy: [0, 0, 3.1416]}
+    properties:
+      open_button_force: 4.0
+      width: 0.50
+      depth: 0.36
+      height: 0.30
+    frames:
+      button_approach: {xyz: [0.23, 0.19, 0.10], rpy: [0, 1.5708, 0]}
+      button_contact: {xyz: [0.185, 0.19, 0.10], rpy: [0, 1.5708, 0]}
+      cavity: {xyz: [0.0, -0.05, 0.03], rpy: [0, 0, 0]}
+    sets:
+      open:
+        edan_arm:
+          open_hand: {fingers: [0.04, 0.04]}
+          microwave_pinch: {fingers: [0.0, 0.0]}
+          start_button: {xyz: [0.405, 0.19, 0.10], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
+          fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
+      place:
+        edan_arm:
+          pre_place: {xyz: [0.335, -0.05, 0.085], rpy: [0, 1.5708, 3.1416]}
+          place: {xyz: [0.085, -0.05, 0.085], rpy: [0, 1.5708, 3.1416]}
+          open_hand: {fingers: [0.04, 0.04]}
+      close:
+        edan_arm:
+          closed_hand: {fingers: [0.0, 0.0]}
+          open_hand: {fingers: [0.04, 0.04]}
+          door_outside: {xyz: [0.50, -0.40, 0.15], rpy: [0, 1.5708, 1.5708]}
+          door_swept: {xyz: [0.42, -0.10, 0.15], rpy: [0, 1.5708, 1.5708]}
+          door_shut: {xyz: [0.30, 0.05, 0.15], rpy: [0, 1.5708, 1.5708]}
+          retreat: {xyz: [0.45, 0.10, 0.20], rpy: [0, 1.5708, 3.1416]}
+
+  red_mug:
+    class: _mug
+    pose: {xyz: [0.87, 0.10, 0.75], rpy: [0, 0, 0]}
+    properties: {radius: 0.035, height: 0.10, mass: 0.25}
+    sets:
+      grasp:
+        edan_arm:
+          open_hand: {fingers: [0.04, 0.04]}
+          closed_hand: {fingers: [0.0, 0.0]}
+          pre_grasp: {xyz: [-0.20, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          grasp: {xyz: [-0.105, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+
+init:
+  - (free edan_arm)
+  - (enclosed lab_microwave)
+  - (on red_mug lab_microwave)
+
+goal: (on red_mug lab_table)

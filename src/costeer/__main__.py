@@ -1,0 +1,5 @@
+import sys
+
+from costeer.cli import main
+
+sys.exit(main())

@@ -1,0 +1,122 @@
+"""One error hierarchy for costeer.
+
+Every error a user can cause derives from :class:`InputError` and carries, where it applies,
+the file, line and column (:class:`SourceLocation`). The CLI maps each family to a documented
+exit code (``exit_code``) and prints ``str(error)`` as one line.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = [
+    "CatError",
+    "CosteerError",
+    "ExecutionError",
+    "GoalError",
+    "GroundingError",
+    "InputError",
+    "MotionError",
+    "PlannerError",
+    "PlannerTimeout",
+    "RobotError",
+    "SourceLocation",
+    "WorldError",
+    "format_choices",
+]
+
+
+@dataclass(frozen=True)
+class SourceLocation:
+    """A place in a user file: 1-based line and column (0 when unknown)."""
+
+    path: str
+    line: int = 0
+    column: int = 0
+
+    def __str__(self) -> str:
+        if self.line and self.column:
+            return f"{self.path}:{self.line}:{self.column}"
+        if self.line:
+            return f"{self.path}:{self.line}"
+        return self.path
+
+    @classmethod
+    def of(cls, path: str | Path, line: int = 0, column: int = 0) -> SourceLocation:
+        return cls(str(path), int(line), int(column))
+
+
+def format_choices(name: str, valid: Iterable[str], what: str = "names") -> str:
+    """``valid NAMES: a, b, c`` plus a did-you-mean hint when one is close to ``name``."""
+    names = sorted(set(valid))
+    if not names:
+        return f"there are no {what}"
+    text = f"valid {what}: " + ", ".join(names)
+    close = difflib.get_close_matches(name, names, n=1)
+    if close:
+        text = f"did you mean {close[0]!r}? " + text
+    return text
+
+
+class CosteerError(Exception):
+    """Base of every costeer error."""
+
+    exit_code = 1
+
+    def __init__(self, message: str, location: SourceLocation | None = None):
+        self.message = message
+        self.location = location
+        super().__init__(f"{location}: {message}" if location else message)
+
+
+class InputError(CosteerError):
+    """Bad user input (files, goals, options): exit code 2."""
+
+    exit_code = 2
+
+
+class WorldError(InputError):
+    """A world file (ODB) that breaks the world format."""
+
+
+class CatError(InputError):
+    """A CAT file that breaks the CAT format (syntax or validation)."""
+
+
+class GoalError(InputError):
+    """A goal that is not valid PDDL over the world's instances and predicates."""
+
+
+class GroundingError(InputError):
+    """A CAT reference that cannot be resolved against the world for a grounded plan."""
+
+
+class PlannerError(CosteerError):
+    """The symbolic planner failed to run (not: found no plan): exit code 4."""
+
+    exit_code = 4
+
+
+class PlannerTimeout(PlannerError):
+    """The planner exceeded its time limit; its process was killed."""
+
+
+class MotionError(CosteerError):
+    """The motion engine could not build or solve a request."""
+
+    exit_code = 4
+
+
+class RobotError(CosteerError):
+    """A robot model or robot backend could not be prepared or used."""
+
+    exit_code = 4
+
+
+class ExecutionError(CosteerError):
+    """Execution of an SCT stopped on a fault."""
+
+    exit_code = 5
