@@ -1,0 +1,109 @@
+"""The main job as one composable function: files -> plan -> SCT, with timings.
+
+Used by ``costeer plan``, ``costeer run``, the benchmarks and the UI, so that they all load,
+validate and plan the same way.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from costeer.cat import CatLibrary, load_library, validate
+from costeer.errors import GoalError, SourceLocation, format_choices
+from costeer.sct import SCT, generate, known_operations
+from costeer.symbolic import GroundedAction, PlanResult, plan
+from costeer.world import Atom, Formula, World, WorldState, atoms_of, load_world, parse_formula
+from costeer.world.facts import ParseError
+
+__all__ = ["PlannedTask", "Timings", "load_inputs", "parse_goal", "plan_task"]
+
+
+@dataclass(frozen=True)
+class Timings:
+    """Seconds per stage, as the CATs paper's Table III splits them."""
+
+    domain_s: float
+    """Domain generation: rendering PDDL from the CATs and translating it."""
+    search_s: float
+    sct_s: float
+
+    @property
+    def plan_s(self) -> float:
+        return self.domain_s + self.search_s
+
+    @property
+    def total_s(self) -> float:
+        return self.domain_s + self.search_s + self.sct_s
+
+    def to_dict(self) -> dict[str, float]:
+        return {"domain_s": self.domain_s, "search_s": self.search_s, "sct_s": self.sct_s,
+                "total_s": self.total_s}
+
+
+@dataclass(frozen=True)
+class PlannedTask:
+    """A planned goal: the plan result and, when a plan exists, its SCT."""
+
+    world: World
+    library: CatLibrary
+    result: PlanResult
+    sct: SCT | None
+    timings: Timings
+
+    @property
+    def found(self) -> bool:
+        return self.result.found
+
+
+def load_inputs(world_path: str | Path, cats_dir: str | Path) -> tuple[World, CatLibrary,
+                                                                      list[str]]:
+    """Load and cross-check a world file and a CAT library; return warnings too."""
+    world = load_world(world_path)
+    library = load_library(cats_dir)
+    warnings = validate(library, world, known_operations())
+    return world, library, warnings
+
+
+def parse_goal(text: str, world: World, library: CatLibrary | None = None,
+               source: str = "--goal") -> Formula:
+    """Parse a goal given by a user and check its objects (and predicates) exist."""
+    try:
+        goal = parse_formula(text)
+    except ParseError as exc:
+        raise GoalError(f"{exc} (in {text!r})", SourceLocation(source, 1, exc.offset + 1)) \
+            from None
+    predicates = set(library.predicates()) | {a.predicate for a in world.init} \
+        if library is not None else None
+    for atom in atoms_of(goal):
+        for arg in atom.args:
+            if arg not in world.instances:
+                raise GoalError(f"unknown object {arg!r} in goal {atom}; "
+                                f"{format_choices(arg, world.instances, 'instances')}",
+                                SourceLocation(source, 1, text.find(arg) + 1))
+        if predicates is not None and atom.predicate not in predicates:
+            raise GoalError(f"unknown predicate {atom.predicate!r} in goal {atom}; "
+                            f"{format_choices(atom.predicate, predicates, 'predicates')}",
+                            SourceLocation(source, 1, text.find(atom.predicate) + 1))
+    return goal
+
+
+def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = None,
+              state: WorldState | None = None, timeout_s: float = 30.0,
+              exclude: Iterable[GroundedAction] = ()) -> PlannedTask:
+    """Plan ``goal`` from ``state`` (default: the world's initial state) and build the SCT."""
+    if isinstance(goal, str):
+        goal = parse_goal(goal, world, library)
+    state = state or WorldState.initial(world)
+    facts: frozenset[Atom] = state.facts
+    result = plan(library, world, goal, facts, timeout_s=timeout_s, exclude=exclude)
+    sct = None
+    sct_s = 0.0
+    if result.found:
+        t0 = time.perf_counter()
+        sct = generate(result.steps, library, world, state, goal=result.goal)
+        sct_s = time.perf_counter() - t0
+    timings = Timings(result.timings.domain_s, result.timings.search_s, sct_s)
+    return PlannedTask(world, library, result, sct, timings)

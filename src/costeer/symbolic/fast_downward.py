@@ -1,0 +1,139 @@
+"""Fast Downward from the ``up-fast-downward`` wheel: translator in-process, search binary.
+
+The translator (``fast_downward.translate``) runs in this process on the rendered texts (no
+files); it keeps options in module globals and prints to stdout, so calls are serialised
+with a lock and its output is captured. The search binary reads the SAS task on stdin and
+writes the plan with ``--internal-plan-file``. A timeout kills the search's whole process
+group, so no child is left behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import signal
+import subprocess
+import tempfile
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from costeer.errors import PlannerError, PlannerTimeout
+
+__all__ = ["SearchOutcome", "search", "search_binary", "translate"]
+
+DEFAULT_SEARCH = "astar(lmcut())"
+"""Optimal A* with the LM-cut heuristic: the shortest plan, found the same way every time."""
+
+_LOCK = threading.Lock()
+
+# Fast Downward's documented search exit codes.
+_SUCCESS = 0
+_UNSOLVABLE = {11, 12}
+_OUT_OF_TIME = 23
+
+
+@dataclass(frozen=True)
+class SearchOutcome:
+    """What the search produced: plan lines (lowercase tokens), or why there is none."""
+
+    plan: tuple[tuple[str, ...], ...] | None
+    unsolvable: bool
+    reason: str
+    expanded: int | None
+    seconds: float
+
+
+def search_binary() -> Path:
+    """Path of the Fast Downward search executable shipped in the wheel."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("up_fast_downward")
+    if spec is None or not spec.submodule_search_locations:
+        raise PlannerError("Fast Downward is not installed (pip install up-fast-downward)")
+    root = Path(next(iter(spec.submodule_search_locations)))
+    binary = root / "downward" / "builds" / "release" / "bin" / "downward"
+    if not binary.exists():
+        raise PlannerError(f"Fast Downward search binary missing at {binary}")
+    return binary
+
+
+def translate(domain: str, problem: str) -> tuple[str | None, str]:
+    """PDDL texts -> SAS text, in-process. Returns (None, reason) when trivially unsolvable."""
+    with _LOCK, contextlib.redirect_stdout(io.StringIO()) as out:
+        from fast_downward.translate import main as fd_main
+        from fast_downward.translate import normalize, options, pddl_parser
+        from fast_downward.translate.pddl_parser import lisp_parser, parsing_functions
+
+        options.set_options(["domain.pddl", "problem.pddl"])
+        try:
+            dom = lisp_parser.parse_nested_list(domain.splitlines(keepends=True))
+            prob = lisp_parser.parse_nested_list(problem.splitlines(keepends=True))
+            task = parsing_functions.parse_task(dom, prob)
+            normalize.normalize(task)
+            sas = fd_main.pddl_to_sas(task)
+        except (pddl_parser.ParseError, SystemExit, AssertionError, KeyError) as exc:
+            raise PlannerError(f"Fast Downward's translator rejected the task: {exc}") from None
+        text = io.StringIO()
+        sas.output(text)
+    log = out.getvalue()
+    for marker in ("No relaxed solution", "Trivially false goal",
+                   "Simplified to trivially false goal"):
+        if marker in log:
+            return None, marker
+    return text.getvalue(), ""
+
+
+def search(sas: str, timeout_s: float = 30.0, config: str = DEFAULT_SEARCH) -> SearchOutcome:
+    """Run the search binary on a SAS task; kill its process group on timeout."""
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="costeer-fd-") as tmp:
+        plan_file = Path(tmp) / "plan"
+        cmd = [str(search_binary()), "--search", config, "--internal-plan-file", str(plan_file)]
+        proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, cwd=tmp,
+                                start_new_session=True)
+        try:
+            stdout, stderr = proc.communicate(sas, timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            _kill_group(proc)
+            raise PlannerTimeout(f"Fast Downward search timed out after {timeout_s:g} s "
+                                 "and was stopped") from None
+        except BaseException:
+            _kill_group(proc)
+            raise
+        seconds = time.perf_counter() - start
+        expanded = _expanded(stdout)
+        code = proc.returncode
+        if code == _SUCCESS and plan_file.exists():
+            lines = [ln.strip() for ln in plan_file.read_text().splitlines()]
+            steps = tuple(tuple(ln.strip("()").split()) for ln in lines
+                          if ln and not ln.startswith(";"))
+            return SearchOutcome(steps, False, "", expanded, seconds)
+        if code in _UNSOLVABLE:
+            return SearchOutcome(None, True, "the search space was exhausted: no sequence of "
+                                 "actions reaches the goal", expanded, seconds)
+        if code == _OUT_OF_TIME:
+            raise PlannerTimeout("Fast Downward search ran out of time")
+        tail = (stderr or stdout).strip().splitlines()[-3:]
+        raise PlannerError(f"Fast Downward search failed with exit code {code}: "
+                           + " | ".join(tail))
+
+
+def _kill_group(proc: subprocess.Popen[str]) -> None:
+    with contextlib.suppress(ProcessLookupError, PermissionError):
+        os.killpg(proc.pid, signal.SIGKILL)
+    with contextlib.suppress(Exception):
+        proc.communicate(timeout=5)
+
+
+def _expanded(stdout: str) -> int | None:
+    for line in reversed(stdout.splitlines()):
+        if line.startswith("Expanded ") and "state" in line:
+            try:
+                return int(line.split()[1])
+            except (IndexError, ValueError):
+                return None
+    return None
