@@ -1,0 +1,179 @@
+"""Build the MuJoCo model (MJCF) of a prepared robot from its prepared URDF.
+
+MuJoCo's own URDF importer gives the kinematics, inertias and meshes (static bodies are not
+fused, so every URDF link stays a body and link frames keep their names); this module adds
+what a URDF cannot say: position servos on the arm and finger joints with the joint's effort
+limit, gravity compensation routed through the actuators (so it counts against their force
+limit, as on a torque-controlled arm), grippy finger pads, the wrist force/torque sensor,
+joint sensors, self-collision exclusions and a ``home`` keyframe.
+
+Geom groups: 2 = visual (rendered, no contact), 3 = collision (contact, hidden).
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from costeer.robot.models import RobotSpec
+from costeer.robot.self_collision import self_collision_exclusions
+from costeer.robot.wheelchair import WHEELCHAIR_LINK
+
+__all__ = [
+    "COLLISION_GROUP",
+    "FINGER_FRICTION",
+    "VISUAL_GROUP",
+    "WRIST_SITE",
+    "build_mjcf",
+    "finger_actuator_names",
+]
+
+VISUAL_GROUP = 2
+COLLISION_GROUP = 3
+WRIST_SITE = "wrist_ft"
+"""The site of the wrist F/T sensor, at the hand link's origin."""
+FINGER_FRICTION = (1.5, 0.02, 0.0002)
+"""Sliding, torsional, rolling friction of finger pads (rubber on ceramic or plastic)."""
+ARM_ARMATURE = 0.1
+"""Reflected rotor inertia per arm joint [kg m^2]; steadies the servos at a 2 ms step."""
+
+
+def finger_actuator_names(spec: RobotSpec) -> tuple[str, ...]:
+    """Actuator names of the fingers: one for coupled fingers, else one per finger joint."""
+    joints = spec.finger_joints[:1] if spec.finger_mimic else spec.finger_joints
+    return tuple(f"{j}_servo" for j in joints)
+
+
+def _subtree(spec_body) -> list:
+    out = [spec_body]
+    for child in spec_body.bodies:
+        out += _subtree(child)
+    return out
+
+
+def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree, out_dir: Path) -> list[tuple[str, str]]:
+    """Write ``out_dir/robot.xml``; return the self-collision exclusions (body-name pairs)."""
+    import mujoco
+
+    root = ET.fromstring(ET.tostring(urdf.getroot()))
+    extension = ET.SubElement(root, "mujoco")
+    ET.SubElement(extension, "compiler", meshdir=".", strippath="false", discardvisual="false",
+                  fusestatic="false", balanceinertia="true", angle="radian")
+    source = out_dir / "_mujoco_source.urdf"
+    source.write_text(ET.tostring(root, encoding="unicode"))
+    try:
+        mj = mujoco.MjSpec.from_file(str(source))
+    finally:
+        source.unlink()
+    mj.modelname = spec.name
+    mj.compiler.degree = False
+    mj.meshdir = "."
+
+    finger_bodies = set()
+    for joint_name in spec.finger_joints:
+        finger_bodies.update(b.name for b in _subtree(mj.joint(joint_name).parent))
+    arm_bodies = set(b.name for b in _subtree(mj.body(spec.arm_base_link)))
+    for geom in mj.geoms:
+        if geom.contype == 0 and geom.conaffinity == 0:
+            geom.group = VISUAL_GROUP
+        else:
+            geom.group = COLLISION_GROUP
+            geom.contype, geom.conaffinity = 1, 1
+            geom.friction = [1.0, 0.005, 0.0001]
+            if geom.parent.name in finger_bodies:
+                geom.friction = list(FINGER_FRICTION)
+                geom.condim = 4
+    for name in arm_bodies:
+        mj.body(name).gravcomp = 1.0
+
+    for j, joint_name in enumerate(spec.arm_joints):
+        joint = mj.joint(joint_name)
+        joint.armature = ARM_ARMATURE
+        joint.damping = [0.5, 0.0, 0.0]
+        joint.actgravcomp = True
+        effort = _effort(urdf, joint_name)
+        joint.actfrclimited = True
+        joint.actfrcrange = [-effort, effort]
+        act = mj.add_actuator(name=f"{joint_name}_servo", target=joint_name,
+                              trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=spec.kp[j], kv=spec.kv[j])
+        act.ctrllimited = True
+        act.ctrlrange = joint.range if joint.range[0] < joint.range[1] else [-2 * np.pi, 2 * np.pi]
+        act.forcelimited = True
+        act.forcerange = [-effort, effort]
+    for joint_name in spec.finger_joints:
+        joint = mj.joint(joint_name)
+        floor = 0.5 if joint.type == mujoco.mjtJoint.mjJNT_SLIDE else 0.02
+        joint.damping = [max(float(joint.damping[0]), floor), 0.0, 0.0]
+        joint.armature = 0.001
+        joint.actgravcomp = True
+    for act_name in finger_actuator_names(spec):
+        joint_name = act_name.removesuffix("_servo")
+        joint = mj.joint(joint_name)
+        act = mj.add_actuator(name=act_name, target=joint_name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=spec.finger_kp, kv=0.1 * spec.finger_kp ** 0.5)
+        act.ctrllimited = True
+        act.ctrlrange = joint.range
+        act.forcelimited = True
+        act.forcerange = [-spec.finger_force, spec.finger_force]
+
+    hand = mj.body(spec.hand_link)
+    hand.add_site(name=WRIST_SITE, size=[0.01, 0.01, 0.01], group=4)
+    mj.add_sensor(name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE,
+                  objtype=mujoco.mjtObj.mjOBJ_SITE, objname=WRIST_SITE)
+    mj.add_sensor(name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE,
+                  objtype=mujoco.mjtObj.mjOBJ_SITE, objname=WRIST_SITE)
+    for joint_name in (*spec.arm_joints, *spec.finger_joints):
+        mj.add_sensor(name=f"{joint_name}_pos", type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+                      objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=joint_name)
+        mj.add_sensor(name=f"{joint_name}_vel", type=mujoco.mjtSensor.mjSENS_JOINTVEL,
+                      objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=joint_name)
+
+    model = mj.compile()
+    exclusions = self_collision_exclusions(model)
+    for body1, body2 in exclusions:
+        mj.add_exclude(bodyname1=body1, bodyname2=body2)
+
+    home = np.zeros(model.nq)
+    for joint_name, value in zip(spec.arm_joints, spec.home, strict=True):
+        home[model.joint(joint_name).qposadr[0]] = value
+    for joint_name, value in zip(spec.finger_joints, spec.finger_open, strict=True):
+        home[model.joint(joint_name).qposadr[0]] = value
+    ctrl = [*spec.home, *spec.finger_open[: len(finger_actuator_names(spec))]]
+    mj.add_key(name="home", qpos=home.tolist(), ctrl=ctrl)
+    assert mj.body(WHEELCHAIR_LINK) is not None
+    mj.compile()
+    (out_dir / "robot.xml").write_text(_full_precision_bodies(mj, mj.to_xml()))
+    return exclusions
+
+
+def _full_precision_bodies(mj, xml: str) -> str:
+    """MJCF text with body poses at full double precision.
+
+    ``MjSpec.to_xml`` prints 6 significant digits (``0.707107``), which moves a Panda's hand
+    by about 1e-6 m; Drake reads the URDF's exact values, and the two must agree closely.
+    """
+    tree = ET.ElementTree(ET.fromstring(xml))
+    for element in tree.iter("body"):
+        name = element.get("name")
+        if not name:
+            continue
+        body = mj.body(name)
+        pos, quat = np.asarray(body.pos, float), np.asarray(body.quat, float)
+        if np.any(pos != 0):
+            element.set("pos", " ".join(repr(float(v)) for v in pos))
+        if np.any(quat != np.array([1.0, 0.0, 0.0, 0.0])):
+            element.set("quat", " ".join(repr(float(v)) for v in quat))
+    ET.indent(tree)
+    return ET.tostring(tree.getroot(), encoding="unicode")
+
+
+def _effort(urdf: ET.ElementTree, joint_name: str) -> float:
+    for joint in urdf.getroot().findall("joint"):
+        if joint.get("name") == joint_name:
+            limit = joint.find("limit")
+            if limit is not None and float(limit.get("effort", 0)) > 0:
+                return float(limit.get("effort"))
+    return 50.0

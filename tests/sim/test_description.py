@@ -1,0 +1,64 @@
+"""Robot preparation: cached files load in MuJoCo and agree with the source URDF."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from costeer.errors import RobotError
+from costeer.robot import ROBOTS, prepare
+from costeer.robot.meshes import check_same_extent
+
+
+def test_unknown_robot_lists_valid_names():
+    with pytest.raises(RobotError, match="valid robots: jaco_wheelchair, panda_wheelchair"):
+        prepare("panda_wheelchar")
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_prepared_model_loads_and_rests_without_self_contact(name):
+    d = prepare(name)
+    assert d.urdf_path.is_file() and d.mjcf_path.is_file()
+    assert "package://" not in d.urdf_path.read_text()
+    assert ".dae" not in d.urdf_path.read_text() and ".stl" not in d.urdf_path.read_text()
+    model = mujoco.MjModel.from_xml_path(str(d.mjcf_path))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    assert data.ncon == 0, [(model.body(model.geom_bodyid[c.geom1]).name,
+                             model.body(model.geom_bodyid[c.geom2]).name)
+                            for c in data.contact[: data.ncon]]
+    for joint in (*d.arm_joints, *d.finger_joints):
+        assert model.joint(joint).id >= 0
+    assert model.body(d.hand_link).id >= 0
+    # The arm base sits where the description says, in the wheelchair's frame.
+    base = model.body(d.arm_base_link).id
+    np.testing.assert_allclose(data.xpos[base], d.T_base_arm.translation_m, atol=1e-12)
+
+
+def test_exclusions_are_needed_for_the_jaco():
+    """Without the exclusions the Jaco's overlapping shells touch at rest."""
+    d = prepare("jaco_wheelchair")
+    spec = mujoco.MjSpec.from_file(str(d.mjcf_path))
+    for exclude in list(spec.excludes):
+        spec.delete(exclude)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    assert data.ncon > 0
+
+
+def test_prepare_is_cached_and_stable():
+    a = prepare("panda_wheelchair")
+    b = prepare("panda_wheelchair")
+    assert a == b
+
+
+def test_rotated_mesh_is_refused():
+    bounds = np.array([[-0.05, -0.05, 0.0], [0.05, 0.05, 0.3]])
+    rotated = bounds[:, [0, 2, 1]]  # a Y-up mesh read as Z-up swaps Y and Z extents
+    check_same_extent(bounds, bounds, "same")
+    with pytest.raises(RobotError, match="up-axis"):
+        check_same_extent(rotated, bounds, "rotated")
