@@ -122,8 +122,10 @@ def rotation_log(R: np.ndarray) -> np.ndarray:
 
 def angle_between_rotations(R_a: np.ndarray, R_b: np.ndarray) -> float:
     """Geodesic angle [rad] between two rotations, in [0, pi]."""
-    c = (np.trace(np.asarray(R_a).T @ np.asarray(R_b)) - 1.0) / 2.0
-    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+    R = np.asarray(R_a).T @ np.asarray(R_b)
+    c = (np.trace(R) - 1.0) / 2.0
+    s = 0.5 * np.linalg.norm([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    return float(np.arctan2(s, c))  # precise near 0 and pi, unlike arccos
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,6 +210,16 @@ class Pose:
         dR = rotation_exp(s * rotation_log(self.rotation.T @ other.rotation))
         p = (1 - s) * self.translation_m + s * other.translation_m
         return Pose(self.rotation @ dR, p)
+
+    def __eq__(self, other: object) -> bool:
+        """Exact equality (use :meth:`isclose` for tolerances)."""
+        if not isinstance(other, Pose):
+            return NotImplemented
+        return bool(np.array_equal(self.rotation, other.rotation)
+                    and np.array_equal(self.translation_m, other.translation_m))
+
+    def __hash__(self) -> int:
+        return hash((self.rotation.tobytes(), self.translation_m.tobytes()))
 
     def isclose(self, other: Pose, atol_m: float = 1e-9, atol_rad: float = 1e-9) -> bool:
         d, a = self.distance_to(other)
