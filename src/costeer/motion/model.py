@@ -1,0 +1,280 @@
+"""The Drake side of a robot: a MultibodyPlant with frames, limits, FK, CoM and distances.
+
+Built from a URDF (for costeer's robots: the *prepared* description that the MuJoCo model is
+built from too, see :meth:`KinematicModel.for_robot`), welded to the world at the robot
+instance's pose, or mounted on a planar joint (x, y, yaw) when a planner may move the base.
+Obstacles are primitive shapes welded to the world so that minimum-distance constraints see
+them. One plant context is reused by every constraint: a model is not thread-safe.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from costeer.errors import MotionError, format_choices
+from costeer.geometry import Pose
+from costeer.motion.frames import WORLD_FRAME, LinkFrame, as_link_frame
+
+__all__ = ["ROBOT_FRAME", "KinematicModel", "Obstacle"]
+
+ROBOT_FRAME = "robot"
+"""Name of the robot's root frame as a constraint's ``reference`` (the "robot frame")."""
+
+_SAMPLE_LIMIT_RAD = np.pi  # sampling range of unlimited (continuous) joints
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A primitive shape fixed in the world, for collision (minimum-distance) checks."""
+
+    name: str
+    shape: str
+    """``box`` (size: full extents x, y, z), ``sphere`` (radius), ``cylinder`` (radius, length)."""
+    size_m: tuple[float, ...]
+    pose: Pose
+    """``T_world_shape``: the shape's centre and axes in the world [m, rad]."""
+
+
+def _rigid(pose: Pose) -> Any:
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    return RigidTransform(RotationMatrix(np.asarray(pose.rotation)), np.asarray(pose.translation_m))
+
+
+def _shape(obstacle: Obstacle) -> Any:
+    from pydrake.geometry import Box, Cylinder, Sphere
+
+    s = obstacle.size_m
+    if obstacle.shape == "box" and len(s) == 3:
+        return Box(*s)
+    if obstacle.shape == "sphere" and len(s) == 1:
+        return Sphere(s[0])
+    if obstacle.shape == "cylinder" and len(s) == 2:
+        return Cylinder(s[0], s[1])
+    raise MotionError(f"obstacle {obstacle.name!r}: bad shape {obstacle.shape!r} with size {s}; "
+                      "valid shapes: box (3 sizes), cylinder (2), sphere (1)")
+
+
+class KinematicModel:
+    """One robot as a Drake plant; build it with :meth:`from_urdf` or :meth:`for_robot`."""
+
+    def __init__(self, diagram: Any, plant: Any, scene_graph: Any, root_link: str,
+                 fixed_positions: Mapping[str, float], nominal: Mapping[str, float] | None,
+                 name: str = "robot"):
+        self.name = name
+        self.diagram, self.plant, self.scene_graph = diagram, plant, scene_graph
+        self.root_link = root_link
+        self.root_context = diagram.CreateDefaultContext()
+        self.context = plant.GetMyMutableContextFromRoot(self.root_context)
+        names = plant.GetPositionNames(add_model_instance_prefix=False, always_add_suffix=False)
+        self.position_names: tuple[str, ...] = tuple(names)
+        unknown = set(fixed_positions) - set(names)
+        if unknown:
+            bad = sorted(unknown)[0]
+            raise MotionError(f"unknown joint {bad!r}; {format_choices(bad, names, 'joints')}")
+        lower = np.array(plant.GetPositionLowerLimits(), dtype=float)
+        upper = np.array(plant.GetPositionUpperLimits(), dtype=float)
+        default = np.clip(np.zeros(len(names)), lower, upper)
+        for k, v in (nominal or {}).items():
+            default[self.index(k)] = v
+        for k, v in fixed_positions.items():
+            lower[self.index(k)] = upper[self.index(k)] = default[self.index(k)] = v
+        self.lower, self.upper = lower, upper
+        self.active = lower < upper
+        """Positions the solvers may change (the others are fixed, e.g. fingers)."""
+        self.nominal_q = default
+        for a in (self.lower, self.upper, self.active, self.nominal_q):
+            a.setflags(write=False)
+
+    # -- construction -------------------------------------------------------------------
+    @classmethod
+    def from_urdf(cls, path: str | Path | None = None, *, text: str | None = None,
+                  package_map: Mapping[str, str | Path] | None = None,
+                  root_link: str | None = None, T_world_root: Pose | None = None,
+                  planar_base: bool = False, obstacles: Sequence[Obstacle] = (),
+                  fixed_positions: Mapping[str, float] | None = None,
+                  nominal: Mapping[str, float] | None = None,
+                  excluded_link_pairs: Sequence[tuple[str, str]] = (),
+                  filter_collisions_at_nominal: bool = True, name: str = "robot",
+                  ) -> KinematicModel:
+        """Parse a URDF file (or text) into a plant welded (or planar-jointed) to the world."""
+        from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+        from pydrake.multibody.parsing import Parser
+        from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, CoulombFriction
+        from pydrake.multibody.tree import FixedOffsetFrame, PlanarJoint
+        from pydrake.systems.framework import DiagramBuilder
+
+        builder = DiagramBuilder()
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+        parser = Parser(plant)
+        for package, folder in (package_map or {}).items():
+            parser.package_map().Add(package, str(folder))
+        try:
+            models = (parser.AddModels(str(path)) if path is not None
+                      else parser.AddModelsFromString(text or "", "urdf"))
+        except Exception as exc:  # Drake raises RuntimeError with the parser's message
+            raise MotionError(f"cannot load robot description {path or '<text>'}: {exc}") from exc
+        bodies = plant.GetBodyIndices(models[0])
+        root = root_link or plant.get_body(bodies[0]).name()
+        try:
+            root_frame = plant.GetFrameByName(root)
+        except RuntimeError:
+            links = [plant.get_body(b).name() for b in bodies]
+            raise MotionError(f"unknown root link {root!r}; {format_choices(root, links, 'links')}"
+                              ) from None
+        X = _rigid(T_world_root or Pose.identity())
+        if planar_base:
+            mount = plant.AddFrame(FixedOffsetFrame("base_mount", plant.world_frame(), X))
+            plant.AddJoint(PlanarJoint("base", mount, root_frame, np.zeros(3)))
+        else:
+            plant.WeldFrames(plant.world_frame(), root_frame, X)
+        friction = CoulombFriction(0.5, 0.5)
+        for ob in obstacles:
+            plant.RegisterCollisionGeometry(plant.world_body(), _rigid(ob.pose), _shape(ob),
+                                            ob.name, friction)
+        plant.Finalize()
+        diagram = builder.Build()
+        model = cls(diagram, plant, scene_graph, root, fixed_positions or {}, nominal, name)
+        manager = scene_graph.collision_filter_manager(
+            scene_graph.GetMyMutableContextFromRoot(model.root_context))
+        for a, b in excluded_link_pairs:  # e.g. the prepared description's exclusions
+            sets = [GeometrySet(plant.GetCollisionGeometriesForBody(plant.GetBodyByName(n)))
+                    for n in (a, b) if plant.HasBodyNamed(n)]
+            if len(sets) == 2:
+                manager.Apply(CollisionFilterDeclaration().ExcludeBetween(*sets))
+        if filter_collisions_at_nominal:
+            # Like an SRDF's disabled pairs: robot parts that overlap at the nominal posture
+            # (mesh hulls of neighbouring links) are never reported as collisions.
+            by_name = model._geometry_by_name
+            for a, b in model._colliding_pairs(model.nominal_q):
+                if not (a.startswith("world:") or b.startswith("world:")):
+                    manager.Apply(CollisionFilterDeclaration().ExcludeBetween(
+                        GeometrySet(by_name[a]), GeometrySet(by_name[b])))
+        return model
+
+    @classmethod
+    def for_robot(cls, robot: str, *, T_world_robot: Pose | None = None,
+                  obstacles: Sequence[Obstacle] = (), planar_base: bool = False,
+                  ) -> KinematicModel:
+        """The model of a costeer robot (``panda_wheelchair`` ...) from its prepared description.
+
+        The same prepared files build the MuJoCo model, so both engines see one robot.
+        """
+        from costeer.motion.robots import load_prepared
+
+        return load_prepared(cls, robot, T_world_robot, obstacles, planar_base)
+
+    # -- names --------------------------------------------------------------------------
+    def index(self, joint: str) -> int:
+        """Index of a position (joint) name in ``q``."""
+        try:
+            return self.position_names.index(joint)
+        except ValueError:
+            raise MotionError(f"unknown joint {joint!r}; "
+                              f"{format_choices(joint, self.position_names, 'joints')}") from None
+
+    @property
+    def nq(self) -> int:
+        return len(self.position_names)
+
+    def frame_names(self) -> list[str]:
+        from pydrake.multibody.tree import FrameIndex
+
+        return [self.plant.get_frame(FrameIndex(i)).name()
+                for i in range(self.plant.num_frames())]
+
+    def frame(self, name: str) -> Any:
+        """The Drake frame of a link (``world`` and ``robot`` are the world and root frames)."""
+        if name == WORLD_FRAME:
+            return self.plant.world_frame()
+        if name == ROBOT_FRAME:
+            name = self.root_link
+        if not self.plant.HasFrameNamed(name):
+            names = [n for n in self.frame_names() if not n.startswith("_")]
+            raise MotionError(f"unknown frame {name!r} in robot {self.name!r}; "
+                              f"{format_choices(name, names, 'frames')}")
+        return self.plant.GetFrameByName(name)
+
+    # -- kinematics ---------------------------------------------------------------------
+    def check_q(self, q: Any) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self.nq,):
+            raise MotionError(f"configuration has shape {q.shape}, robot {self.name!r} needs "
+                              f"({self.nq},) for joints {', '.join(self.position_names)}")
+        return q
+
+    def set_q(self, q: Any) -> None:
+        self.plant.SetPositions(self.context, self.check_q(q))
+
+    def fk(self, q: Any, frame: LinkFrame | str, reference: str = WORLD_FRAME) -> Pose:
+        """``T_reference_frame`` at configuration ``q``."""
+        ref = as_link_frame(frame)
+        self.set_q(q)
+        X = self.plant.CalcRelativeTransform(self.context, self.frame(reference),
+                                             self.frame(ref.link))
+        return Pose.from_matrix(X.GetAsMatrix4()) @ ref.offset
+
+    def com_w(self, q: Any) -> np.ndarray:
+        """Centre of mass of the whole robot in the world [m]."""
+        self.set_q(q)
+        return np.array(self.plant.CalcCenterOfMassPositionInWorld(self.context))
+
+    def clip(self, q: Any) -> np.ndarray:
+        return np.clip(self.check_q(q), self.lower, self.upper)
+
+    def random_q(self, rng: np.random.Generator) -> np.ndarray:
+        """A uniform sample within the joint limits (unlimited joints in [-pi, pi])."""
+        lo = np.maximum(self.lower, -_SAMPLE_LIMIT_RAD)
+        hi = np.minimum(self.upper, _SAMPLE_LIMIT_RAD)
+        q = np.array(self.nominal_q)
+        q[self.active] = rng.uniform(lo[self.active], hi[self.active])
+        return q
+
+    # -- collisions ---------------------------------------------------------------------
+    @property
+    def _geometry_by_name(self) -> dict[str, Any]:
+        inspector = self.scene_graph.model_inspector()
+        out = {}
+        for gid in inspector.GetAllGeometryIds():
+            if inspector.GetProximityProperties(gid) is None:
+                continue
+            out[self._geometry_label(gid)] = gid
+        return out
+
+    def _geometry_label(self, gid: Any) -> str:
+        inspector = self.scene_graph.model_inspector()
+        body = self.plant.GetBodyFromFrameId(inspector.GetFrameId(gid))
+        owner = body.name() if body is not None else "world"
+        if owner == self.plant.world_body().name():
+            owner = "world"
+        return f"{owner}:{inspector.GetName(gid)}"
+
+    def has_collision_geometry(self) -> bool:
+        return bool(self._geometry_by_name)
+
+    def distances(self, q: Any, max_distance_m: float = 0.1) -> list[tuple[float, str, str]]:
+        """Signed distances [m] of the unfiltered geometry pairs closer than ``max_distance_m``."""
+        self.set_q(q)
+        port = self.plant.get_geometry_query_input_port()
+        query = port.Eval(self.context)
+        pairs = query.ComputeSignedDistancePairwiseClosestPoints(max_distance_m)
+        out = [(float(p.distance), self._geometry_label(p.id_A), self._geometry_label(p.id_B))
+               for p in pairs]
+        return sorted(out)
+
+    def _colliding_pairs(self, q: Any) -> list[tuple[str, str]]:
+        return [(a, b) for d, a, b in self.distances(q, 0.0) if d < 0.0]
+
+    def min_distance(self, q: Any, max_distance_m: float = 0.1) -> tuple[float, str, str]:
+        """The closest pair (distance [m], geometry a, geometry b); ``max_distance_m`` if none."""
+        d = self.distances(q, max_distance_m)
+        return d[0] if d else (max_distance_m, "", "")
+
+    def __repr__(self) -> str:
+        active = [n for n, a in zip(self.position_names, self.active, strict=True) if a]
+        return f"KinematicModel({self.name!r}, root={self.root_link!r}, active={active})"
