@@ -127,3 +127,56 @@ def test_timeout_kills_the_search_and_leaves_no_child(kitchen, library) -> None:
     with pytest.raises(PlannerTimeout, match="timed out"):
         search(sas, timeout_s=1e-4)
     assert _children_running(search_binary()) == []
+
+
+_DOORS = """\
+classes: {_object: null, _manipulator: _object, _door: _object, _lock: _object, _key: _object,
+          _tool: _object}
+instances:
+  arm: {class: _manipulator, robot: panda_wheelchair}
+  door1: {class: _door}
+  lock1: {class: _lock}
+  key1: {class: _key}
+  crowbar: {class: _tool}
+{extra}
+init:
+  - (part lock1 door1)
+  - (fits key1 lock1)
+{extra_init}
+goal: (open door1)
+"""
+
+
+def _doors(tmp_path, action: str, n_extra: int):
+    from costeer.cat import CatLibrary, parse_cat
+    from costeer.world import parse_world
+
+    extra = "\n".join(f"  key{i}: {{class: _key}}\n  lock{i}: {{class: _lock}}"
+                      for i in range(2, 2 + n_extra))
+    extra_init = "\n".join(f"  - (fits key{i} lock{i})" for i in range(2, 2 + n_extra))
+    world = parse_world(_DOORS.replace("{extra}", extra).replace("{extra_init}", extra_init))
+    lib = CatLibrary.of([parse_cat(action, "_door.open")])
+    return world, lib
+
+
+def test_pruning_widens_until_the_linked_object_is_included(tmp_path) -> None:
+    action = ("(?d - _door ?l - _lock ?k - _key ?r - _manipulator)\n@precondition\n"
+              "(and (part ?l ?d) (fits ?k ?l))\n@block.b\n"
+              'operation(r, "move_fingers", r)\neffect = (and (open ?d))\n')
+    world, lib = _doors(tmp_path, action, 30)
+    pruned = plan(lib, world)
+    assert [str(s) for s in pruned.steps] == ["_door.open(door1, lock1, key1, arm)"]
+    assert pruned.attempts == 2 and pruned.objects < len(world.instances)
+    full = plan(lib, world, prune=False)
+    assert full.steps == pruned.steps and full.objects == len(world.instances)
+
+
+def test_pruning_falls_back_to_the_full_task(tmp_path) -> None:
+    # The tool appears in no initial fact, so no pruned task contains it.
+    action = ("(?d - _door ?t - _tool ?r - _manipulator)\n@precondition\n"
+              "(and (not (open ?d)))\n@block.b\n"
+              'operation(r, "move_fingers", r)\neffect = (and (open ?d))\n')
+    world, lib = _doors(tmp_path, action, 5)
+    result = plan(lib, world)
+    assert [str(s) for s in result.steps] == ["_door.open(door1, crowbar, arm)"]
+    assert result.objects == len(world.instances) and result.attempts >= 2

@@ -71,14 +71,19 @@ def _uses_disjunction(f: Formula) -> bool:
 
 
 def render(library: CatLibrary, world: World, goal: Formula,
-           init: Iterable[Atom] | None = None, exclude: Iterable[object] = ()) -> PddlTask:
+           init: Iterable[Atom] | None = None, exclude: Iterable[object] = (),
+           objects: set[str] | None = None) -> PddlTask:
     """Render domain and problem; ``init`` defaults to the world's initial facts.
+
+    ``objects`` restricts the problem to those instances (and the facts over them only).
 
     ``exclude`` lists grounded actions (with ``action`` and ``args``) the plan may not use;
     each such action gets a static ``forbid`` predicate in its precondition.
     """
     names = NameTable()
     facts = sorted(set(world.init if init is None else init))
+    if objects is not None:
+        facts = [a for a in facts if objects.issuperset(a.args)]
     predicates = dict(library.predicates())
     for atom in facts:
         predicates.setdefault(atom.predicate, len(atom.args))
@@ -147,7 +152,8 @@ def render(library: CatLibrary, world: World, goal: Formula,
         return names.encode("o", name)
 
     objects = "\n".join(f"    {obj(i.name)} - {names.encode('t', i.class_name)}"
-                        for i in world.instances.values())
+                        for i in world.instances.values()
+                        if objects is None or i.name in objects)
     init_text = "\n".join([f"    {_formula(a, names, obj)}" for a in facts] + forbid_init)
     problem = (
         "(define (problem costeer-task) (:domain costeer)\n"

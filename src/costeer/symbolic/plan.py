@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from costeer.cat.library import CatLibrary
 from costeer.errors import GoalError, PlannerError
 from costeer.symbolic import fast_downward
 from costeer.symbolic.pddl import PddlTask, render
+from costeer.symbolic.relevance import relevant_objects, validate_plan
 from costeer.world.facts import And, Atom, Formula, Literal, Not, evaluate
 from costeer.world.model import World
 
@@ -64,6 +65,10 @@ class PlanResult:
     task: PddlTask | None = field(default=None, repr=False)
     timings: PlanTimings = PlanTimings()
     expanded: int | None = None
+    objects: int = 0
+    """Number of objects in the task that was finally planned (after pruning)."""
+    attempts: int = 1
+    """Planner calls made: pruned tasks that had no plan, then the one that answered."""
 
 
 def _goal_literals(goal: Formula) -> list[Literal] | None:
@@ -122,32 +127,71 @@ def _can_achieve(library: CatLibrary, world: World, lit: Literal) -> Iterable[bo
 def plan(library: CatLibrary, world: World, goal: Formula | None = None,
          facts: Iterable[Atom] | None = None, timeout_s: float = 30.0,
          exclude: Iterable[GroundedAction] = (),
-         search_config: str = fast_downward.DEFAULT_SEARCH) -> PlanResult:
+         search_config: str = fast_downward.DEFAULT_SEARCH, prune: bool = True) -> PlanResult:
     """Plan ``goal`` (default: the world's goal) from ``facts`` (default: the world's init).
 
     ``exclude`` forbids grounded actions, for backtracking when a grounding proved infeasible.
+    With ``prune`` the task is first restricted to the objects near the goal
+    (:mod:`costeer.symbolic.relevance`); when that has no plan, the restriction widens and
+    finally the full task is planned, so pruning never loses a plan.
     """
     goal = goal if goal is not None else world.goal
     if goal is None:
         raise GoalError(f"{world.source}: no goal given and the world file has no 'goal'")
     facts = frozenset(world.init if facts is None else facts)
-    t0 = time.perf_counter()
-    task = render(library, world, goal, facts, exclude=exclude)
-    t1 = time.perf_counter()
+    exclude = tuple(exclude)
     if evaluate(goal, facts):
+        t0 = time.perf_counter()
+        task = render(library, world, goal, facts, exclude=exclude)
         return PlanResult((), True, "the goal already holds", goal, task,
-                          PlanTimings(render_s=t1 - t0))
+                          PlanTimings(render_s=time.perf_counter() - t0),
+                          objects=len(world.instances))
+    total = PlanTimings()
+    object_sets: list[set[str] | None] = []
+    if prune:
+        for hops in (1, 2):
+            keep = relevant_objects(world, goal, facts, hops)
+            if len(keep) < len(world.instances) and keep not in object_sets:
+                object_sets.append(keep)
+    object_sets.append(None)
+    result: PlanResult | None = None
+    attempts = 0
+    for objects in object_sets:
+        attempts += 1
+        result = _plan_once(library, world, goal, facts, timeout_s, exclude, search_config,
+                            objects)
+        total = PlanTimings(total.render_s + result.timings.render_s,
+                            total.translate_s + result.timings.translate_s,
+                            total.search_s + result.timings.search_s)
+        if result.found and objects is not None and validate_plan(
+                library, world, facts, result.steps, goal) is not None:
+            continue  # cannot happen without quantifiers; kept as a guard for the full task
+        if result.found or objects is None:
+            break
+    assert result is not None
+    return replace(result, timings=total, attempts=attempts)
+
+
+def _plan_once(library: CatLibrary, world: World, goal: Formula, facts: frozenset[Atom],
+               timeout_s: float, exclude: tuple[GroundedAction, ...], search_config: str,
+               objects: set[str] | None) -> PlanResult:
+    n_objects = len(objects) if objects is not None else len(world.instances)
+    t0 = time.perf_counter()
+    task = render(library, world, goal, facts, exclude=exclude, objects=objects)
+    t1 = time.perf_counter()
     sas, why = fast_downward.translate(task.domain, task.problem)
     t2 = time.perf_counter()
     if sas is None:
         reason = explain_unreachable(library, world, goal, facts) or (
             f"the goal is unreachable even ignoring delete effects ({why})")
-        return PlanResult((), False, reason, goal, task, PlanTimings(t1 - t0, t2 - t1))
+        return PlanResult((), False, reason, goal, task, PlanTimings(t1 - t0, t2 - t1),
+                          objects=n_objects)
     outcome = fast_downward.search(sas, timeout_s=timeout_s, config=search_config)
     timings = PlanTimings(t1 - t0, t2 - t1, outcome.seconds)
     if outcome.plan is None:
         reason = explain_unreachable(library, world, goal, facts) or outcome.reason
-        return PlanResult((), False, reason, goal, task, timings, outcome.expanded)
+        return PlanResult((), False, reason, goal, task, timings, outcome.expanded,
+                          objects=n_objects)
     steps = []
     for tokens in outcome.plan:
         try:
@@ -157,4 +201,5 @@ def plan(library: CatLibrary, world: World, goal: Formula | None = None,
             raise PlannerError(f"Fast Downward returned a plan step {tokens} that does not "
                                f"decode: {exc}") from None
         steps.append(GroundedAction(name, args))
-    return PlanResult(tuple(steps), True, "", goal, task, timings, outcome.expanded)
+    return PlanResult(tuple(steps), True, "", goal, task, timings, outcome.expanded,
+                      objects=n_objects)
