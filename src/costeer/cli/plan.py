@@ -13,10 +13,10 @@ __all__ = ["command"]
 
 
 @click.command(name="plan")
-@click.option("--world", "world_path", required=True, type=click.Path(dir_okay=False),
-              help="World file (YAML object database).")
-@click.option("--cats", "cats_dir", required=True, type=click.Path(file_okay=False),
-              help="Folder of *.cat files.")
+@click.option("--world", "world_path", type=click.Path(dir_okay=False),
+              help="World file (YAML object database); default: the kitchen demo 1.")
+@click.option("--cats", "cats_dir", type=click.Path(file_okay=False),
+              help="Folder of *.cat files; default: the kitchen library.")
 @click.option("--goal", default=None, help="PDDL goal; default: the world file's goal.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--sct", "sct_out", type=click.Path(dir_okay=False), help="Write the SCT as JSON.")
@@ -27,7 +27,7 @@ __all__ = ["command"]
               help="Write domain.pddl and problem.pddl into this folder.")
 @click.option("--timeout", "timeout_s", default=30.0, show_default=True, type=float,
               help="Planner time limit [s].")
-def command(world_path: str, cats_dir: str, goal: str | None, as_json: bool,
+def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_json: bool,
             sct_out: str | None, dot_out: str | None, mermaid_out: str | None,
             pddl_dir: str | None, timeout_s: float) -> int:
     """Plan GOAL (or the world's goal) and generate the Shared Control Template.
@@ -35,9 +35,11 @@ def command(world_path: str, cats_dir: str, goal: str | None, as_json: bool,
     Exit codes: 0 plan found, 3 no plan exists, 2 bad input, 4 planner failure or timeout.
     """
     from costeer.pipeline import load_inputs, plan_task
+    from costeer.resources import default_cats, default_world
     from costeer.sct import export
 
-    world, library, warnings = load_inputs(world_path, cats_dir)
+    world, library, warnings = load_inputs(world_path or default_world(),
+                                           cats_dir or default_cats())
     for w in warnings:
         click.echo(f"costeer: warning: {w}", err=True)
     task = plan_task(world, library, goal, timeout_s=timeout_s)
