@@ -25,10 +25,17 @@ from costeer.motion.constraints import (
     PositionConstraint,
     QuasiStaticBalance,
 )
+from costeer.motion.explain import Conflict, explain_infeasible
 from costeer.motion.frames import WORLD_FRAME, LinkFrame, as_link_frame
 from costeer.motion.ik import IkProblem, IkResult, build_ik, solve_ik
 from costeer.motion.model import ROBOT_FRAME, KinematicModel, Obstacle
 from costeer.motion.program import SolverOptions
+from costeer.motion.relaxation import (
+    Relaxation,
+    RelaxationSchedule,
+    RelaxedResult,
+    solve_relaxed,
+)
 from costeer.motion.trajectory import (
     TrajectoryOptions,
     TrajectoryProblem,
@@ -42,6 +49,7 @@ __all__ = [
     "ROBOT_FRAME",
     "WORLD_FRAME",
     "ComPositionConstraint",
+    "Conflict",
     "Constraint",
     "FrameDistanceConstraint",
     "GazeConstraint",
@@ -57,6 +65,9 @@ __all__ = [
     "PoseConstraint",
     "PositionConstraint",
     "QuasiStaticBalance",
+    "Relaxation",
+    "RelaxationSchedule",
+    "RelaxedResult",
     "SolverOptions",
     "TrajectoryOptions",
     "TrajectoryProblem",
@@ -64,6 +75,8 @@ __all__ = [
     "as_link_frame",
     "build_ik",
     "build_trajectory",
+    "explain_infeasible",
     "solve_ik",
+    "solve_relaxed",
     "solve_trajectory",
 ]

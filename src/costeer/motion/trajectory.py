@@ -50,6 +50,10 @@ class TrajectoryOptions:
     """Weight of the squared knot velocities [per (rad/s)^2]."""
     acceleration_weight: float = 0.05
     """Weight of the squared knot accelerations [per (rad/s^2)^2]."""
+    fix_start: bool = True
+    """Hold the first knot at the start configuration (False: the end-pose planner's case)."""
+    constant_joints: tuple[str, ...] = ()
+    """Joints that keep one value over the whole trajectory (e.g. a base placement)."""
     solver: SolverOptions = field(default_factory=SolverOptions)
 
 
@@ -132,9 +136,16 @@ def build_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any
     prog = MathematicalProgram()
     q = prog.NewContinuousVariables(options.knots, model.nq, "q")
     times = np.linspace(0.0, options.duration_s, options.knots)
-    prog.AddBoundingBoxConstraint(start, start, q[0])
-    for j in range(1, options.knots):
+    first = 0
+    if options.fix_start:
+        prog.AddBoundingBoxConstraint(start, start, q[0])
+        first = 1
+    for j in range(first, options.knots):
         prog.AddBoundingBoxConstraint(model.lower, model.upper, q[j])
+        for i in map(model.index, options.constant_joints):
+            if j > 0:
+                prog.AddLinearEqualityConstraint(np.array([[1.0, -1.0]]), [0.0],
+                                                 [q[j, i], q[0, i]])
         s = times[j] / times[-1]
         for c in constraints:
             if in_window(c.window_, s):
