@@ -140,7 +140,7 @@ class Grounder:
                                     f"for {node.robot.name!r} named")
             entry = node.entries[name]
             if isinstance(entry, FrameSpec):
-                return (node.owner, entry, node.robot, f"sets/{node.set_name}[{node.robot.name}]")
+                return (node.owner, entry, node.robot, f"{node.set_name}/{node.robot.name}")
             return entry
         if isinstance(node, Mapping) and kind == "attr":
             if name not in node:

@@ -45,8 +45,8 @@ class FrameRef:
     """
 
     name: str
-    """Readable name: ``lab_microwave/button_contact``,
-    ``lab_microwave/sets/open[edan_arm]/start_button``."""
+    """The frame's name in the robot interface's scheme (``costeer.robot.interface``):
+    ``lab_microwave/button_contact``, ``lab_microwave/open/edan_arm/start_button``."""
     anchor: str
     """The instance the frame moves with, or ``"world"``."""
     offset: Pose
