@@ -111,3 +111,9 @@ def test_the_installed_command_never_prints_a_traceback(kitchen, tmp_path) -> No
     proc = subprocess.run([sys.executable, "-m", "costeer", "plan", "--world", str(bad)],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
+
+
+def test_the_readme_main_job_runs_with_no_arguments(capsys) -> None:
+    code, out, err = run(capsys, "plan")
+    assert code == 0, err
+    assert out.startswith("plan for (on red_mug lab_microwave) (3 CATs;")
