@@ -15,7 +15,7 @@ from typing import Any
 from costeer.cat.ast import CatAction, Ref
 from costeer.errors import GroundingError, SourceLocation, format_choices
 from costeer.sct.model import FrameRef
-from costeer.world.model import WORLD, Fingers, FrameSpec, Instance, World
+from costeer.world.model import WORLD, FrameSpec, Instance, World
 from costeer.world.state import WorldState, frame_in_world
 
 __all__ = ["Grounder", "InstanceNode"]
@@ -173,7 +173,3 @@ class Grounder:
         pose = frame_in_world(self.world, holder, spec, self.state.poses)
         return FrameRef(name, WORLD if anchor == WORLD else anchor, spec.offset,
                         pose_world=pose)
-
-
-def as_fingers(value: Any) -> tuple[float, ...] | None:
-    return value.values if isinstance(value, Fingers) else None
