@@ -67,6 +67,16 @@ class IkResult:
         return [self.q]
 
 
+def _restart(model: Any, rng: np.random.Generator, attempt: int, seed: np.ndarray,
+             options: SolverOptions) -> np.ndarray:
+    """A restart: near the first seed for the first ``local_restarts``, then uniform."""
+    if attempt <= options.local_restarts:
+        q = np.array(seed)
+        q[model.active] += rng.normal(0.0, options.local_spread_rad, int(model.active.sum()))
+        return model.clip(q)
+    return model.random_q(rng)
+
+
 def _weights(model: Any, weights: Sequence[float] | None) -> np.ndarray:
     w = np.ones(model.nq) if weights is None else np.asarray(weights, dtype=float)
     return np.where(model.active, w, 0.0)
@@ -98,11 +108,12 @@ def solve_ik(model: Any, constraints: Sequence[Constraint], *, nominal_q: Any = 
     names = labels(problem.constraints)
     rng = np.random.default_rng(options.random_seed)
     seed = problem.nominal_q if seed_q is None else model.clip(seed_q)
+    first_seed = seed
     best: tuple[float, np.ndarray, dict, str] | None = None
     attempts = 0
     for attempt in range(options.restarts + 1):
         if attempt:
-            seed = model.random_q(rng)
+            seed = _restart(model, rng, attempt, first_seed, options)
         attempts += 1
         problem.prog.SetInitialGuess(problem.q, seed)
         result = solver.Solve(problem.prog, problem.prog.initial_guess(), drake_options)

@@ -9,7 +9,8 @@ them. One plant context is reused by every constraint: a model is not thread-saf
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -253,6 +254,31 @@ class KinematicModel:
         if owner == self.plant.world_body().name():
             owner = "world"
         return f"{owner}:{inspector.GetName(gid)}"
+
+    @contextmanager
+    def allow_contact(self, prefixes: Iterable[str]) -> Iterator[None]:
+        """Within the block, ignore robot contact with obstacles named ``<prefix>/...``.
+
+        For a state meant to touch an object (press its button, hold it): the object's
+        geometry leaves distance queries and minimum-distance constraints, then comes back.
+        """
+        from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+
+        wanted = tuple(f"world:{p}/" for p in prefixes)
+        by_name = self._geometry_by_name
+        objects = [g for n, g in by_name.items() if n.startswith(wanted)] if wanted else []
+        robot = [g for n, g in by_name.items() if not n.startswith("world:")]
+        if not objects:
+            yield
+            return
+        manager = self.scene_graph.collision_filter_manager(
+            self.scene_graph.GetMyMutableContextFromRoot(self.root_context))
+        filter_id = manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
+            GeometrySet(robot), GeometrySet(objects)))
+        try:
+            yield
+        finally:
+            manager.RemoveDeclaration(filter_id)
 
     def has_collision_geometry(self) -> bool:
         return bool(self._geometry_by_name)

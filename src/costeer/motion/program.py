@@ -32,6 +32,10 @@ class SolverOptions:
     """Extra attempts from random configurations when the first one fails."""
     random_seed: int = 0
     """Seed of the restart sampler: equal inputs give equal answers."""
+    local_restarts: int = 0
+    """Of the restarts, how many first sample near the seed (keeps answers near it)."""
+    local_spread_rad: float = 0.4
+    """Standard deviation of those local samples [rad or m]."""
     major_feasibility_tol: float = 1e-6
     major_optimality_tol: float = 1e-1
     major_iterations: int = 300
