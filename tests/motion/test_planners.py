@@ -71,8 +71,8 @@ def test_holding_the_elbow_pose_conflicts_with_a_wrist_reach(panda, hand):
 
 def test_reach_relaxed_reports_the_amount(panda, hand):
     q0 = panda.nominal_q
-    # straight ahead at shoulder height, 1 m from the arm base: just out of reach
-    target = Pose.from_xyz_rpy([1.22, -0.30, 0.95], [0.0, np.pi / 2, 0.0])
+    # straight ahead at shoulder height, 0.96 m from the arm base: just out of reach
+    target = Pose.from_xyz_rpy([1.12, -0.30, 0.95], [0.0, np.pi / 2, 0.0])
     planner = ManipulationPlanner(panda, relax=RelaxationSchedule(max_steps=20))
     plan = planner.plan(ReachRequest(hand, target, q0))
     assert plan.ok, plan.summary()
