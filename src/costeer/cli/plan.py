@@ -27,12 +27,19 @@ __all__ = ["command"]
               help="Write domain.pddl and problem.pddl into this folder.")
 @click.option("--timeout", "timeout_s", default=30.0, show_default=True, type=float,
               help="Planner time limit [s].")
+@click.option("--check", is_flag=True,
+              help="Check every SCT target and the motions between them (Drake IK, "
+                   "collisions) before accepting the plan; replan around failures.")
+@click.option("--no-collisions", is_flag=True, help="With --check: skip collision checks.")
+@click.option("-v", "--verbose", is_flag=True, help="With --check: one line per state.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_json: bool,
             sct_out: str | None, dot_out: str | None, mermaid_out: str | None,
-            pddl_dir: str | None, timeout_s: float) -> int:
+            pddl_dir: str | None, timeout_s: float, check: bool, no_collisions: bool,
+            verbose: bool) -> int:
     """Plan GOAL (or the world's goal) and generate the Shared Control Template.
 
-    Exit codes: 0 plan found, 3 no plan exists, 2 bad input, 4 planner failure or timeout.
+    Exit codes: 0 plan found, 3 no plan exists (with --check: no feasible plan), 2 bad
+    input, 4 planner failure or timeout.
     """
     from costeer.pipeline import load_inputs, plan_task
     from costeer.resources import default_cats, default_world
@@ -42,7 +49,19 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
                                            cats_dir or default_cats())
     for w in warnings:
         click.echo(f"costeer: warning: {w}", err=True)
-    task = plan_task(world, library, goal, timeout_s=timeout_s)
+    repair = None
+    if check:
+        from costeer.motion.feasibility import check_and_repair
+        from costeer.pipeline import parse_goal
+
+        goal_formula = parse_goal(goal, world, library) if goal else None
+        repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
+                                  collisions=not no_collisions)
+        if not repair.ok:
+            return _report_infeasible(repair, as_json)
+        task = repair.task
+    else:
+        task = plan_task(world, library, goal, timeout_s=timeout_s)
     result, sct = task.result, task.sct
     if pddl_dir and result.task is not None:
         result.task.save(pddl_dir)
@@ -62,6 +81,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
             "sct": {"states": export.to_dict(sct)["states"]} if sct is not None else None,
             "timings": task.timings.to_dict(),
         }
+        if repair is not None:
+            out["check"] = repair.to_dict()
         click.echo(json.dumps(out))
         return EXIT_OK if result.found else EXIT_NO_PLAN
 
@@ -85,4 +106,34 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     for r in rows:
         click.echo("  " + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip())
+    if repair is not None:
+        _print_check(repair, verbose)
     return EXIT_OK
+
+
+def _print_check(repair, verbose: bool) -> None:  # type: ignore[no-untyped-def]
+    for n, attempt in enumerate(repair.attempts, start=1):
+        plan = ", ".join(attempt.plan) or "(none)"
+        avoid = f" avoiding {', '.join(attempt.excluded)}" if attempt.excluded else ""
+        click.echo(f"check attempt {n}{avoid}: {plan}: {attempt.reason}")
+        if verbose and attempt.report is not None:
+            for s in attempt.report.states:
+                dist = "" if s.min_distance_m is None else f", clearance {s.min_distance_m:.3f} m"
+                click.echo(f"  state {s.index} {s.operation}: {'ok' if s.ok else 'FAIL'} "
+                           f"({s.solve_time_s * 1e3:.1f} ms, residual {s.residual:.2g}"
+                           f"{dist}) {'' if s.ok else s.reason}".rstrip())
+    last = repair.attempts[-1]
+    if repair.ok and last.report is not None:
+        click.echo(f"check: feasible ({len(last.report.states)} states, "
+                   f"{sum(a.report.time_s for a in repair.attempts if a.report):.2f} s)")
+    else:
+        click.echo(f"check: no feasible plan: {last.reason}")
+
+
+def _report_infeasible(repair, as_json: bool) -> int:  # type: ignore[no-untyped-def]
+    if as_json:
+        click.echo(json.dumps({"plan": None, "reason": repair.attempts[-1].reason,
+                               "check": repair.to_dict()}))
+    else:
+        _print_check(repair, verbose=False)
+    return EXIT_NO_PLAN

@@ -1,0 +1,33 @@
+"""``costeer plan --check`` through the CLI: a feasible demo and a world out of reach."""
+
+from __future__ import annotations
+
+import json
+
+from costeer.cli import main
+
+
+def test_check_accepts_demo_3(capsys, kitchen, cats_dir) -> None:
+    code = main(["plan", "--world", str(kitchen / "demo3.yaml"), "--cats", str(cats_dir),
+                 "--check", "--json"])
+    out = capsys.readouterr().out
+    assert code == 0
+    data = json.loads(out)
+    assert data["check"]["ok"] is True
+    states = data["check"]["attempts"][-1]["check"]["states"]
+    assert len(states) == len(data["sct"]["states"]) and all(s["ok"] for s in states)
+
+
+def test_check_reports_a_target_out_of_reach(capsys, kitchen, cats_dir, tmp_path) -> None:
+    text = (kitchen / "demo3.yaml").read_text()
+    import re
+
+    far, n = re.subn(r"(lab_microwave:\n    class: _microwave\n    pose: \{xyz: )\[[^\]]*\]",
+                     r"\1[2.5, 0.05, 0.72]", text)
+    assert n == 1
+    world = tmp_path / "far.yaml"
+    world.write_text(far)
+    code = main(["plan", "--world", str(world), "--cats", str(cats_dir), "--check"])
+    out = capsys.readouterr().out
+    assert code == 3
+    assert "check attempt 1" in out and "no feasible plan" in out
