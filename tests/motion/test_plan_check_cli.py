@@ -30,4 +30,5 @@ def test_check_reports_a_target_out_of_reach(capsys, kitchen, cats_dir, tmp_path
     code = main(["plan", "--world", str(world), "--cats", str(cats_dir), "--check"])
     out = capsys.readouterr().out
     assert code == 3
-    assert "check attempt 1" in out and "no feasible plan" in out
+    assert "check attempt 1" in out and "target out of reach" in out
+    assert "no feasible plan" in out
