@@ -37,7 +37,10 @@ def make_mapping(kind: str, axis: str | None = None, params: Mapping[str, Any] |
     """The mapping for an SCT state's ``MappingSpec`` (kind, axis, params).
 
     ``params`` may hold ``max_speed_m_s``, ``max_rate_rad_s``, ``deadband`` (overriding
-    ``shaping``) and, for ``coupled_rotation``, ``input_axis`` and ``rotation_axis``.
+    ``shaping``) and, for ``coupled_rotation``, ``rotation_axis`` (default: ``axis``, the
+    target-frame axis to turn about) and ``input_axis`` (the target-frame direction the
+    stick is pushed along to turn: ``-z``, i.e. down for an upright target, or ``x`` when
+    turning about ``z``).
     """
     params = dict(params or {})
     base = shaping or Shaping()
@@ -55,7 +58,9 @@ def make_mapping(kind: str, axis: str | None = None, params: Mapping[str, Any] |
     if kind == "none":
         return NoMotion(shaping)
     if kind == "coupled_rotation":
-        return CoupledRotation(str(params.get("input_axis", axis or "-z")),
-                               str(params.get("rotation_axis", "y")), shaping)
+        rotation_axis = str(params.get("rotation_axis", axis or "x"))
+        default_input = "x" if rotation_axis.lstrip("+-") == "z" else "-z"
+        return CoupledRotation(str(params.get("input_axis", default_input)), rotation_axis,
+                               shaping)
     raise ExecutionError(f"unknown input mapping {kind!r}; "
                          f"{format_choices(kind, MAPPING_KINDS, 'mappings')}")

@@ -1,0 +1,209 @@
+"""One SCT state's tick: read, choose a command, map, constrain, command, monitor, check.
+
+:class:`Tick` is created when the executor enters a state and called once per tick until the
+state is left (a transition fired) or failed (a fault). It keeps the set-point of the
+actuated frame; the robot is always commanded with the set-point of the link it is fixed to.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from costeer.execution.active import ActiveState
+from costeer.execution.command import Command
+from costeer.execution.monitors import Fault
+from costeer.execution.observation import Observation
+from costeer.execution.transitions import TransitionInputs, check_transition
+from costeer.geometry import Pose
+from costeer.robot.interface import RobotState
+from costeer.sct.model import SCTState
+
+if TYPE_CHECKING:
+    from costeer.execution.executor import Executor
+
+__all__ = ["Tick", "TickOutcome"]
+
+VIOLATION_M = 0.005
+"""A measured actuated frame this far outside the active constraint counts as a violation."""
+ACTIVE_M = 1e-4
+"""A projection that moves the set-point more than this makes the constraint "active" [m]."""
+_FINGER_STILL_MPS = 0.002
+
+
+@dataclass(frozen=True)
+class TickOutcome:
+    """How a state ended: a transition ``cause`` or a ``fault``."""
+
+    cause: str | None = None
+    fault: Fault | None = None
+    duration_s: float = 0.0
+
+
+class Tick:
+    """The per-tick work of one running state (see the module docstring)."""
+
+    def __init__(self, ex: Executor, state: SCTState, T_w_link_set: Pose):
+        self.ex = ex
+        self.state = state
+        robot = ex.robot
+        held = ex.grasps.held_objects(ex.world_state.facts, state.robot)
+        needed = ActiveState.frames_needed(state, ex.hand_frame)
+        self.frames = tuple(dict.fromkeys((*needed, ex.wrist_frame, *held)))
+        self.held = held
+        snap = robot.state(self.frames)
+        self.active = ActiveState.enter(state, ex.hand_frame, snap.frames, T_w_link_set,
+                                        self._force_w(snap), snap.time_s, ex.config.shaping)
+        self.T_w_set = self.active.T_w_entry_set
+        self.T_w_link_set = self.active.link_for(self.T_w_set)
+        if self.active.finger_target is not None:
+            robot.command_fingers(self.active.finger_target)
+        self._prev_fingers = snap.fingers
+        self._finger_still_s = 0.0
+        self._stale = False
+        self._constrained = False
+        self._clamped = False
+        self.ticks = 0
+        ex.arbiter.state_entered(self._observe(snap)[0])
+
+    @property
+    def T_w_hand_set(self) -> Pose:
+        return self.T_w_link_set
+
+    def _force_w(self, snap: RobotState) -> np.ndarray:
+        """The wrist force in world axes, low-pass filtered (see :meth:`Executor.filter_force`)."""
+        R = snap.frames[self.ex.wrist_frame].rotation if snap.wrench.frame != "world" else None
+        f = snap.wrench.force_n
+        return self.ex.filter_force(f if R is None else R @ f, snap.time_s)
+
+    def _observe(self, snap: RobotState) -> tuple[Observation, Pose, np.ndarray]:
+        a = self.active
+        measured = a.actuated(snap.frames[a.command_frame])
+        target = a.target_pose(snap.frames, self.T_w_set)
+        force_w = self._force_w(snap)
+        force_n = None
+        cond = self.state.transition.force
+        if cond is not None:
+            force_n = float((force_w - a.force_tare_w) @ target.axis(cond.axis))
+        obs = self.ex.observation(
+            time_s=snap.time_s, tick=self.ex.tick, state=self.state,
+            state_time_s=snap.time_s - a.entered_s, mapping=a.mapping,
+            T_w_actuated=self.T_w_set, T_w_measured=measured, T_w_target=target,
+            T_w_entry=a.T_w_entry_set, force_n=force_n)
+        return obs, measured, force_w
+
+    def _log(self, event: str, t_s: float, **fields: object) -> None:
+        self.ex.log.write(event, t_s, self.ex.tick, state=self.state.index, **fields)
+
+    def once(self) -> TickOutcome | None:
+        """One tick; an outcome when the state is left or failed, else None."""
+        t0 = time.perf_counter()
+        ex, a, robot = self.ex, self.active, self.ex.robot
+        ex.tick += 1
+        self.ticks += 1
+        snap = robot.state(self.frames)
+        now = snap.time_s
+        obs, measured, force_w = self._observe(snap)
+
+        choice = ex.arbiter.choose(obs)
+        if choice.switched_from is not None:
+            self._log("source_switched", now, source=choice.source.name,
+                      previous=choice.switched_from, reason=choice.reason)
+        command = choice.command
+        if choice.source.is_person and not ex.command_is_fresh(command, now):
+            if not self._stale:
+                self._stale = True
+                self._log("stale_command", now, source=choice.source.name,
+                          age_s=None if command is None else now - command.time_s)
+            command = None
+        else:
+            if self._stale:
+                self._stale = False
+                self._log("command_fresh", now, source=choice.source.name)
+            if command is None:
+                command = Command.zero(now)
+        if command is not None and not command.pressed("stop"):
+            self._move(command, obs, snap, now)
+        robot.command_pose(a.command_frame, self.T_w_link_set)
+
+        fault = self._monitor(snap, obs, measured, force_w, now)
+        cause = None
+        if fault is None:
+            cause = check_transition(self.state.transition, self._inputs(snap, obs, measured))
+            if cause is None and obs.state_time_s > self.state.transition.timeout_s:
+                fault = Fault("timeout", f"{self.state.operation} not done after "
+                              f"{self.state.transition.timeout_s:g} s "
+                              f"({self.state.grounded_action}, block {self.state.block})",
+                              self.state.index, now, recoverable=True)
+        ex.tick_s.append(time.perf_counter() - t0)
+        if fault is not None:
+            return TickOutcome(fault=fault)
+        if cause is not None:
+            return TickOutcome(cause=cause, duration_s=obs.state_time_s)
+        robot.step(ex.dt_s)
+        return None
+
+    def _move(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
+        a, limits = self.active, self.ex.config.limits
+        proposed = a.mapping.propose(command, obs.context())
+        if proposed is obs.T_w_actuated and not self._constrained:
+            return
+        constraint = a.constraint(obs.T_w_target, proposed)
+        gap = constraint.distance(proposed)
+        projected = constraint.project(proposed) if gap > 0 else proposed
+        active = gap > (ACTIVE_M if constraint.unit == "m" else 1e-3)
+        if active != self._constrained:
+            self._constrained = active
+            self._log("constraint_active" if self._constrained else "constraint_released", now,
+                      constraint=constraint.kind, distance=gap)
+        link = a.link_for(projected)
+        if limits.workspace is not None:
+            clamped = limits.workspace.project(link)
+            if (clamped is not link) != self._clamped:
+                self._clamped = clamped is not link
+                self._log("workspace_limit" if self._clamped else "workspace_released", now,
+                          distance=limits.workspace.distance(link))
+            link = clamped
+        T_w_link_meas = snap.frames[a.command_frame]
+        lead = float(np.linalg.norm(link.translation_m - T_w_link_meas.translation_m))
+        if lead > limits.max_lead_m:
+            current = float(np.linalg.norm(self.T_w_link_set.translation_m
+                                           - T_w_link_meas.translation_m))
+            if lead >= current:  # the robot lags (contact): do not wind the set-point up
+                return
+        self.T_w_link_set = link
+        self.T_w_set = a.actuated(link)
+
+    def _monitor(self, snap: RobotState, obs: Observation, measured: Pose,
+                 force_w: np.ndarray, now: float) -> Fault | None:
+        ex, limits = self.ex, self.ex.config.limits
+        f = float(np.linalg.norm(force_w))
+        if f > limits.max_force_n:
+            return Fault("force_limit", f"wrist force {f:.1f} N exceeds {limits.max_force_n:g} N",
+                         self.state.index, now)
+        if self.state.constraint.kind != "none":
+            c = self.active.constraint(obs.T_w_target, measured)
+            if c.unit == "m" and c.distance(measured) > VIOLATION_M:
+                ex.violation_ticks += 1
+        if self.held:
+            poses = {n: snap.frames[n] for n in self.held if n in snap.frames}
+            slipped = ex.grasps.update(self.held, snap.frames[ex.hand_frame], poses)
+            if slipped is not None:
+                return Fault("slipped", f"{slipped} moved more than {limits.slip_m:g} m in the "
+                             "hand", self.state.index, now, recoverable=True)
+        return None
+
+    def _inputs(self, snap: RobotState, obs: Observation, measured: Pose) -> TransitionInputs:
+        fingers = snap.fingers
+        moved = float(np.max(np.abs(fingers - self._prev_fingers))) if fingers.size else 0.0
+        if moved <= _FINGER_STILL_MPS * self.ex.dt_s:
+            self._finger_still_s += self.ex.dt_s
+        else:
+            self._finger_still_s = 0.0
+        self._prev_fingers = fingers
+        return TransitionInputs(measured, obs.T_w_target, self.active.T_w_entry_measured,
+                                fingers, self.active.finger_target, self._finger_still_s,
+                                obs.state_time_s, obs.force_n)

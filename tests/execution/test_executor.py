@@ -1,0 +1,98 @@
+"""The executor on a kinematic point robot: autonomy, shared control, block effects, log."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from costeer.execution import (
+    Arbiter,
+    Automaton,
+    EventLog,
+    Executor,
+    ExecutorConfig,
+    SimulatedUser,
+)
+
+from .scenario import WALL_X, press_robot, press_sct
+
+
+def _run(user=None, auto=True, initial="auto", log=None, **cfg):  # type: ignore[no-untyped-def]
+    robot = press_robot()
+    arbiter = Arbiter(user, Automaton() if auto else None, initial=initial)
+    ex = Executor(press_sct(), robot, arbiter, log=log or EventLog(),
+                  config=ExecutorConfig(**cfg))
+    return ex.run(), robot, ex
+
+
+def test_automaton_completes_and_applies_block_effects(tmp_path) -> None:
+    path = tmp_path / "run.jsonl"
+    with EventLog(path) as log:
+        result, robot, _ex = _run(log=log)
+    assert result.success and result.goal_satisfied
+    assert result.final_facts == ("(free bot)", "(pressed box)")
+    assert result.states == 4 and result.switches == 0
+    events = [json.loads(line) for line in path.read_text().splitlines()]
+    left = [e for e in events if e["event"] == "state_left"]
+    assert [e["state"] for e in left] == [0, 1, 2, 3]
+    assert [e["cause"] for e in left] == ["fingers_done", "pose_reached", "force",
+                                         "displacement"]
+    effects = [e for e in events if e["event"] == "block_effect"]
+    assert [e["block"] for e in effects] == ["prepare", "press", "back"]
+    assert effects[0]["facts"] == []  # (not (free bot)) after the approach
+    assert events[-1]["event"] == "finished" and events[-1]["success"] is True
+    # it pushed into the wall (force), then backed off 5 cm along the wall's normal
+    assert robot.hand.translation_m[0] < WALL_X - 0.04
+
+
+def test_simulated_user_completes_in_shared_control() -> None:
+    result, _robot, ex = _run(user=SimulatedUser(seed=3), auto=False, initial="user")
+    assert result.success, result.fault
+    assert result.goal_satisfied
+    assert all(e["source"] == "user" for e in ex.log.of("state_left"))
+
+
+def test_same_seed_same_run() -> None:
+    a, _, _ = _run(user=SimulatedUser(seed=5), auto=False, initial="user")
+    b, _, _ = _run(user=SimulatedUser(seed=5), auto=False, initial="user")
+    c, _, _ = _run(user=SimulatedUser(seed=6), auto=False, initial="user")
+    assert a.sim_time_s == b.sim_time_s
+    assert a.sim_time_s != c.sim_time_s
+
+
+def test_line_constraint_holds_the_set_point_on_the_line() -> None:
+    """While pushing in shared control, every set-point stays on the contact line."""
+    from costeer.execution import ticks
+
+    seen = []
+    original = ticks.Tick._move
+
+    def spy(self, command, obs, snap, now):  # type: ignore[no-untyped-def]
+        original(self, command, obs, snap, now)
+        if self.state.index == 2:
+            seen.append(self.T_w_set.translation_m.copy())
+
+    ticks.Tick._move = spy
+    try:
+        result, _, _ = _run(user=SimulatedUser(seed=1), auto=False, initial="user")
+    finally:
+        ticks.Tick._move = original
+    assert result.success
+    pts = np.array(seen)
+    assert len(pts) > 10
+    assert np.allclose(pts[:, 1], 0.0, atol=1e-9) and np.allclose(pts[:, 2], 0.5, atol=1e-9)
+
+
+def test_tick_times_are_recorded_for_every_tick() -> None:
+    result, _, ex = _run()
+    assert len(result.tick_s) == ex.tick
+    assert all(t >= 0 for t in result.tick_s)
+
+
+@pytest.mark.parametrize("rate_hz", [100.0, 500.0])
+def test_runs_at_other_rates(rate_hz: float) -> None:
+    result, _, ex = _run(rate_hz=rate_hz)
+    assert result.success
+    assert ex.dt_s == pytest.approx(1.0 / rate_hz)

@@ -1,0 +1,155 @@
+"""Safety: stale commands hold still, force and workspace limits, timeouts, slips, recovery."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from costeer.execution import (
+    Arbiter,
+    Automaton,
+    CallbackRecovery,
+    EventLog,
+    Executor,
+    ExecutorConfig,
+    SafetyLimits,
+    ScriptedSource,
+    ScriptStep,
+)
+from costeer.geometry import Box, Pose
+from costeer.world.state import WorldState
+
+from .fakes import PointRobot, atom, frame, lit, reach_position, sct_of
+from .scenario import press_robot, press_sct
+
+
+def test_no_fresh_command_holds_still_then_the_timeout_stops_and_reports(tmp_path) -> None:
+    go = frozenset({"go"})
+    user = ScriptedSource([ScriptStep(0.0, buttons=go)], end_s=0.5)  # the device goes silent
+    robot = press_robot()
+    path = tmp_path / "run.jsonl"
+    positions = []
+
+    class Spy(PointRobot):
+        pass
+
+    with EventLog(path) as log:
+        ex = Executor(press_sct(), robot, Arbiter(user, None), log=log)
+        original_step = robot.step
+
+        def step(duration_s: float) -> None:
+            original_step(duration_s)
+            positions.append((robot.t, robot.hand.translation_m.copy()))
+
+        robot.step = step  # type: ignore[method-assign]
+        result = ex.run()
+    assert not result.success
+    assert result.fault is not None and result.fault.kind == "timeout"
+    assert result.fault.state_index == 1 and "reach_full_pose" in result.fault.message
+    assert robot.mode == "hold"
+    events = [json.loads(line) for line in path.read_text().splitlines()]
+    stale = [e for e in events if e["event"] == "stale_command"]
+    assert len(stale) == 1 and 0.5 < stale[0]["t"] <= 0.5 + 0.2 + 0.011
+    # after the staleness limit (plus the robot's catch-up) the hand does not move
+    later = np.array([p for t, p in positions if t > stale[0]["t"] + 0.1])
+    assert len(later) > 100 and np.ptp(later, axis=0).max() < 1e-12
+    moved = np.array([p for t, p in positions if t < 0.5])
+    assert np.ptp(moved, axis=0).max() > 0.02  # it did move while commands were fresh
+    assert [e["event"] for e in events][-2:] == ["fault", "finished"]
+    assert events[-2]["kind"] == "timeout" and events[-2]["state"] == 1
+
+
+def test_force_above_the_limit_stops_the_robot_and_reports() -> None:
+    robot = press_robot(stiffness_n_m=20000.0)
+    ex = Executor(press_sct(force_n=100.0), robot, Arbiter(None, Automaton(), initial="auto"),
+                  config=ExecutorConfig(limits=SafetyLimits(max_force_n=30.0)))
+    result = ex.run()
+    assert result.fault is not None and result.fault.kind == "force_limit"
+    assert result.fault.state_index == 2 and "exceeds 30 N" in result.fault.message
+    assert robot.mode == "hold" and robot.target is None
+    assert ex.log.of("fault")[0]["kind"] == "force_limit"
+    assert not result.goal_satisfied
+
+
+def test_workspace_limit_clamps_every_set_point() -> None:
+    robot = press_robot()
+    box = Box.from_bounds([0.0, -0.5, 0.0], [0.55, 0.5, 1.0])
+    commanded = []
+    original = robot.command_pose
+
+    def spy(frame_name, T, **kw):  # type: ignore[no-untyped-def]
+        commanded.append(T.translation_m.copy())
+        original(frame_name, T, **kw)
+
+    robot.command_pose = spy  # type: ignore[method-assign]
+    ex = Executor(press_sct(timeout_s=2.0), robot, Arbiter(None, Automaton(), initial="auto"),
+                  config=ExecutorConfig(limits=SafetyLimits(workspace=box)))
+    result = ex.run()
+    assert np.array(commanded)[:, 0].max() <= 0.55 + 1e-12
+    assert result.fault is not None and result.fault.kind == "timeout"
+    assert result.fault.state_index == 2  # the wall lies outside the workspace
+    assert ex.log.of("workspace_limit")
+
+
+class DroppingRobot(PointRobot):
+    """Holds ``cup`` in the hand until ``drop_s``, then lets it fall 5 cm and stay there."""
+
+    def __init__(self, drop_s: float, **kw):  # type: ignore[no-untyped-def]
+        super().__init__(**kw)
+        self.drop_s = drop_s
+        self.attached["cup"] = Pose.from_xyz_rpy([0.0, 0.0, 0.1])
+
+    def step(self, duration_s: float) -> None:
+        super().step(duration_s)
+        if self.t >= self.drop_s and "cup" in self.attached:
+            T = self.hand @ self.attached.pop("cup")
+            self.objects["cup"] = Pose(T.rotation, T.translation_m - [0, 0, 0.05])
+
+
+def _carry_sct():  # type: ignore[no-untyped-def]
+    target = frame("world/shelf", "world", Pose.from_xyz_rpy([0.3, 0.3, 0.5]))
+    states = [reach_position(0, target, block="carry")]
+    facts = [atom("(grasped cup bot)")]
+    return sct_of(states, [("carry", 0, 0, (lit("(at cup shelf)"),))], facts)
+
+
+def test_slip_fails_the_state_and_recovery_replans_from_the_estimated_state() -> None:
+    robot = DroppingRobot(0.5, objects={"box": press_robot().objects["box"]},
+                          wall=press_robot().wall)
+    calls = []
+
+    def estimate(believed: WorldState):  # type: ignore[no-untyped-def]
+        calls.append(believed.sorted_facts())
+        return frozenset({atom("(free bot)")})  # the cup is on the floor, the hand is free
+
+    def replan(state: WorldState):  # type: ignore[no-untyped-def]
+        assert state.sorted_facts() == ["(free bot)"]
+        return press_sct()
+
+    ex = Executor(_carry_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  recovery=CallbackRecovery(estimate, replan))
+    result = ex.run()
+    assert result.success and result.recoveries == 1
+    assert calls == [["(grasped cup bot)"]]
+    rec = ex.log.of("recovery")[0]
+    assert rec["kind"] == "slipped" and "cup moved" in rec["why"] and rec["state"] == 0
+    assert ex.log.of("replanned")[0]["states"] == 4
+    assert result.final_facts == ("(free bot)", "(pressed box)")
+
+
+def test_slip_without_recovery_stops_and_reports() -> None:
+    robot = DroppingRobot(0.5)
+    ex = Executor(_carry_sct(), robot, Arbiter(None, Automaton(), initial="auto"))
+    result = ex.run()
+    assert result.fault is not None and result.fault.kind == "slipped"
+    assert robot.mode == "hold"
+
+
+def test_recovery_without_a_plan_reports_the_original_fault() -> None:
+    robot = DroppingRobot(0.5)
+    ex = Executor(_carry_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  recovery=CallbackRecovery(lambda b: frozenset(), lambda s: None))
+    result = ex.run()
+    assert result.fault is not None and result.fault.kind == "slipped"
+    assert ex.log.of("replan_failed")
