@@ -29,55 +29,61 @@ instances:
     sets:
       place:
         edan_arm:
-          pre_place: {xyz: [-0.305, -0.25, 0.875], rpy: [0, 1.5708, 0]}
-          place: {xyz: [-0.305, -0.25, 0.765], rpy: [0, 1.5708, 0]}
+          # The mug straight in front of the microwave's opening (it slides out in a line).
+          pre_place: {xyz: [-0.375, 0.08, 0.88], rpy: [0, 1.5708, 0]}
+          place: {xyz: [-0.375, 0.08, 0.775], rpy: [0, 1.5708, 0]}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
 
   lab_microwave:
     class: _microwave
-    pose: {xyz: [0.85, 0.05, 0.72], rpy: [0, 0, 3.1416]}
+    pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}
     properties:
       open_button_force: 4.0
       width: 0.50
       depth: 0.36
       height: 0.30
+      button_stroke: 0.006
     frames:
-      button_approach: {xyz: [0.23, 0.19, 0.10], rpy: [0, 1.5708, 0]}
-      button_contact: {xyz: [0.185, 0.19, 0.10], rpy: [0, 1.5708, 0]}
-      cavity: {xyz: [0.0, -0.05, 0.03], rpy: [0, 0, 0]}
+      # The button's face at rest (the model puts the button here), Z out of the panel.
+      button_approach: {xyz: [0.235, 0.19, 0.20], rpy: [0, 1.5708, 0]}
+      button_contact: {xyz: [0.19, 0.19, 0.20], rpy: [0, 1.5708, 0]}
+      cavity: {xyz: [0.0, -0.065, 0.015], rpy: [0, 0, 0]}
     sets:
       open:
         edan_arm:
+          # Hand X horizontal here: the hand's 0.2 m width stays clear of the door's swing.
           open_hand: {fingers: [0.04, 0.04]}
           microwave_pinch: {fingers: [0.0, 0.0]}
-          start_button: {xyz: [0.405, 0.19, 0.10], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
+          start_button: {xyz: [0.36, 0.19, 0.20], rpy: [1.5708, 0, -1.5708], relative_to: lab_microwave}
           fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
       place:
         edan_arm:
-          pre_place: {xyz: [0.335, -0.05, 0.085], rpy: [0, 1.5708, 3.1416]}
-          place: {xyz: [0.085, -0.05, 0.085], rpy: [0, 1.5708, 3.1416]}
+          pre_place: {xyz: [0.335, -0.03, 0.08], rpy: [0, 1.5708, 3.1416]}
+          place: {xyz: [0.085, -0.03, 0.08], rpy: [0, 1.5708, 3.1416]}
           open_hand: {fingers: [0.04, 0.04]}
       close:
         edan_arm:
+          # Hand pointing down, fingertips at mid-door height; the sweep stays in the
+          # horizontal plane through the targets (the plane's normal is hand Z).
           closed_hand: {fingers: [0.0, 0.0]}
           open_hand: {fingers: [0.04, 0.04]}
-          door_outside: {xyz: [0.50, -0.40, 0.15], rpy: [0, 1.5708, 1.5708]}
-          door_swept: {xyz: [0.42, -0.10, 0.15], rpy: [0, 1.5708, 1.5708]}
-          door_shut: {xyz: [0.30, 0.05, 0.15], rpy: [0, 1.5708, 1.5708]}
-          retreat: {xyz: [0.45, 0.10, 0.20], rpy: [0, 1.5708, 3.1416]}
+          door_outside: {xyz: [0.48, -0.33, 0.255], rpy: [3.1416, 0, 0]}
+          door_swept: {xyz: [0.40, -0.05, 0.255], rpy: [3.1416, 0, 0]}
+          door_shut: {xyz: [0.21, 0.0, 0.255], rpy: [3.1416, 0, 0]}
+          retreat: {xyz: [0.40, -0.05, 0.35], rpy: [3.1416, 0, 0]}
 
   red_mug:
     class: _mug
-    pose: {xyz: [0.87, 0.10, 0.75], rpy: [0, 0, 0]}
+    pose: {xyz: [0.82, 0.08, 0.735], rpy: [0, 0, 0]}
     properties: {radius: 0.035, height: 0.10, mass: 0.25}
     sets:
       grasp:
         edan_arm:
           open_hand: {fingers: [0.04, 0.04]}
           closed_hand: {fingers: [0.0, 0.0]}
-          pre_grasp: {xyz: [-0.20, 0.0, 0.05], rpy: [0, 1.5708, 0]}
-          grasp: {xyz: [-0.105, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          pre_grasp: {xyz: [-0.20, 0.0, 0.06], rpy: [0, 1.5708, 0]}
+          grasp: {xyz: [-0.105, 0.0, 0.06], rpy: [0, 1.5708, 0]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:

@@ -98,7 +98,8 @@ class RobotState:
     fingers: np.ndarray
     """Finger joint positions [m or rad], in the order of :attr:`RobotInfo.finger_joints`."""
     wrench: Wrench
-    """Wrist wrench (environment on robot), in world axes about the wrist sensor's origin."""
+    """Wrist wrench (environment on robot) in the sensor's frame (:attr:`RobotInfo.wrist_frame`),
+    with the static load of the hand (and fingers) compensated."""
     frames: Mapping[str, Pose] = field(default_factory=dict)
     """``T_world_frame`` of the frames asked for in :meth:`Robot.state`."""
     mode: str = "hold"

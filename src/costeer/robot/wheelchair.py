@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
+import numpy as np
+
 __all__ = ["WHEELCHAIR_LINK", "wheelchair_link"]
 
 WHEELCHAIR_LINK = "wheelchair_base"
@@ -36,14 +38,21 @@ _PARTS: list[tuple[str, str, tuple[float, ...], tuple[float, ...], tuple[float, 
 ]
 
 
-def _column(mount_xyz: tuple[float, float, float]) -> tuple[str, str, tuple[float, ...],
-                                                            tuple[float, ...], tuple[float, ...],
-                                                            str]:
+def _mount(mount_xyz: tuple[float, float, float]) -> list[tuple[str, str, tuple[float, ...],
+                                                           tuple[float, ...], tuple[float, ...],
+                                                           str]]:
+    """A column under the arm base and a bracket from the seat frame over the wheel."""
     x, y, z = mount_xyz
-    bottom = 0.36
+    bottom = 0.50
     height = z - bottom
-    return ("arm_column", "box", (0.10, 0.10, height), (x, y, bottom + height / 2), (0, 0, 0),
-            _FRAME_RGBA)
+    reach = abs(y) - 0.15
+    return [("arm_column", "box", (0.12, 0.12, height), (x, y, bottom + height / 2), (0, 0, 0),
+             _FRAME_RGBA),
+            ("arm_bracket", "box", (0.08, reach, 0.04), (x, y + np.sign(-y) * reach / 2,
+                                                         bottom + 0.02), (0, 0, 0), _FRAME_RGBA),
+            ("arm_strut", "box", (0.04, 0.04, bottom - 0.36), (x, -0.17 if y < 0 else 0.17,
+                                                               (bottom + 0.36) / 2), (0, 0, 0),
+             _FRAME_RGBA)]
 
 
 def _fmt(values: tuple[float, ...]) -> str:
@@ -58,7 +67,7 @@ def wheelchair_link(mount_xyz: tuple[float, float, float], mass_kg: float = 40.0
     ET.SubElement(inertial, "mass", value=f"{mass_kg:g}")
     ET.SubElement(inertial, "inertia", ixx="2.0", iyy="2.0", izz="1.5", ixy="0", ixz="0",
                   iyz="0")
-    for name, kind, size, xyz, rpy, rgba in [*_PARTS, _column(mount_xyz)]:
+    for name, kind, size, xyz, rpy, rgba in [*_PARTS, *_mount(mount_xyz)]:
         for tag in ("visual", "collision"):
             element = ET.SubElement(link, tag, name=f"wheelchair_{name}_{tag}")
             ET.SubElement(element, "origin", xyz=_fmt(xyz), rpy=_fmt(rpy))

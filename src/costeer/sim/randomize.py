@@ -1,0 +1,79 @@
+"""Seeded perturbation of object poses, for success-rate benchmarks.
+
+Each object class model has a documented range (:data:`RANGES`): a uniform offset in the
+floor plane within ``+-xy_m`` and a yaw within ``+-yaw_rad``. An object that the initial
+facts put ``on`` another moves with its support first (a mug inside the microwave stays
+inside), then by its own offset. Robots do not move. Frames move with their objects because
+they are sites on the objects' bodies.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from costeer.geometry import Pose
+from costeer.sim.objects import MODELS
+from costeer.world import World
+
+__all__ = ["RANGES", "PoseRange", "randomize_world"]
+
+
+@dataclass(frozen=True)
+class PoseRange:
+    """Half-widths of a uniform pose perturbation."""
+
+    xy_m: float
+    """Offset along world X and Y within [-xy_m, xy_m] [m]."""
+    yaw_rad: float
+    """Rotation about the object's vertical axis within [-yaw_rad, yaw_rad] [rad]."""
+
+
+RANGES: dict[str, PoseRange] = {
+    "_table": PoseRange(xy_m=0.02, yaw_rad=0.0),
+    "_microwave": PoseRange(xy_m=0.02, yaw_rad=0.05),
+    "_mug": PoseRange(xy_m=0.03, yaw_rad=0.35),
+}
+"""Perturbation ranges by class model."""
+
+
+def _support_of(world: World, name: str) -> str | None:
+    for atom in world.init:
+        args = getattr(atom, "args", ())
+        if getattr(atom, "predicate", None) == "on" and len(args) == 2 and args[0] == name:
+            return str(args[1])
+    return None
+
+
+def randomize_world(world: World, seed: int, scale: float = 1.0) -> World:
+    """A copy of ``world`` with object poses perturbed (same seed, same world)."""
+    rng = np.random.default_rng(seed)
+    deltas: dict[str, Pose] = {}
+    for name, inst in world.instances.items():
+        if inst.is_robot or inst.pose is None:
+            continue
+        model = next((a for a in world.ancestors(inst.class_name) if a in MODELS), None)
+        r = RANGES.get(model or "", PoseRange(0.0, 0.0))
+        dx, dy = rng.uniform(-r.xy_m, r.xy_m, size=2) * scale
+        yaw = rng.uniform(-r.yaw_rad, r.yaw_rad) * scale
+        deltas[name] = Pose.from_xyz_rpy([dx, dy, 0.0], [0.0, 0.0, yaw])
+
+    def moved(name: str, seen: tuple[str, ...] = ()) -> Pose:
+        inst = world.instances[name]
+        assert inst.pose is not None
+        pose = inst.pose
+        support = _support_of(world, name)
+        if support in deltas and support not in seen:
+            T_old = world.instances[support].pose
+            assert T_old is not None
+            pose = moved(support, (*seen, name)) @ T_old.inverse() @ pose
+        d = deltas[name]
+        # Rotate about the object's own vertical axis, shift in the world plane.
+        return Pose.from_xyz_rpy(pose.translation_m + d.translation_m, [0, 0, 0]) @ \
+            Pose(d.rotation, np.zeros(3)) @ Pose(pose.rotation, np.zeros(3))
+
+    out = world
+    for name in deltas:
+        out = out.with_instance_pose(name, moved(name))
+    return out
