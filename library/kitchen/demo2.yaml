@@ -30,8 +30,8 @@ instances:
       place:
         edan_arm:
           # The mug straight in front of the microwave's opening (it slides out in a line).
-          pre_place: {xyz: [-0.375, 0.08, 0.88], rpy: [0, 1.5708, 0]}
-          place: {xyz: [-0.375, 0.08, 0.775], rpy: [0, 1.5708, 0]}
+          pre_place: {xyz: [-0.375, 0.15, 0.87], rpy: [0, 1.5708, 0]}
+          place: {xyz: [-0.375, 0.15, 0.765], rpy: [0, 1.5708, 0]}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
 
@@ -59,8 +59,8 @@ instances:
           fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
       place:
         edan_arm:
-          pre_place: {xyz: [0.335, -0.03, 0.08], rpy: [0, 1.5708, 3.1416]}
-          place: {xyz: [0.085, -0.03, 0.08], rpy: [0, 1.5708, 3.1416]}
+          pre_place: {xyz: [0.37, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}
+          place: {xyz: [0.12, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}
           open_hand: {fingers: [0.04, 0.04]}
       close:
         edan_arm:
@@ -75,15 +75,15 @@ instances:
 
   red_mug:
     class: _mug
-    pose: {xyz: [0.82, 0.08, 0.735], rpy: [0, 0, 0]}
+    pose: {xyz: [0.785, 0.15, 0.735], rpy: [0, 0, 0]}
     properties: {radius: 0.035, height: 0.10, mass: 0.25}
     sets:
       grasp:
         edan_arm:
           open_hand: {fingers: [0.04, 0.04]}
           closed_hand: {fingers: [0.0, 0.0]}
-          pre_grasp: {xyz: [-0.20, 0.0, 0.06], rpy: [0, 1.5708, 0]}
-          grasp: {xyz: [-0.105, 0.0, 0.06], rpy: [0, 1.5708, 0]}
+          pre_grasp: {xyz: [-0.20, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          grasp: {xyz: [-0.105, 0.0, 0.05], rpy: [0, 1.5708, 0]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:

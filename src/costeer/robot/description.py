@@ -29,7 +29,7 @@ from costeer.robot.models import RobotSpec, robot_spec
 
 __all__ = ["PREP_VERSION", "JointLimit", "RobotDescription", "cache_dir", "prepare"]
 
-PREP_VERSION = 2
+PREP_VERSION = 4
 """Bump when the prepared files change for the same inputs."""
 
 

@@ -85,6 +85,11 @@ def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree, out_dir: Path) -> list[tup
             if geom.parent.name in finger_bodies:
                 geom.friction = list(FINGER_FRICTION)
                 geom.condim = 4
+                # Hard rubber pads: a stiff contact that wins over the other geom's settings,
+                # so a 70 N squeeze indents the pad by a fraction of a millimetre.
+                geom.priority = 1
+                geom.solref = [0.004, 1.0]
+                geom.solimp = [0.95, 0.99, 0.001, 0.5, 2.0]
     for name in arm_bodies:
         mj.body(name).gravcomp = 1.0
 
@@ -118,6 +123,10 @@ def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree, out_dir: Path) -> list[tup
         act.ctrlrange = joint.range
         act.forcelimited = True
         act.forcerange = [-spec.finger_force, spec.finger_force]
+
+    for equality in mj.equalities:  # URDF mimic joints: a stiff coupling, as a gear train
+        equality.solref = [0.004, 1.0]
+        equality.solimp = [0.95, 0.99, 0.001, 0.5, 2.0]
 
     hand = mj.body(spec.hand_link)
     hand.add_site(name=WRIST_SITE, size=[0.01, 0.01, 0.01], group=4)

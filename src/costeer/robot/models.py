@@ -73,8 +73,8 @@ ROBOTS: dict[str, RobotSpec] = {
         home=(-0.49, -0.47, 1.2, -2.6, -2.21, 2.37, 0.56),
         kp=(1500.0, 1500.0, 1200.0, 1200.0, 400.0, 400.0, 200.0),
         kv=(60.0, 60.0, 45.0, 45.0, 12.0, 12.0, 6.0),
-        finger_kp=1000.0,
-        finger_force=40.0,
+        finger_kp=2000.0,
+        finger_force=70.0,
     ),
     "jaco_wheelchair": RobotSpec(
         name="jaco_wheelchair",

@@ -2,8 +2,8 @@
 
 Same prepared MJCF and the same names as in the scene (``<instance>/...``), plus a site for
 each world-file frame fixed to one of its links, so the controller can command those frames
-(e.g. ``lab_microwave/open/edan_arm/fingertip``). Objects are left out: the IK moves only the
-robot's joints.
+(e.g. ``lab_microwave/open/edan_arm/fingertip``). Objects are left out and finger joints are
+welded: the IK moves only the arm's joints.
 """
 
 from __future__ import annotations
@@ -26,6 +26,17 @@ def build_ik_model(scene: Scene, robot: str) -> Any:
     for key in list(child.keys):
         child.delete(key)
     child.nkey = 0
+    # Only the arm's joints are IK variables: fingers do not move the hand's frames.
+    arm = set(scene_robot.description.arm_joints)
+    for joint in list(child.joints):
+        if joint.name not in arm:
+            child.delete(joint)
+    for equality in list(child.equalities):
+        child.delete(equality)
+    for actuator in list(child.actuators):
+        child.delete(actuator)
+    for sensor in list(child.sensors):
+        child.delete(sensor)
     pos, quat = pose_of(scene.world.instances[robot])
     frame = spec.worldbody.add_frame(pos=pos, quat=quat)
     spec.attach(child, prefix=scene_robot.prefix, frame=frame)
