@@ -63,7 +63,7 @@ def test_same_seed_same_run() -> None:
 
 
 def test_line_constraint_holds_the_set_point_on_the_line() -> None:
-    """While pushing in shared control, every set-point stays on the contact line."""
+    """While pushing in shared control, the set-points reach the contact line and stay on it."""
     from costeer.execution import ticks
 
     seen = []
@@ -81,8 +81,11 @@ def test_line_constraint_holds_the_set_point_on_the_line() -> None:
         ticks.Tick._move = original
     assert result.success
     pts = np.array(seen)
-    assert len(pts) > 10
-    assert np.allclose(pts[:, 1], 0.0, atol=1e-9) and np.allclose(pts[:, 2], 0.5, atol=1e-9)
+    off = np.hypot(pts[:, 1], pts[:, 2] - 0.5)
+    first = int(np.argmax(off < 1e-9))  # entering, it glides onto the line in a few ticks
+    assert first <= 5 and len(pts) > first + 10
+    assert np.all(off[first:] < 1e-9)
+    assert np.all(np.diff(off[: first + 1]) <= 1e-12)  # never moving away from it
 
 
 def test_tick_times_are_recorded_for_every_tick() -> None:

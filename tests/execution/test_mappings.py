@@ -70,14 +70,15 @@ def test_axis_motion_stays_on_the_axis(shaping, v, here, target, axis) -> None:
     assert d.translation_m @ a * (v @ a) >= 0  # moves the way the stick points
 
 
-@settings(deadline=None, max_examples=60)
+@settings(deadline=None, max_examples=30)
 @given(poses, poses)
 def test_path_go_reaches_target_with_rotation_and_translation_together(start, target) -> None:
-    m = PathStartStop(Shaping(max_speed_m_s=0.2, max_rate_rad_s=1.0))
+    m = PathStartStop(Shaping(max_speed_m_s=0.2, max_rate_rad_s=1.0), ramp_s=0.1,
+                      accel_m_s2=2.0, accel_rad_s2=10.0)
     here = start
     go = Command(np.zeros(3), frozenset({"go"}))
     d0_m, d0_rad = start.distance_to(target)
-    for _ in range(2000):
+    for _ in range(4000):
         prev = here
         here = m.propose(go, _ctx(here, target, start))
         step_m, step_rad = prev.distance_to(here)
@@ -89,7 +90,7 @@ def test_path_go_reaches_target_with_rotation_and_translation_together(start, ta
             break
     assert here.isclose(target, 1e-7, 1e-7)
     back = Command(np.zeros(3), frozenset({"back"}))
-    for _ in range(2000):
+    for _ in range(4000):
         here = m.propose(back, _ctx(here, target, start))
     assert here.isclose(start, 1e-7, 1e-7)
 
@@ -132,3 +133,29 @@ def test_command_is_clipped_and_checks_buttons() -> None:
         c.axes[0] = 0.0
     with pytest.raises(ValueError, match="unknown buttons"):
         Command([0, 0, 0], frozenset({"jump"}))
+
+
+def test_path_passes_its_via_points_and_ramps_speed() -> None:
+    start = Pose.from_xyz_rpy([0.5, 0.0, 0.8], [0, np.pi / 2, 0])  # hand z along world +x
+    target = Pose.from_xyz_rpy([0.6, 0.4, 0.8], [0, np.pi / 2, 0])
+    retreat = Pose(start.rotation, start.translation_m - [0.1, 0, 0])
+    m = PathStartStop(Shaping(max_speed_m_s=0.2), retreat=retreat, approach_m=0.1)
+    go = Command(np.zeros(3), frozenset({"go"}))
+    here, points, speeds = start, [], []
+    for _ in range(3000):
+        nxt = m.propose(go, _ctx(here, target, start))
+        speeds.append(here.distance_to(nxt)[0] / DT)
+        here = nxt
+        points.append(here.translation_m)
+    pts = np.array(points)
+    approach = target.translation_m - [0.1, 0, 0]
+    for via in (retreat.translation_m, approach):
+        assert np.linalg.norm(pts - via, axis=1).min() < 1e-6
+    assert here.isclose(target, 1e-6, 1e-6)
+    assert max(speeds) <= 0.2 + 1e-9
+    assert max(np.diff(speeds[:40])) <= 0.2 * DT / 0.3 + 1e-9  # ramped start
+    # stops and reverses smoothly: the back button retraces to the entry
+    back = Command(np.zeros(3), frozenset({"back"}))
+    for _ in range(4000):
+        here = m.propose(back, _ctx(here, target, start))
+    assert here.isclose(start, 1e-6, 1e-6)

@@ -16,7 +16,7 @@ import numpy as np
 
 from costeer.errors import ExecutionError, format_choices
 from costeer.execution.command import Shaping
-from costeer.execution.mappings import InputMapping, make_mapping
+from costeer.execution.mappings import InputMapping, PathStartStop, make_mapping
 from costeer.geometry import (
     Box,
     Cone,
@@ -34,6 +34,37 @@ __all__ = ["CONSTRAINT_KINDS", "ActiveState", "anchor_frame", "make_constraint"]
 
 CONSTRAINT_KINDS = ("box", "cone", "line", "none", "orientation_limit", "plane", "sphere")
 _FROZEN_TARGET_MAPPINGS = {"axis_1d", "coupled_rotation"}
+
+
+@dataclass(frozen=True)
+class PathShape:
+    """Via-points for point-to-point motions: back out first, come in straight at the end.
+
+    A hand that has just pressed a button or lifted a mug beside a microwave cannot swing
+    straight to its next pose without sweeping its fingers through the panel; real
+    point-to-point motions therefore retreat along the hand's approach axis, travel, and
+    approach the target along its approach axis. Motions shorter than ``min_length_m`` stay
+    a single geodesic.
+    """
+
+    retreat_m: float = 0.20
+    approach_m: float = 0.12
+    axis: str = "z"
+    """The approach axis of the actuated frame (kitchen hands: +Z, see the conventions)."""
+    min_length_m: float = 0.15
+
+    def shape(self, mapping: PathStartStop, T_w_entry: Pose, T_w_target: Pose,
+              workspace: Box | None = None) -> None:
+        """Give ``mapping`` its via-points; the retreat point is kept inside ``workspace``."""
+        length = float(np.linalg.norm(T_w_target.translation_m - T_w_entry.translation_m))
+        if length < self.min_length_m:
+            return
+        if self.retreat_m > 0:
+            back = -T_w_entry.axis(self.axis) * self.retreat_m
+            retreat = Pose(T_w_entry.rotation, T_w_entry.translation_m + back)
+            mapping.retreat = workspace.project(retreat) if workspace is not None else retreat
+        mapping.approach_m = self.approach_m
+        mapping.approach_axis = self.axis
 
 
 def make_constraint(spec: ConstraintSpec, T_w_target: Pose, T_w_actuated: Pose) -> Constraint:
@@ -95,11 +126,13 @@ class ActiveState:
     @classmethod
     def enter(cls, state: SCTState, hand_frame: str, frames: Mapping[str, Pose],
               T_w_hand_set: Pose, force_w: np.ndarray, time_s: float,
-              shaping: Shaping | None = None) -> ActiveState:
+              shaping: Shaping | None = None, path: PathShape | None = None,
+              workspace: Box | None = None) -> ActiveState:
         """Build the runtime of ``state`` from the frames read at entry.
 
         ``frames`` holds the poses of :meth:`frames_needed`; ``T_w_hand_set`` is the hand
-        link's current set-point (kept continuous from state to state).
+        link's current set-point (kept continuous from state to state). ``path`` adds
+        retreat and approach via-points to point-to-point motions.
         """
         ref = state.motion_ref
         if ref is None:
@@ -124,9 +157,12 @@ class ActiveState:
         fingers = None
         if state.target.kind == "fingers" and state.target.fingers is not None:
             fingers = np.asarray(state.target.fingers, dtype=float)
-        return cls(state, mapping, command_frame, T_link_act, time_s,
-                   T_w_link_set @ T_link_act, frames[command_frame] @ T_link_act, frozen,
-                   fingers, np.asarray(force_w, dtype=float).copy())
+        entry_set = T_w_link_set @ T_link_act
+        if isinstance(mapping, PathStartStop) and path is not None and target_frame is not None:
+            path.shape(mapping, entry_set, _pose_of(target_frame, frames), workspace)
+        return cls(state, mapping, command_frame, T_link_act, time_s, entry_set,
+                   frames[command_frame] @ T_link_act, frozen, fingers,
+                   np.asarray(force_w, dtype=float).copy())
 
     @staticmethod
     def frames_needed(state: SCTState, hand_frame: str) -> tuple[str, ...]:

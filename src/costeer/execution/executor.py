@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from costeer.errors import CosteerError
+from costeer.execution.active import PathShape
 from costeer.execution.command import Command, Shaping
 from costeer.execution.log import EventLog
 from costeer.execution.monitors import Fault, GraspWatch, SafetyLimits
@@ -47,6 +48,8 @@ class ExecutorConfig:
     realtime: bool = False
     """Pace ticks to the wall clock (for a person at a real device)."""
     max_recoveries: int = 3
+    path: PathShape | None = field(default_factory=PathShape)
+    """Retreat/approach via-points of point-to-point motions (None: straight geodesics)."""
     force_filter_s: float = 0.05
     """Time constant of the wrist-force low-pass filter [s] (0: no filtering)."""
 
@@ -208,6 +211,7 @@ class Executor:
                        believed=self.world_state.sorted_facts(),
                        estimated=sorted(str(a) for a in facts))
         self.world_state = WorldState(frozenset(facts), self.world_state.poses)
+        self.grasps.grips.clear()  # holds are re-measured from where the objects are now
         new = self.recovery.replan(self.world_state)
         if new is None:
             self.log.write("replan_failed", self.robot.time_s, self.tick,

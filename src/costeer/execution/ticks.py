@@ -56,7 +56,8 @@ class Tick:
         self.held = held
         snap = robot.state(self.frames)
         self.active = ActiveState.enter(state, ex.hand_frame, snap.frames, T_w_link_set,
-                                        self._force_w(snap), snap.time_s, ex.config.shaping)
+                                        self._force_w(snap), snap.time_s, ex.config.shaping,
+                                        ex.config.path, ex.config.limits.workspace)
         self.T_w_set = self.active.T_w_entry_set
         self.T_w_link_set = self.active.link_for(self.T_w_set)
         if self.active.finger_target is not None:
@@ -154,6 +155,15 @@ class Tick:
         constraint = a.constraint(obs.T_w_target, proposed)
         gap = constraint.distance(proposed)
         projected = constraint.project(proposed) if gap > 0 else proposed
+        if gap > 0 and constraint.unit == "m":
+            # entering a constraint from outside (a state left within its tolerance): glide
+            # onto it at the mapping's top speed instead of jumping
+            step = projected.translation_m - obs.T_w_actuated.translation_m
+            max_step = a.mapping.shaping.max_speed_m_s * self.ex.dt_s
+            n = float(np.linalg.norm(step))
+            if n > max_step:
+                projected = Pose(projected.rotation,
+                                 obs.T_w_actuated.translation_m + step * (max_step / n))
         active = gap > (ACTIVE_M if constraint.unit == "m" else 1e-3)
         if active != self._constrained:
             self._constrained = active

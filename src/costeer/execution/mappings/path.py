@@ -1,17 +1,23 @@
 """Start/stop along a path (``reach_full_pose``): the person only says go, stop or back.
 
-The path is the geodesic in SE(3) from the pose at state entry to the target. While the
+The path runs from the pose at state entry to the target through optional via-points: a
+*retreat* point (fixed in the world when the state is entered) and an *approach* point
+``approach_m`` behind the target along its ``approach_axis`` (it moves with the target).
+Between via-points the path is the geodesic in SE(3); without via-points it is the single
+geodesic of the paper's point-to-point motion. Backing off follows the path in reverse. While the
 ``go`` button is held, or the stick is pushed with a component towards the target, the frame
 advances; ``back`` (or pulling the stick away from the target) retraces the path. Speed
-follows the stick's magnitude (full speed for a button), and translation and rotation are
-scaled together so that both arrive at the same time.
+follows the stick's magnitude (full speed for a button), ramped over ``ramp_s`` so that
+starts and stops are smooth (a held mug does not swing in the fingers), and it brakes into
+every via-point and the target; translation and rotation are scaled together so that both
+arrive at the same time.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from costeer.execution.command import Command
+from costeer.execution.command import Command, Shaping
 from costeer.execution.mappings.base import Displacement, InputMapping, MappingContext
 from costeer.geometry import Pose, rotation_log
 
@@ -22,6 +28,32 @@ class PathStartStop(InputMapping):
     """Point-to-point motion in SE(3) that a single input starts, stops or reverses."""
 
     kind = "path_start_stop"
+
+    def __init__(self, shaping: Shaping | None = None, retreat: Pose | None = None,
+                 approach_m: float = 0.0, approach_axis: str = "z", ramp_s: float = 0.3,
+                 accel_m_s2: float = 0.5, accel_rad_s2: float = 2.0):
+        super().__init__(shaping)
+        self.ramp_s = ramp_s
+        """Time for the speed to go from stop to full (smooth starts and stops) [s]."""
+        self.accel_m_s2 = accel_m_s2
+        """Braking deceleration into each via-point and the target [m/s^2]."""
+        self.accel_rad_s2 = accel_rad_s2
+        self._rate = 0.0
+        self.retreat = retreat
+        self.approach_m = approach_m
+        self.approach_axis = approach_axis
+        self.leg = 0
+        """Index of the via-point being approached (0 = the first)."""
+
+    def path(self, ctx: MappingContext) -> list[Pose]:
+        """The via-points then the target, in world coordinates, for the target now."""
+        points = [] if self.retreat is None else [self.retreat]
+        if self.approach_m > 0:
+            T = ctx.T_w_target
+            back = -T.axis(self.approach_axis) * self.approach_m
+            points.append(Pose(T.rotation, T.translation_m + back))
+        points.append(ctx.T_w_target)
+        return points
 
     def rate(self, command: Command, ctx: MappingContext) -> float:
         """Signed speed fraction in [-1, 1]: positive towards the target, negative back."""
@@ -44,8 +76,9 @@ class PathStartStop(InputMapping):
         d_m, d_rad = here.distance_to(goal)
         if d_m < 1e-12 and d_rad < 1e-12:
             return Displacement()
-        step_m = speed * self.shaping.max_speed_m_s * ctx.dt_s
-        step_rad = speed * self.shaping.max_rate_rad_s * ctx.dt_s
+        v_m = min(speed * self.shaping.max_speed_m_s, np.sqrt(2 * self.accel_m_s2 * d_m))
+        v_rad = min(speed * self.shaping.max_rate_rad_s, np.sqrt(2 * self.accel_rad_s2 * d_rad))
+        step_m, step_rad = v_m * ctx.dt_s, v_rad * ctx.dt_s
         s = min(1.0, step_m / d_m if d_m > 0 else np.inf, step_rad / d_rad if d_rad > 0 else np.inf)
         nxt = here.interpolate(goal, s)
         return Displacement(
@@ -54,9 +87,19 @@ class PathStartStop(InputMapping):
         )
 
     def displacement(self, command: Command, ctx: MappingContext) -> Displacement:
-        r = self.rate(command, ctx)
+        wanted = self.rate(command, ctx)
+        ramp = ctx.dt_s / self.ramp_s if self.ramp_s > 0 else 2.0
+        self._rate += float(np.clip(wanted - self._rate, -ramp, ramp))
+        r = self._rate
+        if abs(r) < 1e-9:
+            return Displacement()
+        points = self.path(ctx)
+        here = ctx.T_w_actuated
         if r > 0:
-            return self._step_towards(ctx.T_w_target, r, ctx)
-        if r < 0:
-            return self._step_towards(ctx.T_w_entry, -r, ctx)
-        return Displacement()
+            while self.leg < len(points) - 1 and here.isclose(points[self.leg], 1e-6, 1e-6):
+                self.leg += 1
+            return self._step_towards(points[self.leg], r, ctx)
+        behind = [ctx.T_w_entry, *points]  # index leg+1 is the point ahead; leg the one behind
+        while self.leg > 0 and here.isclose(behind[self.leg], 1e-6, 1e-6):
+            self.leg -= 1
+        return self._step_towards(behind[self.leg], -r, ctx)

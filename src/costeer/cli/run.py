@@ -1,0 +1,201 @@
+"""``costeer run``: plan a goal, generate the SCT and execute it in the simulator.
+
+Autonomy levels: ``shared`` (a person steers: the simulated user unless ``--device`` names
+one), ``auto`` (supervised autonomy: the Automaton steers), ``mixed`` (the person steers and
+hands over to the Automaton on a schedule: by default, in each CAT the person does the first
+block and the Automaton the rest; ``--auto-states 3-5,8`` sets it). With ``--recover`` a
+failed state (timeout, slip) makes the executor read the symbolic state from the simulation,
+replan and continue.
+
+:func:`execute_task` is the composition the benchmarks use too.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+import click
+
+from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
+
+__all__ = ["RunReport", "command", "default_schedule", "execute_task"]
+
+WORKSPACE_LOWER_M = (0.30, -0.9, 0.45)
+WORKSPACE_UPPER_M = (1.3, 0.9, 1.6)
+"""Default workspace box of the hand in the world frame [m]: ahead of the wheelchair (closer
+in, the arm folds into itself), above the seat, within the arm's reach."""
+
+
+@dataclass
+class RunReport:
+    """What a run produced: the execution result, the plan and the physics check."""
+
+    result: Any
+    plan: list[str]
+    physics_facts: list[str] = field(default_factory=list)
+    physics_agrees: bool | None = None
+    log_events: int = 0
+
+    def to_dict(self) -> dict[str, Any]:
+        r = self.result
+        return {"success": r.success, "goal_satisfied": r.goal_satisfied,
+                "final_facts": list(r.final_facts), "sim_time_s": round(r.sim_time_s, 3),
+                "states": r.states, "switches": r.switches, "recoveries": r.recoveries,
+                "physics_agrees": self.physics_agrees, "physics_facts": self.physics_facts,
+                "plan": self.plan, "fault": str(r.fault) if r.fault else None}
+
+
+def default_schedule(sct: Any) -> tuple[Any, ...]:
+    """Mixed autonomy: in every CAT the person steers the first block, the Automaton the rest."""
+    from costeer.execution import ScheduleEntry
+
+    out = []
+    for action_index in sorted({b.action_index for b in sct.blocks}):
+        blocks = [b for b in sct.blocks if b.action_index == action_index]
+        if len(blocks) > 1:
+            out.append(ScheduleEntry(blocks[1].first, blocks[-1].last, "auto"))
+    return tuple(out)
+
+
+def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = "auto",
+                 seed: int = 0, log_path: str | None = None, device: str = "sim",
+                 auto_states: str | None = None, recover: bool = True,
+                 rate_hz: float = 100.0, max_time_s: float = 600.0,
+                 settle_s: float = 1.5, user_model: Any = None) -> RunReport:
+    """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics."""
+    from costeer.execution import (
+        Arbiter,
+        Automaton,
+        CallbackRecovery,
+        EventLog,
+        Executor,
+        ExecutorConfig,
+        KeyboardSource,
+        SafetyLimits,
+        SimulatedUser,
+        parse_schedule,
+    )
+    from costeer.geometry import Box
+    from costeer.pipeline import plan_task
+    from costeer.sim import Simulation, build_scene
+    from costeer.sim.facts import CHECKED_PREDICATES, facts_from_truth
+    from costeer.world import WorldState
+
+    task = plan_task(world, library, goal)
+    if not task.found or task.sct is None:
+        raise _NoPlan(f"no plan for {task.result.goal}: {task.result.reason}")
+    sct = task.sct
+    sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
+    robot = sim.robot(sct.states[0].robot if sct.states else None)
+    user = None
+    if autonomy in ("shared", "mixed"):
+        user = KeyboardSource() if device == "keyboard" else SimulatedUser(seed, user_model)
+    schedule: tuple[Any, ...] = ()
+    if autonomy == "mixed":
+        schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
+    arbiter = Arbiter(user, Automaton(), initial="auto" if autonomy == "auto" else "user",
+                      schedule=schedule)
+    limits = SafetyLimits(workspace=Box.from_bounds(WORKSPACE_LOWER_M, WORKSPACE_UPPER_M))
+    config = ExecutorConfig(rate_hz=rate_hz, limits=limits, max_time_s=max_time_s,
+                            realtime=device == "keyboard")
+
+    def estimate(believed: WorldState) -> frozenset[Any]:
+        return facts_from_truth(sim, believed.facts)
+
+    def replan(state: WorldState) -> Any:
+        return plan_task(world, library, task.result.goal, state).sct
+
+    recovery = CallbackRecovery(estimate, replan) if recover else None
+    log = EventLog(log_path)
+    try:
+        ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world), log=log,
+                      config=config, recovery=recovery)
+        result = ex.run()
+        robot.hold()
+        sim.step(settle_s)  # let the physics settle (a released door swings open)
+        physics = facts_from_truth(sim, frozenset(result.world_state.facts))
+        checked = {a for a in result.world_state.facts if a.predicate in CHECKED_PREDICATES}
+        agrees = {a for a in physics if a.predicate in CHECKED_PREDICATES} == checked
+        log.write("physics", sim.time_s, ex.tick, facts=sorted(str(a) for a in physics),
+                  agrees=agrees)
+    finally:
+        arbiter.close()
+        log.close()
+    return RunReport(result, [str(s) for s in sct.plan], sorted(str(a) for a in physics),
+                     agrees, len(log.events))
+
+
+class _NoPlan(Exception):
+    pass
+
+
+@click.command(name="run")
+@click.option("--world", "world_path", type=click.Path(dir_okay=False),
+              help="World file; default: the kitchen demo 1.")
+@click.option("--cats", "cats_dir", type=click.Path(file_okay=False),
+              help="Folder of *.cat files; default: the kitchen library.")
+@click.option("--goal", default=None, help="PDDL goal; default: the world file's goal.")
+@click.option("--autonomy", type=click.Choice(["shared", "auto", "mixed"]), default="auto",
+              show_default=True, help="Who steers: a person, the Automaton, or both.")
+@click.option("--seed", default=0, show_default=True, type=int,
+              help="Seed of the simulated user.")
+@click.option("--randomize", "randomize_seed", type=int, default=None,
+              help="Perturb object poses with this seed before planning.")
+@click.option("--device", type=click.Choice(["sim", "keyboard"]), default="sim",
+              show_default=True, help="The person's device for shared/mixed autonomy.")
+@click.option("--auto-states", default=None,
+              help="Mixed autonomy: SCT states the Automaton steers, e.g. 3-5,8.")
+@click.option("--log", "log_path", type=click.Path(dir_okay=False),
+              help="Write the event log (JSON lines) here.")
+@click.option("--rate", "rate_hz", default=100.0, show_default=True, type=float,
+              help="Executor tick rate [Hz].")
+@click.option("--no-recover", is_flag=True, help="Stop on a failed state instead of replanning.")
+@click.option("--max-time", "max_time_s", default=600.0, show_default=True, type=float,
+              help="Stop after this much simulated time [s].")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: str,
+            seed: int, randomize_seed: int | None, device: str, auto_states: str | None,
+            log_path: str | None, rate_hz: float, no_recover: bool, max_time_s: float,
+            as_json: bool) -> int:
+    """Plan, generate the SCT and execute it in the MuJoCo kitchen.
+
+    Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
+    (the robot was stopped; the log is kept).
+    """
+    from costeer.errors import ExecutionError
+    from costeer.pipeline import load_inputs, parse_goal
+    from costeer.resources import default_cats, default_world
+
+    world, library, warnings = load_inputs(world_path or default_world(),
+                                           cats_dir or default_cats())
+    for w in warnings:
+        click.echo(f"costeer: warning: {w}", err=True)
+    if randomize_seed is not None:
+        from costeer.sim import randomize_world
+
+        world = randomize_world(world, randomize_seed)
+    parsed = parse_goal(goal, world, library) if goal else None
+    try:
+        report = execute_task(world, library, parsed, autonomy=autonomy, seed=seed,
+                              log_path=log_path, device=device, auto_states=auto_states,
+                              recover=not no_recover, rate_hz=rate_hz, max_time_s=max_time_s)
+    except _NoPlan as exc:
+        click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
+        return EXIT_NO_PLAN
+    r = report.result
+    if as_json:
+        click.echo(json.dumps(report.to_dict()))
+    else:
+        click.echo(f"plan: {', '.join(report.plan)}")
+        click.echo(f"{'success' if r.success else 'FAILED'}: {r.states} states, "
+                   f"{r.switches} switches, {r.recoveries} recoveries, "
+                   f"{r.sim_time_s:.1f} s simulated; goal "
+                   f"{'satisfied' if r.goal_satisfied else 'NOT satisfied'}; physics "
+                   f"{'agrees' if report.physics_agrees else 'DISAGREES'}")
+        click.echo("final facts: " + " ".join(r.final_facts))
+    if r.fault is not None:
+        raise ExecutionError(f"execution stopped: {r.fault}"
+                             + (f" (log: {log_path})" if log_path else ""))
+    return EXIT_OK if r.success else EXIT_FAULT
