@@ -100,11 +100,17 @@ def _stage(spec: Any, timestep_s: float) -> None:
                              castshadow=True, diffuse=[0.7, 0.7, 0.7])
     spec.worldbody.add_light(name="fill", pos=[-1.0, 1.5, 2.5], dir=[0.5, -0.5, -1.0],
                              castshadow=False, diffuse=[0.35, 0.35, 0.35])
-    eye, target = np.array([-0.75, -1.55, 1.65]), np.array([0.55, 0.0, 0.70])
-    spec.worldbody.add_camera(name="overview", pos=eye.tolist(), quat=_look_at(eye, target),
-                              fovy=50)
-    eye, target = np.array([0.15, -0.9, 1.15]), np.array([0.75, 0.0, 0.80])
-    spec.worldbody.add_camera(name="side", pos=eye.tolist(), quat=_look_at(eye, target), fovy=55)
+    cameras = {
+        # Behind the user's right shoulder: wheelchair, arm, table, microwave and mug.
+        "overview": ((-0.55, -1.25, 1.95), (0.62, -0.02, 0.70), 50),
+        # From the front left: the microwave's door and cavity, the mug, the hand.
+        "front": ((0.15, 1.05, 1.35), (0.70, -0.05, 0.80), 55),
+        # From the right, past the arm: the button panel.
+        "side": ((0.15, -0.9, 1.15), (0.75, 0.0, 0.80), 55),
+    }
+    for name, (eye, target, fovy) in cameras.items():
+        e, t = np.array(eye), np.array(target)
+        spec.worldbody.add_camera(name=name, pos=e.tolist(), quat=_look_at(e, t), fovy=fovy)
 
 
 def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:

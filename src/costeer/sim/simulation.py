@@ -93,16 +93,18 @@ class Simulation:
         robots = list(self.robots.values())
         latches = list(self.latches.values())
         k = self.steps_per_tick
+        # Between calls the data are "after mj_step1": positions, velocities, frames and the
+        # joint sensors belong to the current state; the wrist force/torque reading (an
+        # acceleration-stage sensor) is one physics step old, like a real sensor's latency.
         for _ in range(n):
             if self._steps % k == 0:
                 for robot in robots:
                     robot.control_tick()
-            mujoco.mj_step(m, d)
+            mujoco.mj_step2(m, d)
             for latch in latches:
                 latch.update(d)
+            mujoco.mj_step1(m, d)
             self._steps += 1
-        if n:
-            mujoco.mj_forward(m, d)  # sensors and frames consistent with the state read next
 
     # -- frames -------------------------------------------------------------------------
     def frame_pose(self, name: str) -> Pose:

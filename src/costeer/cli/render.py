@@ -1,0 +1,42 @@
+"""``costeer render --world FILE --out scene.png``: draw a world's simulated scene offscreen.
+
+Uses EGL unless ``MUJOCO_GL`` says otherwise (``osmesa`` for a software-only machine). The
+scene is built, optionally randomised (``--seed``) and settled for ``--settle`` seconds with
+the robot holding its home configuration, then drawn from a named camera.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import click
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
+
+
+@click.command(name="render")
+@click.option("--world", "world_path", required=True, type=click.Path(path_type=Path),
+              help="World file (YAML).")
+@click.option("--out", "out_path", required=True, type=click.Path(path_type=Path),
+              help="PNG file to write.")
+@click.option("--camera", default="overview", show_default=True,
+              help="Camera of the scene: overview, front or side.")
+@click.option("--width", default=1280, show_default=True, type=click.IntRange(16, 1600))
+@click.option("--height", default=960, show_default=True, type=click.IntRange(16, 1200))
+@click.option("--seed", default=None, type=int, help="Randomise object poses with this seed.")
+@click.option("--settle", "settle_s", default=0.5, show_default=True,
+              type=click.FloatRange(0.0, 60.0), help="Simulated seconds before drawing.")
+def command(world_path: Path, out_path: Path, camera: str, width: int, height: int,
+            seed: int | None, settle_s: float) -> int:
+    """Render the world's scene to a PNG."""
+    from costeer.errors import InputError
+    from costeer.sim import open_world, render_png
+
+    if not world_path.is_file():
+        raise InputError(f"--world: no such file {world_path}")
+    sim = open_world(world_path, seed=seed)
+    sim.step(settle_s)
+    path = render_png(sim, out_path, camera=camera, width=width, height=height)
+    click.echo(f"wrote {path} ({width}x{height}, camera {camera}, t={sim.time_s:.2f} s)")
+    return 0
