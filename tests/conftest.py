@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+
+# MuJoCo picks its OpenGL backend when first imported, by whichever test imports it first:
+# offscreen rendering needs EGL chosen before that.
+os.environ.setdefault("MUJOCO_GL", "egl")
 
 import pytest
 
