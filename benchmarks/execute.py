@@ -1,0 +1,133 @@
+"""``costeer bench execute``: execute the Table II demos on seeded randomised scenes.
+
+For each demo and each command source (the Automaton, ``auto``; the simulated user,
+``user``) it runs N scenes: object poses perturbed with seed k (``costeer.sim.randomize``),
+the plan made for that scene, the SCT executed in the MuJoCo kitchen (the simulated user
+seeded with k too). A run succeeds when every state was executed, the goal holds in the
+final symbolic state and that state agrees with the physics. Reported: success rate,
+simulated completion time of the successful runs, constraint violations (ticks where the
+measured actuated frame left the active constraint by more than 5 mm), recoveries, and the
+executor's own compute time per tick (everything but the physics step), pooled over runs.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import click
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _common import print_table, summary, write_json
+
+DEMOS = {1: "demo1.yaml", 2: "demo2.yaml", 3: "demo3.yaml"}
+SOURCES = {"auto": "auto", "user": "shared"}
+
+
+def _one(args: tuple[int, str, int]) -> dict[str, Any]:
+    """One seeded run (in a worker process): the numbers the tables need."""
+    import numpy as np
+
+    from costeer.cli.run import execute_task
+    from costeer.pipeline import load_inputs
+    from costeer.resources import default_cats, library_dir
+    from costeer.sim import randomize_world
+
+    demo, source, seed = args
+    world, library, _ = load_inputs(library_dir() / "kitchen" / DEMOS[demo], default_cats())
+    world = randomize_world(world, seed)
+    t0 = time.perf_counter()
+    try:
+        report = execute_task(world, library, autonomy=SOURCES[source], seed=seed)
+    except Exception as exc:  # a planner or model error is a failed run, with its reason
+        return {"demo": demo, "source": source, "seed": seed, "success": False,
+                "error": f"{type(exc).__name__}: {exc}", "ticks_ms": []}
+    r = report.result
+    ok = bool(r.success and r.goal_satisfied and report.physics_agrees)
+    return {"demo": demo, "source": source, "seed": seed, "success": ok,
+            "time_s": r.sim_time_s, "violations": r.violation_ticks,
+            "recoveries": r.recoveries, "fault": str(r.fault) if r.fault else None,
+            "wall_s": time.perf_counter() - t0,
+            "ticks_ms": (np.asarray(r.tick_s) * 1e3).round(5).tolist()}
+
+
+def _worker(chunk: list[tuple[int, str, int]], queue: Any) -> None:
+    for job in chunk:
+        queue.put(_one(job))
+
+
+def _parallel(jobs_list: list[tuple[int, str, int]], jobs: int) -> list[dict[str, Any]]:
+    """Run the jobs in ``jobs`` forked processes (the target is not pickled under fork)."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    procs = [ctx.Process(target=_worker, args=(jobs_list[i::jobs], queue))
+             for i in range(jobs)]
+    for p in procs:
+        p.start()
+    outcomes = [queue.get() for _ in jobs_list]
+    for p in procs:
+        p.join()
+    order = {job: i for i, job in enumerate(jobs_list)}
+    return sorted(outcomes, key=lambda o: order[(o["demo"], o["source"], o["seed"])])
+
+
+@click.command(name="execute")
+@click.option("--runs", default=100, show_default=True, type=int,
+              help="Seeded scenes per demo and source.")
+@click.option("--demos", default="1,2,3", show_default=True, help="Demos to run.")
+@click.option("--sources", default="auto,user", show_default=True,
+              help="Command sources: auto (the Automaton), user (the simulated user).")
+@click.option("--jobs", default=1, show_default=True, type=int,
+              help="Worker processes (tick times are measured per process).")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write JSON here.")
+def command(runs: int, demos: str, sources: str, jobs: int, json_out: str | None) -> None:
+    """Success rate, completion time and tick time of SCT execution (Table II demos)."""
+    demo_ids = [int(d) for d in demos.split(",") if d.strip()]
+    source_ids = [s.strip() for s in sources.split(",") if s.strip()]
+    for s in source_ids:
+        if s not in SOURCES:
+            raise click.UsageError(f"unknown source {s!r}; valid: {', '.join(SOURCES)}")
+    for d in demo_ids:
+        if d not in DEMOS:
+            raise click.UsageError(f"unknown demo {d}; valid: 1, 2, 3")
+    jobs_list = [(d, s, k) for d in demo_ids for s in source_ids for k in range(runs)]
+    if jobs > 1:
+        outcomes = _parallel(jobs_list, jobs)
+    else:
+        outcomes = [_one(j) for j in jobs_list]
+
+    results, rows, ticks = [], [], []
+    for d in demo_ids:
+        for s in source_ids:
+            mine = [o for o in outcomes if o["demo"] == d and o["source"] == s]
+            ok = [o for o in mine if o["success"]]
+            ticks.extend(t for o in mine for t in o["ticks_ms"])
+            times = summary([o["time_s"] for o in ok]) if ok else {"median": float("nan")}
+            entry = {
+                "demo": d, "source": s, "runs": len(mine),
+                "success_rate": len(ok) / len(mine) if mine else float("nan"),
+                "time_s": times,
+                "constraint_violations": {
+                    "runs_with_any": sum(1 for o in mine if o.get("violations", 0) > 0),
+                    "ticks_total": sum(o.get("violations", 0) for o in mine)},
+                "recoveries": sum(o.get("recoveries", 0) for o in mine),
+                "failures": [{"seed": o["seed"], "why": o.get("fault") or o.get("error")}
+                             for o in mine if not o["success"]][:20],
+            }
+            results.append(entry)
+            rows.append((d, s, len(mine), f"{entry['success_rate']:.0%}", times["median"],
+                         entry["constraint_violations"]["runs_with_any"],
+                         entry["recoveries"]))
+    tick = summary(ticks) if ticks else {"median": float("nan"), "p99": float("nan")}
+    print_table(("demo", "source", "runs", "success", "time_s median", "runs w/ violations",
+                 "recoveries"), rows, title="SCT execution on randomised scenes")
+    print(f"executor tick (without physics): median {tick['median']:.3f} ms, "
+          f"p99 {tick.get('p99', float('nan')):.3f} ms over {len(ticks)} ticks")
+    write_json(json_out, {"results": results,
+                          "tick_ms": {"median": tick["median"], "p99": tick.get("p99"),
+                                      "mean": tick.get("mean"), "ticks": len(ticks)}})
