@@ -31,8 +31,6 @@ def test_no_fresh_command_holds_still_then_the_timeout_stops_and_reports(tmp_pat
     path = tmp_path / "run.jsonl"
     positions = []
 
-    class Spy(PointRobot):
-        pass
 
     with EventLog(path) as log:
         ex = Executor(press_sct(), robot, Arbiter(user, None), log=log)

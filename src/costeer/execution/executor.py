@@ -48,6 +48,8 @@ class ExecutorConfig:
     realtime: bool = False
     """Pace ticks to the wall clock (for a person at a real device)."""
     max_recoveries: int = 3
+    recovery_settle_s: float = 1.0
+    """After a failed state the robot holds still this long before the state is estimated."""
     path: PathShape | None = field(default_factory=PathShape)
     """Retreat/approach via-points of point-to-point motions (None: straight geodesics)."""
     force_filter_s: float = 0.05
@@ -151,6 +153,7 @@ class Executor:
                     and self.recoveries < self.config.max_recoveries):
                 return fault
             self.robot.hold()
+            self.robot.step(self.config.recovery_settle_s)  # let a dropped object come to rest
             new = self._recover(fault)
             if new is None:
                 return fault

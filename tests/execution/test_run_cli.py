@@ -1,0 +1,68 @@
+"""``costeer run`` and ``costeer bench execute`` end to end: real planner, real MuJoCo kitchen."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from costeer.cli import main
+from costeer.resources import library_dir
+
+pytestmark = pytest.mark.slow
+KITCHEN = library_dir() / "kitchen"
+
+
+def _run(capsys, *args: str) -> tuple[int, dict]:  # type: ignore[no-untyped-def]
+    code = main(["run", *args, "--json"])
+    out = capsys.readouterr().out.strip().splitlines()
+    return code, json.loads(out[-1])
+
+
+def test_demo3_full_supervised_autonomy_opens_the_door(capsys, tmp_path) -> None:
+    log = tmp_path / "run.jsonl"
+    code, out = _run(capsys, "--world", str(KITCHEN / "demo3.yaml"), "--autonomy", "auto",
+                     "--log", str(log))
+    assert code == 0
+    assert out["success"] and out["goal_satisfied"] and out["physics_agrees"]
+    assert "(enclosed lab_microwave)" not in out["final_facts"]
+    assert out["states"] == 7 and out["switches"] == 0
+    assert set(out) >= {"success", "goal_satisfied", "final_facts", "sim_time_s", "states",
+                        "switches"}
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    assert events[0]["event"] == "started" and events[-1]["event"] == "physics"
+    assert any(e["event"] == "state_left" and e["cause"] == "force" for e in events)
+
+
+def test_demo3_mixed_hands_over_to_the_automaton(capsys) -> None:
+    code, out = _run(capsys, "--world", str(KITCHEN / "demo3.yaml"), "--autonomy", "mixed",
+                     "--seed", "1")
+    assert code == 0 and out["success"] and out["physics_agrees"]
+    assert out["switches"] >= 1
+
+
+def test_demo2_shared_control_with_the_simulated_user(capsys) -> None:
+    code, out = _run(capsys, "--world", str(KITCHEN / "demo2.yaml"), "--autonomy", "shared",
+                     "--seed", "0")
+    assert code == 0, out["fault"]
+    assert out["goal_satisfied"] and out["physics_agrees"]
+    assert "(on red_mug lab_table)" in out["final_facts"]
+
+
+def test_bad_goal_is_one_line_and_exit_2(capsys) -> None:
+    code = main(["run", "--world", str(KITCHEN / "demo3.yaml"), "--goal", "(on red_mug nowhere)"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "nowhere" in err[0]
+
+
+def test_bench_execute_reports_its_figures(capsys, tmp_path) -> None:
+    out = tmp_path / "bench.json"
+    code = main(["bench", "execute", "--runs", "1", "--demos", "3", "--sources", "auto,user",
+                 "--json", str(out)])
+    assert code == 0
+    data = json.loads(out.read_text())
+    assert [(r["demo"], r["source"], r["runs"]) for r in data["results"]] == [
+        (3, "auto", 1), (3, "user", 1)]
+    assert all(r["success_rate"] == 1.0 for r in data["results"])
+    assert data["tick_ms"]["median"] > 0 and data["tick_ms"]["p99"] >= data["tick_ms"]["median"]
+    assert "executor tick" in capsys.readouterr().out
