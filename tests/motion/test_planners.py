@@ -34,9 +34,14 @@ def test_reach_from_current_posture(panda, hand):
 
 def test_reach_with_only_some_joints_free_keeps_the_others(panda, hand):
     q0 = panda.nominal_q
-    T = panda.fk(q0, hand)
-    target = Pose(T.rotation, T.translation_m + np.array([0.0, 0.0, 0.08]))
     free = ("panda_joint2", "panda_joint4", "panda_joint6")
+    # The target is reachable with the free joints alone, by construction.
+    q_goal = np.array(q0, dtype=float)
+    for name, dq in zip(free, (0.06, -0.08, 0.05), strict=True):
+        q_goal[panda.index(name)] += dq
+    target = panda.fk(panda.clip(q_goal), hand)
+    reach_m = np.linalg.norm(target.translation_m - panda.fk(q0, hand).translation_m)
+    assert reach_m > 0.05  # a real reach of several cm, not a wiggle
     plan = ManipulationPlanner(panda).plan(ReachRequest(hand, target, q0, free_joints=free,
                                                         angle_tol_rad=0.05))
     assert plan.ok, plan.summary()

@@ -3,7 +3,9 @@
 ``argmin_q (q_nom - q)^T W (q_nom - q)`` subject to the joint limits and a set of kinematic
 constraints, solved locally by SNOPT's SQP. The first attempt starts from ``seed_q`` (a warm
 start: the previous solution) or the nominal posture; when it fails, random restarts within
-the joint limits follow. The program is built first (:func:`build_ik`) and can be inspected.
+the joint limits (and any held joints) follow; an attempt whose solution fails verification
+is resumed once with a tight optimality tolerance (:func:`~costeer.motion.program.run_snopt`)
+before it counts as failed. The program is built first (:func:`build_ik`) and can be inspected.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from costeer.motion.constraints.base import Constraint
+from costeer.motion.constraints.joints import JointLimits
 from costeer.motion.program import (
     DEFAULT_SOLVER,
     SolverOptions,
@@ -24,7 +27,7 @@ from costeer.motion.program import (
     freeze_violations,
     labels,
     readonly,
-    snopt,
+    run_snopt,
     total,
 )
 
@@ -68,13 +71,29 @@ class IkResult:
 
 
 def _restart(model: Any, rng: np.random.Generator, attempt: int, seed: np.ndarray,
-             options: SolverOptions) -> np.ndarray:
-    """A restart: near the first seed for the first ``local_restarts``, then uniform."""
+             bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions) -> np.ndarray:
+    """A restart: near the first seed for the first ``local_restarts``, then uniform.
+
+    Samples stay within ``bounds`` (the model's limits tightened by the program's
+    :class:`JointLimits`): held joints keep their values instead of being drawn anywhere.
+    """
+    lo, hi = bounds
     if attempt <= options.local_restarts:
         q = np.array(seed)
         q[model.active] += rng.normal(0.0, options.local_spread_rad, int(model.active.sum()))
-        return model.clip(q)
-    return model.random_q(rng)
+    else:
+        q = model.random_q(rng)
+    return np.clip(q, lo, hi)
+
+
+def _bounds(model: Any, constraints: Sequence[Constraint]) -> tuple[np.ndarray, np.ndarray]:
+    """The model's joint limits intersected with every :class:`JointLimits` constraint."""
+    lo, hi = np.array(model.lower), np.array(model.upper)
+    for c in constraints:
+        if isinstance(c, JointLimits):
+            c_lo, c_hi = c.bounds(model)
+            lo, hi = np.maximum(lo, c_lo), np.minimum(hi, c_hi)
+    return lo, np.maximum(lo, hi)
 
 
 def _weights(model: Any, weights: Sequence[float] | None) -> np.ndarray:
@@ -104,21 +123,23 @@ def solve_ik(model: Any, constraints: Sequence[Constraint], *, nominal_q: Any = 
     """Solve single-shot IK; warm start from ``seed_q``, random restarts on failure."""
     t0 = time.perf_counter()
     problem = build_ik(model, constraints, nominal_q, weights)
-    solver, drake_options = snopt(options)
     names = labels(problem.constraints)
     rng = np.random.default_rng(options.random_seed)
+    bounds = _bounds(model, problem.constraints)
     seed = problem.nominal_q if seed_q is None else model.clip(seed_q)
     first_seed = seed
     best: tuple[float, np.ndarray, dict, str] | None = None
     attempts = 0
+
+    def verify(x: np.ndarray) -> tuple[bool, dict[str, dict[str, float]]]:
+        return check(model, problem.constraints, model.clip(x), names)
+
     for attempt in range(options.restarts + 1):
         if attempt:
-            seed = _restart(model, rng, attempt, first_seed, options)
+            seed = _restart(model, rng, attempt, first_seed, bounds, options)
         attempts += 1
-        problem.prog.SetInitialGuess(problem.q, seed)
-        result = solver.Solve(problem.prog, problem.prog.initial_guess(), drake_options)
-        q = model.clip(result.GetSolution(problem.q))
-        ok, violations = check(model, problem.constraints, q, names)
+        result, x, ok, violations = run_snopt(problem.prog, problem.q, seed, options, verify)
+        q = model.clip(x)
         if ok:
             return IkResult(True, readonly(q), freeze_violations(violations), attempts,
                             time.perf_counter() - t0, "solved")

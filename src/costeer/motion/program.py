@@ -8,17 +8,21 @@ hold.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
 from costeer.motion.constraints.base import CHECK_SLACK, Constraint, _unit
 
-__all__ = ["SolverOptions", "Violations", "check", "labels", "readonly"]
+__all__ = ["SolverOptions", "Violations", "check", "labels", "readonly", "run_snopt"]
+
+T = TypeVar("T")
+
+_STALL = 1e-6  # [rad or m]: a solution this close to its guess means SNOPT took no step
 
 Violations = Mapping[str, Mapping[str, float]]
 """Per constraint label: violation per unit key (``position_m``, ``angle_rad``...)."""
@@ -38,25 +42,60 @@ class SolverOptions:
     """Standard deviation of those local samples [rad or m]."""
     major_feasibility_tol: float = 1e-6
     major_optimality_tol: float = 1e-1
+    """Loose on purpose: a feasible point near the nominal posture is enough, and SNOPT stops
+    minimizing the posture cost early (about half the time of a tight tolerance)."""
+    polish_optimality_tol: float = 1e-4
+    """Tolerance of the continuation of an attempt that stalled. SNOPT's test for "nonlinear
+    infeasibilities minimized" uses the optimality tolerance too: at 1e-1 it can declare
+    infeasibility at its starting point, when the first linearized subproblem is inconsistent
+    (e.g. three free arm joints for a 6-D pose), without taking a step. Such an attempt is
+    resumed with this tolerance before it counts as failed. 0 disables the continuation."""
     major_iterations: int = 300
 
 
 DEFAULT_SOLVER = SolverOptions()
 
 
-@lru_cache(maxsize=8)
-def snopt(options: SolverOptions) -> tuple[Any, Any]:
-    """(solver, Drake solver options) for these options; cached."""
+@lru_cache(maxsize=16)
+def snopt(options: SolverOptions, polish: bool = False) -> tuple[Any, Any]:
+    """(solver, Drake solver options) for these options (``polish``: the tight tolerance)."""
     from pydrake.solvers import SnoptSolver
     from pydrake.solvers import SolverOptions as DrakeOptions
 
     solver = SnoptSolver()
     drake_options = DrakeOptions()
     sid = solver.solver_id()
+    tol = options.polish_optimality_tol if polish else options.major_optimality_tol
     drake_options.SetOption(sid, "Major feasibility tolerance", options.major_feasibility_tol)
-    drake_options.SetOption(sid, "Major optimality tolerance", options.major_optimality_tol)
+    drake_options.SetOption(sid, "Major optimality tolerance", tol)
     drake_options.SetOption(sid, "Major iterations limit", options.major_iterations)
     return solver, drake_options
+
+
+def run_snopt(prog: Any, variables: Any, guess: np.ndarray, options: SolverOptions,
+              verify: Callable[[np.ndarray], tuple[bool, T]]) -> tuple[Any, np.ndarray, bool, T]:
+    """One attempt from ``guess``: (Drake result, raw solution, verified, verification).
+
+    Solved with the loose tolerance first. When ``verify`` rejects the solution and SNOPT
+    did not move from ``guess`` (it declared infeasibility before its first step), the
+    attempt is solved again with :attr:`SolverOptions.polish_optimality_tol`. Attempts that
+    did move and failed are real local failures: resuming them rarely helps and would double
+    the cost of every restart.
+    """
+    solver, drake_options = snopt(options)
+    prog.SetInitialGuess(variables, guess)
+    result = solver.Solve(prog, prog.initial_guess(), drake_options)
+    x = result.GetSolution(variables)
+    ok, checked = verify(x)
+    stalled = float(np.max(np.abs(np.asarray(x) - np.asarray(guess)), initial=0.0)) < _STALL
+    if ok or not stalled or options.polish_optimality_tol <= 0.0:
+        return result, x, ok, checked
+    _solver, tight = snopt(options, polish=True)
+    prog.SetInitialGuess(variables, x)
+    result = solver.Solve(prog, prog.initial_guess(), tight)
+    x = result.GetSolution(variables)
+    ok, checked = verify(x)
+    return result, x, ok, checked
 
 
 def labels(constraints: Sequence[Constraint]) -> list[str]:

@@ -27,7 +27,7 @@ from costeer.motion.program import (
     freeze_violations,
     labels,
     readonly,
-    snopt,
+    run_snopt,
     total,
 )
 from costeer.motion.spline import knot_derivative_maps, spline
@@ -155,6 +155,10 @@ def build_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any
                              options)
 
 
+def _clip_knots(model: Any, x: np.ndarray) -> np.ndarray:
+    return np.array([model.clip(q) for q in x])
+
+
 def _final_constraints(constraints: Sequence[Constraint]) -> list[Constraint]:
     return [c for c in constraints if in_window(c.window_, 1.0)]
 
@@ -182,7 +186,6 @@ def solve_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any
     """Solve for a smooth trajectory from ``q_start``; warm start from ``seed_knots``."""
     t0 = time.perf_counter()
     problem = build_trajectory(model, constraints, q_start, options, nominal_q, weights)
-    solver, drake_options = snopt(options.solver)
     names = labels(problem.constraints)
     final = _final_constraints(constraints)
     rng = np.random.default_rng(options.solver.random_seed)
@@ -190,6 +193,10 @@ def solve_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any
     best: tuple[float, np.ndarray, dict, str] | None = None
     goal_nominal = problem.q_start if nominal_q is None else nominal_q
     attempts = 0
+
+    def verify(x: np.ndarray) -> tuple[bool, dict[str, dict[str, float]]]:
+        return _verify(model, problem, _clip_knots(model, x), names)
+
     for attempt in range(options.solver.restarts + 1):
         if attempt == 0 and seed_knots is not None:
             seed = np.asarray(seed_knots, float).reshape(options.knots, model.nq)
@@ -202,10 +209,8 @@ def solve_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any
             attempts += goal.attempts
             seed = (1 - alphas) * problem.q_start + alphas * goal.q
         attempts += 1
-        problem.prog.SetInitialGuess(problem.q, seed)
-        result = solver.Solve(problem.prog, problem.prog.initial_guess(), drake_options)
-        knots = np.array([model.clip(q) for q in result.GetSolution(problem.q)])
-        ok, worst = _verify(model, problem, knots, names)
+        result, x, ok, worst = run_snopt(problem.prog, problem.q, seed, options.solver, verify)
+        knots = _clip_knots(model, x)
         if ok:
             return TrajectoryResult(True, problem.times_s, readonly(knots),
                                     freeze_violations(worst), attempts,

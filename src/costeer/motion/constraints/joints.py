@@ -41,7 +41,8 @@ class JointLimits(Constraint):
         """Hold joints at given values (a posture goal, or joints not allowed to move)."""
         return cls(lower=values, upper=values, name=name, window=window)
 
-    def _bounds(self, model: Any) -> tuple[np.ndarray, np.ndarray]:
+    def bounds(self, model: Any) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) per position of ``model``; unbounded joints get -inf / inf."""
         lo = np.full(model.nq, -math.inf)
         hi = np.full(model.nq, math.inf)
         for k, v in self.lower.items():
@@ -51,12 +52,12 @@ class JointLimits(Constraint):
         return lo, hi
 
     def bind(self, model: Any, prog: Any, q: Any) -> None:
-        lo, hi = self._bounds(model)
+        lo, hi = self.bounds(model)
         lo, hi = np.maximum(lo, model.lower), np.minimum(hi, model.upper)
         prog.AddBoundingBoxConstraint(lo, hi, q)
 
     def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
-        lo, hi = self._bounds(model)
+        lo, hi = self.bounds(model)
         excess = np.maximum(np.maximum(lo - q, q - hi), 0.0)
         return {"joint": float(excess.max(initial=0.0))}
 
