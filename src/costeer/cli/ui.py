@@ -1,0 +1,89 @@
+"""``costeer ui``: serve the operator station (viser) for a world file and a CAT library."""
+
+from __future__ import annotations
+
+import ipaddress
+import time
+
+import click
+
+__all__ = ["command", "is_loopback"]
+
+
+def is_loopback(host: str) -> bool:
+    """True for ``localhost`` and loopback addresses (127.0.0.0/8, ::1)."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+@click.command(name="ui")
+@click.option("--world", "world_path", type=click.Path(dir_okay=False),
+              help="World file; default: the kitchen demo 1.")
+@click.option("--cats", "cats_dir", type=click.Path(file_okay=False),
+              help="Folder of *.cat files; default: the kitchen library.")
+@click.option("--host", default="127.0.0.1", show_default=True,
+              help="Address to bind; anything but loopback needs --token.")
+@click.option("--port", default=8080, show_default=True, type=int,
+              help="Port (0: any free port; a busy port moves to the next free one).")
+@click.option("--token", default=None,
+              help="Access token a browser must present (?token=...); 'auto' makes one.")
+@click.option("--perturb", "perturb_seed", type=int, default=None,
+              help="Move the simulated objects away from the world file (seeded), so the "
+                   "affordances must be corrected by hand.")
+@click.option("--device", type=click.Choice(["spacemouse", "joystick"]), default=None,
+              help="A local input device on this computer (pyspacemouse or pygame).")
+@click.option("--duration", "duration_s", type=float, default=None,
+              help="Serve this long, then exit [s] (default: until Ctrl-C).")
+def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
+            token: str | None, perturb_seed: int | None, device: str | None,
+            duration_s: float | None) -> int:
+    """Serve the operator station: 3-D view, goal, plan, execute, shared control, autonomy.
+
+    Exit codes: 0 after Ctrl-C or --duration, 2 bad input (e.g. --host without --token).
+    """
+    from costeer.errors import InputError
+
+    if not is_loopback(host) and not token:
+        raise InputError(f"--host {host} serves remote operators: give --token TOKEN "
+                         "(or --token auto); no command is accepted without it")
+    from costeer.pipeline import load_inputs
+    from costeer.resources import default_cats, default_world
+    from costeer.ui import OperatorStation, Session
+    from costeer.ui.control import new_token
+
+    world, library, warnings = load_inputs(world_path or default_world(),
+                                           cats_dir or default_cats())
+    for w in warnings:
+        click.echo(f"costeer: warning: {w}", err=True)
+    sim_world = None
+    if perturb_seed is not None:
+        from costeer.sim import randomize_world
+
+        sim_world = randomize_world(world, perturb_seed)
+    if token == "auto":
+        token = new_token()
+    session = Session(world, library, sim_world=sim_world)
+    station = OperatorStation(session, host=host, port=port, token=token)
+    local = None
+    if device is not None:
+        from costeer.ui.devices import LocalDevice
+
+        local = LocalDevice.open(device, station)
+    shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
+    url = f"http://{shown}:{station.port}/" + (f"?token={token}" if token else "")
+    click.echo(f"costeer: operator station at {url}  (Ctrl-C to stop)")
+    try:
+        deadline = None if duration_s is None else time.monotonic() + duration_s
+        while deadline is None or time.monotonic() < deadline:
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        click.echo("costeer: stopping the operator station", err=True)
+    finally:
+        if local is not None:
+            local.close()
+        station.close()
+    return 0

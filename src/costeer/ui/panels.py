@@ -1,0 +1,198 @@
+"""One browser's panels: Stop, control, goal, execute, jog, plan, facts, event log, view.
+
+Each client gets its own panel (so it can say "you hold control" to one browser and "client 3
+holds control" to the others); the 3-D scene is shared. Every callback is guarded: a bad
+goal or a refused action shows a message in that panel and never reaches the server's loop.
+What a panel may do is decided by the station (:class:`~costeer.ui.app.OperatorStation`):
+Stop for any authorised client, everything else only for the control holder.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from costeer.errors import CosteerError
+from costeer.geometry import Pose
+from costeer.ui.input import keys_help
+from costeer.ui.view import SessionView
+
+if TYPE_CHECKING:
+    from costeer.ui.app import OperatorStation
+
+__all__ = ["ClientPanel"]
+
+JOG = {"+X ahead": (1, 0, 0), "-X back": (-1, 0, 0), "+Y left": (0, 1, 0),
+       "-Y right": (0, -1, 0), "+Z up": (0, 0, 1), "-Z down": (0, 0, -1)}
+
+
+class ClientPanel:
+    """The GUI of one connected browser."""
+
+    def __init__(self, station: OperatorStation, client: Any):
+        self.station = station
+        self.client = client
+        self.cid: int = client.client_id
+        self._drawn: dict[str, Any] = {}
+        self._adjusters: list[Any] = []
+        gui = client.gui
+        self.stop_button = gui.add_button("STOP", color="red", hint="Stop the robot now (X, Esc)")
+        self.stop_button.on_click(self._guard(lambda: station.stop(self.cid)))
+        self.status = gui.add_markdown("")
+        with gui.add_folder("Control"):
+            self.token = None
+            if station.lock.token_required:
+                self.token = gui.add_text("Access token", initial_value="")
+                gui.add_button("Unlock").on_click(self._guard(self._unlock))
+            gui.add_button("Take control").on_click(self._guard(self._take))
+            gui.add_button("Release control").on_click(
+                self._guard(lambda: station.release(self.cid)))
+            self.control = gui.add_markdown("")
+        with gui.add_folder("Goal"):
+            self.pick = gui.add_dropdown("Reachable goals", ("(choose)",), initial_value="(choose)")
+            self.pick.on_update(self._guard(self._picked))
+            self.goal = gui.add_text("Goal (PDDL)", initial_value=station.session.goal_text)
+            gui.add_button("Plan").on_click(self._guard(
+                lambda: station.plan(self.cid, self.goal.value)))
+            self.goal_message = gui.add_markdown("")
+        with gui.add_folder("Execute"):
+            gui.add_button("Execute").on_click(self._guard(lambda: station.execute(self.cid)))
+            self.mode = gui.add_button_group("Autonomy", ("Shared", "Auto"))
+            self.mode.on_click(self._guard_event(
+                lambda ev: station.set_mode(self.cid, ev.target.value.lower())))
+            gui.add_button("Reset simulation").on_click(
+                self._guard(lambda: station.reset(self.cid)))
+        with gui.add_folder("Jog (hold)", expand_by_default=False):
+            for label, direction in JOG.items():
+                button = gui.add_button(label)
+                button.on_hold(self._guard_event(
+                    lambda _ev, d=direction: station.jog(self.cid, d)), callback_hz=10.0)
+        with gui.add_folder("Plan and SCT"):
+            self.plan = gui.add_markdown("")
+        with gui.add_folder("Symbolic state"):
+            self.facts = gui.add_markdown("")
+        with gui.add_folder("Event log"):
+            self.log = gui.add_markdown("")
+        with gui.add_folder("View", expand_by_default=False):
+            self.frames = gui.add_checkbox("Show frames", initial_value=True)
+            self.frames.on_update(self._guard(
+                lambda: station.overlay.set_frames_visible(self.frames.value)))
+            self.adjust = gui.add_checkbox("Adjust affordances", initial_value=False)
+            self.adjust.on_update(self._guard(self._sync_adjusters))
+        with gui.add_folder("Keys", expand_by_default=False):
+            gui.add_markdown("\n".join(f"- **{k}**: {v}" for k, v in keys_help()))
+
+    # -- guarded callbacks ------------------------------------------------------------------
+    def say(self, text: str) -> None:
+        self._set(self.goal_message, "goal_message", text)
+
+    def _guard(self, fn: Callable[[], Any]) -> Callable[[Any], None]:
+        @functools.wraps(fn)
+        def run(_event: Any = None) -> None:
+            self._call(fn)
+        return run
+
+    def _guard_event(self, fn: Callable[[Any], Any]) -> Callable[[Any], None]:
+        def run(event: Any) -> None:
+            self._call(lambda: fn(event))
+        return run
+
+    def _call(self, fn: Callable[[], Any]) -> None:
+        try:
+            fn()
+        except CosteerError as exc:
+            self.say(f"**Error:** {exc}")
+        except Exception as exc:  # a bug: show it, keep serving
+            self.say(f"**Internal error:** {type(exc).__name__}: {exc}")
+            self.station.session.note(f"internal error in a panel: {type(exc).__name__}: {exc}")
+
+    def _unlock(self) -> None:
+        assert self.token is not None
+        if self.station.lock.authorise(self.cid, self.token.value.strip()):
+            self.say("Token accepted: you may take control.")
+        else:
+            self.say("**Error:** wrong access token")
+
+    def _take(self) -> None:
+        self.station.take(self.cid)
+        self._sync_adjusters()
+
+    def _picked(self) -> None:
+        if self.pick.value != "(choose)":
+            self.goal.value = self.pick.value
+
+    # -- affordance adjustment --------------------------------------------------------------
+    def _sync_adjusters(self) -> None:
+        """Transform controls on the objects, for the control holder with "Adjust" on."""
+        for handle in self._adjusters:
+            handle.remove()
+        self._adjusters = []
+        if not (self.adjust.value and self.station.lock.holds(self.cid)):
+            return
+        world = self.station.session.world
+        for inst in world.instances.values():
+            if inst.is_robot or inst.pose is None:
+                continue
+            handle = self.client.scene.add_transform_controls(
+                f"/adjust/{inst.name}", scale=0.25, position=tuple(inst.pose.translation_m),
+                wxyz=tuple(inst.pose.quat_wxyz), disable_sliders=True)
+            handle.on_drag_end(self._guard_event(
+                lambda ev, name=inst.name: self._moved(name, ev.target)))
+            self._adjusters.append(handle)
+
+    def _moved(self, name: str, handle: Any) -> None:
+        pose = Pose.from_xyz_quat(handle.position, handle.wxyz)
+        self.station.move_instance(self.cid, name, pose)
+        self.say(f"{name} corrected; the next plan uses the new pose.")
+
+    # -- redraw -----------------------------------------------------------------------------
+    def _set(self, handle: Any, key: str, content: str) -> None:
+        if self._drawn.get(key) != content:
+            self._drawn[key] = content
+            handle.content = content
+
+    def refresh(self, view: SessionView) -> None:
+        """Redraw what changed since the last call."""
+        lock = self.station.lock
+        status = lock.status(self.cid)
+        mode = "**AUTO** (the Automaton steers)" if view.mode == "auto" else "**SHARED**"
+        run = "running" if view.running else ("STOPPED" if view.stopped else "idle")
+        self._set(self.status, "status", f"Mode: {mode} · {run}"
+                  + (f" · state #{view.current}" if view.current is not None else "")
+                  + f"  \n{view.message}")
+        if status.is_holder:
+            control = "You **hold control**: keys, gamepad and jog move the robot."
+        elif status.holder is not None:
+            control = f"Client {status.holder} holds control; you are watching."
+        else:
+            control = "Nobody holds control."
+        if not status.authorised:
+            control += "  \nEnter the access token to take control or press Stop."
+        self._set(self.control, "control", control)
+        options = ("(choose)", *view.goals)
+        if self._drawn.get("goals") != options:
+            self._drawn["goals"] = options
+            self.pick.options = options
+        self._set(self.plan, "plan", _plan_markdown(view))
+        self._set(self.facts, "facts", "\n".join(f"- `{f}`" for f in view.facts) or "(none)")
+        self._set(self.log, "log", "  \n".join(f"`{m}`" for m in view.messages[-12:]))
+        if self._drawn.get("adjust_holder") != status.is_holder:
+            self._drawn["adjust_holder"] = status.is_holder
+            self._sync_adjusters()
+
+
+def _plan_markdown(view: SessionView) -> str:
+    lines = [view.plan_status]
+    if view.plan:
+        lines += ["", *[f"{i + 1}. `{step}`" for i, step in enumerate(view.plan)]]
+    if view.rows:
+        lines += ["", "| | # | block | operation | constraint | effect |",
+                  "|---|---|---|---|---|---|"]
+        for r in view.rows:
+            mark = "▶" if r.index == view.current else ""
+            cells = [r.block, r.operation, r.constraint, r.effect or ""]
+            if r.index == view.current:
+                cells = [f"**{c}**" if c else c for c in cells]
+            lines.append(f"| {mark} | {r.index} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)

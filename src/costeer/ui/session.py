@@ -1,0 +1,240 @@
+"""The operator station's server-side session: world, plan, SCT, simulation and executor.
+
+The browser only sends goals, commands and events; everything else happens here. A
+:class:`Session` owns the operator's world model (the affordances, corrected by hand), the
+CAT library, the symbolic world state, the current plan and its SCT, the MuJoCo simulation
+(:mod:`costeer.sim`) behind a :class:`~costeer.ui.relay.StopRelay`, and the real executor
+(:mod:`costeer.execution`) running in a background thread at real time. When nothing runs,
+an idle thread keeps stepping physics at real time with the robot holding, so the scene is
+live. Every method is thread-safe; the viewer reads :meth:`Session.view` snapshots.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from typing import Any
+
+from costeer.cat import CatLibrary
+from costeer.errors import CosteerError, InputError
+from costeer.execution import (
+    Arbiter,
+    Automaton,
+    EventLog,
+    ExecutionResult,
+    Executor,
+    ExecutorConfig,
+)
+from costeer.geometry import Pose
+from costeer.pipeline import PlannedTask, parse_goal, plan_task
+from costeer.sim import Simulation, build_scene
+from costeer.ui.goals import GoalChoice, reachable_goals
+from costeer.ui.relay import StopRelay
+from costeer.ui.source import BrowserSource
+from costeer.ui.view import SessionView, make_view
+from costeer.world import World, WorldState
+
+__all__ = ["MODES", "Session"]
+
+MODES = ("shared", "auto")
+"""Shared control (the person steers) and supervised autonomy (the Automaton steers)."""
+
+
+class Session:
+    """One operator station's state; see the module docstring."""
+
+    def __init__(self, world: World, library: CatLibrary, *, sim_world: World | None = None,
+                 realtime: bool = True, idle_step_s: float = 0.02):
+        self.library = library
+        self.world = world
+        """The operator's world model (affordances); corrections replace it."""
+        self.realtime = realtime
+        self._lock = threading.RLock()
+        self.sim = Simulation(build_scene(sim_world or world))
+        self.sim_lock = threading.RLock()
+        self.relay = StopRelay(self.sim.robot(), self.sim_lock)
+        self.source = BrowserSource()
+        self.state = WorldState.initial(world)
+        self.goal_text = str(world.goal) if world.goal is not None else ""
+        self.task: PlannedTask | None = None
+        self.goals: tuple[GoalChoice, ...] = ()
+        self.mode = "shared"
+        self.executor: Executor | None = None
+        self.result: ExecutionResult | None = None
+        self._thread: threading.Thread | None = None
+        self.messages: deque[str] = deque(maxlen=200)
+        self.message = "Ready. Pick or type a goal, then Plan."
+        self.version = 0
+        """Bumped on every change the panels show (plan, mode, world, run status)."""
+        self._alive = True
+        self._idle_step_s = idle_step_s
+        self._idle = threading.Thread(target=self._idle_loop, name="costeer-sim", daemon=True)
+        self._idle.start()
+        self.refresh_goals()
+
+    # -- planning -------------------------------------------------------------------------
+    def note(self, text: str) -> None:
+        """A line for the event log panel (stamped with the robot clock)."""
+        with self._lock:
+            self.message = text
+            self.messages.append(f"{self.relay.time_s:7.2f}  {text}")
+            self.version += 1
+
+    def refresh_goals(self) -> None:
+        with self._lock:
+            self.goals = reachable_goals(self.world, self.library, self._planning_state())
+
+    def _planning_state(self) -> WorldState:
+        poses = {n: i.pose for n, i in self.world.instances.items() if i.pose is not None}
+        return WorldState(self.state.facts, poses)
+
+    def plan(self, goal_text: str) -> PlannedTask:
+        """Validate and plan ``goal_text`` from the current state; errors raise InputError."""
+        text = goal_text.strip()
+        if not text:
+            raise InputError("enter a goal in PDDL, e.g. (on red_mug lab_microwave)")
+        with self._lock:
+            goal = parse_goal(text, self.world, self.library, source="goal")
+            task = plan_task(self.world, self.library, goal, self._planning_state(),
+                             timeout_s=10.0)
+            self.goal_text = text
+            self.task = task
+            if task.found:
+                self.note(f"planned {text}: {len(task.result.steps)} CATs, "
+                          f"{len(task.sct.states) if task.sct else 0} SCT states "
+                          f"({task.timings.total_s * 1e3:.0f} ms)")
+            else:
+                self.note(f"no plan for {text}: {task.result.reason}")
+            return task
+
+    def move_instance(self, name: str, pose: Pose) -> None:
+        """An affordance correction: the next plan uses ``pose`` for instance ``name``."""
+        with self._lock:
+            self.world = self.world.with_instance_pose(name, pose)
+            self.task = None
+            x, y, z = pose.translation_m
+            self.note(f"corrected {name} to ({x:.3f}, {y:.3f}, {z:.3f}) m; plan again")
+
+    # -- execution ------------------------------------------------------------------------
+    @property
+    def running(self) -> bool:
+        return self._thread is not None and self._thread.is_alive()
+
+    def execute(self) -> None:
+        """Run the current SCT on the simulated robot in a background thread."""
+        with self._lock:
+            if self.running:
+                raise InputError("already executing; press Stop first")
+            if self.task is None or self.task.sct is None:
+                raise InputError("nothing to execute: plan a goal first")
+            self.relay.close()
+            self.source.clear()
+            arbiter = Arbiter(self.source, Automaton(), initial="auto"
+                              if self.mode == "auto" else "user")
+            config = ExecutorConfig(realtime=self.realtime)
+            self.executor = Executor(self.task.sct, self.relay, arbiter,
+                                     world_state=self.state, log=EventLog(), config=config)
+            self.result = None
+            self._thread = threading.Thread(target=self._run, args=(self.executor,),
+                                            name="costeer-executor", daemon=True)
+            self._thread.start()
+            self.note(f"executing {self.goal_text} in {self.mode} mode")
+
+    def _run(self, executor: Executor) -> None:
+        result = executor.run()
+        with self._lock:
+            self.result = result
+            self.state = result.world_state or self.state
+            self._refit_affordances()
+            self.task = None
+            if result.success:
+                self.note(f"done: goal {'reached' if result.goal_satisfied else 'NOT reached'}"
+                          f" in {result.sim_time_s:.1f} s, {result.switches} hand-overs")
+            else:
+                self.note(f"stopped: {result.fault}")
+            self.goals = reachable_goals(self.world, self.library, self._planning_state())
+
+    def _refit_affordances(self) -> None:
+        """After a run, the objects' model poses follow the scene (perception's refit)."""
+        truth = self.sim.truth
+        world = self.world
+        with self.sim_lock:
+            for name, inst in world.instances.items():
+                if inst.is_robot or inst.pose is None:
+                    continue
+                try:
+                    world = world.with_instance_pose(name, truth.object_pose(name))
+                except CosteerError:
+                    continue
+        self.world = world
+
+    def set_mode(self, mode: str) -> None:
+        """Shared or Auto, at any moment (mid-run it is a hand-over through the arbiter)."""
+        if mode not in MODES:
+            raise InputError(f"unknown mode {mode!r}; valid modes: {', '.join(MODES)}")
+        with self._lock:
+            if mode == self.mode and not self.running:
+                return
+            self.mode = mode
+            if self.running:
+                self.source.press("autonomy" if mode == "auto" else "manual")
+            self.note(f"mode: {'Auto (the Automaton steers)' if mode == 'auto' else 'Shared'}")
+
+    def stop(self) -> None:
+        """Stop now: open the relay (the robot holds) and end the run."""
+        self.relay.open()
+        self.source.clear()
+        self.note("STOP pressed: the robot holds")
+
+    def active_mode(self) -> str:
+        """Who steers now: the arbiter's choice while running, else the selected mode."""
+        ex = self.executor
+        if self.running and ex is not None:
+            return "auto" if ex.arbiter.active == "auto" else "shared"
+        return self.mode
+
+    def reset(self) -> None:
+        """Robot home, objects and facts as in the world file (not while running)."""
+        with self._lock:
+            if self.running:
+                raise InputError("press Stop before resetting")
+            with self.sim_lock:
+                self.sim.reset()
+            self.state = WorldState.initial(self.world)
+            self.task = None
+            self.note("simulation reset")
+        self.refresh_goals()
+
+    # -- the live loop --------------------------------------------------------------------
+    def _idle_loop(self) -> None:
+        next_t = time.perf_counter()
+        while self._alive:
+            if not self.running:
+                with self.sim_lock:
+                    self.sim.step(self._idle_step_s)
+            next_t += self._idle_step_s
+            delay = next_t - time.perf_counter()
+            if delay > 0:
+                time.sleep(delay)
+            else:
+                next_t = time.perf_counter()
+
+    def view(self) -> SessionView:
+        """A frozen snapshot of what the panels and the 3-D overlay show."""
+        with self._lock:
+            return make_view(self)
+
+    def close(self) -> None:
+        self._alive = False
+        if self.running:
+            self.stop()
+            assert self._thread is not None
+            self._thread.join(timeout=5.0)
+        self._idle.join(timeout=2.0)
+
+    def hand_pose(self) -> Pose:
+        return self.relay.frame_pose(self.relay.info.hand_frame)
+
+    def frame_pose(self, name: str) -> Any:
+        return self.relay.frame_pose(name)

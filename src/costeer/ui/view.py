@@ -1,0 +1,114 @@
+"""What the panels show: a frozen snapshot of a session, built under its lock.
+
+Panels and the 3-D overlay never reach into the session's live objects; they render a
+:class:`SessionView`. Its ``version`` tells a panel whether anything changed since it last
+drew, so panels redraw only on change.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from costeer.sct import SCT, SCTState
+from costeer.sct.export import constraint_text, transition_text
+
+if TYPE_CHECKING:
+    from costeer.ui.session import Session
+
+__all__ = ["SCTRow", "SessionView", "current_state", "make_view"]
+
+
+@dataclass(frozen=True)
+class SCTRow:
+    """One SCT state as a table row."""
+
+    index: int
+    action: str
+    """The grounded CAT, e.g. ``_microwave.open(lab_microwave, edan_arm)``."""
+    block: str
+    operation: str
+    constraint: str
+    transition: str
+    effect: str
+    """The block's effect applied when this state is left (empty if none)."""
+
+
+@dataclass(frozen=True)
+class SessionView:
+    """A snapshot of a session for drawing."""
+
+    version: int
+    message: str
+    messages: tuple[str, ...]
+    goal_text: str
+    goals: tuple[str, ...]
+    plan: tuple[str, ...]
+    """The grounded CATs of the current plan (or of the running SCT)."""
+    plan_status: str
+    rows: tuple[SCTRow, ...]
+    current: int | None
+    """Index of the SCT state being executed, None when not running."""
+    state: SCTState | None
+    """The SCT state being executed."""
+    running: bool
+    mode: str
+    """Who steers now: ``shared`` or ``auto``."""
+    selected_mode: str
+    facts: tuple[str, ...]
+    stopped: bool
+    """The Stop relay is open."""
+
+
+def _rows(sct: SCT) -> tuple[SCTRow, ...]:
+    out = []
+    for s in sct.states:
+        out.append(SCTRow(s.index, s.grounded_action, s.block, s.operation,
+                          constraint_text(s.constraint), transition_text(s.transition),
+                          " ".join(str(lit) for lit in s.block_effect)))
+    return tuple(out)
+
+
+def current_state(session: Session) -> SCTState | None:
+    """The state the executor is in (from its event log), None when idle."""
+    ex = session.executor
+    if ex is None or not session.running:
+        return None
+    events = ex.log.events
+    for i in range(len(events) - 1, -1, -1):
+        if events[i].get("event") == "state_entered":
+            index = int(events[i]["state"])
+            states = ex.sct.states
+            return states[index] if 0 <= index < len(states) else None
+    return None
+
+
+def make_view(session: Session) -> SessionView:
+    running = session.running
+    sct: SCT | None = None
+    plan: tuple[str, ...] = ()
+    status = "no plan yet"
+    if running and session.executor is not None:
+        sct = session.executor.sct
+        plan = tuple(str(s) for s in sct.plan)
+        status = f"executing {session.goal_text}"
+    elif session.task is not None:
+        res = session.task.result
+        if res.found and session.task.sct is not None:
+            sct = session.task.sct
+            plan = tuple(str(s) for s in res.steps)
+            status = (f"plan for {session.goal_text}: {len(plan)} CATs, "
+                      f"{len(sct.states)} states")
+            if not plan:
+                status = f"{session.goal_text} already holds: nothing to do"
+        else:
+            status = f"no plan for {session.goal_text}: {res.reason}"
+    state = current_state(session)
+    return SessionView(
+        version=session.version, message=session.message,
+        messages=tuple(session.messages), goal_text=session.goal_text,
+        goals=tuple(g.text for g in session.goals), plan=plan, plan_status=status,
+        rows=_rows(sct) if sct is not None else (), current=state.index if state else None,
+        state=state, running=running, mode=session.active_mode(),
+        selected_mode=session.mode, facts=tuple(session.state.sorted_facts()),
+        stopped=session.relay.is_open)
