@@ -30,7 +30,7 @@ from costeer.world import Instance
 
 __all__ = ["ARM_ANGLE_RAD", "CATCH_ANGLE_RAD", "RELEASE_FRACTION", "MicrowaveModel"]
 
-RELEASE_FRACTION = 0.8
+RELEASE_FRACTION = 0.95
 """The latch lets go once the button has travelled this fraction of its stroke."""
 CATCH_ANGLE_RAD = math.radians(1.5)
 """A closing door within this angle of shut is caught by the latch."""
