@@ -1,0 +1,31 @@
+"""``costeer ui`` on the command line: remote needs a token, loopback serves and exits."""
+
+from __future__ import annotations
+
+import pytest
+
+from costeer.cli import main
+from costeer.cli.ui import is_loopback
+
+
+def test_remote_host_without_token_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["ui", "--host", "0.0.0.0"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--token" in err[0]
+
+
+def test_bad_world_exits_2(capsys: pytest.CaptureFixture[str], tmp_path) -> None:  # type: ignore[no-untyped-def]
+    assert main(["ui", "--world", str(tmp_path / "missing.yaml")]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_loopback_addresses() -> None:
+    assert is_loopback("127.0.0.1") and is_loopback("localhost") and is_loopback("::1")
+    assert not is_loopback("0.0.0.0") and not is_loopback("192.168.1.5")
+
+
+@pytest.mark.slow
+def test_serves_on_loopback_and_exits(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["ui", "--port", "0", "--duration", "0.5", "--token", "auto"]) == 0
+    out = capsys.readouterr().out
+    assert "http://127.0.0.1:" in out and "?token=" in out
