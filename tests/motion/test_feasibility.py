@@ -36,15 +36,27 @@ def test_demo3_is_feasible_state_by_state(demo3):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("demo", ["demo1.yaml", "demo2.yaml"])
-def test_demos_one_and_two_are_checked_and_every_verdict_is_explained(demo):
+def test_demos_one_and_two_are_feasible_carrying_the_mug(demo):
     world, library, _ = load_inputs(KITCHEN / demo, KITCHEN / "cats")
     task = plan_task(world, library)
     report = check_sct(task.sct, world)
-    assert report.states and report.states[0].index == 0
-    for s in report.states:
-        assert s.ok or s.reason not in ("ok", "")
-    assert report.ok == all(s.ok for s in report.states) and (
-        report.ok or report.failure is report.states[-1])
+    assert report.ok, [(s.index, s.reason) for s in report.states if not s.ok]
+    assert len(report.states) == len(task.sct.states)
+    by_index = {s.index: s for s in report.states}
+    for state in task.sct.states:
+        check = by_index[state.index]
+        if check.reason == "ok":  # every motion is collision free (no penetration)
+            assert check.min_distance_m is None or check.min_distance_m >= 0.0
+            assert check.motion in ("trajectory", "path")
+    grasp = next(s.index for s in task.sct.states
+                 if any(e.atom.predicate == "grasped" and e.positive for e in s.block_effect))
+    release = next(s.index for s in task.sct.states
+                   if any(e.atom.predicate == "grasped" and not e.positive for e in s.block_effect))
+    for s in report.states:  # the mug is carried exactly between the grasp and the release
+        assert s.held == (("red_mug",) if grasp < s.index <= release else ()), s.index
+    # the straight motion to the mug's pre-grasp hits the microwave: a path goes around it
+    assert any(s.motion == "path" for s in report.states)
+    json.dumps(report.to_dict())
 
 
 @pytest.mark.slow

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from costeer.cli import main
 
 
-def test_check_accepts_demo_3(capsys, kitchen, cats_dir) -> None:
-    code = main(["plan", "--world", str(kitchen / "demo3.yaml"), "--cats", str(cats_dir),
+@pytest.mark.parametrize("demo", ["demo1.yaml", "demo2.yaml", "demo3.yaml"])
+def test_check_accepts_the_demos(capsys, kitchen, cats_dir, demo) -> None:
+    code = main(["plan", "--world", str(kitchen / demo), "--cats", str(cats_dir),
                  "--check", "--json"])
     out = capsys.readouterr().out
     assert code == 0

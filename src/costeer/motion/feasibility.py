@@ -14,31 +14,31 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.motion.constraints import MinimumDistanceConstraint, PoseConstraint
+from costeer.motion.attached import Attachment, allow_support_contact, attach, detach
+from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
-from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
-from costeer.motion.program import SolverOptions
-from costeer.motion.scene import obstacles_from_world
+from costeer.motion.motion_check import check_motion
+from costeer.motion.scene import obstacles_from_world, scene_shapes
 from costeer.motion.targets import state_target
-from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult, solve_trajectory
+from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 
 __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "check_and_repair",
            "check_sct", "robot_models"]
 
 _CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
 _OPTIONS = TrajectoryOptions(knots=5)
-_LOCAL_FIRST = SolverOptions(restarts=24, local_restarts=6)
 _HELD_ANGLE_RAD = 0.05
-_AVOID_KNOTS = 9
+_GRASPED = "grasped"
+"""The predicate whose block effects attach (positive) and release (negative) an object."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +58,11 @@ class StateCheck:
     """Closest approach to the scene along the motion into the state (None: not checked)."""
     q: tuple[float, ...] | None = None
     """The configuration at the end of the state."""
+    motion: str = "-"
+    """How the motion was found: ``trajectory`` (the 5-knot optimum), ``path`` (a
+    collision-free joint-space path around the scene, RRT-Connect), ``-`` (none)."""
+    held: tuple[str, ...] = ()
+    """Objects attached to the robot (carried) during the state."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,7 +87,8 @@ class FeasibilityReport:
                 "states": [{"index": s.index, "operation": s.operation, "robot": s.robot,
                             "ok": s.ok, "solve_time_ms": 1e3 * s.solve_time_s,
                             "residual": s.residual, "reason": s.reason,
-                            "min_distance_m": s.min_distance_m} for s in self.states]}
+                            "min_distance_m": s.min_distance_m, "motion": s.motion,
+                            "held": list(s.held)} for s in self.states]}
 
 
 @dataclass(frozen=True)
@@ -120,41 +126,15 @@ def robot_models(world: Any, collisions: bool = True) -> dict[str, KinematicMode
             for r in world.robots}
 
 
-def _closest(model: KinematicModel, qs: Iterable[np.ndarray]) -> tuple[float, str]:
-    best, pair = math.inf, ""
-    for q in qs:
-        d, a, b = model.min_distance(q, 0.05)
-        if a and d < best:
-            best, pair = d, f"{a.split('::')[-1]} / {b.split('::')[-1]}"
-    return best, pair
-
-
-def _fail(state: Any, t0: float, residual: float, reason: str, distance: float | None = None,
-          q: Any = None) -> StateCheck:
+def _fail(state: Any, t0: float, residual: float, reason: str) -> StateCheck:
     return StateCheck(state.index, state.operation, state.robot, False, time.perf_counter() - t0,
-                      residual, reason, distance, None if q is None else tuple(q))
+                      residual, reason)
 
 
-def _reach(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, extra: list[Any],
-           options: TrajectoryOptions) -> tuple[Any, TrajectoryResult | None]:
-    """IK seeded by the previous answer, then the smooth motion into it."""
-    ik = solve_ik(model, [c, *extra], nominal_q=q_prev, seed_q=q_prev,
-                  options=SolverOptions(restarts=0))
-    if not ik.ok:  # the home posture is a natural second seed, then restarts around it
-        ik = solve_ik(model, [c, *extra], nominal_q=model.nominal_q, seed_q=model.nominal_q,
-                      options=_LOCAL_FIRST)
-    if not ik.ok:
-        return ik, None
-    final = replace(c, window=(1.0, 1.0))
-    alphas = np.linspace(0.0, 1.0, options.knots)[:, None]
-    seed = (1 - alphas) * q_prev + alphas * ik.q
-    return ik, solve_trajectory(model, [final, *extra], q_prev, options=options,
-                                nominal_q=q_prev, seed_knots=seed)
-
-
-def _check_motion(model: KinematicModel, state: Any, q_prev: np.ndarray, target: Pose,
-                  frame: LinkFrame, options: TrajectoryOptions, samples: int,
-                  min_distance_m: float, collisions: bool) -> tuple[StateCheck, Any]:
+def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, target: Pose,
+                 frame: LinkFrame, held: list[Attachment], lifting: list[Attachment],
+                 options: TrajectoryOptions, min_distance_m: float, collisions: bool
+                 ) -> tuple[StateCheck, TrajectoryResult | None]:
     t0 = time.perf_counter()
     tol = state.transition
     angle = tol.angle_tolerance_rad if tol.kind == "pose_reached" else _HELD_ANGLE_RAD
@@ -163,73 +143,98 @@ def _check_motion(model: KinematicModel, state: Any, q_prev: np.ndarray, target:
     anchor = state.target.frame.anchor if state.target.frame else None
     touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
     allowed = [anchor] if touching and anchor else []
-    with model.allow_contact(allowed):
-        ik, traj = _reach(model, q_prev, c, [], options)
-        residual = max(ik.violations["target"].values())
-        if traj is None:
-            v = ik.violations["target"]
-            return _fail(state, t0, residual,
-                         f"target out of reach: closest {v.get('position_m', 0) * 100:.1f} cm, "
-                         f"{math.degrees(v.get('angle_rad', 0)):.1f} deg beyond tolerance",
-                         q=ik.q), None
-        if not traj.ok:
-            return _fail(state, t0, residual, f"no smooth motion to the target ({traj.status})"
-                         ), traj
-        if not collisions:
-            return StateCheck(state.index, state.operation, state.robot, True,
-                              time.perf_counter() - t0, residual, "ok", None,
-                              tuple(traj.q_final)), traj
-        distance, pair = _closest(model, traj.sample(samples)[1])
-        if distance < min_distance_m:  # plan again, keeping clear of the scene
-            avoid = MinimumDistanceConstraint(min_m=min_distance_m + 0.01)
-            _ik, traj2 = _reach(model, q_prev, c, [avoid], replace(options, knots=_AVOID_KNOTS))
-            if traj2 is not None and traj2.ok:
-                d2, pair2 = _closest(model, traj2.sample(samples)[1])
-                if d2 >= min_distance_m:
-                    traj, distance, pair = traj2, d2, pair2
-        if distance < min_distance_m:
-            return _fail(state, t0, residual,
-                         f"collision on the way: {pair} ({distance * 100:.1f} cm)", distance,
-                         traj.q_final), traj
-    distance_m = None if math.isinf(distance) else distance
-    return StateCheck(state.index, state.operation, state.robot, True, time.perf_counter() - t0,
-                      residual, "ok", distance_m, tuple(traj.q_final)), traj
+    with model.allow_contact(allowed), allow_support_contact(model, lifting):
+        v = check_motion(model, q_prev, c, options=options, collisions=collisions,
+                         min_distance_m=min_distance_m, seed=state.index)
+    q = None if v.q is None else tuple(float(x) for x in v.q)
+    return StateCheck(state.index, state.operation, state.robot, v.ok, time.perf_counter() - t0,
+                      v.residual, v.reason, v.min_distance_m, q, v.method,
+                      tuple(a.instance for a in held)), v.trajectory
+
+
+def _grasp_effects(state: Any) -> list[tuple[str, str, bool]]:
+    """(object, robot, grasped) for each ``(grasped ?object ?robot)`` effect of the state."""
+    out = []
+    for lit in state.block_effect:
+        atom = lit.atom
+        if atom.predicate == _GRASPED and len(atom.args) == 2:
+            out.append((atom.args[0], atom.args[1], lit.positive))
+    return out
 
 
 def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | None = None,
               q_start: Mapping[str, Any] | None = None, collisions: bool = True,
-              min_distance_m: float = 0.0, samples: int = 20,
-              options: TrajectoryOptions = _OPTIONS) -> FeasibilityReport:
-    """Check every state of ``sct`` in sequence (each IK seeded by the previous answer)."""
+              min_distance_m: float = 0.0, options: TrajectoryOptions = _OPTIONS,
+              shapes: Mapping[str, Any] | None = None) -> FeasibilityReport:
+    """Check every state of ``sct`` in sequence (each IK seeded by the previous answer).
+
+    ``shapes``: collision shapes of the free objects by instance (default: from the world's
+    scene), attached to the hand while a ``(grasped ?object ?robot)`` effect holds.
+    """
     t0 = time.perf_counter()
     models = dict(models) if models is not None else robot_models(world, collisions)
+    if shapes is None:
+        shapes = scene_shapes(world)[1] if collisions else {}
     q = {r: np.array(m.nominal_q) for r, m in models.items()}
     for r, value in (q_start or {}).items():
         q[r] = models[r].clip(value)
     checks: list[StateCheck] = []
     trajectories: dict[int, TrajectoryResult] = {}
-    for state in sct.states:
-        model = models.get(state.robot)
-        if model is None:
-            checks.append(StateCheck(state.index, state.operation, state.robot, False, 0.0, 0.0,
-                                     f"no robot model for {state.robot!r}"))
-            break
-        target = state_target(state, model, q[state.robot])
-        if target is None:
-            checks.append(StateCheck(state.index, state.operation, state.robot, True, 0.0, 0.0,
-                                     "not a motion"))
-            continue
-        frame, pose = target
-        check, traj = _check_motion(model, state, q[state.robot], pose, frame, options,
-                                    samples, min_distance_m, collisions)
-        checks.append(check)
-        if traj is not None and check.ok:
-            trajectories[state.index] = traj
-            q[state.robot] = np.array(traj.q_final)
-        if not check.ok:
-            break
+    held: dict[str, list[Attachment]] = {r: [] for r in models}
+    lifting: dict[str, list[Attachment]] = {r: [] for r in models}
+    link: dict[str, str] = {}
+    try:
+        for state in sct.states:
+            model = models.get(state.robot)
+            if model is None:
+                checks.append(StateCheck(state.index, state.operation, state.robot, False, 0.0,
+                                         0.0, f"no robot model for {state.robot!r}"))
+                break
+            target = state_target(state, model, q[state.robot])
+            if target is None:
+                checks.append(StateCheck(state.index, state.operation, state.robot, True, 0.0,
+                                         0.0, "not a motion",
+                                         held=tuple(a.instance for a in held[state.robot])))
+            else:
+                frame, pose = target
+                link[state.robot] = frame.link
+                check, traj = _check_state(model, state, q[state.robot], pose, frame,
+                                           held[state.robot], lifting[state.robot], options,
+                                           min_distance_m, collisions)
+                lifting[state.robot] = []
+                checks.append(check)
+                if traj is not None and check.ok:
+                    trajectories[state.index] = traj
+                    q[state.robot] = np.array(traj.q_final)
+                if not check.ok:
+                    break
+            for obj, robot, grasped in _grasp_effects(state):
+                _update_held(models.get(robot), held.get(robot), lifting.get(robot), obj,
+                             grasped, shapes, link.get(robot), q.get(robot))
+    finally:
+        for r, attachments in held.items():
+            for a in attachments:
+                detach(models[r], a)
     ok = len(checks) == len(sct.states) and all(c.ok for c in checks)
     return FeasibilityReport(ok, tuple(checks), trajectories, time.perf_counter() - t0)
+
+
+def _update_held(model: KinematicModel | None, held: list[Attachment] | None,
+                 lifting: list[Attachment] | None, obj: str, grasped: bool,
+                 shapes: Mapping[str, Any], link: str | None, q: np.ndarray | None) -> None:
+    """Attach ``obj`` to the robot's hand after a grasp, remove it after the release."""
+    if model is None or held is None or lifting is None:
+        return
+    if not grasped:
+        for a in [a for a in held if a.instance == obj]:
+            detach(model, a)
+            held.remove(a)
+        return
+    if obj in shapes and link is not None and q is not None and \
+            all(a.instance != obj for a in held):
+        a = attach(model, obj, shapes[obj], link, q)
+        held.append(a)
+        lifting.append(a)
 
 
 def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts: int = 4,

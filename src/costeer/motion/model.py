@@ -237,18 +237,19 @@ class KinematicModel:
         return q
 
     # -- collisions ---------------------------------------------------------------------
+    def _inspector(self) -> Any:
+        """The geometry inspector of this model's context (sees attached objects too)."""
+        return self.plant.get_geometry_query_input_port().Eval(self.context).inspector()
+
     @property
     def _geometry_by_name(self) -> dict[str, Any]:
-        inspector = self.scene_graph.model_inspector()
-        out = {}
-        for gid in inspector.GetAllGeometryIds():
-            if inspector.GetProximityProperties(gid) is None:
-                continue
-            out[self._geometry_label(gid)] = gid
-        return out
+        inspector = self._inspector()
+        return {self._geometry_label(gid, inspector): gid
+                for gid in inspector.GetAllGeometryIds()
+                if inspector.GetProximityProperties(gid) is not None}
 
-    def _geometry_label(self, gid: Any) -> str:
-        inspector = self.scene_graph.model_inspector()
+    def _geometry_label(self, gid: Any, inspector: Any = None) -> str:
+        inspector = inspector or self._inspector()
         body = self.plant.GetBodyFromFrameId(inspector.GetFrameId(gid))
         owner = body.name() if body is not None else "world"
         if owner == self.plant.world_body().name():
@@ -286,12 +287,25 @@ class KinematicModel:
     def distances(self, q: Any, max_distance_m: float = 0.1) -> list[tuple[float, str, str]]:
         """Signed distances [m] of the unfiltered geometry pairs closer than ``max_distance_m``."""
         self.set_q(q)
-        port = self.plant.get_geometry_query_input_port()
-        query = port.Eval(self.context)
+        query = self.plant.get_geometry_query_input_port().Eval(self.context)
         pairs = query.ComputeSignedDistancePairwiseClosestPoints(max_distance_m)
-        out = [(float(p.distance), self._geometry_label(p.id_A), self._geometry_label(p.id_B))
-               for p in pairs]
+        inspector = query.inspector()
+        out = [(float(p.distance), self._geometry_label(p.id_A, inspector),
+                self._geometry_label(p.id_B, inspector)) for p in pairs]
         return sorted(out)
+
+    def in_collision(self, q: Any, clearance_m: float = 0.0) -> bool:
+        """True when an unfiltered pair is closer than ``clearance_m`` (0: penetrating) at ``q``.
+
+        With zero clearance this is Drake's broad-phase ``HasCollisions`` (about 70 us for
+        the Panda in the kitchen), the test a sampling planner calls thousands of times.
+        """
+        self.set_q(q)
+        query = self.plant.get_geometry_query_input_port().Eval(self.context)
+        if clearance_m <= 0.0:
+            return bool(query.HasCollisions())
+        return any(p.distance < clearance_m
+                   for p in query.ComputeSignedDistancePairwiseClosestPoints(clearance_m))
 
     def _colliding_pairs(self, q: Any) -> list[tuple[str, str]]:
         return [(a, b) for d, a, b in self.distances(q, 0.0) if d < 0.0]
