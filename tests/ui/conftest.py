@@ -44,6 +44,7 @@ def browser() -> Iterator[object]:
             profile, executable_path=path, headless=True, args=CHROMIUM_ARGS,
             viewport={"width": 1100, "height": 700})
         context.set_default_timeout(TIMEOUT_MS)
+        sync_api.expect.set_options(timeout=TIMEOUT_MS)
         yield context
         context.close()
     shutil.rmtree(profile, ignore_errors=True)
