@@ -117,10 +117,12 @@ class TransitionSpec:
     """When the state is left.
 
     kinds: ``pose_reached`` (position and orientation within tolerances), ``position_reached``
-    (position within ``tolerance_m`` and orientation within ``angle_tolerance_rad``),
-    ``fingers_done`` (the finger motion finished), ``displacement`` (moved ``threshold`` m
-    along ``axis``), ``angle_reached`` (rotated ``threshold`` rad). A ``force`` condition
-    overrides the kind. ``timeout_s`` fails the state.
+    (position within ``tolerance_m``; the orientation is steered towards the target's but is
+    not part of the transition, because an actuated frame and its target may differ by design,
+    e.g. the fingertip's Z points into the button whose Z points out), ``fingers_done`` (the
+    finger motion finished), ``displacement`` (moved ``threshold`` m along ``axis``),
+    ``angle_reached`` (rotated ``threshold`` rad). A ``force`` condition overrides the kind.
+    ``timeout_s`` fails the state.
     """
 
     kind: Kind["pose_reached", "position_reached", "fingers_done", "displacement",
