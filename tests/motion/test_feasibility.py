@@ -1,16 +1,17 @@
 """Feasibility of generated SCTs: the demos are checked in sequence; unreachable plans are
-reported and repaired by replanning without the failing grounding."""
+reported and repaired by replanning without the failing grounding (another mug)."""
 
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import pytest
 
 from costeer.geometry import Pose
 from costeer.motion.feasibility import check_and_repair, check_sct, robot_models
-from costeer.pipeline import load_inputs, plan_task
+from costeer.pipeline import load_inputs, parse_goal, plan_task
 
 KITCHEN = Path(__file__).resolve().parents[2] / "library" / "kitchen"
 
@@ -77,3 +78,46 @@ def test_out_of_reach_target_is_reported_and_replanning_is_tried(demo3):
     assert "_microwave.open(lab_microwave, edan_arm)" in last.excluded
     assert last.plan == () and "no plan" in last.reason
     json.dumps(repair.to_dict())
+
+
+@pytest.fixture(scope="module")
+def two_mugs(tmp_path_factory):
+    """Demo 1 with a second mug on the table, and a CAT library whose grasp also makes
+    ``(taken_from ?surface)`` true: a goal that either mug satisfies."""
+    folder = tmp_path_factory.mktemp("two_mugs")
+    text = (KITCHEN / "demo1.yaml").read_text()
+    red = text[text.index("  red_mug:"):text.index("init:")]
+    blue = red.replace("red_mug", "blue_mug").replace("[0.72, -0.32, 0.72]", "[0.72, -0.45, 0.72]")
+    text = text.replace("init:", blue + "init:", 1).replace(
+        "  - (on red_mug lab_table)", "  - (on red_mug lab_table)\n  - (on blue_mug lab_table)")
+    (folder / "world.yaml").write_text(text)
+    cats = folder / "cats"
+    shutil.copytree(KITCHEN / "cats", cats)
+    grasp = cats / "_container.grasp.cat"
+    lift = "effect = (and (not (on ?cont ?sur)))"
+    assert lift in grasp.read_text()
+    grasp.write_text(grasp.read_text().replace(
+        lift, "effect = (and (not (on ?cont ?sur)) (taken_from ?sur))"))
+    world, library, warnings = load_inputs(folder / "world.yaml", cats)
+    assert not warnings
+    return world, library, parse_goal("(taken_from lab_table)", world, library)
+
+
+@pytest.mark.slow
+def test_repair_takes_the_other_mug_when_the_chosen_one_is_out_of_reach(two_mugs):
+    world, library, goal = two_mugs
+    (step,) = plan_task(world, library, goal).result.steps
+    chosen = step.args[1]
+    other = ({"red_mug", "blue_mug"} - {chosen}).pop()
+    # Poses do not enter the symbolic task: the planner picks the same mug again, but now it
+    # stands at the far corner of the table, 1.3 m from the arm's base.
+    far = world.with_instance_pose(chosen, Pose.from_xyz_rpy([1.05, 0.5, 0.72]))
+    repair = check_and_repair(far, library, goal)
+    assert repair.ok, [a.reason for a in repair.attempts]
+    first, last = repair.attempts[0], repair.attempts[-1]
+    bad = f"_container.grasp(lab_table, {chosen}, edan_arm)"
+    assert first.plan == (bad,) and "target out of reach" in first.reason
+    assert last.excluded == (bad,)
+    assert last.plan == (f"_container.grasp(lab_table, {other}, edan_arm)",)
+    assert last.report is not None and last.report.ok
+    assert repair.task.result.steps[0].args[1] == other
