@@ -128,3 +128,37 @@ def test_demo1_shared_auto_keys_stop(browser, station) -> None:
         page.keyboard.up("KeyW")
     assert np.linalg.norm(_hand(station) - held) < 0.003
     page.close()
+
+
+@pytest.fixture(scope="module")
+def station3(kitchen: Path, cats_dir: Path):  # type: ignore[no-untyped-def]
+    from tests.ui.conftest import make_station
+
+    st = make_station(kitchen / "demo3.yaml", cats_dir)
+    yield st
+    st.close()
+
+
+def test_demo3_to_the_goal_from_the_browser(browser, station3) -> None:
+    """Start in shared control with the keyboard, hand over, and finish: the door is open."""
+    page = open_station(browser, station3.port)
+    click(page, "Take control")
+    click(page, "Plan")
+    expect(page.get_by_text("Planned: 1 CATs.")).to_be_visible()
+    click(page, "Execute")
+    expect_status(page, r"Mode: SHARED .*running")
+    focus_scene(page)
+    page.keyboard.down("Space")
+    try:
+        wait_until(lambda: _at_state(station3, 2), "Space to drive the path to the button")
+    finally:
+        page.keyboard.up("Space")
+    page.keyboard.press("KeyT")
+    expect(page.locator("p", has_text="Mode:").first).to_contain_text("done: goal reached")
+    assert station3.session.result.goal_satisfied
+    assert station3.session.sim.truth.door_angle_rad("lab_microwave") > 0.3
+    # The symbolic state panel follows the block effects: the microwave is no longer enclosed.
+    expect(page.locator("li code", has_text=re.compile(r"^\(enclosed lab_microwave\)$"))
+           ).to_have_count(0)
+    expect(page.locator("li code", has_text="(free edan_arm)")).to_have_count(1)
+    page.close()

@@ -137,8 +137,9 @@ class ClientPanel:
             handle = self.client.scene.add_transform_controls(
                 f"/adjust/{inst.name}", scale=0.25, position=tuple(inst.pose.translation_m),
                 wxyz=tuple(inst.pose.quat_wxyz), disable_sliders=True)
-            handle.on_drag_end(self._guard_event(
-                lambda ev, name=inst.name: self._moved(name, ev.target)))
+            handle.on_update(self._guard_event(
+                lambda ev, name=inst.name: self._moved(name, ev.target)
+                if getattr(ev, "phase", "end") == "end" else None))
             self._adjusters.append(handle)
 
     def _moved(self, name: str, handle: Any) -> None:
@@ -191,7 +192,8 @@ def _plan_markdown(view: SessionView) -> str:
                   "|---|---|---|---|---|---|"]
         for r in view.rows:
             mark = "▶" if r.index == view.current else ""
-            cells = [r.block, r.operation, r.constraint, r.effect or ""]
+            action = r.action.split("(")[0]
+            cells = [f"{action}.{r.block}", r.operation, r.constraint, r.effect or ""]
             if r.index == view.current:
                 cells = [f"**{c}**" if c else c for c in cells]
             lines.append(f"| {mark} | {r.index} | " + " | ".join(cells) + " |")

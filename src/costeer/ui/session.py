@@ -21,10 +21,12 @@ from costeer.errors import CosteerError, InputError
 from costeer.execution import (
     Arbiter,
     Automaton,
+    CallbackRecovery,
     EventLog,
     ExecutionResult,
     Executor,
     ExecutorConfig,
+    SafetyLimits,
 )
 from costeer.geometry import Pose
 from costeer.pipeline import PlannedTask, parse_goal, plan_task
@@ -132,14 +134,37 @@ class Session:
             self.source.clear()
             arbiter = Arbiter(self.source, Automaton(), initial="auto"
                               if self.mode == "auto" else "user")
-            config = ExecutorConfig(realtime=self.realtime)
             self.executor = Executor(self.task.sct, self.relay, arbiter,
-                                     world_state=self.state, log=EventLog(), config=config)
+                                     world_state=self._planning_state(), log=EventLog(),
+                                     config=self._config(), recovery=self._recovery())
             self.result = None
             self._thread = threading.Thread(target=self._run, args=(self.executor,),
                                             name="costeer-executor", daemon=True)
             self._thread.start()
             self.note(f"executing {self.goal_text} in {self.mode} mode")
+
+    def _config(self) -> ExecutorConfig:
+        """As ``costeer run``: the same workspace box, paced to the wall clock."""
+        from costeer.cli.run import WORKSPACE_LOWER_M, WORKSPACE_UPPER_M
+        from costeer.geometry import Box
+
+        limits = SafetyLimits(workspace=Box.from_bounds(WORKSPACE_LOWER_M, WORKSPACE_UPPER_M))
+        return ExecutorConfig(limits=limits, realtime=self.realtime)
+
+    def _recovery(self) -> CallbackRecovery:
+        """A failed state (timeout, slip): read the facts from the scene and replan."""
+        from costeer.sim.facts import facts_from_truth
+
+        goal = self.task.result.goal if self.task is not None else None
+
+        def estimate(believed: WorldState) -> frozenset[Any]:
+            with self.sim_lock:
+                return facts_from_truth(self.sim, believed.facts)
+
+        def replan(state: WorldState) -> Any:
+            return plan_task(self.world, self.library, goal, state).sct
+
+        return CallbackRecovery(estimate, replan)
 
     def _run(self, executor: Executor) -> None:
         result = executor.run()
