@@ -10,7 +10,7 @@ import pytest
 
 from costeer.geometry import Pose
 from costeer.motion import KinematicModel, LinkFrame, Obstacle
-from costeer.motion.attached import allow_support_contact, attach, detach
+from costeer.motion.attached import LooseObjects, allow_support_contact, attach, detach
 from costeer.motion.rrt import PathOptions, edge_free, path_trajectory, plan_path, shortcut
 
 FINE_RAD = 0.005  # four times finer than the planner's collision resolution
@@ -114,3 +114,34 @@ def test_contact_at_the_grasp_is_allowed_only_with_the_support(walled):
         assert walled.in_collision(q0, 1e-3)
     finally:
         detach(walled, a)
+
+
+def test_loose_object_rests_is_carried_and_is_put_down(walled):
+    hand = LinkFrame("panda_hand")
+    q0 = np.array(walled.nominal_q)
+    T0 = walled.fk(q0, hand)
+    # a 4 cm cube just ahead of the fingertips, "on a shelf" in the air
+    tip = T0.translation_m + 0.16 * T0.rotation[:, 2]
+    cube = Obstacle("cube/body", "box", (0.04, 0.04, 0.04), Pose(T0.rotation, tip))
+    loose = LooseObjects(walled, {"cube": [cube]})
+    try:
+        q1 = q0.copy()
+        q1[walled.index("panda_joint1")] += 0.3
+        near = lambda q: [(d, a, b) for d, a, b in walled.distances(q, 1.0)  # noqa: E731
+                          if "cube/body" in a + b]
+        rest_labels = {a if "cube" in a else b for _d, a, b in near(q0)}
+        assert rest_labels == {"world:cube/body"}  # an obstacle named after its instance
+        d_rest = min(d for d, *_ in near(q1))
+        loose.grasp("cube", "panda_hand", q0)
+        assert loose.held_names == ("cube",)
+        held = near(q1)
+        assert held and all("held/cube/body" in a + b for _d, a, b in held)
+        assert min(d for d, *_ in held) != pytest.approx(d_rest)  # it moved with the hand
+        loose.release("cube", q1)
+        assert loose.held_names == () and "cube" in loose.resting
+        X = walled.fk(q1, hand)
+        put = loose.resting["cube"].shapes[0].pose
+        assert np.allclose(put.translation_m, X.translation_m + 0.16 * X.rotation[:, 2])
+    finally:
+        loose.clear()
+    assert not any("cube" in a + b for _d, a, b in walled.distances(q0, 1.0))

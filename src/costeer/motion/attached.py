@@ -1,25 +1,28 @@
-"""Objects a robot holds: their collision shapes attached to a link while they are carried.
+"""Loose objects in the motion check: at rest, or attached to the hand that holds them.
 
-After a grasp the mug moves with the hand, so the motions that carry it must be checked with
-it: the object's shapes (taken from the simulated scene, like the static obstacles) are
-registered in the model's scene-graph *context* on the holding link, at their pose relative
-to it at the moment of the grasp, and removed at the release. Contacts that exist at the
-moment of the grasp are expected: with robot parts (the fingers around it) they are
-filtered for as long as the object is held; with the scene (the table under the mug) they
-are allowed during the next motion only, the one that lifts the object off its support.
+A mug on the table is an obstacle like the table, until it is grasped; then it moves with
+the hand, so the motions that carry it are checked with it; after the release it rests
+where it was put. The object's shapes (taken from the simulated scene, like the static
+obstacles) are registered in the model's scene-graph *context*, on the world frame while
+the object rests (named ``<instance>/<geom>``, so that a state meant to touch it may) and on
+the holding link while it is carried, at their pose relative to it at the grasp. Contacts
+that exist at the moment of the grasp are expected: with robot parts (the fingers around
+it) they are filtered for as long as the object is held; with the scene (the table under
+the mug) they are allowed during the next motion only, the one that lifts it off.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from costeer.motion.model import KinematicModel, Obstacle, _rigid, _shape
 from costeer.motion.scene import instance_of_obstacle
 
-__all__ = ["Attachment", "allow_support_contact", "attach", "detach"]
+__all__ = ["Attachment", "LooseObjects", "allow_support_contact", "attach", "detach", "release",
+           "rest"]
 
 _CONTACT_M = 2e-3  # closer than this at the grasp counts as touching
 
@@ -30,9 +33,15 @@ class Attachment:
 
     instance: str
     link: str
+    """The holding link, or ``world`` for an object at rest."""
     geometry_ids: tuple[Any, ...]
     supports: tuple[str, ...]
     """Scene instances the object touched when it was grasped (e.g. the table)."""
+    shapes: tuple[Obstacle, ...] = ()
+    """The shapes with their poses in the link's frame (``T_link_shape``)."""
+    touching: tuple[Any, ...] = ()
+    """Geometries it touched when attached or put down (the table under a grasped mug, the
+    fingers around a released one): contact with them is allowed for the next motion."""
 
 
 def _manager(model: KinematicModel) -> Any:
@@ -46,25 +55,39 @@ def _set(ids: Sequence[Any]) -> Any:
     return GeometrySet(list(ids))
 
 
-def attach(model: KinematicModel, instance: str, shapes: Sequence[Obstacle], link: str,
-           q: Any) -> Attachment:
-    """Attach ``shapes`` (world poses at configuration ``q``) to ``link`` of ``model``."""
-    from pydrake.geometry import CollisionFilterDeclaration, GeometryInstance, ProximityProperties
+def _register(model: KinematicModel, frame_id: Any, shapes: Sequence[Obstacle], prefix: str
+              ) -> list[Any]:
+    from pydrake.geometry import GeometryInstance, ProximityProperties
 
     sg_context = model.scene_graph.GetMyMutableContextFromRoot(model.root_context)
-    body = model.plant.GetBodyByName(link)
-    frame_id = model.plant.GetBodyFrameIdOrThrow(body.index())
-    T_world_link = model.fk(q, link)
     ids = []
     for s in shapes:
-        geometry = GeometryInstance(_rigid(T_world_link.inverse() @ s.pose), _shape(s),
-                                    f"held/{s.name}")
+        geometry = GeometryInstance(_rigid(s.pose), _shape(s), f"{prefix}{s.name}")
         geometry.set_proximity_properties(ProximityProperties())
         ids.append(model.scene_graph.RegisterGeometry(sg_context, model.plant.get_source_id(),
                                                       frame_id, geometry))
+    return ids
+
+
+def rest(model: KinematicModel, instance: str, shapes: Sequence[Obstacle]) -> Attachment:
+    """Put a loose object's ``shapes`` (world poses) in the scene as an obstacle."""
+    ids = _register(model, model.scene_graph.world_frame_id(), shapes, "")
+    return Attachment(instance, "world", tuple(ids), (), tuple(shapes))
+
+
+def attach(model: KinematicModel, instance: str, shapes: Sequence[Obstacle], link: str,
+           q: Any) -> Attachment:
+    """Attach ``shapes`` (world poses at configuration ``q``) to ``link`` of ``model``."""
+    from pydrake.geometry import CollisionFilterDeclaration
+
+    body = model.plant.GetBodyByName(link)
+    frame_id = model.plant.GetBodyFrameIdOrThrow(body.index())
+    T_link_world = model.fk(q, link).inverse()
+    local = [replace(s, pose=T_link_world @ s.pose) for s in shapes]
+    ids = _register(model, frame_id, local, "held/")
     held = {model._geometry_label(g) for g in ids}
     by_name = model._geometry_by_name
-    robot, supports = [], set()
+    robot, scene, supports = [], [], set()
     for _d, a, b in model.distances(q, _CONTACT_M):
         if (a in held) == (b in held):
             continue
@@ -74,10 +97,29 @@ def attach(model: KinematicModel, instance: str, shapes: Sequence[Obstacle], lin
             robot.append(by_name[other])
         elif inst != instance:
             supports.add(inst)
+            scene.append(by_name[other])
     if robot:
-        _manager(model).Apply(CollisionFilterDeclaration().ExcludeBetween(
-            _set(ids), _set(robot)))
-    return Attachment(instance, link, tuple(ids), tuple(sorted(supports)))
+        _manager(model).Apply(CollisionFilterDeclaration().ExcludeBetween(_set(ids), _set(robot)))
+    return Attachment(instance, link, tuple(ids), tuple(sorted(supports)), tuple(local),
+                      tuple(scene))
+
+
+def release(model: KinematicModel, attachment: Attachment, q: Any) -> Attachment:
+    """Detach a held object and leave it at rest where the hand is at configuration ``q``."""
+    T_world_link = model.fk(q, attachment.link)
+    detach(model, attachment)
+    put = rest(model, attachment.instance,
+               [replace(s, pose=T_world_link @ s.pose) for s in attachment.shapes])
+    ids = set(put.geometry_ids)
+    by_name = model._geometry_by_name
+    robot = []
+    for _d, a, b in model.distances(q, _CONTACT_M):
+        ga, gb = by_name.get(a), by_name.get(b)
+        if (ga in ids) != (gb in ids):
+            other, label = (gb, b) if ga in ids else (ga, a)
+            if instance_of_obstacle(label) is None:
+                robot.append(other)
+    return replace(put, touching=tuple(robot))
 
 
 def detach(model: KinematicModel, attachment: Attachment) -> None:
@@ -90,21 +132,57 @@ def detach(model: KinematicModel, attachment: Attachment) -> None:
 @contextmanager
 def allow_support_contact(model: KinematicModel, attachments: Sequence[Attachment]
                           ) -> Iterator[None]:
-    """Within the block, held objects may touch the scene instances they rested on."""
+    """Within the block, objects may touch what they touched when attached or put down."""
     from pydrake.geometry import CollisionFilterDeclaration
 
-    by_name = model._geometry_by_name
-    ids = []
-    for a in attachments:
-        prefixes = tuple(f"world:{s}/" for s in a.supports)
-        support = [g for n, g in by_name.items() if prefixes and n.startswith(prefixes)]
-        if support:
-            ids.append((a.geometry_ids, support))
     manager = _manager(model)
     filters = [manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
-        _set(held), _set(support))) for held, support in ids]
+        _set(a.geometry_ids), _set(a.touching))) for a in attachments if a.touching]
     try:
         yield
     finally:
         for f in filters:
             manager.RemoveDeclaration(f)
+
+
+class LooseObjects:
+    """The loose objects in one robot's model during an SCT check: at rest, or held by it.
+
+    Objects another robot carries stay at rest in this model (one model per robot).
+    """
+
+    def __init__(self, model: KinematicModel, shapes: Mapping[str, Sequence[Obstacle]]):
+        self.model = model
+        self.resting = {inst: rest(model, inst, s) for inst, s in shapes.items()}
+        self.held: list[Attachment] = []
+        self.fresh: list[Attachment] = []
+        """Objects grasped or put down since the last motion: they may still touch what they
+        touched then (the support they are lifted off, the fingers that let them go)."""
+
+    @property
+    def held_names(self) -> tuple[str, ...]:
+        return tuple(a.instance for a in self.held)
+
+    def grasp(self, instance: str, link: str, q: Any) -> None:
+        """``instance`` now moves with ``link`` (from its pose at rest)."""
+        resting = self.resting.pop(instance, None)
+        if resting is None or instance in self.held_names:
+            return
+        world_shapes = list(resting.shapes)
+        detach(self.model, resting)
+        a = attach(self.model, instance, world_shapes, link, q)
+        self.held.append(a)
+        self.fresh.append(a)
+
+    def release(self, instance: str, q: Any) -> None:
+        """``instance`` stays where the hand leaves it."""
+        for a in [a for a in self.held if a.instance == instance]:
+            self.held.remove(a)
+            self.resting[instance] = release(self.model, a, q)
+            self.fresh.append(self.resting[instance])
+
+    def clear(self) -> None:
+        """Remove every registered shape: the model is as it was built."""
+        for a in [*self.held, *self.resting.values()]:
+            detach(self.model, a)
+        self.held, self.fresh, self.resting = [], [], {}

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.motion.attached import Attachment, allow_support_contact, attach, detach
+from costeer.motion.attached import LooseObjects, allow_support_contact
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
@@ -132,8 +132,8 @@ def _fail(state: Any, t0: float, residual: float, reason: str) -> StateCheck:
 
 
 def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, target: Pose,
-                 frame: LinkFrame, held: list[Attachment], lifting: list[Attachment],
-                 options: TrajectoryOptions, min_distance_m: float, collisions: bool
+                 frame: LinkFrame, loose: LooseObjects, options: TrajectoryOptions,
+                 min_distance_m: float, collisions: bool
                  ) -> tuple[StateCheck, TrajectoryResult | None]:
     t0 = time.perf_counter()
     tol = state.transition
@@ -143,13 +143,13 @@ def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, target: 
     anchor = state.target.frame.anchor if state.target.frame else None
     touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
     allowed = [anchor] if touching and anchor else []
-    with model.allow_contact(allowed), allow_support_contact(model, lifting):
+    with model.allow_contact(allowed), allow_support_contact(model, loose.fresh):
         v = check_motion(model, q_prev, c, options=options, collisions=collisions,
                          min_distance_m=min_distance_m, seed=state.index)
     q = None if v.q is None else tuple(float(x) for x in v.q)
     return StateCheck(state.index, state.operation, state.robot, v.ok, time.perf_counter() - t0,
                       v.residual, v.reason, v.min_distance_m, q, v.method,
-                      tuple(a.instance for a in held)), v.trajectory
+                      loose.held_names), v.trajectory
 
 
 def _grasp_effects(state: Any) -> list[tuple[str, str, bool]]:
@@ -168,8 +168,9 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
               shapes: Mapping[str, Any] | None = None) -> FeasibilityReport:
     """Check every state of ``sct`` in sequence (each IK seeded by the previous answer).
 
-    ``shapes``: collision shapes of the free objects by instance (default: from the world's
-    scene), attached to the hand while a ``(grasped ?object ?robot)`` effect holds.
+    ``shapes``: collision shapes of the loose objects by instance (default: from the world's
+    scene). They are obstacles where they rest, and ride on the hand while a
+    ``(grasped ?object ?robot)`` effect holds (:class:`~costeer.motion.attached.LooseObjects`).
     """
     t0 = time.perf_counter()
     models = dict(models) if models is not None else robot_models(world, collisions)
@@ -180,8 +181,7 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
         q[r] = models[r].clip(value)
     checks: list[StateCheck] = []
     trajectories: dict[int, TrajectoryResult] = {}
-    held: dict[str, list[Attachment]] = {r: [] for r in models}
-    lifting: dict[str, list[Attachment]] = {r: [] for r in models}
+    loose = {r: LooseObjects(m, shapes) for r, m in models.items()}
     link: dict[str, str] = {}
     try:
         for state in sct.states:
@@ -193,15 +193,14 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
             target = state_target(state, model, q[state.robot])
             if target is None:
                 checks.append(StateCheck(state.index, state.operation, state.robot, True, 0.0,
-                                         0.0, "not a motion",
-                                         held=tuple(a.instance for a in held[state.robot])))
+                                         0.0, "not a motion", held=loose[state.robot].held_names))
             else:
                 frame, pose = target
                 link[state.robot] = frame.link
                 check, traj = _check_state(model, state, q[state.robot], pose, frame,
-                                           held[state.robot], lifting[state.robot], options,
-                                           min_distance_m, collisions)
-                lifting[state.robot] = []
+                                           loose[state.robot], options, min_distance_m,
+                                           collisions)
+                loose[state.robot].fresh = []
                 checks.append(check)
                 if traj is not None and check.ok:
                     trajectories[state.index] = traj
@@ -209,32 +208,17 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
                 if not check.ok:
                     break
             for obj, robot, grasped in _grasp_effects(state):
-                _update_held(models.get(robot), held.get(robot), lifting.get(robot), obj,
-                             grasped, shapes, link.get(robot), q.get(robot))
+                if robot not in loose:
+                    continue
+                if not grasped:
+                    loose[robot].release(obj, q[robot])
+                elif robot in link:
+                    loose[robot].grasp(obj, link[robot], q[robot])
     finally:
-        for r, attachments in held.items():
-            for a in attachments:
-                detach(models[r], a)
+        for objects in loose.values():
+            objects.clear()
     ok = len(checks) == len(sct.states) and all(c.ok for c in checks)
     return FeasibilityReport(ok, tuple(checks), trajectories, time.perf_counter() - t0)
-
-
-def _update_held(model: KinematicModel | None, held: list[Attachment] | None,
-                 lifting: list[Attachment] | None, obj: str, grasped: bool,
-                 shapes: Mapping[str, Any], link: str | None, q: np.ndarray | None) -> None:
-    """Attach ``obj`` to the robot's hand after a grasp, remove it after the release."""
-    if model is None or held is None or lifting is None:
-        return
-    if not grasped:
-        for a in [a for a in held if a.instance == obj]:
-            detach(model, a)
-            held.remove(a)
-        return
-    if obj in shapes and link is not None and q is not None and \
-            all(a.instance != obj for a in held):
-        a = attach(model, obj, shapes[obj], link, q)
-        held.append(a)
-        lifting.append(a)
 
 
 def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts: int = 4,
