@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from costeer.errors import WorldError, format_choices
 from costeer.sim.objects.base import BuiltObject, ObjectModel, properties
+from costeer.sim.objects.bottle import BottleModel
 from costeer.sim.objects.microwave import MicrowaveModel
 from costeer.sim.objects.mug import MugModel
 from costeer.sim.objects.table import TableModel
@@ -20,6 +21,7 @@ MODELS: dict[str, ObjectModel] = {
     "_table": TableModel(),
     "_microwave": MicrowaveModel(),
     "_mug": MugModel(),
+    "_bottle": BottleModel(),
 }
 """Class name -> model. Subclasses inherit their ancestor's model."""
 
