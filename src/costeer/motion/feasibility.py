@@ -227,6 +227,8 @@ def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts
     from costeer.pipeline import plan_task
 
     models = check.pop("models", None) or robot_models(world, check.get("collisions", True))
+    if check.get("shapes") is None:  # the loose objects' shapes, once for every attempt
+        check["shapes"] = scene_shapes(world)[1] if check.get("collisions", True) else {}
     excluded: list[Any] = []
     attempts: list[RepairAttempt] = []
     while len(attempts) < max_attempts:
