@@ -55,8 +55,9 @@ class OperatorStation:
         scene.set_up_direction("+z")
         scene.configure_default_lights(cast_shadow=shadows)
         scene.add_grid("/floor", width=4.0, height=4.0, cell_size=0.25, section_size=1.0)
-        self.server.initial_camera.position = (-0.9, -1.6, 1.7)
-        self.server.initial_camera.look_at = (0.6, 0.0, 0.75)
+        # Behind and left of the user's shoulder, looking at the table (the panel is right).
+        self.server.initial_camera.position = (-0.35, -1.35, 1.55)
+        self.server.initial_camera.look_at = (0.75, 0.1, 0.8)
         self.sim_view = SimView(self.server, session.sim.model, shadows=shadows)
         self.overlay = Overlay(self.server)
         self.panels: dict[int, ClientPanel] = {}

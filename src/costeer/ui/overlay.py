@@ -122,11 +122,11 @@ class Overlay:
         if len(shape.faces):
             self._sct_nodes.append(scene.add_mesh_simple(
                 "/sct/constraint", shape.vertices, shape.faces, color=_CONSTRAINT_RGB,
-                opacity=0.35, side="double"))
+                opacity=0.45, side="double"))
         if len(shape.segments):
             self._sct_nodes.append(scene.add_line_segments(
                 "/sct/constraint_edges", shape.segments, colors=_CONSTRAINT_RGB,
-                thickness=0.004))
+                thickness=0.006))
 
     # -- trail ------------------------------------------------------------------------------
     def add_trail_point(self, p_w: np.ndarray) -> None:
@@ -142,4 +142,4 @@ class Overlay:
         pts = np.array(self._trail)
         self._trail_sent = self._trail_added
         self.server.scene.add_line_segments("/trail", np.stack([pts[:-1], pts[1:]], axis=1),
-                                            colors=_TRAIL_RGB, thickness=0.004)
+                                            colors=_TRAIL_RGB, thickness=0.007)

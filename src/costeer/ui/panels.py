@@ -10,6 +10,7 @@ Stop for any authorised client, everything else only for the control holder.
 from __future__ import annotations
 
 import functools
+import html
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -69,7 +70,7 @@ class ClientPanel:
                 button.on_hold(self._guard_event(
                     lambda _ev, d=direction: station.jog(self.cid, d)), callback_hz=10.0)
         with gui.add_folder("Plan and SCT"):
-            self.plan = gui.add_markdown("")
+            self.plan = gui.add_html("")
         with gui.add_folder("Symbolic state"):
             self.facts = gui.add_markdown("")
         with gui.add_folder("Event log"):
@@ -85,6 +86,7 @@ class ClientPanel:
 
     # -- guarded callbacks ------------------------------------------------------------------
     def say(self, text: str) -> None:
+        """A message under the goal entry (markdown; ``_md`` escapes what people typed)."""
         self._set(self.goal_message, "goal_message", text)
 
     def _guard(self, fn: Callable[[], Any]) -> Callable[[Any], None]:
@@ -102,9 +104,9 @@ class ClientPanel:
         try:
             fn()
         except CosteerError as exc:
-            self.say(f"**Error:** {exc}")
+            self.say(f"**Error:** {_md(str(exc))}")
         except Exception as exc:  # a bug: show it, keep serving
-            self.say(f"**Internal error:** {type(exc).__name__}: {exc}")
+            self.say(f"**Internal error:** {type(exc).__name__}: {_md(str(exc))}")
             self.station.session.note(f"internal error in a panel: {type(exc).__name__}: {exc}")
 
     def _unlock(self) -> None:
@@ -161,7 +163,7 @@ class ClientPanel:
         run = "running" if view.running else ("STOPPED" if view.stopped else "idle")
         self._set(self.status, "status", f"Mode: {mode} · {run}"
                   + (f" · state #{view.current}" if view.current is not None else "")
-                  + f"  \n{view.message}")
+                  + f"  \n{_md(view.message)}")
         if status.is_holder:
             control = "You **hold control**: keys, gamepad and jog move the robot."
         elif status.holder is not None:
@@ -175,26 +177,50 @@ class ClientPanel:
         if self._drawn.get("goals") != options:
             self._drawn["goals"] = options
             self.pick.options = options
-        self._set(self.plan, "plan", _plan_markdown(view))
+        self._set(self.plan, "plan", _plan_html(view))
         self._set(self.facts, "facts", "\n".join(f"- `{f}`" for f in view.facts) or "(none)")
-        self._set(self.log, "log", "  \n".join(f"`{m}`" for m in view.messages[-12:]))
+        self._set(self.log, "log", "  \n".join(_md(m) for m in view.messages[-12:]))
         if self._drawn.get("adjust_holder") != status.is_holder:
             self._drawn["adjust_holder"] = status.is_holder
             self._sync_adjusters()
 
 
-def _plan_markdown(view: SessionView) -> str:
-    lines = [view.plan_status]
+def _md(text: str) -> str:
+    """Text shown literally in markdown: HTML escaped, markdown punctuation backslashed."""
+    out = html.escape(text, quote=False)
+    for ch in "\\`*_[]#|~":
+        out = out.replace(ch, "\\" + ch)
+    return out
+
+
+_TABLE_STYLE = ("font-size:11px;border-collapse:collapse;width:100%;line-height:1.25")
+_CURRENT_STYLE = "background:#ffe08a;font-weight:bold"
+
+
+def _plan_html(view: SessionView) -> str:
+    """The plan and the SCT as a compact table; the running state highlighted.
+
+    Everything is escaped: goal text comes from people, and viser renders this HTML as is.
+    """
+    e = html.escape
+    out = [f"<div style='font-size:12px'>{e(view.plan_status)}</div>"]
     if view.plan:
-        lines += ["", *[f"{i + 1}. `{step}`" for i, step in enumerate(view.plan)]]
+        out.append("<ol style='font-size:11px;margin:4px 0 4px 18px;padding:0'>"
+                   + "".join(f"<li><code>{e(step)}</code></li>" for step in view.plan)
+                   + "</ol>")
     if view.rows:
-        lines += ["", "| | # | block | operation | constraint | effect |",
-                  "|---|---|---|---|---|---|"]
+        head = "".join(f"<th style='text-align:left'>{h}</th>"
+                       for h in ("#", "CAT.block", "operation", "constraint"))
+        rows = []
+        step_of = {step: i + 1 for i, step in enumerate(view.plan)}
         for r in view.rows:
-            mark = "▶" if r.index == view.current else ""
-            action = r.action.split("(")[0]
-            cells = [f"{action}.{r.block}", r.operation, r.constraint, r.effect or ""]
-            if r.index == view.current:
-                cells = [f"**{c}**" if c else c for c in cells]
-            lines.append(f"| {mark} | {r.index} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+            style = f" style='{_CURRENT_STYLE}'" if r.index == view.current else ""
+            mark = "&#9654;" if r.index == view.current else ""
+            cat = f"{step_of.get(r.action, '?')}.{r.block}"
+            rows.append(f"<tr{style}><td>{mark}{r.index}</td><td>{e(cat)}</td>"
+                        f"<td>{e(r.operation)}</td><td>{e(r.constraint)}</td></tr>")
+            if r.effect:  # the block's effect, applied when this state is left
+                rows.append(f"<tr><td></td><td colspan='3' style='color:#2a7a2a'>"
+                            f"&#8627; effect {e(r.effect)}</td></tr>")
+        out.append(f"<table style='{_TABLE_STYLE}'><tr>{head}</tr>{''.join(rows)}</table>")
+    return "".join(out)

@@ -18,7 +18,7 @@ from costeer.sct import ConstraintSpec
 
 __all__ = ["Shape", "constraint_shape"]
 
-CONE_LENGTH_M = 0.15
+CONE_LENGTH_M = 0.20
 """How far from its apex a cone is drawn [m]."""
 LINE_HALF_LENGTH_M = 0.20
 PLANE_HALF_SIZE_M = 0.15
