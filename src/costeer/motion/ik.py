@@ -2,16 +2,19 @@
 
 ``argmin_q (q_nom - q)^T W (q_nom - q)`` subject to the joint limits and a set of kinematic
 constraints, solved locally by SNOPT's SQP. The first attempt starts from ``seed_q`` (a warm
-start: the previous solution) or the nominal posture; when it fails, random restarts within
-the joint limits (and any held joints) follow; an attempt whose solution fails verification
-is resumed once with a tight optimality tolerance (:func:`~costeer.motion.program.run_snopt`)
-before it counts as failed. The program is built first (:func:`build_ik`) and can be inspected.
+start: the previous solution) or the nominal posture; when it fails, restarts follow: near
+the seed, then from a seeded library of configurations nearest the pose targets
+(:mod:`.seeds`), then uniform within the joint limits (and any held joints). An attempt that
+stalls at its start is resumed with a tight optimality tolerance before it counts as failed
+(:func:`~costeer.motion.program.run_snopt`). The program is built first (:func:`build_ik`)
+and can be inspected.
 """
 
 from __future__ import annotations
 
+import itertools
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -30,6 +33,7 @@ from costeer.motion.program import (
     run_snopt,
     total,
 )
+from costeer.motion.seeds import ranked_seeds
 
 __all__ = ["IkProblem", "IkResult", "build_ik", "solve_ik"]
 
@@ -70,20 +74,28 @@ class IkResult:
         return [self.q]
 
 
-def _restart(model: Any, rng: np.random.Generator, attempt: int, seed: np.ndarray,
-             bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions) -> np.ndarray:
-    """A restart: near the first seed for the first ``local_restarts``, then uniform.
+def _restarts(model: Any, constraints: Sequence[Constraint], seed: np.ndarray,
+              bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions
+              ) -> Iterator[np.ndarray]:
+    """The restart seeds, in order: near ``seed``, then the seed library, then uniform.
 
     Samples stay within ``bounds`` (the model's limits tightened by the program's
     :class:`JointLimits`): held joints keep their values instead of being drawn anywhere.
+    With tightened bounds the library's frame poses do not apply and it is skipped.
     """
     lo, hi = bounds
-    if attempt <= options.local_restarts:
+    rng = np.random.default_rng(options.random_seed)
+    local = min(options.local_restarts, options.restarts)
+    for _ in range(local):
         q = np.array(seed)
         q[model.active] += rng.normal(0.0, options.local_spread_rad, int(model.active.sum()))
-    else:
-        q = model.random_q(rng)
-    return np.clip(q, lo, hi)
+        yield np.clip(q, lo, hi)
+    tightened = bool(np.any(lo > model.lower) or np.any(hi < model.upper))
+    library = [] if tightened else ranked_seeds(model, constraints, options.seed_library_size,
+                                                 options.restarts - local)
+    yield from library
+    for _ in range(options.restarts - local - len(library)):
+        yield np.clip(model.random_q(rng), lo, hi)
 
 
 def _bounds(model: Any, constraints: Sequence[Constraint]) -> tuple[np.ndarray, np.ndarray]:
@@ -120,25 +132,22 @@ def build_ik(model: Any, constraints: Sequence[Constraint], nominal_q: Any = Non
 def solve_ik(model: Any, constraints: Sequence[Constraint], *, nominal_q: Any = None,
              seed_q: Any = None, weights: Sequence[float] | None = None,
              options: SolverOptions = DEFAULT_SOLVER) -> IkResult:
-    """Solve single-shot IK; warm start from ``seed_q``, random restarts on failure."""
+    """Solve single-shot IK; warm start from ``seed_q``, restarts on failure."""
     t0 = time.perf_counter()
     problem = build_ik(model, constraints, nominal_q, weights)
     names = labels(problem.constraints)
-    rng = np.random.default_rng(options.random_seed)
     bounds = _bounds(model, problem.constraints)
     seed = problem.nominal_q if seed_q is None else model.clip(seed_q)
-    first_seed = seed
     best: tuple[float, np.ndarray, dict, str] | None = None
     attempts = 0
 
     def verify(x: np.ndarray) -> tuple[bool, dict[str, dict[str, float]]]:
         return check(model, problem.constraints, model.clip(x), names)
 
-    for attempt in range(options.restarts + 1):
-        if attempt:
-            seed = _restart(model, rng, attempt, first_seed, bounds, options)
+    for guess in itertools.chain([seed], _restarts(model, problem.constraints, seed, bounds,
+                                                    options)):
         attempts += 1
-        result, x, ok, violations = run_snopt(problem.prog, problem.q, seed, options, verify)
+        result, x, ok, violations = run_snopt(problem.prog, problem.q, guess, options, verify)
         q = model.clip(x)
         if ok:
             return IkResult(True, readonly(q), freeze_violations(violations), attempts,

@@ -40,6 +40,10 @@ class SolverOptions:
     """Of the restarts, how many first sample near the seed (keeps answers near it)."""
     local_spread_rad: float = 0.4
     """Standard deviation of those local samples [rad or m]."""
+    seed_library_size: int = 48
+    """Restarts after the local ones start from a fixed, seeded library of this many random
+    configurations, nearest the pose targets first (:mod:`costeer.motion.seeds`), before
+    uniform samples; 0: uniform samples only."""
     major_feasibility_tol: float = 1e-6
     major_optimality_tol: float = 1e-1
     """Loose on purpose: a feasible point near the nominal posture is enough, and SNOPT stops
