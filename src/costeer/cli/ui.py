@@ -69,14 +69,14 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
     session = Session(world, library, sim_world=sim_world)
     station = OperatorStation(session, host=host, port=port, token=token)
     local = None
-    if device is not None:
-        from costeer.ui.devices import LocalDevice
-
-        local = LocalDevice.open(device, station)
-    shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
-    url = f"http://{shown}:{station.port}/" + (f"?token={token}" if token else "")
-    click.echo(f"costeer: operator station at {url}  (Ctrl-C to stop)")
     try:
+        if device is not None:
+            from costeer.ui.devices import LocalDevice
+
+            local = LocalDevice.open(device, station)
+        shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
+        url = f"http://{shown}:{station.port}/" + (f"?token={token}" if token else "")
+        click.echo(f"costeer: operator station at {url}  (Ctrl-C to stop)")
         deadline = None if duration_s is None else time.monotonic() + duration_s
         while deadline is None or time.monotonic() < deadline:
             time.sleep(0.2)
