@@ -90,3 +90,15 @@ def test_stop_ends_the_run_and_holds(demo: Session) -> None:
     assert demo.view().stopped
     with pytest.raises(InputError, match="plan a goal first"):
         demo.execute()  # a stopped run needs a new plan from the state reached
+
+
+@pytest.mark.slow
+def test_demo1_then_back_to_the_table(demo: Session) -> None:
+    """Demo 1 to its goal, then demo 2's goal from the state reached (poses refitted)."""
+    for goal in ("(on red_mug lab_microwave)", "(on red_mug lab_table)"):
+        demo.plan(goal)
+        demo.set_mode("auto")
+        demo.execute()
+        _wait(lambda: not demo.running, f"{goal} to finish")
+        assert demo.result is not None and demo.result.success, demo.result
+        assert demo.result.goal_satisfied and goal in demo.view().facts
