@@ -159,3 +159,33 @@ def test_path_passes_its_via_points_and_ramps_speed() -> None:
     for _ in range(4000):
         here = m.propose(back, _ctx(here, target, start))
     assert here.isclose(start, 1e-6, 1e-6)
+
+
+def test_path_passes_an_approach_point_that_jitters_with_its_object() -> None:
+    # The approach point is a site on a mug resting on a table: physics moves it by ~1e-5 m
+    # every tick. The path must still pass it and reach the target without stalling.
+    start = Pose.from_xyz_rpy([0.4, -0.1, 0.9], [0, np.pi / 2, 0])
+    target = Pose.from_xyz_rpy([0.6, -0.3, 0.77], [0, np.pi / 2, -0.3])
+    m = PathStartStop(Shaping(max_speed_m_s=0.2), approach_m=0.12)
+    go = Command(np.zeros(3), frozenset({"go"}))
+    rng = np.random.default_rng(0)
+    here, ticks = start, 0
+    while ticks < 600:
+        ticks += 1
+        jittered = Pose(target.rotation, target.translation_m + rng.normal(0.0, 1e-5, 3))
+        here = m.propose(go, _ctx(here, jittered, start))
+        if m.leg == 1 and here.distance_to(jittered)[0] < 1e-4:
+            break
+    assert m.leg == 1, "stuck at the approach point"
+    assert ticks < 400  # ~0.35 m at <= 0.2 m/s with braking: about 3 s, not a stall
+
+
+def test_path_keeps_its_approach_point_inside_the_workspace() -> None:
+    from costeer.geometry import Box
+
+    box = Box.from_bounds([0.30, -0.9, 0.45], [1.3, 0.9, 1.6])
+    target = Pose.from_xyz_rpy([0.41, 0.15, 0.8], [0, np.pi / 2, 0])  # hand z along +x
+    m = PathStartStop(approach_m=0.12, workspace=box)
+    approach = m.path(_ctx(target, target))[0]
+    assert approach.translation_m[0] == pytest.approx(0.30)  # 0.29 pulled onto the face
+    assert box.distance(approach) == 0.0

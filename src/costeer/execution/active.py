@@ -65,6 +65,7 @@ class PathShape:
             mapping.retreat = workspace.project(retreat) if workspace is not None else retreat
         mapping.approach_m = self.approach_m
         mapping.approach_axis = self.axis
+        mapping.workspace = workspace
 
 
 def make_constraint(spec: ConstraintSpec, T_w_target: Pose, T_w_actuated: Pose) -> Constraint:

@@ -11,9 +11,18 @@ follows the stick's magnitude (full speed for a button), ramped over ``ramp_s`` 
 starts and stops are smooth (a held mug does not swing in the fingers), and it brakes into
 every via-point and the target; translation and rotation are scaled together so that both
 arrive at the same time.
+
+A via-point is passed once a step has landed on it: the approach point is a site on the
+target's object, and an object resting on a table jitters by micrometres, so waiting for
+the set-point to match the point's pose *now* could take seconds (it chased a point that
+moved by 1e-5 m every tick). Via-points are kept inside ``workspace`` when one is
+given (a pre-place pose near the workspace's edge has its approach point pulled in rather
+than left unreachable behind the clamp).
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
@@ -31,7 +40,8 @@ class PathStartStop(InputMapping):
 
     def __init__(self, shaping: Shaping | None = None, retreat: Pose | None = None,
                  approach_m: float = 0.0, approach_axis: str = "z", ramp_s: float = 0.3,
-                 accel_m_s2: float = 0.5, accel_rad_s2: float = 2.0):
+                 accel_m_s2: float = 0.5, accel_rad_s2: float = 2.0,
+                 workspace: Any = None):
         super().__init__(shaping)
         self.ramp_s = ramp_s
         """Time for the speed to go from stop to full (smooth starts and stops) [s]."""
@@ -44,6 +54,10 @@ class PathStartStop(InputMapping):
         self.approach_axis = approach_axis
         self.leg = 0
         """Index of the via-point being approached (0 = the first)."""
+        self._landed = 0
+        """+1 / -1: the last step landed on the point ahead / behind; 0: it did not."""
+        self.workspace = workspace
+        """A ``costeer.geometry.Box`` the via-points are projected into, or None."""
 
     def path(self, ctx: MappingContext) -> list[Pose]:
         """The via-points then the target, in world coordinates, for the target now."""
@@ -51,7 +65,9 @@ class PathStartStop(InputMapping):
         if self.approach_m > 0:
             T = ctx.T_w_target
             back = -T.axis(self.approach_axis) * self.approach_m
-            points.append(Pose(T.rotation, T.translation_m + back))
+            approach = Pose(T.rotation, T.translation_m + back)
+            points.append(approach if self.workspace is None
+                          else self.workspace.project(approach))
         points.append(ctx.T_w_target)
         return points
 
@@ -71,20 +87,29 @@ class PathStartStop(InputMapping):
             return -m  # clearly pulled away from the target: go back
         return m
 
-    def _step_towards(self, goal: Pose, speed: float, ctx: MappingContext) -> Displacement:
+    def _step_towards(self, goal: Pose, speed: float, ctx: MappingContext,
+                      direction: int) -> Displacement:
         here = ctx.T_w_actuated
         d_m, d_rad = here.distance_to(goal)
         if d_m < 1e-12 and d_rad < 1e-12:
+            self._landed = direction
             return Displacement()
         v_m = min(speed * self.shaping.max_speed_m_s, np.sqrt(2 * self.accel_m_s2 * d_m))
         v_rad = min(speed * self.shaping.max_rate_rad_s, np.sqrt(2 * self.accel_rad_s2 * d_rad))
         step_m, step_rad = v_m * ctx.dt_s, v_rad * ctx.dt_s
         s = min(1.0, step_m / d_m if d_m > 0 else np.inf, step_rad / d_rad if d_rad > 0 else np.inf)
         nxt = here.interpolate(goal, s)
+        self._landed = direction if s >= 1.0 else 0
         return Displacement(
             translation_m=nxt.translation_m - here.translation_m,
             rotation_rad=rotation_log(nxt.rotation @ here.rotation.T),
         )
+
+    def _passed(self, here: Pose, via: Pose, direction: int) -> bool:
+        if self._landed == direction or here.isclose(via, 1e-6, 1e-6):
+            self._landed = 0
+            return True
+        return False
 
     def displacement(self, command: Command, ctx: MappingContext) -> Displacement:
         wanted = self.rate(command, ctx)
@@ -96,10 +121,10 @@ class PathStartStop(InputMapping):
         points = self.path(ctx)
         here = ctx.T_w_actuated
         if r > 0:
-            while self.leg < len(points) - 1 and here.isclose(points[self.leg], 1e-6, 1e-6):
+            while self.leg < len(points) - 1 and self._passed(here, points[self.leg], 1):
                 self.leg += 1
-            return self._step_towards(points[self.leg], r, ctx)
+            return self._step_towards(points[self.leg], r, ctx, 1)
         behind = [ctx.T_w_entry, *points]  # index leg+1 is the point ahead; leg the one behind
-        while self.leg > 0 and here.isclose(behind[self.leg], 1e-6, 1e-6):
+        while self.leg > 0 and self._passed(here, behind[self.leg], -1):
             self.leg -= 1
-        return self._step_towards(behind[self.leg], -r, ctx)
+        return self._step_towards(behind[self.leg], -r, ctx, -1)
