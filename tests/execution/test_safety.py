@@ -70,6 +70,36 @@ def test_force_above_the_limit_stops_the_robot_and_reports() -> None:
     assert not result.goal_satisfied
 
 
+def test_a_blocked_arm_faults_not_tracking_long_before_the_timeout() -> None:
+    robot = press_robot()
+    original_step = robot.step
+
+    def blocked_step(duration_s: float) -> None:  # a rigid obstacle at x = 0.42 m, no force
+        original_step(duration_s)
+        p = robot.hand.translation_m.copy()
+        p[0] = min(p[0], 0.42)
+        robot.hand = Pose(robot.hand.rotation, p)
+
+    robot.step = blocked_step  # type: ignore[method-assign]
+    limits = SafetyLimits(not_tracking_m=0.03, not_tracking_s=2.0)
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  config=ExecutorConfig(limits=limits))
+    result = ex.run()
+    assert result.fault is not None and result.fault.kind == "not_tracking"
+    assert result.fault.state_index == 1 and result.fault.recoverable
+    assert "behind its set-point" in result.fault.message
+    assert result.fault.time_s < 10.0  # the state's timeout is 20 s
+    assert robot.mode == "hold"
+    assert ex.log.of("fault")[0]["kind"] == "not_tracking"
+
+
+def test_an_unblocked_run_never_reports_not_tracking() -> None:
+    robot = press_robot()
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"))
+    result = ex.run()
+    assert result.success and result.fault is None
+
+
 def test_workspace_limit_clamps_every_set_point() -> None:
     robot = press_robot()
     box = Box.from_bounds([0.0, -0.5, 0.0], [0.55, 0.5, 1.0])

@@ -36,6 +36,10 @@ class SafetyLimits:
     """Largest gap kept between the set-point and the measured actuated frame [m]."""
     slip_m: float = 0.03
     """A held object that moves this far in the hand has slipped [m]."""
+    not_tracking_m: float = 0.03
+    """A commanded link whose set-point stays this far ahead of it is not tracking [m]."""
+    not_tracking_s: float = 2.0
+    """... for this long: fault ``not_tracking`` (a blocked arm stops early) [s]."""
     held_predicate: str = "grasped"
     """The predicate ``(P object robot)`` that says an object is held."""
 
