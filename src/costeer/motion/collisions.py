@@ -1,0 +1,105 @@
+"""Collision queries of a :class:`~costeer.motion.model.KinematicModel` (a mixin).
+
+Distances, a fast collision test for sampling planners, and transient contact filters, all
+on the model's scene-graph context, so that objects registered there at run time (a held
+mug, see :mod:`costeer.motion.attached`) take part like the geometry the model was built
+with. Geometry is named ``<body>:<name>``; the world's is ``world:<instance>/<geom>``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+__all__ = ["CollisionQueries"]
+
+
+class CollisionQueries:
+    """Needs ``plant``, ``scene_graph``, ``context``, ``root_context`` and ``set_q``."""
+
+    plant: Any
+    scene_graph: Any
+    context: Any
+    root_context: Any
+
+    def set_q(self, q: Any) -> None:
+        raise NotImplementedError
+
+    def _inspector(self) -> Any:
+        """The geometry inspector of this model's context (sees attached objects too)."""
+        return self.plant.get_geometry_query_input_port().Eval(self.context).inspector()
+
+    @property
+    def _geometry_by_name(self) -> dict[str, Any]:
+        inspector = self._inspector()
+        return {self._geometry_label(gid, inspector): gid
+                for gid in inspector.GetAllGeometryIds()
+                if inspector.GetProximityProperties(gid) is not None}
+
+    def _geometry_label(self, gid: Any, inspector: Any = None) -> str:
+        inspector = inspector or self._inspector()
+        body = self.plant.GetBodyFromFrameId(inspector.GetFrameId(gid))
+        owner = body.name() if body is not None else "world"
+        if owner == self.plant.world_body().name():
+            owner = "world"
+        return f"{owner}:{inspector.GetName(gid)}"
+
+    @contextmanager
+    def allow_contact(self, prefixes: Iterable[str]) -> Iterator[None]:
+        """Within the block, ignore robot contact with obstacles named ``<prefix>/...``.
+
+        For a state meant to touch an object (press its button, hold it): the object's
+        geometry leaves distance queries and minimum-distance constraints, then comes back.
+        """
+        from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+
+        wanted = tuple(f"world:{p}/" for p in prefixes)
+        by_name = self._geometry_by_name
+        objects = [g for n, g in by_name.items() if n.startswith(wanted)] if wanted else []
+        robot = [g for n, g in by_name.items() if not n.startswith("world:")]
+        if not objects:
+            yield
+            return
+        manager = self.scene_graph.collision_filter_manager(
+            self.scene_graph.GetMyMutableContextFromRoot(self.root_context))
+        filter_id = manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
+            GeometrySet(robot), GeometrySet(objects)))
+        try:
+            yield
+        finally:
+            manager.RemoveDeclaration(filter_id)
+
+    def has_collision_geometry(self) -> bool:
+        return bool(self._geometry_by_name)
+
+    def distances(self, q: Any, max_distance_m: float = 0.1) -> list[tuple[float, str, str]]:
+        """Signed distances [m] of the unfiltered geometry pairs closer than ``max_distance_m``."""
+        self.set_q(q)
+        query = self.plant.get_geometry_query_input_port().Eval(self.context)
+        pairs = query.ComputeSignedDistancePairwiseClosestPoints(max_distance_m)
+        inspector = query.inspector()
+        out = [(float(p.distance), self._geometry_label(p.id_A, inspector),
+                self._geometry_label(p.id_B, inspector)) for p in pairs]
+        return sorted(out)
+
+    def in_collision(self, q: Any, clearance_m: float = 0.0) -> bool:
+        """True when an unfiltered pair is closer than ``clearance_m`` (0: penetrating) at ``q``.
+
+        With zero clearance this is Drake's broad-phase ``HasCollisions`` (about 70 us for
+        the Panda in the kitchen), the test a sampling planner calls thousands of times.
+        """
+        self.set_q(q)
+        query = self.plant.get_geometry_query_input_port().Eval(self.context)
+        if clearance_m <= 0.0:
+            return bool(query.HasCollisions())
+        return any(p.distance < clearance_m
+                   for p in query.ComputeSignedDistancePairwiseClosestPoints(clearance_m))
+
+    def _colliding_pairs(self, q: Any) -> list[tuple[str, str]]:
+        return [(a, b) for d, a, b in self.distances(q, 0.0) if d < 0.0]
+
+    def min_distance(self, q: Any, max_distance_m: float = 0.1) -> tuple[float, str, str]:
+        """The closest pair (distance [m], geometry a, geometry b); ``max_distance_m`` if none."""
+        d = self.distances(q, max_distance_m)
+        return d[0] if d else (max_distance_m, "", "")
