@@ -3,10 +3,12 @@
 Every control tick (``rate_hz``) the controller moves a setpoint toward the commanded target
 at bounded Cartesian speed, solves one differential-IK QP (mink + daqp) for joint velocities
 that track the setpoint with the commanded frame while respecting joint position and
-velocity limits, and integrates them into the joint targets sent to the arm's servos. The
-controller integrates its own commanded configuration (not the measured one), so a blocked
-arm presses with the servos' stiffness; the commanded configuration is kept within
-``max_lag_rad`` of the measured one, which bounds that press.
+velocity limits and, given ``avoid_pairs``, keeping the robot's links clear of each other
+(mink's collision-avoidance velocity limit: a Panda folding from a button press to a grasp
+otherwise drove link 5 into link 2 at 20 N), and integrates them into the joint targets
+sent to the arm's servos. The controller integrates its own commanded configuration (not
+the measured one), so a blocked arm presses with the servos' stiffness; the commanded
+configuration is kept within ``max_lag_rad`` of the measured one, which bounds that press.
 
 The kinematic model is the robot alone (any MuJoCo model whose joints are the robot's),
 placed where the robot stands, with sites for the frames that can be commanded.
@@ -38,6 +40,9 @@ class ControllerLimits:
     """Fraction of each joint's URDF speed limit the IK may use."""
     max_lag_rad: float = 0.03
     """Largest allowed gap between commanded and measured joint positions [rad]."""
+    self_clearance_m: float = 0.01
+    """Distance the IK keeps between links that may touch each other [m] (a velocity limit,
+    active within ``self_clearance_m + 0.03`` m); only used with ``avoid_pairs``."""
 
 
 DEFAULT_LIMITS = ControllerLimits()
@@ -48,7 +53,8 @@ class DiffIKController:
 
     def __init__(self, model: Any, arm_joints: Sequence[str], velocity_limits: Sequence[float],
                  home: Sequence[float], *, rate_hz: float = 100.0,
-                 limits: ControllerLimits = DEFAULT_LIMITS):
+                 limits: ControllerLimits = DEFAULT_LIMITS,
+                 avoid_pairs: Sequence[tuple[str, str]] = ()):
         import mink
 
         self.model = model
@@ -64,6 +70,11 @@ class DiffIKController:
                   for j, v in zip(arm_joints, velocity_limits, strict=True)}
         self._ik_limits = [mink.ConfigurationLimit(model),
                            mink.VelocityLimit(model, speeds)]
+        if avoid_pairs:  # the IK steers around its own body instead of pushing through it
+            self._ik_limits.append(mink.CollisionAvoidanceLimit(
+                model, [([a], [b]) for a, b in avoid_pairs],
+                minimum_distance_from_collisions=limits.self_clearance_m,
+                collision_detection_distance=limits.self_clearance_m + 0.03))
         self._posture = mink.PostureTask(model, cost=1e-3)
         q_home = self.configuration.q.copy()
         q_home[self._qadr] = home

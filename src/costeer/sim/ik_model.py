@@ -13,7 +13,7 @@ from typing import Any
 from costeer.sim.objects.base import pose_of
 from costeer.sim.scene import Scene
 
-__all__ = ["build_ik_model"]
+__all__ = ["build_ik_model", "self_collision_pairs"]
 
 
 def build_ik_model(scene: Scene, robot: str) -> Any:
@@ -46,3 +46,26 @@ def build_ik_model(scene: Scene, robot: str) -> Any:
                                           pos=info.offset.translation_m.tolist(),
                                           quat=info.offset.quat_wxyz.tolist())
     return spec.compile()
+
+
+def self_collision_pairs(model: Any) -> tuple[tuple[str, str], ...]:
+    """Geom pairs of ``model`` that the physics would let collide: the controller avoids them.
+
+    The same rules as MuJoCo's contact filter: both geoms collide (contype/conaffinity),
+    on bodies that are not welded together and not parent and child, and not excluded by
+    the model's self-collision exclusions (``costeer.robot.self_collision``).
+    """
+    excluded = {int(s) for s in model.exclude_signature}
+    geoms = [g for g in range(model.ngeom)
+             if (model.geom_contype[g] & model.geom_conaffinity[g])]
+    out = []
+    for i, a in enumerate(geoms):
+        for b in geoms[i + 1:]:
+            wa, wb = (int(model.body_weldid[model.geom_bodyid[g]]) for g in (a, b))
+            if wa == wb or model.body_parentid[wa] == wb or model.body_parentid[wb] == wa:
+                continue
+            lo, hi = sorted((int(model.geom_bodyid[a]), int(model.geom_bodyid[b])))
+            if (lo << 16) + hi in excluded:
+                continue
+            out.append((model.geom(a).name, model.geom(b).name))
+    return tuple(out)

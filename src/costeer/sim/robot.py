@@ -18,7 +18,7 @@ from costeer.geometry import Pose
 from costeer.robot.controllers import DEFAULT_LIMITS, ControllerLimits, DiffIKController
 from costeer.robot.interface import WORLD_FRAME, RobotInfo, RobotState, Wrench
 from costeer.robot.mjcf import WRIST_SITE, finger_actuator_names
-from costeer.sim.ik_model import build_ik_model
+from costeer.sim.ik_model import build_ik_model, self_collision_pairs
 
 if TYPE_CHECKING:
     from costeer.sim.simulation import Simulation
@@ -52,10 +52,11 @@ class SimRobot:
         hi = np.array([lim.upper for lim in d.finger_limits])
         self._finger_speed = np.array([lim.velocity for lim in d.finger_limits])
         self._finger_target = np.array(d.finger_open, dtype=float)
+        ik_model = build_ik_model(sim.scene, instance)
         self.controller = DiffIKController(
-            build_ik_model(sim.scene, instance), [name(j) for j in d.arm_joints],
+            ik_model, [name(j) for j in d.arm_joints],
             [lim.velocity for lim in d.arm_limits], d.home, rate_hz=control_rate_hz,
-            limits=limits)
+            limits=limits, avoid_pairs=self_collision_pairs(ik_model))
         self._info = RobotInfo(
             instance=instance, model=d.name, joint_names=d.arm_joints,
             finger_joints=d.finger_joints, hand_frame=name(d.hand_link),
