@@ -42,10 +42,29 @@ MINK_DT_S = 0.1
 TARGETS = {"ik": {"median_ms": 2.0, "success_rate": 0.995}, "trajectory5": {"median_ms": 10.0}}
 
 
-def _stats(times_s: list[float], ok: list[bool], **extra: float) -> dict[str, float]:
-    s = summary([1e3 * t for t in times_s])
+class _Timer:
+    """Wall-clock and CPU time of each timed block: on a shared machine the wall clock also
+    counts the other jobs, the process CPU time much less."""
+
+    def __init__(self) -> None:
+        self.wall_s: list[float] = []
+        self.cpu_s: list[float] = []
+        self._t0 = (0.0, 0.0)
+
+    def start(self) -> None:
+        self._t0 = (time.perf_counter(), time.process_time())
+
+    def stop(self) -> None:
+        self.wall_s.append(time.perf_counter() - self._t0[0])
+        self.cpu_s.append(time.process_time() - self._t0[1])
+
+
+def _stats(timer: _Timer, ok: list[bool], **extra: float) -> dict[str, float]:
+    s = summary([1e3 * t for t in timer.wall_s])
+    cpu = summary([1e3 * t for t in timer.cpu_s])
     out = {"success_rate": float(np.mean(ok)), "median_ms": s["median"], "p90_ms": s["p90"],
-           "mean_ms": s["mean"], "max_ms": s["max"]}
+           "mean_ms": s["mean"], "max_ms": s["max"], "cpu_median_ms": cpu["median"],
+           "cpu_p90_ms": cpu["p90"]}
     out.update(extra)
     return out
 
@@ -56,20 +75,21 @@ def _targets(model: KinematicModel, hand: LinkFrame, count: int, seed: int) -> l
 
 
 def run_costeer(model, hand, targets) -> tuple[dict, dict]:
-    ik_t, ik_ok, tr_t, tr_ok, attempts = [], [], [], [], []
+    ik_t, tr_t = _Timer(), _Timer()
+    ik_ok, tr_ok, attempts = [], [], []
     options = TrajectoryOptions(knots=5)
     for T in targets:
         c = PoseConstraint(hand, T, position_tol_m=POSITION_TOL_M, angle_tol_rad=ANGLE_TOL_RAD)
-        t0 = time.perf_counter()
+        ik_t.start()
         r = solve_ik(model, [c])
-        ik_t.append(time.perf_counter() - t0)
+        ik_t.stop()
         ik_ok.append(r.ok and c.satisfied(model, r.q))
         attempts.append(r.attempts)
         cw = PoseConstraint(hand, T, position_tol_m=POSITION_TOL_M, angle_tol_rad=ANGLE_TOL_RAD,
                             window=(1.0, 1.0))
-        t0 = time.perf_counter()
+        tr_t.start()
         tr = solve_trajectory(model, [cw], model.nominal_q, options=options)
-        tr_t.append(time.perf_counter() - t0)
+        tr_t.stop()
         tr_ok.append(tr.ok and c.satisfied(model, tr.q_final))
     first = float(np.mean([a == 1 for a in attempts]))
     return (_stats(ik_t, ik_ok, first_attempt_rate=first),
@@ -81,12 +101,12 @@ def run_drake_baseline(model, hand, targets) -> dict:
     from pydrake.multibody.inverse_kinematics import InverseKinematics
     from pydrake.solvers import Solve
 
-    times, ok, solver_ok = [], [], []
+    times, ok, solver_ok = _Timer(), [], []
     plant, frame = model.plant, model.frame(hand.link)
     tol = np.full(3, POSITION_TOL_M)
     for T in targets:
         X = RigidTransform(RotationMatrix(np.asarray(T.rotation)), np.asarray(T.translation_m))
-        t0 = time.perf_counter()
+        times.start()
         context = plant.CreateDefaultContext()
         ik = InverseKinematics(plant, context)
         ik.AddPositionConstraint(frame, np.zeros(3), plant.world_frame(), X, -tol, tol)
@@ -95,7 +115,7 @@ def run_drake_baseline(model, hand, targets) -> dict:
         prog = ik.get_mutable_prog()
         prog.AddQuadraticErrorCost(np.diag(model.active.astype(float)), model.nominal_q, ik.q())
         result = Solve(prog, model.nominal_q)
-        times.append(time.perf_counter() - t0)
+        times.stop()
         q = result.GetSolution(ik.q())
         c = PoseConstraint(hand, T, position_tol_m=POSITION_TOL_M, angle_tol_rad=ANGLE_TOL_RAD)
         solver_ok.append(result.is_success())
@@ -115,12 +135,12 @@ def run_mink(model, hand, targets) -> dict:
     configuration = mink.Configuration(mj)
     task = mink.FrameTask(hand.link, "body", position_cost=1.0, orientation_cost=1.0)
     limits = [mink.ConfigurationLimit(mj)]
-    times, ok, steps = [], [], []
+    times, ok, steps = _Timer(), [], []
     for T in targets:
         target = mink.SE3.from_rotation_and_translation(
             mink.SO3.from_matrix(np.asarray(T.rotation)), np.asarray(T.translation_m))
         c = PoseConstraint(hand, T, position_tol_m=POSITION_TOL_M, angle_tol_rad=ANGLE_TOL_RAD)
-        t0 = time.perf_counter()
+        times.start()
         configuration.update(q_home)
         task.set_target(target)
         done, used = False, 0
@@ -136,7 +156,7 @@ def run_mink(model, hand, targets) -> dict:
                     <= ANGLE_TOL_RAD):
                 done = True
                 break
-        times.append(time.perf_counter() - t0)
+        times.stop()
         q = np.asarray(configuration.q)[address]
         ok.append(done and c.satisfied(model, model.clip(q)))
         steps.append(used)
@@ -168,7 +188,8 @@ def command(count: int, seed: int, robots: tuple[str, ...], json_out: str | None
         result["ik"]["speedup_vs_baseline"] = base / ik["median_ms"]
         out["robots"][key] = result
         for method, r in result.items():
-            rows.append([key, method, r["success_rate"], r["median_ms"], r["p90_ms"]])
-    print_table(["robot", "method", "success", "median ms", "p90 ms"], rows,
+            rows.append([key, method, r["success_rate"], r["median_ms"], r["p90_ms"],
+                         r["cpu_median_ms"]])
+    print_table(["robot", "method", "success", "median ms", "p90 ms", "cpu median ms"], rows,
                 title=f"costeer bench ik: {count} reachable targets per robot (seed {seed})")
     write_json(json_out, out)
