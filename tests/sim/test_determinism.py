@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from costeer.geometry import Pose
-from costeer.sim import RANGES, Simulation, build_scene, randomize_world
+from costeer.sim import INSIDE_RANGES, RANGES, Simulation, build_scene, randomize_world
 
 from .motions import HAND
 
@@ -58,3 +58,17 @@ def test_frames_move_with_their_objects_and_the_mug_stays_inside(demo2, seed):
         assert sim.frame_pose(frame).isclose(expected, atol_m=1e-6, atol_rad=1e-6)
     assert sim.frame_pose("red_mug").isclose(world.instances["red_mug"].pose, atol_m=3e-3,
                                              atol_rad=1e-2)
+
+
+def test_a_mug_inside_the_microwave_stays_near_where_a_hand_put_it(demo2):
+    r = INSIDE_RANGES[("_mug", "_microwave")]
+    assert r.yaw_rad < RANGES["_mug"].yaw_rad and r.xy_m < RANGES["_mug"].xy_m
+    T_mw0 = demo2.instances["lab_microwave"].pose
+    T_mug0 = T_mw0.inverse() @ demo2.instances["red_mug"].pose
+    for seed in range(20):
+        world = randomize_world(demo2, seed)
+        # the mug's pose relative to the (moved) microwave changed by the inside range only
+        T_rel = world.instances["lab_microwave"].pose.inverse() @ world.instances["red_mug"].pose
+        d_m, d_rad = T_mug0.distance_to(T_rel)
+        assert d_rad <= r.yaw_rad + 1e-9
+        assert d_m <= np.sqrt(2) * r.xy_m + 1e-9

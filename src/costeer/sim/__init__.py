@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from costeer.sim.randomize import RANGES, PoseRange, randomize_world
+from costeer.sim.randomize import INSIDE_RANGES, RANGES, PoseRange, randomize_world
 from costeer.sim.render import render_png
 from costeer.sim.robot import SimRobot
 from costeer.sim.scene import TIMESTEP_S, Scene, SceneRobot, build_scene
@@ -25,6 +25,7 @@ from costeer.world import World, load_world
 
 __all__ = [
     "CONTROL_RATE_HZ",
+    "INSIDE_RANGES",
     "RANGES",
     "TIMESTEP_S",
     "Contact",

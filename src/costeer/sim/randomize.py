@@ -1,7 +1,11 @@
 """Seeded perturbation of object poses, for success-rate benchmarks.
 
 Each object class model has a documented range (:data:`RANGES`): a uniform offset in the
-floor plane within ``+-xy_m`` and a yaw within ``+-yaw_rad``. An object that the initial
+floor plane within ``+-xy_m`` and a yaw within ``+-yaw_rad``. An object inside a container
+uses the tighter range of :data:`INSIDE_RANGES`: a mug in the microwave was put there by a
+hand through a 0.35 m opening, so it sits near the place pose; a 20 degree yaw there asks
+the 0.2 m wide Panda hand to enter the cavity at 20 degrees, where its forearm meets the
+divider (a different grasp, not the same one perturbed). An object that the initial
 facts put ``on`` another moves with its support first (a mug inside the microwave stays
 inside), then by its own offset. Robots do not move. Frames move with their objects because
 they are sites on the objects' bodies.
@@ -17,7 +21,7 @@ from costeer.geometry import Pose
 from costeer.sim.objects import MODELS
 from costeer.world import World
 
-__all__ = ["RANGES", "PoseRange", "randomize_world"]
+__all__ = ["INSIDE_RANGES", "RANGES", "PoseRange", "randomize_world"]
 
 
 @dataclass(frozen=True)
@@ -37,6 +41,16 @@ RANGES: dict[str, PoseRange] = {
 }
 """Perturbation ranges by class model."""
 
+INSIDE_RANGES: dict[tuple[str, str], PoseRange] = {
+    ("_mug", "_microwave"): PoseRange(xy_m=0.015, yaw_rad=0.10),
+}
+"""Ranges of an object (class model, support's class model) resting inside a container."""
+
+
+def _model_of(world: World, name: str) -> str | None:
+    return next((a for a in world.ancestors(world.instances[name].class_name) if a in MODELS),
+                None)
+
 
 def _support_of(world: World, name: str) -> str | None:
     for atom in world.init:
@@ -53,8 +67,11 @@ def randomize_world(world: World, seed: int, scale: float = 1.0) -> World:
     for name, inst in world.instances.items():
         if inst.is_robot or inst.pose is None:
             continue
-        model = next((a for a in world.ancestors(inst.class_name) if a in MODELS), None)
+        model = _model_of(world, name)
+        support = _support_of(world, name)
         r = RANGES.get(model or "", PoseRange(0.0, 0.0))
+        if support is not None and support in world.instances:
+            r = INSIDE_RANGES.get((model or "", _model_of(world, support) or ""), r)
         dx, dy = rng.uniform(-r.xy_m, r.xy_m, size=2) * scale
         yaw = rng.uniform(-r.yaw_rad, r.yaw_rad) * scale
         deltas[name] = Pose.from_xyz_rpy([dx, dy, 0.0], [0.0, 0.0, yaw])
