@@ -7,6 +7,7 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from costeer.geometry import Pose
@@ -121,3 +122,17 @@ def test_repair_takes_the_other_mug_when_the_chosen_one_is_out_of_reach(two_mugs
     assert last.plan == (f"_container.grasp(lab_table, {other}, edan_arm)",)
     assert last.report is not None and last.report.ok
     assert repair.task.result.steps[0].args[1] == other
+
+
+@pytest.mark.slow
+def test_the_check_is_deterministic():
+    world, library, _ = load_inputs(KITCHEN / "demo1.yaml", KITCHEN / "cats")
+    task = plan_task(world, library)
+    models = robot_models(world)
+    first, second = (check_sct(task.sct, world, models=models) for _ in range(2))
+    assert first.trajectories.keys() == second.trajectories.keys()
+    for k, traj in first.trajectories.items():
+        assert np.array_equal(traj.knots_q, second.trajectories[k].knots_q), k
+    # and the shared models were left as they were built: no loose object stays behind
+    assert not any("mug" in a + b for _d, a, b in models["edan_arm"].distances(
+        models["edan_arm"].nominal_q, 5.0))
