@@ -4,6 +4,7 @@ reported and repaired by replanning without the failing grounding (another mug).
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -88,7 +89,12 @@ def two_mugs(tmp_path_factory):
     folder = tmp_path_factory.mktemp("two_mugs")
     text = (KITCHEN / "demo1.yaml").read_text()
     red = text[text.index("  red_mug:"):text.index("init:")]
-    blue = red.replace("red_mug", "blue_mug").replace("[0.72, -0.32, 0.72]", "[0.72, -0.45, 0.72]")
+    x, y, z = load_inputs(KITCHEN / "demo1.yaml", KITCHEN / "cats")[0].instances[
+        "red_mug"].pose.translation_m
+    # the second mug 13 cm to the right of the first, on the same table
+    blue, n = re.subn(r"pose: \{xyz: \[[^\]]*\]", f"pose: {{xyz: [{x}, {y - 0.13}, {z}]",
+                      red.replace("red_mug", "blue_mug"), count=1)
+    assert n == 1
     text = text.replace("init:", blue + "init:", 1).replace(
         "  - (on red_mug lab_table)", "  - (on red_mug lab_table)\n  - (on blue_mug lab_table)")
     (folder / "world.yaml").write_text(text)
