@@ -83,7 +83,10 @@ instances:
           open_hand: {fingers: [0.04, 0.04]}
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [-0.20, 0.0, 0.05], rpy: [0, 1.5708, 0]}
-          grasp: {xyz: [-0.105, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          # The mug's axis 0.099 m along hand Z, 6 mm inside the fingertip centre (0.105): the
+          # 18 mm pads (0.095-0.113) still hold it on the axis when a person stops 10 mm short
+          # (the grasp's tolerance); at 0.105 that put the axis past the pads' ends: it slipped.
+          grasp: {xyz: [-0.099, 0.0, 0.05], rpy: [0, 1.5708, 0]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:
