@@ -13,6 +13,7 @@ the simulator. Its own compute time per tick (everything but ``robot.step``) is 
 
 from __future__ import annotations
 
+import gc
 import time
 from dataclasses import dataclass, field
 
@@ -54,6 +55,10 @@ class ExecutorConfig:
     """Retreat/approach via-points of point-to-point motions (None: straight geodesics)."""
     force_filter_s: float = 0.05
     """Time constant of the wrist-force low-pass filter [s] (0: no filtering)."""
+    freeze_gc: bool = True
+    """Move the objects that exist at the start of a run out of the garbage collector's
+    reach (``gc.freeze``) for the run: a full collection of the heap that Drake, MuJoCo and
+    the planner leave behind took 100-400 ms inside single ticks (the p99/max tick time)."""
 
 
 @dataclass(frozen=True)
@@ -117,6 +122,9 @@ class Executor:
         """Execute until the SCT ends or a fault stops the robot; never raises for faults."""
         fault: Fault | None = None
         t_start = self.robot.time_s
+        if self.config.freeze_gc:
+            gc.collect()
+            gc.freeze()
         try:
             fault = self._run_all(t_start)
         except CosteerError as exc:  # a robot or model error mid-run: stop and report
@@ -124,6 +132,9 @@ class Executor:
         except Exception as exc:  # a bug: still stop the robot and keep the log
             fault = Fault("internal_error", f"{type(exc).__name__}: {exc}", None,
                           self.robot.time_s)
+        finally:
+            if self.config.freeze_gc:
+                gc.unfreeze()
         if fault is not None:
             self._stop(fault)
         goal = self.sct.goal
