@@ -15,7 +15,6 @@ classes:
   _manipulator: _object
   _surface: _object
   _table: _surface
-  _microwave: _surface      # declared for the microwave CATs of the library; no instance here
   _container: _object
   _mug: _container
   _bottle: _container
@@ -63,6 +62,5 @@ init:
   - (free edan_arm)
   - (on green_bottle lab_table)
   - (on red_cup lab_table)
-  - (pourable green_bottle)
 
 goal: (filled red_cup)

@@ -11,7 +11,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from costeer.cat import CatLibrary, load_library, validate
+from costeer.cat import CatLibrary, for_world, load_library, validate
 from costeer.errors import GoalError, SourceLocation, format_choices
 from costeer.sct import SCT, generate, known_operations
 from costeer.symbolic import GroundedAction, PlanResult, plan
@@ -60,9 +60,13 @@ class PlannedTask:
 
 def load_inputs(world_path: str | Path, cats_dir: str | Path) -> tuple[World, CatLibrary,
                                                                       list[str]]:
-    """Load and cross-check a world file and a CAT library; return warnings too."""
+    """Load and cross-check a world file and a CAT library; return warnings too.
+
+    The library is narrowed to the actions whose object class the world declares (a shared
+    library serves worlds with and without bottles; see ``costeer.cat.for_world``).
+    """
     world = load_world(world_path)
-    library = load_library(cats_dir)
+    library, _unused = for_world(load_library(cats_dir), world)
     warnings = validate(library, world, known_operations())
     return world, library, warnings
 

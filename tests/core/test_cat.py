@@ -71,7 +71,9 @@ def test_the_library_loads_and_validates(kitchen, cats_dir) -> None:
     assert {"_microwave.open", "_container.grasp", "_microwave.place", "_table.place",
             "_microwave.close"} <= set(lib.actions)
     world = load_world(kitchen / "demo1.yaml")
-    assert validate(lib, world, known_operations()) == []
+    from costeer.cat import for_world
+
+    assert validate(for_world(lib, world)[0], world, known_operations()) == []
 
 
 @pytest.mark.parametrize(
@@ -135,7 +137,9 @@ def test_a_predicate_only_the_world_uses_is_a_warning(kitchen) -> None:
     text = (kitchen / "demo1.yaml").read_text().replace("  - (free edan_arm)",
                                                         "  - (free edan_arm)\n  - (fre edan_arm)")
     world = parse_world(text, "w.yaml")
-    lib = load_library(kitchen / "cats")
+    from costeer.cat import for_world
+
+    lib = for_world(load_library(kitchen / "cats"), world)[0]
     warnings = validate(lib, world, known_operations())
     assert len(warnings) == 1 and "'fre'" in warnings[0]
 
@@ -162,3 +166,19 @@ def test_random_mutations_only_raise_cat_errors(seed: int) -> None:
         parse_cat(text, "_microwave.open", "fuzz.cat")
     except CatError as exc:
         assert str(exc).startswith("fuzz.cat"), str(exc)
+
+
+def test_a_world_without_the_action_class_does_not_use_the_action(kitchen) -> None:
+    from costeer.cat import for_world
+    from costeer.pipeline import load_inputs
+
+    lib = load_library(kitchen / "cats")
+    assert "_bottle.pour" in lib.actions
+    world = load_world(kitchen / "demo1.yaml")
+    narrowed, notes = for_world(lib, world)
+    assert "_bottle.pour" not in narrowed.actions and "_microwave.open" in narrowed.actions
+    assert len(notes) == 1 and "no class '_bottle'" in notes[0]
+    _w, loaded, warnings = load_inputs(kitchen / "demo1.yaml", kitchen / "cats")
+    assert set(loaded.actions) == set(narrowed.actions) and warnings == []
+    _pour_world, pour_lib, _ = load_inputs(kitchen / "pour.yaml", kitchen / "cats")
+    assert "_bottle.pour" in pour_lib.actions and "_microwave.open" not in pour_lib.actions

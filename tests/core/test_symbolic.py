@@ -180,3 +180,29 @@ def test_pruning_falls_back_to_the_full_task(tmp_path) -> None:
     result = plan(lib, world)
     assert [str(s) for s in result.steps] == ["_door.open(door1, crowbar, arm)"]
     assert result.objects == len(world.instances) and result.attempts >= 2
+
+
+def test_disjunctive_goals_plan_with_an_axiom_capable_search(kitchen, library) -> None:
+    world = load_world(kitchen / "demo1.yaml")
+    either = plan(library, world,
+                  parse_formula("(or (on red_mug lab_microwave) (grasped red_mug edan_arm))"))
+    assert [str(s) for s in either.steps] == ["_container.grasp(lab_table, red_mug, edan_arm)"]
+    implied = plan(library, world,
+                   parse_formula("(imply (enclosed lab_microwave) (grasped red_mug edan_arm))"))
+    assert len(implied.steps) == 1 and implied.found
+
+
+def test_excluding_a_grounding_over_pruned_objects_does_not_break_the_task(kitchen,
+                                                                          library) -> None:
+    from costeer.world import parse_world
+
+    text = (kitchen / "demo1.yaml").read_text().replace(
+        "  red_mug:\n", "  far_mug:\n    class: _mug\n"
+        "    pose: {xyz: [0.6, 0.0, 0.72], rpy: [0, 0, 0]}\n  red_mug:\n").replace(
+        "  - (on red_mug lab_table)", "  - (on red_mug lab_table)\n  - (on far_mug lab_table)")
+    world = parse_world(text, "two_mugs.yaml")
+    goal = parse_formula("(not (enclosed lab_microwave))")
+    # far_mug is pruned from the task of this goal; excluding a grasp of it is harmless.
+    r = plan(library, world, goal,
+             exclude=[GroundedAction("_container.grasp", ("lab_table", "far_mug", "edan_arm"))])
+    assert [str(s) for s in r.steps] == ["_microwave.open(lab_microwave, edan_arm)"]

@@ -1,7 +1,7 @@
 """The CAT language: parse CAT files into typed ASTs, tally effects, load libraries."""
 
 from costeer.cat.ast import Block, CatAction, Operation, Parameter, Ref, Use, Value
-from costeer.cat.library import CatLibrary, load_library, validate
+from costeer.cat.library import CatLibrary, for_world, load_library, validate
 from costeer.cat.load import load_cat, parse_cat
 from costeer.cat.tally import tally
 
@@ -14,6 +14,7 @@ __all__ = [
     "Ref",
     "Use",
     "Value",
+    "for_world",
     "load_cat",
     "load_library",
     "parse_cat",

@@ -18,7 +18,7 @@ from costeer.errors import CatError, SourceLocation, format_choices
 from costeer.world.facts import atoms_of
 from costeer.world.model import World
 
-__all__ = ["CatLibrary", "load_library", "validate"]
+__all__ = ["CatLibrary", "for_world", "load_library", "validate"]
 
 
 @dataclass(frozen=True)
@@ -70,6 +70,26 @@ def load_library(folder: str | Path) -> CatLibrary:
     if not files:
         raise CatError("no *.cat files in the CAT library folder", SourceLocation.of(folder))
     return CatLibrary.of((load_cat(f) for f in files), str(folder))
+
+
+def for_world(library: CatLibrary, world: World) -> tuple[CatLibrary, list[str]]:
+    """The actions that apply to a world, and a note for each one left out.
+
+    An action belongs to the object class that starts its name (``_bottle.pour`` to
+    ``_bottle``, as in the CAT format). A shared library serves worlds without bottles: an
+    action whose own class the world does not declare is left out (a warning, since it may be a
+    typo), while an unknown type of any other parameter stays an error of :func:`validate`.
+    """
+    kept: dict[str, CatAction] = {}
+    notes: list[str] = []
+    for name, action in library.actions.items():
+        owner = name.split(".", 1)[0] if "." in name else None
+        if owner and owner.startswith("_") and owner not in world.classes:
+            notes.append(f"{action.source}: action {name!r} is not used: the world "
+                         f"{world.source} has no class {owner!r}")
+            continue
+        kept[name] = action
+    return CatLibrary(kept, library.source), notes
 
 
 def validate(library: CatLibrary, world: World,

@@ -22,10 +22,15 @@ from pathlib import Path
 
 from costeer.errors import PlannerError, PlannerTimeout
 
-__all__ = ["SearchOutcome", "search", "search_binary", "translate"]
+__all__ = ["AXIOM_SEARCH", "DEFAULT_SEARCH", "SearchOutcome", "search", "search_binary",
+           "translate"]
 
 DEFAULT_SEARCH = "astar(lmcut())"
 """Optimal A* with the LM-cut heuristic: the shortest plan, found the same way every time."""
+
+AXIOM_SEARCH = "astar(blind())"
+"""Optimal A* for tasks with axioms (disjunctive goals and preconditions compile to axioms),
+which LM-cut does not support."""
 
 _LOCK = threading.Lock()
 
@@ -87,7 +92,12 @@ def translate(domain: str, problem: str) -> tuple[str | None, str]:
 
 
 def search(sas: str, timeout_s: float = 30.0, config: str = DEFAULT_SEARCH) -> SearchOutcome:
-    """Run the search binary on a SAS task; kill its process group on timeout."""
+    """Run the search binary on a SAS task; kill its process group on timeout.
+
+    A task with axioms is searched with :data:`AXIOM_SEARCH` when ``config`` is the default.
+    """
+    if config == DEFAULT_SEARCH and "begin_rule" in sas:
+        config = AXIOM_SEARCH
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="costeer-fd-") as tmp:
         plan_file = Path(tmp) / "plan"

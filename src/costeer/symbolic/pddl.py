@@ -116,6 +116,8 @@ def render(library: CatLibrary, world: World, goal: Formula,
     forbidden: dict[str, list[tuple[str, ...]]] = {}
     for g in exclude:
         library.action(g.action)  # type: ignore[attr-defined]
+        if objects is not None and not objects.issuperset(g.args):  # type: ignore[attr-defined]
+            continue  # a grounding over pruned objects cannot occur in this task anyway
         forbidden.setdefault(g.action, []).append(tuple(g.args))  # type: ignore[attr-defined]
     forbid_init: list[str] = []
     action_texts = []
