@@ -119,9 +119,11 @@ def _print_check(repair, verbose: bool) -> None:  # type: ignore[no-untyped-def]
         if verbose and attempt.report is not None:
             for s in attempt.report.states:
                 dist = "" if s.min_distance_m is None else f", clearance {s.min_distance_m:.3f} m"
+                how = "" if s.motion == "-" else f", by {s.motion}"
+                held = f", carrying {', '.join(s.held)}" if s.held else ""
                 click.echo(f"  state {s.index} {s.operation}: {'ok' if s.ok else 'FAIL'} "
                            f"({s.solve_time_s * 1e3:.1f} ms, residual {s.residual:.2g}"
-                           f"{dist}) {'' if s.ok else s.reason}".rstrip())
+                           f"{dist}{how}{held}) {'' if s.ok else s.reason}".rstrip())
     last = repair.attempts[-1]
     if repair.ok and last.report is not None:
         click.echo(f"check: feasible ({len(last.report.states)} states, "
