@@ -99,3 +99,26 @@ def test_runs_at_other_rates(rate_hz: float) -> None:
     result, _, ex = _run(rate_hz=rate_hz)
     assert result.success
     assert ex.dt_s == pytest.approx(1.0 / rate_hz)
+
+
+@pytest.mark.parametrize("freeze", [True, False])
+def test_the_heap_is_frozen_for_the_run_and_released_after(freeze: bool) -> None:
+    # A full garbage collection of the heap the planner and the simulator leave behind
+    # took 100-400 ms inside one tick; the run moves it out of the collector's reach.
+    import gc
+
+    robot = press_robot()
+    seen = []
+    original_step = robot.step
+
+    def step(duration_s: float) -> None:
+        seen.append(gc.get_freeze_count())
+        original_step(duration_s)
+
+    robot.step = step  # type: ignore[method-assign]
+    before = gc.get_freeze_count()
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  config=ExecutorConfig(freeze_gc=freeze))
+    assert ex.run().success
+    assert (min(seen) > before) if freeze else (max(seen) == before)
+    assert gc.get_freeze_count() == before
