@@ -27,6 +27,8 @@ __all__ = ["TIMESTEP_S", "Scene", "SceneRobot", "build_scene"]
 
 TIMESTEP_S = 0.002
 """Physics step [s]."""
+IMPRATIO = 20.0
+"""Elliptic friction cones' impedance ratio: higher values make sticking friction stiffer."""
 
 
 @dataclass(frozen=True)
@@ -83,7 +85,10 @@ def _stage(spec: Any, timestep_s: float) -> None:
     spec.option.timestep = timestep_s
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    spec.option.impratio = 5.0
+    # Frictional-to-normal impedance ratio of the elliptic cones. Soft contacts let a held
+    # mug creep under gravity; at 5 it crept 0.4 mm/s in a 70 N grasp (24 mm a minute, the
+    # slip fault) and turned 5 degrees in a carry; at 20 it holds (tests/sim/test_grasp.py).
+    spec.option.impratio = IMPRATIO
     spec.visual.global_.offwidth = 1600
     spec.visual.global_.offheight = 1200
     spec.visual.quality.shadowsize = 4096
