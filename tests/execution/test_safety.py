@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from costeer.execution import (
     Arbiter,
@@ -81,23 +82,37 @@ def test_a_blocked_arm_faults_not_tracking_long_before_the_timeout() -> None:
         robot.hand = Pose(robot.hand.rotation, p)
 
     robot.step = blocked_step  # type: ignore[method-assign]
-    limits = SafetyLimits(not_tracking_m=0.03, not_tracking_s=2.0)
+    limits = SafetyLimits(not_tracking_m=0.01, not_tracking_s=2.0)
     ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
                   config=ExecutorConfig(limits=limits))
     result = ex.run()
     assert result.fault is not None and result.fault.kind == "not_tracking"
     assert result.fault.state_index == 1 and result.fault.recoverable
-    assert "behind its set-point" in result.fault.message
+    assert "behind its set-point without moving" in result.fault.message
     assert result.fault.time_s < 10.0  # the state's timeout is 20 s
     assert robot.mode == "hold"
     assert ex.log.of("fault")[0]["kind"] == "not_tracking"
 
 
-def test_an_unblocked_run_never_reports_not_tracking() -> None:
+@pytest.mark.parametrize("speed_mps", [0.5, 0.05])
+def test_an_arm_that_keeps_moving_is_tracking_even_when_it_lags(speed_mps: float) -> None:
     robot = press_robot()
+    robot.speed_mps = speed_mps  # 0.05 m/s: the set-point (0.15 m/s) runs 5 cm ahead
+    lags = []
+    original_step = robot.step
+
+    def step(duration_s: float) -> None:
+        if robot.target is not None:
+            lags.append(float(np.linalg.norm(robot.target.translation_m
+                                             - robot.hand.translation_m)))
+        original_step(duration_s)
+
+    robot.step = step  # type: ignore[method-assign]
     ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"))
     result = ex.run()
     assert result.success and result.fault is None
+    if speed_mps < 0.1:
+        assert max(lags) > 0.03  # it really lagged by more than the monitor's 1 cm
 
 
 def test_workspace_limit_clamps_every_set_point() -> None:

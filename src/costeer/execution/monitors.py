@@ -36,10 +36,13 @@ class SafetyLimits:
     """Largest gap kept between the set-point and the measured actuated frame [m]."""
     slip_m: float = 0.03
     """A held object that moves this far in the hand has slipped [m]."""
-    not_tracking_m: float = 0.03
-    """A commanded link whose set-point stays this far ahead of it is not tracking [m]."""
+    not_tracking_m: float = 0.01
+    """A commanded link whose set-point stays this far ahead of it [m] ..."""
     not_tracking_s: float = 2.0
-    """... for this long: fault ``not_tracking`` (a blocked arm stops early) [s]."""
+    """... for this long [s] ..."""
+    not_tracking_progress_m: float = 0.005
+    """... while moving less than this [m] is not tracking: fault ``not_tracking`` (a blocked
+    arm, or one stopped at a joint limit, stops early instead of at the state's timeout)."""
     held_predicate: str = "grasped"
     """The predicate ``(P object robot)`` that says an object is held."""
 

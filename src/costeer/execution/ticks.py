@@ -68,6 +68,7 @@ class Tick:
         self._constrained = False
         self._clamped = False
         self._lagging_since: float | None = None
+        self._lagging_at = np.zeros(3)
         self.ticks = 0
         ex.arbiter.state_entered(self._observe(snap)[0])
 
@@ -199,16 +200,18 @@ class Tick:
             c = self.active.constraint(obs.T_w_target, measured)
             if c.unit == "m" and c.distance(measured) > VIOLATION_M:
                 ex.violation_ticks += 1
-        lag = float(np.linalg.norm(self.T_w_link_set.translation_m
-                                   - snap.frames[self.active.command_frame].translation_m))
+        p_link = snap.frames[self.active.command_frame].translation_m
+        lag = float(np.linalg.norm(self.T_w_link_set.translation_m - p_link))
         if lag <= limits.not_tracking_m:
             self._lagging_since = None
-        elif self._lagging_since is None:
-            self._lagging_since = now
+        elif (self._lagging_since is None or float(np.linalg.norm(p_link - self._lagging_at))
+              > limits.not_tracking_progress_m):  # lagging but moving: restart the clock
+            self._lagging_since, self._lagging_at = now, p_link
         elif now - self._lagging_since >= limits.not_tracking_s:
             return Fault("not_tracking", f"{self.active.command_frame} stayed {lag * 100:.1f} cm "
-                         f"behind its set-point for {limits.not_tracking_s:g} s (blocked?)",
-                         self.state.index, now, recoverable=True)
+                         f"behind its set-point without moving for {limits.not_tracking_s:g} s "
+                         "(blocked, or at a joint limit)", self.state.index, now,
+                         recoverable=True)
         if self.held:
             poses = {n: snap.frames[n] for n in self.held if n in snap.frames}
             slipped = ex.grasps.update(self.held, snap.frames[ex.hand_frame], poses)
