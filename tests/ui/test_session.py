@@ -102,3 +102,18 @@ def test_demo1_then_back_to_the_table(demo: Session) -> None:
         _wait(lambda: not demo.running, f"{goal} to finish")
         assert demo.result is not None and demo.result.success, demo.result
         assert demo.result.goal_satisfied and goal in demo.view().facts
+
+
+@pytest.mark.slow
+def test_the_guide_line_names_the_keys(demo: Session) -> None:
+    """Shared control: the path state asks for Space; holding it leads to keys to press."""
+    from costeer.ui.view import guide_line
+
+    demo.plan("(on red_mug lab_microwave)")
+    demo.execute()
+    _wait(lambda: demo.view().current == 1, "the path state")
+    _wait(lambda: "hold Space" in guide_line(demo), "the guide for the path")
+    assert guide_line(demo).startswith("Next (#1 reach_full_pose, t ")
+    demo.stop()
+    _wait(lambda: not demo.running, "the run to end")
+    assert guide_line(demo) == ""

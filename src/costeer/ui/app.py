@@ -5,7 +5,7 @@ robot and objects, :class:`~costeer.ui.overlay.Overlay` for affordances, the SCT
 constraint, the trail), one :class:`~costeer.ui.panels.ClientPanel` and one input shim per
 browser, and the control lock. Every browser request goes through a method here that checks
 the lock first: Stop for any authorised client, the rest for the control holder only. A
-viewer thread pushes the scene (20 Hz) and the panels (5 Hz).
+viewer thread pushes the scene and the guide line (20 Hz) and the other panels (5 Hz).
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from costeer.ui.panels import ClientPanel
 from costeer.ui.session import Session
 from costeer.ui.shim import install_shim
 from costeer.ui.sim_view import SimView
+from costeer.ui.view import guide_line
 
 __all__ = ["OperatorStation"]
 
@@ -214,13 +215,16 @@ class OperatorStation:
                     p_hand = session.sim.frame_pose(hand).translation_m
                 self.sim_view.update(xpos, xquat)
                 self.overlay.add_trail_point(p_hand)
+                line = guide_line(session)
+                with self._panel_lock:
+                    panels = list(self.panels.values())
+                for panel in panels:
+                    panel.set_guide(line)
                 if n % PANEL_EVERY == 0:
                     view = session.view()
                     self.overlay.set_world(session.world)
                     self.overlay.set_state(view.state, self._target_pose(view.state))
                     self.overlay.draw_trail()
-                    with self._panel_lock:
-                        panels = list(self.panels.values())
                     for panel in panels:
                         panel.refresh(view)
             except Exception as exc:  # keep the station alive; the log shows what happened

@@ -41,6 +41,7 @@ class ClientPanel:
         self.stop_button = gui.add_button("STOP", color="red", hint="Stop the robot now (X, Esc)")
         self.stop_button.on_click(self._guard(lambda: station.stop(self.cid)))
         self.status = gui.add_markdown("")
+        self.guide = gui.add_markdown("")
         with gui.add_folder("Control"):
             self.token = None
             if station.lock.token_required:
@@ -155,6 +156,10 @@ class ClientPanel:
             self._drawn[key] = content
             handle.content = content
 
+    def set_guide(self, line: str) -> None:
+        """The guide line (:mod:`costeer.ui.guide`), redrawn at the scene's rate."""
+        self._set(self.guide, "guide", _md(line))
+
     def refresh(self, view: SessionView) -> None:
         """Redraw what changed since the last call."""
         lock = self.station.lock
@@ -164,6 +169,7 @@ class ClientPanel:
         self._set(self.status, "status", f"Mode: {mode} · {run}"
                   + (f" · state #{view.current}" if view.current is not None else "")
                   + f"  \n{_md(view.message)}")
+        self.set_guide(view.guide)
         if status.is_holder:
             control = "You **hold control**: keys, gamepad and jog move the robot."
         elif status.holder is not None:

@@ -132,6 +132,7 @@ class Session:
                 raise InputError("nothing to execute: plan a goal first")
             self.relay.close()
             self.source.clear()
+            self.source.observation = None
             arbiter = Arbiter(self.source, Automaton(), initial="auto"
                               if self.mode == "auto" else "user")
             self.executor = Executor(self.task.sct, self.relay, arbiter,

@@ -7,6 +7,18 @@ executor polls it every tick like any other person's source. Two safety rules li
   input every 100 ms, so a frozen tab or a dropped link means "hold still";
 - one-shot buttons (hand-over, take back, stop) are latched until a tick has seen them, so a
   key tap shorter than a tick is never lost.
+
+A third rule is about contact: in a state that ends on a force (pressing a button, setting a
+mug down), the person's command is capped at the speed the Automaton uses near contact
+(:data:`~costeer.execution.sources.guidance.FORCE_APPROACH_SPEED`). A key is all or nothing
+(0.7 of full stick); held into a button at that speed, the set-point was still past the
+contact when the 4 N transition fired, and the latch release spiked the wrist force past the
+60 N limit (a fault, the run stopped). The cap makes that rarer, not impossible: see
+docs/ui.md.
+
+The executor polls this source every tick, also while the Automaton steers, so the latest
+:class:`Observation` it was shown is kept (``observation``): the panel's guide line
+(:mod:`costeer.ui.guide`) is computed from it.
 """
 
 from __future__ import annotations
@@ -20,6 +32,8 @@ import numpy as np
 from costeer.execution.command import Command
 from costeer.execution.observation import Observation
 from costeer.execution.sources.base import CommandSource
+from costeer.execution.sources.guidance import FORCE_APPROACH_SPEED
+from costeer.geometry import Pose
 
 __all__ = ["LATCHED", "BrowserSource"]
 
@@ -42,6 +56,10 @@ class BrowserSource(CommandSource):
         self._latched: set[str] = set()
         self._stamp = -np.inf
         self._lock = threading.Lock()
+        self.observation: Observation | None = None
+        """The observation of the executor's latest tick (None before the first)."""
+        self.T_w_entry_measured: Pose | None = None
+        """Measured pose of the actuated frame when the current state was entered."""
 
     def update(self, axes: np.ndarray, buttons: Iterable[str]) -> None:
         """Record the controlling client's input (called from the UI threads)."""
@@ -73,8 +91,21 @@ class BrowserSource(CommandSource):
             held = self._held if fresh else frozenset()
             return axes, held | frozenset(self._latched)
 
+    def state_entered(self, obs: Observation) -> None:
+        self.T_w_entry_measured = obs.T_w_measured
+
     def command(self, obs: Observation) -> Command:
+        self.observation = obs
         axes, buttons = self.current()
         with self._lock:
             self._latched.clear()
+        if obs.state.transition.force is not None and obs.steering != "auto":
+            axes = _cap(axes, float(obs.mapping.shaping.unshape(
+                np.array([FORCE_APPROACH_SPEED]))[0]))
         return Command(axes, buttons, obs.time_s)
+
+
+def _cap(axes: np.ndarray, limit: float) -> np.ndarray:
+    """``axes`` shortened to length ``limit`` if longer (the direction is kept)."""
+    n = float(np.linalg.norm(axes))
+    return axes * (limit / n) if n > limit else axes

@@ -12,11 +12,12 @@ from typing import TYPE_CHECKING
 
 from costeer.sct import SCT, SCTState
 from costeer.sct.export import constraint_text, transition_text
+from costeer.ui.guide import guide
 
 if TYPE_CHECKING:
     from costeer.ui.session import Session
 
-__all__ = ["SCTRow", "SessionView", "current_state", "make_view"]
+__all__ = ["SCTRow", "SessionView", "current_state", "guide_line", "make_view"]
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,8 @@ class SessionView:
     facts: tuple[str, ...]
     stopped: bool
     """The Stop relay is open."""
+    guide: str = ""
+    """What the running state asks of the person (:mod:`costeer.ui.guide`); empty when idle."""
 
 
 def _rows(sct: SCT) -> tuple[SCTRow, ...]:
@@ -81,6 +84,19 @@ def current_state(session: Session) -> SCTState | None:
             states = ex.sct.states
             return states[index] if 0 <= index < len(states) else None
     return None
+
+
+def guide_line(session: Session) -> str:
+    """The guide line for the running state (:mod:`costeer.ui.guide`), empty when idle.
+
+    Cheap: the viewer redraws it with every scene update, faster than the other panels, so a
+    person steering by it sees where the hand is now.
+    """
+    src = session.source
+    obs = src.observation
+    if obs is None or not session.running:
+        return ""
+    return guide(obs, src.T_w_entry_measured).text()
 
 
 def make_view(session: Session) -> SessionView:
@@ -111,4 +127,4 @@ def make_view(session: Session) -> SessionView:
         rows=_rows(sct) if sct is not None else (), current=state.index if state else None,
         state=state, running=running, mode=session.active_mode(),
         selected_mode=session.mode, facts=tuple(session.state.sorted_facts()),
-        stopped=session.relay.is_open)
+        stopped=session.relay.is_open, guide=guide_line(session))
