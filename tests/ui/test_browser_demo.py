@@ -102,10 +102,9 @@ def test_demo1_shared_auto_keys_stop(browser, station) -> None:
     finally:
         page.keyboard.up("KeyW")
 
-    # Hand over to the Automaton with the key; it carries on through the next states.
+    # Hand over to the Automaton with the key (test_browser_keyboard runs whole demos so).
     page.keyboard.press("KeyT")
     expect_status(page, r"Mode: AUTO .*running")
-    wait_until(lambda: _at_state(station, 6), f"the Automaton to push the button; {_log(station)}")
 
     # Take control back with the key, then hand over again with the switch.
     page.keyboard.press("KeyM")
