@@ -22,10 +22,6 @@ from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
 
 __all__ = ["RunReport", "command", "default_schedule", "execute_task"]
 
-WORKSPACE_LOWER_M = (0.30, -0.9, 0.45)
-WORKSPACE_UPPER_M = (1.3, 0.9, 1.6)
-"""Default workspace box of the hand in the world frame [m]: ahead of the wheelchair (closer
-in, the arm folds into itself), above the seat, within the arm's reach."""
 
 
 @dataclass
@@ -77,7 +73,6 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         SimulatedUser,
         parse_schedule,
     )
-    from costeer.geometry import Box
     from costeer.pipeline import plan_task
     from costeer.sim import Simulation, build_scene
     from costeer.sim.facts import CHECKED_PREDICATES, facts_from_truth
@@ -97,7 +92,7 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
     arbiter = Arbiter(user, Automaton(), initial="auto" if autonomy == "auto" else "user",
                       schedule=schedule)
-    limits = SafetyLimits(workspace=Box.from_bounds(WORKSPACE_LOWER_M, WORKSPACE_UPPER_M))
+    limits = SafetyLimits.wheelchair()
     config = ExecutorConfig(rate_hz=rate_hz, limits=limits, max_time_s=max_time_s,
                             realtime=device == "keyboard")
 

@@ -9,7 +9,12 @@ from costeer.execution.command import BUTTONS, Command, Shaping
 from costeer.execution.executor import ExecutionResult, Executor, ExecutorConfig
 from costeer.execution.log import EventLog
 from costeer.execution.mappings import InputMapping, make_mapping
-from costeer.execution.monitors import Fault, SafetyLimits
+from costeer.execution.monitors import (
+    WHEELCHAIR_WORKSPACE_LOWER_M,
+    WHEELCHAIR_WORKSPACE_UPPER_M,
+    Fault,
+    SafetyLimits,
+)
 from costeer.execution.observation import Observation
 from costeer.execution.recovery import CallbackRecovery, Recovery
 from costeer.execution.sources import (
@@ -27,6 +32,8 @@ from costeer.execution.sources import (
 
 __all__ = [
     "BUTTONS",
+    "WHEELCHAIR_WORKSPACE_LOWER_M",
+    "WHEELCHAIR_WORKSPACE_UPPER_M",
     "Arbiter",
     "Automaton",
     "CallbackRecovery",

@@ -19,7 +19,14 @@ import numpy as np
 from costeer.geometry import Box, Pose
 from costeer.world.facts import Atom
 
-__all__ = ["Fault", "GraspWatch", "SafetyLimits"]
+__all__ = ["WHEELCHAIR_WORKSPACE_LOWER_M", "WHEELCHAIR_WORKSPACE_UPPER_M", "Fault",
+           "GraspWatch", "SafetyLimits"]
+
+WHEELCHAIR_WORKSPACE_LOWER_M = (0.30, -0.9, 0.45)
+WHEELCHAIR_WORKSPACE_UPPER_M = (1.3, 0.9, 1.6)
+"""Workspace box of the hand of a wheelchair-mounted arm, in the world frame of the kitchen
+worlds [m]: ahead of the wheelchair (closer in, the arm folds into itself), above the seat,
+within the arm's reach. ``costeer run`` and the operator station use it."""
 
 
 @dataclass(frozen=True)
@@ -45,6 +52,12 @@ class SafetyLimits:
     arm, or one stopped at a joint limit, stops early instead of at the state's timeout)."""
     held_predicate: str = "grasped"
     """The predicate ``(P object robot)`` that says an object is held."""
+
+    @classmethod
+    def wheelchair(cls) -> SafetyLimits:
+        """The defaults with the wheelchair arm's workspace box."""
+        return cls(workspace=Box.from_bounds(WHEELCHAIR_WORKSPACE_LOWER_M,
+                                             WHEELCHAIR_WORKSPACE_UPPER_M))
 
 
 @dataclass(frozen=True)
