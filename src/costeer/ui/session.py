@@ -146,11 +146,7 @@ class Session:
 
     def _config(self) -> ExecutorConfig:
         """As ``costeer run``: the same workspace box, paced to the wall clock."""
-        from costeer.cli.run import WORKSPACE_LOWER_M, WORKSPACE_UPPER_M
-        from costeer.geometry import Box
-
-        limits = SafetyLimits(workspace=Box.from_bounds(WORKSPACE_LOWER_M, WORKSPACE_UPPER_M))
-        return ExecutorConfig(limits=limits, realtime=self.realtime)
+        return ExecutorConfig(limits=SafetyLimits.wheelchair(), realtime=self.realtime)
 
     def _recovery(self) -> CallbackRecovery:
         """A failed state (timeout, slip): read the facts from the scene and replan."""
