@@ -19,13 +19,8 @@ from typing import Any
 import click
 
 from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
-from costeer.execution.monitors import WHEELCHAIR_WORKSPACE_LOWER_M, WHEELCHAIR_WORKSPACE_UPPER_M
 
 __all__ = ["RunReport", "command", "default_schedule", "execute_task"]
-
-# The old names, until the operator station's session asks SafetyLimits.wheelchair().
-WORKSPACE_LOWER_M = WHEELCHAIR_WORKSPACE_LOWER_M
-WORKSPACE_UPPER_M = WHEELCHAIR_WORKSPACE_UPPER_M
 
 
 
