@@ -23,7 +23,6 @@ from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
 __all__ = ["RunReport", "command", "default_schedule", "execute_task"]
 
 
-
 @dataclass
 class RunReport:
     """What a run produced: the execution result, the plan and the physics check."""
