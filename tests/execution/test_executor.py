@@ -122,3 +122,27 @@ def test_the_heap_is_frozen_for_the_run_and_released_after(freeze: bool) -> None
     assert ex.run().success
     assert (min(seen) > before) if freeze else (max(seen) == before)
     assert gc.get_freeze_count() == before
+
+
+def test_a_force_transition_hands_on_the_measured_pose_not_the_push() -> None:
+    """Leaving a state on force stops pushing: the next state starts at the measured pose."""
+    from costeer.execution import ticks
+
+    handed = {}
+    original = ticks.Tick.__init__
+
+    def spy(self, ex, state, T_w_link_set):  # type: ignore[no-untyped-def]
+        if state.index == 3:
+            handed["set"] = T_w_link_set
+            handed["measured"] = ex.robot.frame_pose(ex.hand_frame)
+        original(self, ex, state, T_w_link_set)
+
+    ticks.Tick.__init__ = spy  # type: ignore[method-assign]
+    try:
+        result, _robot, _ex = _run(user=SimulatedUser(seed=3), auto=False, initial="user")
+    finally:
+        ticks.Tick.__init__ = original  # type: ignore[method-assign]
+    assert result.success, result.fault
+    d_m, _ = handed["set"].distance_to(handed["measured"])
+    assert d_m < 1e-9
+    assert handed["measured"].translation_m[0] > WALL_X - 0.01  # in contact with the wall

@@ -145,6 +145,12 @@ class Tick:
         if fault is not None:
             return TickOutcome(fault=fault)
         if cause is not None:
+            if self.state.transition.force is not None:
+                # Contact reached: stop pushing. In contact the set-point leads the measured
+                # pose (up to max_lead_m); handing it on would press on, and a latch that
+                # gives way then spikes the force. Continue from where the link really is.
+                self.T_w_link_set = snap.frames[a.command_frame]
+                robot.command_pose(a.command_frame, self.T_w_link_set)
             return TickOutcome(cause=cause, duration_s=obs.state_time_s)
         robot.step(ex.dt_s)
         return None
