@@ -16,7 +16,7 @@ from costeer.errors import GoalError, PlannerError
 from costeer.symbolic import fast_downward
 from costeer.symbolic.pddl import PddlTask, render
 from costeer.symbolic.relevance import relevant_objects, validate_plan
-from costeer.world.facts import And, Atom, Formula, Literal, Not, evaluate
+from costeer.world.facts import Atom, Formula, Literal, evaluate, literals_of_effect
 from costeer.world.model import World
 
 __all__ = ["GroundedAction", "PlanResult", "PlanTimings", "explain_unreachable", "plan"]
@@ -71,27 +71,12 @@ class PlanResult:
     """Planner calls made: pruned tasks that had no plan, then the one that answered."""
 
 
-def _goal_literals(goal: Formula) -> list[Literal] | None:
-    if isinstance(goal, Atom):
-        return [Literal(goal)]
-    if isinstance(goal, Not) and isinstance(goal.operand, Atom):
-        return [Literal(goal.operand, False)]
-    if isinstance(goal, And):
-        out: list[Literal] = []
-        for op in goal.operands:
-            sub = _goal_literals(op)
-            if sub is None:
-                return None
-            out.extend(sub)
-        return out
-    return None
-
-
 def explain_unreachable(library: CatLibrary, world: World, goal: Formula,
                         facts: Iterable[Atom]) -> str | None:
     """A goal literal that no action of the library can make true, if there is one."""
-    lits = _goal_literals(goal)
-    if lits is None:
+    try:  # a conjunction of literals, like an effect; other goals get no explanation
+        lits = literals_of_effect(goal)
+    except ValueError:
         return None
     facts = set(facts)
     for lit in lits:
