@@ -25,6 +25,9 @@ from _common import print_table, summary, write_json
 
 DEMOS = {1: "demo1.yaml", 2: "demo2.yaml", 3: "demo3.yaml"}
 SOURCES = {"auto": "auto", "user": "shared"}
+_PER_SEED = ("seed", "success", "goal_satisfied", "physics_agrees", "time_s", "recoveries",
+             "violations", "fault", "error", "wall_s")
+"""The fields of each run kept in the JSON (``per_seed``), for triaging failures."""
 
 
 def _one(args: tuple[int, str, int]) -> dict[str, Any]:
@@ -50,6 +53,7 @@ def _one(args: tuple[int, str, int]) -> dict[str, Any]:
     return {"demo": demo, "source": source, "seed": seed, "success": ok,
             "time_s": r.sim_time_s, "violations": r.violation_ticks,
             "recoveries": r.recoveries, "fault": str(r.fault) if r.fault else None,
+            "goal_satisfied": r.goal_satisfied, "physics_agrees": report.physics_agrees,
             "wall_s": time.perf_counter() - t0,
             "ticks_ms": (np.asarray(r.tick_s) * 1e3).round(5).tolist()}
 
@@ -118,6 +122,7 @@ def command(runs: int, demos: str, sources: str, jobs: int, json_out: str | None
                 "recoveries": sum(o.get("recoveries", 0) for o in mine),
                 "failures": [{"seed": o["seed"], "why": o.get("fault") or o.get("error")}
                              for o in mine if not o["success"]][:20],
+                "per_seed": [{k: o.get(k) for k in _PER_SEED} for o in mine],
             }
             results.append(entry)
             rows.append((d, s, len(mine), f"{entry['success_rate']:.0%}", times["median"],

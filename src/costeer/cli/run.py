@@ -20,7 +20,7 @@ import click
 
 from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
 
-__all__ = ["RunReport", "command", "default_schedule", "execute_task"]
+__all__ = ["RunReport", "command", "default_schedule", "execute_task", "online_planner"]
 
 
 @dataclass
@@ -58,7 +58,8 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
                  seed: int = 0, log_path: str | None = None, device: str = "sim",
                  auto_states: str | None = None, recover: bool = True,
                  rate_hz: float = 100.0, max_time_s: float = 600.0,
-                 settle_s: float = 1.5, user_model: Any = None) -> RunReport:
+                 settle_s: float = 1.5, user_model: Any = None,
+                 plan_motions: bool = True) -> RunReport:
     """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics."""
     from costeer.execution import (
         Arbiter,
@@ -102,10 +103,11 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         return plan_task(world, library, task.result.goal, state).sct
 
     recovery = CallbackRecovery(estimate, replan) if recover else None
+    motion = online_planner(world, sim) if plan_motions else None
     log = EventLog(log_path)
     try:
         ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world), log=log,
-                      config=config, recovery=recovery)
+                      config=config, recovery=recovery, motion=motion)
         result = ex.run()
         robot.hold()
         sim.step(settle_s)  # let the physics settle (a released door swings open)
@@ -119,6 +121,18 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         log.close()
     return RunReport(result, [str(s) for s in sct.plan], sorted(str(a) for a in physics),
                      agrees, len(log.events))
+
+
+def online_planner(world: Any, sim: Any) -> Any:
+    """Motions planned at each point-to-point state from the simulation as it is then."""
+    from costeer.motion.feasibility import robot_models
+    from costeer.motion.online import OnlinePlanner
+    from costeer.motion.scene import live_shapes
+
+    def shapes() -> Any:
+        return live_shapes(sim)
+
+    return OnlinePlanner(robot_models(world, obstacles=shapes().static), shapes)
 
 
 class _NoPlan(Exception):
@@ -146,13 +160,16 @@ class _NoPlan(Exception):
 @click.option("--rate", "rate_hz", default=100.0, show_default=True, type=float,
               help="Executor tick rate [Hz].")
 @click.option("--no-recover", is_flag=True, help="Stop on a failed state instead of replanning.")
+@click.option("--cartesian", is_flag=True,
+              help="Drive point-to-point states with the Cartesian controller alone, "
+                   "without motions planned at their entry.")
 @click.option("--max-time", "max_time_s", default=600.0, show_default=True, type=float,
               help="Stop after this much simulated time [s].")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: str,
             seed: int, randomize_seed: int | None, device: str, auto_states: str | None,
-            log_path: str | None, rate_hz: float, no_recover: bool, max_time_s: float,
-            as_json: bool) -> int:
+            log_path: str | None, rate_hz: float, no_recover: bool, cartesian: bool,
+            max_time_s: float, as_json: bool) -> int:
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
 
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
@@ -174,7 +191,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
     try:
         report = execute_task(world, library, parsed, autonomy=autonomy, seed=seed,
                               log_path=log_path, device=device, auto_states=auto_states,
-                              recover=not no_recover, rate_hz=rate_hz, max_time_s=max_time_s)
+                              recover=not no_recover, rate_hz=rate_hz, max_time_s=max_time_s,
+                              plan_motions=not cartesian)
     except _NoPlan as exc:
         click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
         return EXIT_NO_PLAN

@@ -28,6 +28,7 @@ from costeer.execution.observation import Observation
 from costeer.execution.recovery import Recovery
 from costeer.execution.sources.arbiter import Arbiter
 from costeer.execution.ticks import Tick, TickOutcome
+from costeer.motion.online import MotionPlanner
 from costeer.robot.interface import Robot
 from costeer.sct.model import SCT
 from costeer.world.state import WorldState
@@ -82,6 +83,8 @@ class ExecutionResult:
     """Ticks where the measured actuated frame was outside the active constraint by > 5 mm."""
     tick_s: tuple[float, ...] = ()
     """Executor compute time of each tick [s], without the robot's step."""
+    plan_s: tuple[float, ...] = ()
+    """Wall time of each motion planned at a state's entry [s]."""
     world_state: WorldState | None = None
 
     def to_dict(self) -> dict[str, object]:
@@ -97,7 +100,8 @@ class Executor:
 
     def __init__(self, sct: SCT, robot: Robot, arbiter: Arbiter, *,
                  world_state: WorldState | None = None, log: EventLog | None = None,
-                 config: ExecutorConfig | None = None, recovery: Recovery | None = None):
+                 config: ExecutorConfig | None = None, recovery: Recovery | None = None,
+                 motion: MotionPlanner | None = None):
         self.sct = sct
         self.robot = robot
         self.arbiter = arbiter
@@ -105,6 +109,10 @@ class Executor:
         self.log = log or EventLog()
         self.config = config or ExecutorConfig()
         self.recovery = recovery
+        self.motion = motion
+        """Plans point-to-point motions from the measured configuration (None: Cartesian)."""
+        self.plan_s: list[float] = []
+        """Wall time of each motion planned at a state's entry [s] (not in ``tick_s``)."""
         self.dt_s = 1.0 / self.config.rate_hz
         self.hand_frame = robot.info.hand_frame
         self.wrist_frame = robot.info.wrist_frame
@@ -145,6 +153,7 @@ class Executor:
             sim_time_s=self.robot.time_s - t_start, states=self.states_done,
             switches=self.arbiter.switches, fault=fault, recoveries=self.recoveries,
             violation_ticks=self.violation_ticks, tick_s=tuple(self.tick_s),
+            plan_s=tuple(self.plan_s),
             world_state=self.world_state)
         self.log.write("finished", self.robot.time_s, self.tick, **result.to_dict())
         return result

@@ -15,10 +15,13 @@ import numpy as np
 
 from costeer.execution.active import ActiveState
 from costeer.execution.command import Command
+from costeer.execution.follow import PathFollower
+from costeer.execution.mappings import PathStartStop
 from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
 from costeer.execution.transitions import TransitionInputs, check_transition
 from costeer.geometry import Pose
+from costeer.motion.online import MotionRequest
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
 
@@ -32,6 +35,9 @@ VIOLATION_M = 0.005
 ACTIVE_M = 1e-4
 """A projection that moves the set-point more than this makes the constraint "active" [m]."""
 _FINGER_STILL_MPS = 0.002
+FOLLOW_SETTLE_S = 1.0
+"""After a planned path ends, the transition has this long [s] before the state goes on
+with a straight Cartesian motion to the target (the target moved, or tracking fell short)."""
 
 
 @dataclass(frozen=True)
@@ -60,6 +66,10 @@ class Tick:
                                         ex.config.path, ex.config.limits.workspace)
         self.T_w_set = self.active.T_w_entry_set
         self.T_w_link_set = self.active.link_for(self.T_w_set)
+        self.follow: PathFollower | None = None
+        self.q_set: np.ndarray = snap.q
+        if ex.motion is not None:
+            self.follow = self._plan_motion(snap)
         if self.active.finger_target is not None:
             robot.command_fingers(self.active.finger_target)
         self._prev_fingers = snap.fingers
@@ -129,8 +139,14 @@ class Tick:
             if command is None:
                 command = Command.zero(now)
         if command is not None and not command.pressed("stop"):
-            self._move(command, obs, snap, now)
-        robot.command_pose(a.command_frame, self.T_w_link_set)
+            if self.follow is not None:
+                self._follow(command, obs, snap, now)
+            else:
+                self._move(command, obs, snap, now)
+        if self.follow is not None:
+            robot.command_joints(self.q_set)
+        else:
+            robot.command_pose(a.command_frame, self.T_w_link_set)
 
         fault = self._monitor(snap, obs, measured, force_w, now)
         cause = None
@@ -154,6 +170,64 @@ class Tick:
             return TickOutcome(cause=cause, duration_s=obs.state_time_s)
         robot.step(ex.dt_s)
         return None
+
+    # -- planned motions ---------------------------------------------------------------------
+    def _plan_motion(self, snap: RobotState) -> PathFollower | None:
+        """A planned joint path into a point-to-point state, or None (Cartesian instead)."""
+        ex, a, state = self.ex, self.active, self.state
+        if not (isinstance(a.mapping, PathStartStop) and state.target.kind == "frame"
+                and state.constraint.kind == "none"):
+            return None
+        robot_prefix = f"{ex.robot.info.instance}/"
+        if not a.command_frame.startswith(robot_prefix):
+            return None
+        assert ex.motion is not None
+        tol = state.transition
+        spec = state.mapping
+        goal = a.link_for(a.target_pose(snap.frames, self.T_w_set))
+        info = ex.robot.info
+        request = MotionRequest(
+            info.instance, a.command_frame[len(robot_prefix):], info.joint_names, snap.q, goal,
+            position_tol_m=tol.tolerance_m / (2 * np.sqrt(3)),
+            angle_tol_rad=tol.angle_tolerance_rad / 2, finger_names=info.finger_joints,
+            fingers=snap.fingers, held=tuple(self.held), workspace=ex.config.limits.workspace,
+            max_speed_m_s=spec.speed_mps or a.mapping.shaping.max_speed_m_s,
+            max_rate_rad_s=spec.angular_speed_radps or a.mapping.shaping.max_rate_rad_s,
+            seed=state.index)
+        plan = ex.motion.plan(request)
+        ex.plan_s.append(plan.plan_time_s)
+        path = plan.path
+        if path is None:
+            self._log("motion_not_planned", snap.time_s, reason=plan.reason,
+                      plan_ms=round(plan.plan_time_s * 1e3, 1))
+            return None
+        self._log("motion_planned", snap.time_s, method=path.method,
+                  plan_ms=round(plan.plan_time_s * 1e3, 1), duration_s=round(path.duration_s, 3),
+                  samples=len(path.time_s), min_distance_m=path.min_distance_m,
+                  clearance_m=path.clearance_m)
+        return PathFollower(path, a.mapping.ramp_s)
+
+    def _follow(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
+        """Advance along the planned path at the rate the command asks for."""
+        a, f = self.active, self.follow
+        assert f is not None and isinstance(a.mapping, PathStartStop)
+        rate = a.mapping.ramped_rate(command, obs.context())
+        measured = snap.frames[a.command_frame]
+        lag = float(np.linalg.norm(self.T_w_link_set.translation_m - measured.translation_m))
+        if lag > self.ex.config.limits.max_lead_m:
+            rate = 0.0  # the arm lags (contact, a limit): do not wind the set-point up
+        q, T = f.advance(rate, self.ex.dt_s)
+        self.q_set, self.T_w_link_set, self.T_w_set = q, T, a.actuated(T)
+        if not f.at_end:
+            f.done_s = None
+            return
+        if f.done_s is None:
+            f.done_s = now
+        elif now - f.done_s > FOLLOW_SETTLE_S:  # not there yet: finish in a straight line
+            self._log("motion_finished_cartesian", now, reason="transition not met "
+                      f"{FOLLOW_SETTLE_S:g} s after the planned path ended")
+            a.mapping.straight()
+            self.follow = None
 
     def _move(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
         a, limits = self.active, self.ex.config.limits

@@ -21,8 +21,8 @@ from typing import Any
 from costeer.motion.model import KinematicModel, Obstacle, _rigid, _shape
 from costeer.motion.scene import instance_of_obstacle
 
-__all__ = ["Attachment", "LooseObjects", "allow_support_contact", "attach", "detach", "release",
-           "rest"]
+__all__ = ["Attachment", "LooseObjects", "allow_start_contact", "allow_support_contact", "attach",
+           "detach", "release", "rest"]
 
 _CONTACT_M = 2e-3  # closer than this at the grasp counts as touching
 
@@ -138,6 +138,29 @@ def allow_support_contact(model: KinematicModel, attachments: Sequence[Attachmen
     manager = _manager(model)
     filters = [manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
         _set(a.geometry_ids), _set(a.touching))) for a in attachments if a.touching]
+    try:
+        yield
+    finally:
+        for f in filters:
+            manager.RemoveDeclaration(f)
+
+
+@contextmanager
+def allow_start_contact(model: KinematicModel, q: Any, within_m: float = _CONTACT_M
+                        ) -> Iterator[None]:
+    """Within the block, the pairs closer than ``within_m`` at ``q`` are not checked.
+
+    A motion planned from a measured configuration can start in contact, or closer than the
+    clearance it keeps: fingers that have just opened around a mug, a fingertip resting on a
+    button. Those pairs are filtered for this motion only; every other pair is checked.
+    """
+    from pydrake.geometry import CollisionFilterDeclaration
+
+    by_name = model._geometry_by_name
+    manager = _manager(model)
+    filters = [manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
+        _set([by_name[a]]), _set([by_name[b]])))
+        for _d, a, b in model.distances(q, within_m) if a in by_name and b in by_name]
     try:
         yield
     finally:

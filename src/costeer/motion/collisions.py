@@ -70,6 +70,33 @@ class CollisionQueries:
         finally:
             manager.RemoveDeclaration(filter_id)
 
+    @contextmanager
+    def keep_inside(self, link: str, box: Any) -> Iterator[None]:
+        """Within the block, ``link``'s origin outside ``box`` counts as a collision.
+
+        A workspace limit (a ``costeer.geometry.Box``: the wheelchair arm's hand stays ahead
+        of the seat) for every collision query: :meth:`in_collision` is True outside, and
+        :meth:`distances` reports a pair ``workspace`` / ``<link>`` at minus the distance.
+        """
+        previous = getattr(self, "_keep_inside", None)
+        self._keep_inside = (link, box)
+        try:
+            yield
+        finally:
+            self._keep_inside = previous
+
+    def _outside_m(self) -> float:
+        """How far the kept-inside link is outside its box at the context's q [m] (0: inside)."""
+        keep = getattr(self, "_keep_inside", None)
+        if keep is None:
+            return 0.0
+        from costeer.geometry import Pose
+
+        link, box = keep
+        X = self.plant.CalcRelativeTransform(self.context, self.plant.world_frame(),
+                                             self.plant.GetFrameByName(link))
+        return float(box.distance(Pose.from_matrix(X.GetAsMatrix4())))
+
     def has_collision_geometry(self) -> bool:
         return bool(self._geometry_by_name)
 
@@ -81,6 +108,9 @@ class CollisionQueries:
         inspector = query.inspector()
         out = [(float(p.distance), self._geometry_label(p.id_A, inspector),
                 self._geometry_label(p.id_B, inspector)) for p in pairs]
+        outside = self._outside_m()
+        if outside > 0.0:
+            out.append((-outside, "workspace", self._keep_inside[0]))
         return sorted(out)
 
     def in_collision(self, q: Any, clearance_m: float = 0.0) -> bool:
@@ -90,6 +120,8 @@ class CollisionQueries:
         the Panda in the kitchen), the test a sampling planner calls thousands of times.
         """
         self.set_q(q)
+        if self._outside_m() > 0.0:
+            return True
         query = self.plant.get_geometry_query_input_port().Eval(self.context)
         if clearance_m <= 0.0:
             return bool(query.HasCollisions())

@@ -118,9 +118,15 @@ class RepairReport:
              "check": a.report.to_dict() if a.report else None} for a in self.attempts]}
 
 
-def robot_models(world: Any, collisions: bool = True) -> dict[str, KinematicModel]:
-    """A Drake model per robot instance, placed at its pose, with the scene's obstacles."""
-    obstacles = obstacles_from_world(world) if collisions else []
+def robot_models(world: Any, collisions: bool = True, obstacles: Any = None
+                 ) -> dict[str, KinematicModel]:
+    """A Drake model per robot instance, placed at its pose, with the scene's obstacles.
+
+    ``obstacles``: the static obstacles when the caller has them (a running simulation's);
+    by default they are taken from the world's scene.
+    """
+    if obstacles is None:
+        obstacles = obstacles_from_world(world) if collisions else []
     return {r.name: KinematicModel.for_robot(r.robot, T_world_robot=r.pose or Pose.identity(),
                                              obstacles=obstacles)
             for r in world.robots}

@@ -111,11 +111,19 @@ class PathStartStop(InputMapping):
             return True
         return False
 
-    def displacement(self, command: Command, ctx: MappingContext) -> Displacement:
+    def ramped_rate(self, command: Command, ctx: MappingContext) -> float:
+        """:meth:`rate`, ramped over ``ramp_s`` from the last tick's (one call per tick)."""
         wanted = self.rate(command, ctx)
         ramp = ctx.dt_s / self.ramp_s if self.ramp_s > 0 else 2.0
         self._rate += float(np.clip(wanted - self._rate, -ramp, ramp))
-        r = self._rate
+        return self._rate
+
+    def straight(self) -> None:
+        """Drop the via-points: from now on the path is the single geodesic to the target."""
+        self.retreat, self.approach_m, self.leg, self._landed = None, 0.0, 0, 0
+
+    def displacement(self, command: Command, ctx: MappingContext) -> Displacement:
+        r = self.ramped_rate(command, ctx)
         if abs(r) < 1e-9:
             return Displacement()
         points = self.path(ctx)

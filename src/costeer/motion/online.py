@@ -1,0 +1,216 @@
+"""Motions planned during execution, from where the robot really is, in the scene as it is.
+
+A whole-SCT check (:mod:`costeer.motion.feasibility`) predicts every configuration before the
+task starts; once a person has steered a few states, the arm is somewhere else (0.3 rad away
+was measured) and a door has opened. The executor therefore asks, at the entry of a
+point-to-point state, for a motion from the measured configuration: :class:`OnlinePlanner`
+puts the moving parts (doors, buttons) and the loose objects where the simulation or
+perception says they are now, attaches the held ones to the hand, allows the contacts that
+exist at the start (fingers that just let go of a mug), and runs the motion check (IK, the
+5-knot trajectory, RRT-Connect around the scene when that collides). The answer is a
+:class:`JointPath`: dense joint-space samples with the commanded link's pose at each, timed at
+the state's top speeds, which the executor follows at whatever rate the person or the
+Automaton asks for.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+from contextlib import nullcontext
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from costeer.geometry import Box, Pose
+from costeer.motion.attached import allow_start_contact, attach, detach, rest
+from costeer.motion.constraints import PoseConstraint
+from costeer.motion.frames import LinkFrame
+from costeer.motion.model import KinematicModel
+from costeer.motion.motion_check import check_motion, samples_along
+from costeer.motion.program import readonly
+from costeer.motion.scene import SceneShapes
+from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
+
+__all__ = ["JointPath", "MotionPlan", "MotionPlanner", "MotionRequest", "OnlinePlanner"]
+
+_OPTIONS = TrajectoryOptions(knots=5)
+
+
+@dataclass(frozen=True, eq=False)
+class MotionRequest:
+    """Move ``link`` of ``robot`` from the measured configuration to a pose in the world."""
+
+    robot: str
+    """The robot instance (``edan_arm``)."""
+    link: str
+    """The commanded link in the robot model (``panda_hand``)."""
+    joint_names: tuple[str, ...]
+    q: np.ndarray
+    """Measured arm joint positions [rad], in the order of ``joint_names``."""
+    T_w_link_goal: Pose
+    """Where the link must end [m, rad]."""
+    position_tol_m: float
+    angle_tol_rad: float
+    finger_names: tuple[str, ...] = ()
+    fingers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    held: tuple[str, ...] = ()
+    """Instances carried by the hand (they move with ``link``)."""
+    allowed: tuple[str, ...] = ()
+    """Instances the motion may touch."""
+    workspace: Box | None = None
+    """A box in the world the link's origin stays in (the executor's workspace limit)."""
+    max_speed_m_s: float = 0.1
+    """Top speed of the link [m/s] (the state's input mapping)."""
+    max_rate_rad_s: float = 0.5
+    """Top angular speed of the link [rad/s]."""
+    seed: int = 0
+
+
+@dataclass(frozen=True, eq=False)
+class JointPath:
+    """Joint-space samples of a planned motion, timed at full speed.
+
+    ``time_s[i]`` is when sample ``i`` is reached going at full speed; between samples the
+    configuration is interpolated linearly (samples are at most ~0.02 rad apart).
+    """
+
+    joint_names: tuple[str, ...]
+    q: np.ndarray
+    """``N x len(joint_names)`` [rad] (read-only)."""
+    T_w_link: tuple[Pose, ...]
+    """The commanded link's pose at each sample."""
+    time_s: np.ndarray
+    """(N,) increasing from 0 [s]."""
+    method: str = "trajectory"
+    """``trajectory`` (the smooth optimum) or ``path`` (RRT-Connect around the scene)."""
+    min_distance_m: float | None = None
+    """Closest approach to the scene along the path (None: nothing within 5 cm)."""
+    clearance_m: float = 0.0
+    """The distance the path was planned to keep from the scene."""
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1])
+
+    def at(self, t_s: float) -> tuple[np.ndarray, Pose]:
+        """(configuration, link pose) at time ``t_s`` along the path (clamped to its ends)."""
+        t = min(max(t_s, 0.0), self.duration_s)
+        i = int(np.searchsorted(self.time_s, t, side="right")) - 1
+        i = min(max(i, 0), len(self.time_s) - 2) if len(self.time_s) > 1 else 0
+        if len(self.time_s) == 1:
+            return self.q[0].copy(), self.T_w_link[0]
+        span = float(self.time_s[i + 1] - self.time_s[i])
+        s = 0.0 if span <= 0 else (t - float(self.time_s[i])) / span
+        q = (1 - s) * self.q[i] + s * self.q[i + 1]
+        return q, self.T_w_link[i].interpolate(self.T_w_link[i + 1], s)
+
+
+@dataclass(frozen=True, eq=False)
+class MotionPlan:
+    """The answer to a :class:`MotionRequest`: a path, or why there is none."""
+
+    ok: bool
+    reason: str
+    path: JointPath | None = None
+    plan_time_s: float = 0.0
+
+
+@runtime_checkable
+class MotionPlanner(Protocol):
+    """What the executor asks for a point-to-point motion (see the module docstring)."""
+
+    def plan(self, request: MotionRequest) -> MotionPlan:
+        ...
+
+
+class OnlinePlanner:
+    """Plans with one Drake model per robot (static obstacles built in) and a live scene.
+
+    ``shapes`` returns the scene now (:func:`costeer.motion.scene.live_shapes` for the
+    simulation). The motion keeps the first of ``clearances_m`` it can from the scene (the
+    arm tracks a path within millimetres, not exactly; a target inside a microwave leaves
+    less room), except by pairs that start closer than that;
+    ``joint_speed_rad_s`` caps the fastest joint when the path is timed.
+    """
+
+    def __init__(self, models: Mapping[str, KinematicModel], shapes: Callable[[], SceneShapes],
+                 *, clearances_m: Sequence[float] = (0.01, 0.004, 0.0),
+                 joint_speed_rad_s: float = 0.6,
+                 options: TrajectoryOptions = _OPTIONS):
+        self.models = dict(models)
+        self.shapes = shapes
+        self.clearances_m = tuple(clearances_m)
+        self.joint_speed_rad_s = joint_speed_rad_s
+        self.options = options
+
+    def plan(self, request: MotionRequest) -> MotionPlan:
+        t0 = time.perf_counter()
+        model = self.models.get(request.robot)
+        if model is None:
+            return MotionPlan(False, f"no motion model for robot {request.robot!r} "
+                              f"(have: {', '.join(sorted(self.models)) or 'none'})")
+        q0 = _full_q(model, request)
+        scene = self.shapes()
+        registered = []
+        try:
+            for instance, shapes in (*scene.moving.items(), *scene.free.items()):
+                if instance not in request.held:
+                    registered.append(rest(model, instance, shapes))
+            for instance in request.held:
+                if instance in scene.free:
+                    registered.append(attach(model, instance, scene.free[instance],
+                                             request.link, q0))
+            c = PoseConstraint(LinkFrame(request.link), request.T_w_link_goal,
+                               position_tol_m=request.position_tol_m,
+                               angle_tol_rad=request.angle_tol_rad, name="target")
+            path = None
+            for clearance in self.clearances_m:  # widest first: targets may sit closer
+                keep = (model.keep_inside(request.link, request.workspace)
+                        if request.workspace is not None else nullcontext())
+                with keep, allow_start_contact(model, q0, clearance + 0.002), \
+                        model.allow_contact(request.allowed):
+                    verdict = check_motion(model, q0, c, options=self.options, collisions=True,
+                                           min_distance_m=clearance, seed=request.seed)
+                    if verdict.ok and verdict.trajectory is not None:
+                        path = self._timed(model, verdict.trajectory, request, verdict.method,
+                                           verdict.min_distance_m, clearance)
+                        break
+        finally:
+            for a in registered:
+                detach(model, a)
+        elapsed = time.perf_counter() - t0
+        if path is None:
+            return MotionPlan(False, verdict.reason, None, elapsed)
+        return MotionPlan(True, "ok", path, elapsed)
+
+    def _timed(self, model: KinematicModel, trajectory: TrajectoryResult,
+               request: MotionRequest, method: str, min_distance_m: float | None,
+               clearance_m: float) -> JointPath:
+        qs = samples_along(trajectory)
+        poses = [model.fk(q, request.link) for q in qs]
+        columns = [model.index(n) for n in request.joint_names]
+        arm = np.asarray(qs)[:, columns]
+        times = [0.0]
+        for i in range(1, len(arm)):
+            dq = float(np.max(np.abs(arm[i] - arm[i - 1]), initial=0.0))
+            d_m, d_rad = poses[i - 1].distance_to(poses[i])
+            times.append(times[-1] + max(dq / self.joint_speed_rad_s,
+                                         d_m / request.max_speed_m_s,
+                                         d_rad / request.max_rate_rad_s, 1e-6))
+        return JointPath(request.joint_names, readonly(arm), tuple(poses),
+                         readonly(np.asarray(times)), method, min_distance_m, clearance_m)
+
+
+def _full_q(model: KinematicModel, request: MotionRequest) -> np.ndarray:
+    """The model's configuration for the measured arm joints and fingers."""
+    q = np.array(model.nominal_q, dtype=float)
+    names: Sequence[str] = (*request.joint_names, *request.finger_names)
+    values = np.concatenate([np.asarray(request.q, float), np.asarray(request.fingers, float)])
+    known = set(model.position_names)
+    for name, value in zip(names, values, strict=True):
+        if name in known:
+            q[model.index(name)] = value
+    return model.clip(q)
+
