@@ -30,7 +30,7 @@ _PER_SEED = ("seed", "success", "goal_satisfied", "physics_agrees", "time_s", "r
 """The fields of each run kept in the JSON (``per_seed``), for triaging failures."""
 
 
-def _one(args: tuple[int, str, int]) -> dict[str, Any]:
+def _one(args: tuple[int, str, int, bool]) -> dict[str, Any]:
     """One seeded run (in a worker process): the numbers the tables need."""
     import numpy as np
 
@@ -39,15 +39,16 @@ def _one(args: tuple[int, str, int]) -> dict[str, Any]:
     from costeer.resources import default_cats, library_dir
     from costeer.sim import randomize_world
 
-    demo, source, seed = args
+    demo, source, seed, planned = args
     world, library, _ = load_inputs(library_dir() / "kitchen" / DEMOS[demo], default_cats())
     world = randomize_world(world, seed)
     t0 = time.perf_counter()
     try:
-        report = execute_task(world, library, autonomy=SOURCES[source], seed=seed)
+        report = execute_task(world, library, autonomy=SOURCES[source], seed=seed,
+                              plan_motions=planned)
     except Exception as exc:  # a planner or model error is a failed run, with its reason
         return {"demo": demo, "source": source, "seed": seed, "success": False,
-                "error": f"{type(exc).__name__}: {exc}", "ticks_ms": []}
+                "error": f"{type(exc).__name__}: {exc}", "ticks_ms": [], "plans_ms": []}
     r = report.result
     ok = bool(r.success and r.goal_satisfied and report.physics_agrees)
     return {"demo": demo, "source": source, "seed": seed, "success": ok,
@@ -55,15 +56,16 @@ def _one(args: tuple[int, str, int]) -> dict[str, Any]:
             "recoveries": r.recoveries, "fault": str(r.fault) if r.fault else None,
             "goal_satisfied": r.goal_satisfied, "physics_agrees": report.physics_agrees,
             "wall_s": time.perf_counter() - t0,
-            "ticks_ms": (np.asarray(r.tick_s) * 1e3).round(5).tolist()}
+            "ticks_ms": (np.asarray(r.tick_s) * 1e3).round(5).tolist(),
+            "plans_ms": (np.asarray(r.plan_s) * 1e3).round(3).tolist()}
 
 
-def _worker(chunk: list[tuple[int, str, int]], queue: Any) -> None:
+def _worker(chunk: list[tuple[int, str, int, bool]], queue: Any) -> None:
     for job in chunk:
         queue.put(_one(job))
 
 
-def _parallel(jobs_list: list[tuple[int, str, int]], jobs: int) -> list[dict[str, Any]]:
+def _parallel(jobs_list: list[tuple[int, str, int, bool]], jobs: int) -> list[dict[str, Any]]:
     """Run the jobs in ``jobs`` forked processes (the target is not pickled under fork)."""
     import multiprocessing
 
@@ -76,7 +78,7 @@ def _parallel(jobs_list: list[tuple[int, str, int]], jobs: int) -> list[dict[str
     outcomes = [queue.get() for _ in jobs_list]
     for p in procs:
         p.join()
-    order = {job: i for i, job in enumerate(jobs_list)}
+    order = {job[:3]: i for i, job in enumerate(jobs_list)}
     return sorted(outcomes, key=lambda o: order[(o["demo"], o["source"], o["seed"])])
 
 
@@ -88,8 +90,12 @@ def _parallel(jobs_list: list[tuple[int, str, int]], jobs: int) -> list[dict[str
               help="Command sources: auto (the Automaton), user (the simulated user).")
 @click.option("--jobs", default=1, show_default=True, type=int,
               help="Worker processes (tick times are measured per process).")
+@click.option("--cartesian", is_flag=True,
+              help="Drive point-to-point states with the Cartesian controller alone (the "
+                   "behaviour before motions were planned at each state's entry).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write JSON here.")
-def command(runs: int, demos: str, sources: str, jobs: int, json_out: str | None) -> None:
+def command(runs: int, demos: str, sources: str, jobs: int, cartesian: bool,
+            json_out: str | None) -> None:
     """Success rate, completion time and tick time of SCT execution (Table II demos)."""
     demo_ids = [int(d) for d in demos.split(",") if d.strip()]
     source_ids = [s.strip() for s in sources.split(",") if s.strip()]
@@ -99,21 +105,24 @@ def command(runs: int, demos: str, sources: str, jobs: int, json_out: str | None
     for d in demo_ids:
         if d not in DEMOS:
             raise click.UsageError(f"unknown demo {d}; valid: 1, 2, 3")
-    jobs_list = [(d, s, k) for d in demo_ids for s in source_ids for k in range(runs)]
+    jobs_list = [(d, s, k, not cartesian) for d in demo_ids for s in source_ids
+                 for k in range(runs)]
     if jobs > 1:
         outcomes = _parallel(jobs_list, jobs)
     else:
         outcomes = [_one(j) for j in jobs_list]
 
-    results, rows, ticks = [], [], []
+    results, rows, ticks, plans = [], [], [], []
     for d in demo_ids:
         for s in source_ids:
             mine = [o for o in outcomes if o["demo"] == d and o["source"] == s]
             ok = [o for o in mine if o["success"]]
             ticks.extend(t for o in mine for t in o["ticks_ms"])
+            plans.extend(t for o in mine for t in o["plans_ms"])
             times = summary([o["time_s"] for o in ok]) if ok else {"median": float("nan")}
             entry = {
                 "demo": d, "source": s, "runs": len(mine),
+                "motion": "cartesian" if cartesian else "planned",
                 "success_rate": len(ok) / len(mine) if mine else float("nan"),
                 "time_s": times,
                 "constraint_violations": {
@@ -133,6 +142,13 @@ def command(runs: int, demos: str, sources: str, jobs: int, json_out: str | None
                  "recoveries"), rows, title="SCT execution on randomised scenes")
     print(f"executor tick (without physics): median {tick['median']:.3f} ms, "
           f"p99 {tick.get('p99', float('nan')):.3f} ms over {len(ticks)} ticks")
+    plan = summary(plans) if plans else {"median": float("nan"), "p99": float("nan")}
+    if plans:
+        print(f"motion planned at state entry: median {plan['median']:.0f} ms, "
+              f"p99 {plan.get('p99', float('nan')):.0f} ms over {len(plans)} motions "
+              "(the robot holds meanwhile; not in the tick times)")
     write_json(json_out, {"results": results,
                           "tick_ms": {"median": tick["median"], "p99": tick.get("p99"),
-                                      "mean": tick.get("mean"), "ticks": len(ticks)}})
+                                      "mean": tick.get("mean"), "ticks": len(ticks)},
+                          "motion_plan_ms": {"median": plan["median"], "p99": plan.get("p99"),
+                                             "motions": len(plans)}})

@@ -29,9 +29,11 @@ instances:
     sets:
       place:
         edan_arm:
-          # The mug straight in front of the microwave's opening (it slides out in a line).
-          pre_place: {xyz: [-0.375, 0.15, 0.87], rpy: [0, 1.5708, 0]}
-          place: {xyz: [-0.375, 0.15, 0.765], rpy: [0, 1.5708, 0]}
+          # In front of the microwave's opening, 4 cm to the right of the line the mug
+          # slides out on: the door stands open at the left, and with the scene perturbed
+          # by a few cm (bench execute) the hand at y = 0.15 touched it (1 seed in 30).
+          pre_place: {xyz: [-0.375, 0.11, 0.87], rpy: [0, 1.5708, 0]}
+          place: {xyz: [-0.375, 0.11, 0.765], rpy: [0, 1.5708, 0]}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
 

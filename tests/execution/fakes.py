@@ -8,7 +8,7 @@ wrist force; objects can be attached to the hand (grasped) and dropped (slip).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -49,6 +49,8 @@ class PointRobot:
         self.t = 0.0
         self.mode = "hold"
         self.commands = 0
+        self.joint_pose: Callable[[np.ndarray], Pose] | None = None
+        self.joint_commands = 0
         self._info = RobotInfo(ROBOT, "point", ("j",), ("f1", "f2"), HAND, HAND, [-1], [1],
                                [1], [0, 0], [0.04, 0.04], 100.0)
 
@@ -99,6 +101,9 @@ class PointRobot:
 
     def command_joints(self, q: Sequence[float]) -> None:
         self.mode = "joints"
+        if self.joint_pose is not None:  # a fake "arm": the hand pose of a joint value
+            self.target = self.joint_pose(np.asarray(q, dtype=float))
+            self.joint_commands += 1
 
     def command_fingers(self, targets: Sequence[float]) -> None:
         self.finger_target = np.asarray(targets, dtype=float)

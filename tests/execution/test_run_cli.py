@@ -32,6 +32,18 @@ def test_demo3_full_supervised_autonomy_opens_the_door(capsys, tmp_path) -> None
     events = [json.loads(line) for line in log.read_text().splitlines()]
     assert events[0]["event"] == "started" and events[-1]["event"] == "physics"
     assert any(e["event"] == "state_left" and e["cause"] == "force" for e in events)
+    reach = {e["state"] for e in events if e["event"] == "state_entered"
+             and e["operation"] == "reach_full_pose"}
+    planned = {e["state"] for e in events if e["event"] == "motion_planned"}
+    assert reach and planned == reach  # every point-to-point motion was planned at its entry
+
+
+def test_cartesian_runs_without_planned_motions(capsys, tmp_path) -> None:
+    log = tmp_path / "run.jsonl"
+    code, out = _run(capsys, "--world", str(KITCHEN / "demo3.yaml"), "--autonomy", "auto",
+                     "--cartesian", "--log", str(log))
+    assert code == 0 and out["success"]
+    assert '"motion_planned"' not in log.read_text()
 
 
 def test_demo3_mixed_hands_over_to_the_automaton(capsys) -> None:
@@ -65,4 +77,7 @@ def test_bench_execute_reports_its_figures(capsys, tmp_path) -> None:
         (3, "auto", 1), (3, "user", 1)]
     assert all(r["success_rate"] == 1.0 for r in data["results"])
     assert data["tick_ms"]["median"] > 0 and data["tick_ms"]["p99"] >= data["tick_ms"]["median"]
+    assert data["motion_plan_ms"]["motions"] >= 2 and data["motion_plan_ms"]["median"] > 0
+    seeds = data["results"][0]["per_seed"]
+    assert [(x["seed"], x["success"]) for x in seeds] == [(0, True)]
     assert "executor tick" in capsys.readouterr().out

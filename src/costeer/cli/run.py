@@ -20,7 +20,7 @@ import click
 
 from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
 
-__all__ = ["RunReport", "command", "default_schedule", "execute_task", "online_planner"]
+__all__ = ["RunReport", "command", "default_schedule", "execute_task"]
 
 
 @dataclass
@@ -73,6 +73,7 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         SimulatedUser,
         parse_schedule,
     )
+    from costeer.motion.online import OnlinePlanner
     from costeer.pipeline import plan_task
     from costeer.sim import Simulation, build_scene
     from costeer.sim.facts import CHECKED_PREDICATES, facts_from_truth
@@ -103,7 +104,7 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         return plan_task(world, library, task.result.goal, state).sct
 
     recovery = CallbackRecovery(estimate, replan) if recover else None
-    motion = online_planner(world, sim) if plan_motions else None
+    motion = OnlinePlanner.for_simulation(world, sim) if plan_motions else None
     log = EventLog(log_path)
     try:
         ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world), log=log,
@@ -121,18 +122,6 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         log.close()
     return RunReport(result, [str(s) for s in sct.plan], sorted(str(a) for a in physics),
                      agrees, len(log.events))
-
-
-def online_planner(world: Any, sim: Any) -> Any:
-    """Motions planned at each point-to-point state from the simulation as it is then."""
-    from costeer.motion.feasibility import robot_models
-    from costeer.motion.online import OnlinePlanner
-    from costeer.motion.scene import live_shapes
-
-    def shapes() -> Any:
-        return live_shapes(sim)
-
-    return OnlinePlanner(robot_models(world, obstacles=shapes().static), shapes)
 
 
 class _NoPlan(Exception):

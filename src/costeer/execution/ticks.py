@@ -68,6 +68,7 @@ class Tick:
         self.T_w_link_set = self.active.link_for(self.T_w_set)
         self.follow: PathFollower | None = None
         self.q_set: np.ndarray = snap.q
+        self._entry_fault: Fault | None = None
         if ex.motion is not None:
             self.follow = self._plan_motion(snap)
         if self.active.finger_target is not None:
@@ -117,6 +118,8 @@ class Tick:
         ex, a, robot = self.ex, self.active, self.ex.robot
         ex.tick += 1
         self.ticks += 1
+        if self._entry_fault is not None:
+            return TickOutcome(fault=self._entry_fault)
         snap = robot.state(self.frames)
         now = snap.time_s
         obs, measured, force_w = self._observe(snap)
@@ -199,7 +202,12 @@ class Tick:
         path = plan.path
         if path is None:
             self._log("motion_not_planned", snap.time_s, reason=plan.reason,
-                      plan_ms=round(plan.plan_time_s * 1e3, 1))
+                      plan_ms=round(plan.plan_time_s * 1e3, 1), blocked=plan.blocked)
+            if plan.blocked:  # a straight motion would end in the obstacle: do not start it
+                self._entry_fault = Fault(
+                    "target_blocked", f"the target of {state.operation} is taken: "
+                    f"{plan.reason} ({state.grounded_action}, block {state.block})",
+                    state.index, snap.time_s, recoverable=True)
             return None
         self._log("motion_planned", snap.time_s, method=path.method,
                   plan_ms=round(plan.plan_time_s * 1e3, 1), duration_s=round(path.duration_s, 3),

@@ -30,6 +30,7 @@ _LOCAL_FIRST = SolverOptions(restarts=24, local_restarts=6)
 _CLEAR_GOAL = SolverOptions(restarts=12, local_restarts=8, local_spread_rad=0.3)
 _SAMPLE_RAD = 0.02  # joint-space spacing of the collision samples along a motion [rad]
 _GOAL_CLEARANCE_M = 0.005
+_BLOCKED = "every target configuration found touches the scene"
 
 
 @dataclass(frozen=True, eq=False)
@@ -48,6 +49,8 @@ class MotionVerdict:
     """How the motion was found: ``trajectory`` (the 5-knot optimum), ``path`` (RRT-Connect
     around an obstacle), or ``-`` (none)."""
     q: np.ndarray | None = None
+    blocked: bool = False
+    """The target itself is taken: every configuration found there touches the scene."""
 
 
 def samples_along(trajectory: TrajectoryResult, minimum: int = 20) -> np.ndarray:
@@ -101,7 +104,7 @@ def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
         return None, "the motion starts in collision"
     goal = _clear_goal(model, q_goal, c, clearance_m)
     if goal is None:
-        return None, "every target configuration found touches the scene"
+        return None, _BLOCKED
     options = PathOptions(clearance_m=clearance_m, random_seed=seed,
                           min_duration_s=float(trajectory.times_s[-1]))
     path = plan_path(model, q_prev, goal, options)
@@ -138,7 +141,7 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
         if detour is None:
             return MotionVerdict(False, f"collision on the way: {pair} "
                                  f"({distance * 100:.1f} cm); {why}", residual, traj, distance,
-                                 "-", traj.q_final)
+                                 "-", traj.q_final, blocked=why == _BLOCKED)
         traj, method = detour, "path"
         distance, pair = closest(model, samples_along(traj))
         residual = max(traj.violations["target"].values())

@@ -19,7 +19,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from contextlib import nullcontext
 from dataclasses import dataclass, field
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -115,6 +115,8 @@ class MotionPlan:
     reason: str
     path: JointPath | None = None
     plan_time_s: float = 0.0
+    blocked: bool = False
+    """The target itself touches the scene (with no clearance): no motion can end there."""
 
 
 @runtime_checkable
@@ -144,6 +146,19 @@ class OnlinePlanner:
         self.clearances_m = tuple(clearances_m)
         self.joint_speed_rad_s = joint_speed_rad_s
         self.options = options
+
+    @classmethod
+    def for_simulation(cls, world: Any, sim: Any, lock: Any = None, **options: Any
+                       ) -> OnlinePlanner:
+        """A planner reading a running ``costeer.sim.Simulation`` (under ``lock``, if given)."""
+        from costeer.motion.feasibility import robot_models
+        from costeer.motion.scene import live_shapes
+
+        def shapes() -> SceneShapes:
+            with lock if lock is not None else nullcontext():
+                return live_shapes(sim)
+
+        return cls(robot_models(world, obstacles=shapes().static), shapes, **options)
 
     def plan(self, request: MotionRequest) -> MotionPlan:
         t0 = time.perf_counter()
@@ -182,7 +197,7 @@ class OnlinePlanner:
                 detach(model, a)
         elapsed = time.perf_counter() - t0
         if path is None:
-            return MotionPlan(False, verdict.reason, None, elapsed)
+            return MotionPlan(False, verdict.reason, None, elapsed, blocked=verdict.blocked)
         return MotionPlan(True, "ok", path, elapsed)
 
     def _timed(self, model: KinematicModel, trajectory: TrajectoryResult,

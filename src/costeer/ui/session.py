@@ -137,7 +137,8 @@ class Session:
                               if self.mode == "auto" else "user")
             self.executor = Executor(self.task.sct, self.relay, arbiter,
                                      world_state=self._planning_state(), log=EventLog(),
-                                     config=self._config(), recovery=self._recovery())
+                                     config=self._config(), recovery=self._recovery(),
+                                     motion=self._motion())
             self.result = None
             self._thread = threading.Thread(target=self._run, args=(self.executor,),
                                             name="costeer-executor", daemon=True)
@@ -147,6 +148,12 @@ class Session:
     def _config(self) -> ExecutorConfig:
         """As ``costeer run``: the same workspace box, paced to the wall clock."""
         return ExecutorConfig(limits=SafetyLimits.wheelchair(), realtime=self.realtime)
+
+    def _motion(self) -> Any:
+        """As ``costeer run``: point-to-point motions planned from the scene as it is then."""
+        from costeer.motion.online import OnlinePlanner
+
+        return OnlinePlanner.for_simulation(self.world, self.sim, self.sim_lock)
 
     def _recovery(self) -> CallbackRecovery:
         """A failed state (timeout, slip): read the facts from the scene and replan."""
