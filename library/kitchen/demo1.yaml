@@ -78,7 +78,10 @@ instances:
 
   red_mug:
     class: _mug
-    pose: {xyz: [0.72, -0.37, 0.72], rpy: [0, 0, 0]}
+    # 0.40 m right of the table's centre line: at 0.37 m a mug perturbed 3 cm towards the
+    # microwave and turned 15-20 degrees to it put the hand's straight grasp motion through
+    # the microwave's panel (4 seeds in 100 of bench execute).
+    pose: {xyz: [0.72, -0.40, 0.72], rpy: [0, 0, 0]}
     properties: {radius: 0.035, height: 0.10, mass: 0.25}
     sets:
       grasp:

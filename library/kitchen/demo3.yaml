@@ -75,7 +75,7 @@ instances:
 
   red_mug:
     class: _mug
-    pose: {xyz: [0.72, -0.37, 0.72], rpy: [0, 0, 0]}
+    pose: {xyz: [0.72, -0.40, 0.72], rpy: [0, 0, 0]}  # as in demo 1
     properties: {radius: 0.035, height: 0.10, mass: 0.25}
     sets:
       grasp:

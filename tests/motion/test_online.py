@@ -133,3 +133,17 @@ def test_a_swinging_door_is_an_obstacle_along_the_rest_of_its_travel(demo2) -> N
                     if s.name.endswith("door_panel"))
     last = max(copies, key=lambda s: int(s.name.rsplit("~", 1)[1]))
     assert last.pose.isclose(at_limit.pose, 1e-9, 1e-9)
+
+
+def test_the_goal_keeps_the_joints_off_their_limits(demo2) -> None:
+    _world, sct, sim, planner = demo2
+    _set_door(sim, 1.6)
+    request = _pre_grasp_request(sct, sim)
+    path = planner.plan(request).path
+    assert path is not None
+    model = planner.models[request.robot]
+    idx = [model.index(n) for n in request.joint_names]
+    lo, hi = np.asarray(model.lower)[idx], np.asarray(model.upper)[idx]
+    m = planner.limit_margin_rad
+    assert m > 0
+    assert np.all(path.q[-1] >= lo + m - 1e-6) and np.all(path.q[-1] <= hi - m + 1e-6)

@@ -12,12 +12,12 @@ path. Contact with the target's own object is allowed where the state is meant t
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from costeer.motion.constraints import MinimumDistanceConstraint, PoseConstraint
+from costeer.motion.constraints import Constraint, MinimumDistanceConstraint, PoseConstraint
 from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.program import SolverOptions
@@ -70,39 +70,43 @@ def closest(model: KinematicModel, qs: Iterable[np.ndarray]) -> tuple[float, str
     return best, pair
 
 
-def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint) -> IkResult:
-    ik = solve_ik(model, [c], nominal_q=q_prev, seed_q=q_prev, options=SolverOptions(restarts=0))
+def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
+        extra: Sequence[Constraint] = ()) -> IkResult:
+    ik = solve_ik(model, [c, *extra], nominal_q=q_prev, seed_q=q_prev,
+                  options=SolverOptions(restarts=0))
     if not ik.ok:  # the home posture is a natural second seed, then restarts around it
-        ik = solve_ik(model, [c], nominal_q=model.nominal_q, seed_q=model.nominal_q,
+        ik = solve_ik(model, [c, *extra], nominal_q=model.nominal_q, seed_q=model.nominal_q,
                       options=_LOCAL_FIRST)
     return ik
 
 
 def _smooth(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: PoseConstraint,
-            options: TrajectoryOptions) -> TrajectoryResult:
+            options: TrajectoryOptions, extra: Sequence[Constraint] = ()) -> TrajectoryResult:
     alphas = np.linspace(0.0, 1.0, options.knots)[:, None]
     seed = (1 - alphas) * q_prev + alphas * q_goal
-    return solve_trajectory(model, [replace(c, window=(1.0, 1.0))], q_prev, options=options,
-                            nominal_q=q_prev, seed_knots=seed)
+    at_end = [replace(k, window=(1.0, 1.0)) for k in (c, *extra)]
+    return solve_trajectory(model, at_end, q_prev, options=options, nominal_q=q_prev,
+                            seed_knots=seed)
 
 
 def _clear_goal(model: KinematicModel, q_goal: np.ndarray, c: PoseConstraint,
-                clearance_m: float) -> np.ndarray | None:
+                clearance_m: float, extra: Sequence[Constraint] = ()) -> np.ndarray | None:
     """``q_goal`` if it is clear of the scene, else a clear IK answer near it (or None)."""
     if not model.in_collision(q_goal, clearance_m):
         return q_goal
     avoid = MinimumDistanceConstraint(min_m=clearance_m + _GOAL_CLEARANCE_M)
-    ik = solve_ik(model, [c, avoid], nominal_q=q_goal, seed_q=q_goal, options=_CLEAR_GOAL)
+    ik = solve_ik(model, [c, avoid, *extra], nominal_q=q_goal, seed_q=q_goal,
+                  options=_CLEAR_GOAL)
     return np.array(ik.q) if ik.ok else None
 
 
 def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: PoseConstraint,
-            trajectory: TrajectoryResult, clearance_m: float, seed: int
-            ) -> tuple[TrajectoryResult | None, str]:
+            trajectory: TrajectoryResult, clearance_m: float, seed: int,
+            extra: Sequence[Constraint] = ()) -> tuple[TrajectoryResult | None, str]:
     """A joint-space path around the scene to a clear goal: (trajectory, why not)."""
     if model.in_collision(q_prev, clearance_m):
         return None, "the motion starts in collision"
-    goal = _clear_goal(model, q_goal, c, clearance_m)
+    goal = _clear_goal(model, q_goal, c, clearance_m, extra)
     if goal is None:
         return None, _BLOCKED
     options = PathOptions(clearance_m=clearance_m, random_seed=seed,
@@ -118,9 +122,13 @@ def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
 
 def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *,
                  options: TrajectoryOptions, collisions: bool, min_distance_m: float = 0.0,
-                 seed: int = 0) -> MotionVerdict:
-    """Reach ``c`` from ``q_prev`` (contact filters already applied by the caller)."""
-    ik = _ik(model, q_prev, c)
+                 seed: int = 0, goal_constraints: Sequence[Constraint] = ()) -> MotionVerdict:
+    """Reach ``c`` from ``q_prev`` (contact filters already applied by the caller).
+
+    ``goal_constraints`` hold at the goal configuration only (a margin from the joint
+    limits, so that the motions after this one have room).
+    """
+    ik = _ik(model, q_prev, c, goal_constraints)
     residual = max(ik.violations["target"].values())
     if not ik.ok:
         v = ik.violations["target"]
@@ -128,7 +136,7 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
                              f"{v.get('position_m', 0) * 100:.1f} cm, "
                              f"{math.degrees(v.get('angle_rad', 0)):.1f} deg beyond tolerance",
                              residual, None, None, "-", np.array(ik.q))
-    traj = _smooth(model, q_prev, np.array(ik.q), c, options)
+    traj = _smooth(model, q_prev, np.array(ik.q), c, options, goal_constraints)
     if not traj.ok:
         return MotionVerdict(False, f"no smooth motion to the target ({traj.status})", residual,
                              traj, None, "-", traj.q_final)
@@ -137,7 +145,8 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
     distance, pair = closest(model, samples_along(traj))
     method = "trajectory"
     if distance < min_distance_m:
-        detour, why = _detour(model, q_prev, traj.q_final, c, traj, min_distance_m, seed)
+        detour, why = _detour(model, q_prev, traj.q_final, c, traj, min_distance_m, seed,
+                              goal_constraints)
         if detour is None:
             return MotionVerdict(False, f"collision on the way: {pair} "
                                  f"({distance * 100:.1f} cm); {why}", residual, traj, distance,

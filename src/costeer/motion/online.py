@@ -25,7 +25,7 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import allow_start_contact, attach, detach, rest
-from costeer.motion.constraints import PoseConstraint
+from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
 from costeer.motion.motion_check import check_motion, samples_along
@@ -133,18 +133,21 @@ class OnlinePlanner:
     ``shapes`` returns the scene now (:func:`costeer.motion.scene.live_shapes` for the
     simulation). The motion keeps the first of ``clearances_m`` it can from the scene (the
     arm tracks a path within millimetres, not exactly; a target inside a microwave leaves
-    less room), except by pairs that start closer than that;
+    less room), except by pairs that start closer than that; its goal keeps the arm's joints
+    ``limit_margin_rad`` inside their limits where it can (a pre-grasp at a joint limit left
+    the straight grasp motion after it no room);
     ``joint_speed_rad_s`` caps the fastest joint when the path is timed.
     """
 
     def __init__(self, models: Mapping[str, KinematicModel], shapes: Callable[[], SceneShapes],
                  *, clearances_m: Sequence[float] = (0.01, 0.004, 0.0),
-                 joint_speed_rad_s: float = 0.6,
+                 joint_speed_rad_s: float = 0.6, limit_margin_rad: float = 0.15,
                  options: TrajectoryOptions = _OPTIONS):
         self.models = dict(models)
         self.shapes = shapes
         self.clearances_m = tuple(clearances_m)
         self.joint_speed_rad_s = joint_speed_rad_s
+        self.limit_margin_rad = limit_margin_rad
         self.options = options
 
     @classmethod
@@ -181,13 +184,18 @@ class OnlinePlanner:
                                position_tol_m=request.position_tol_m,
                                angle_tol_rad=request.angle_tol_rad, name="target")
             path = None
-            for clearance in self.clearances_m:  # widest first: targets may sit closer
+            margin = self._limit_margin(model, request)
+            tries = [(clearance, margin) for clearance in self.clearances_m]
+            if margin:  # last resort: a goal at a joint limit is better than none
+                tries.append((self.clearances_m[-1], []))
+            for clearance, goal_constraints in tries:  # widest first: targets may sit closer
                 keep = (model.keep_inside(request.link, request.workspace)
                         if request.workspace is not None else nullcontext())
                 with keep, allow_start_contact(model, q0, clearance + 0.002), \
                         model.allow_contact(request.allowed):
                     verdict = check_motion(model, q0, c, options=self.options, collisions=True,
-                                           min_distance_m=clearance, seed=request.seed)
+                                           min_distance_m=clearance, seed=request.seed,
+                                           goal_constraints=goal_constraints)
                     if verdict.ok and verdict.trajectory is not None:
                         path = self._timed(model, verdict.trajectory, request, verdict.method,
                                            verdict.min_distance_m, clearance)
@@ -199,6 +207,20 @@ class OnlinePlanner:
         if path is None:
             return MotionPlan(False, verdict.reason, None, elapsed, blocked=verdict.blocked)
         return MotionPlan(True, "ok", path, elapsed)
+
+    def _limit_margin(self, model: KinematicModel, request: MotionRequest) -> list[JointLimits]:
+        """The arm's joint limits narrowed by ``limit_margin_rad`` at the goal (not the start:
+        the arm may be nearer its limits than that already)."""
+        m = self.limit_margin_rad
+        if m <= 0:
+            return []
+        lower, upper = {}, {}
+        for name in request.joint_names:
+            i = model.index(name)
+            lo, hi = float(model.lower[i]), float(model.upper[i])
+            if np.isfinite(lo) and np.isfinite(hi) and hi - lo > 4 * m:
+                lower[name], upper[name] = lo + m, hi - m
+        return [JointLimits(lower, upper, name="limit_margin")] if lower else []
 
     def _timed(self, model: KinematicModel, trajectory: TrajectoryResult,
                request: MotionRequest, method: str, min_distance_m: float | None,
