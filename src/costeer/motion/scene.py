@@ -95,11 +95,7 @@ def shapes_in(model: Any, data: Any, robots: set[str], instances: set[str]) -> S
         inst = _instance(model, body, instances)
         if kind is None or inst is None:
             continue
-        s = model.geom_size[g]
-        size = {"box": tuple(2.0 * s), "cylinder": (s[0], 2.0 * s[1]), "sphere": (s[0],)}[kind]
-        pose = Pose(np.array(data.geom_xmat[g]).reshape(3, 3), np.array(data.geom_xpos[g]))
-        name = model.geom(g).name or f"geom{g}"
-        shape = Obstacle(f"{inst}/{name}", kind, tuple(float(v) for v in size), pose)
+        shape = _obstacle(model, data, g, kind, inst)
         if int(model.body_weldid[body]) == 0:
             static.append(shape)
         elif _is_free(model, int(model.body_rootid[body])):
@@ -156,15 +152,18 @@ def _swept(model: Any, data: Any, robots: set[str], instances: set[str],
                 if (kind is None or inst is None or not _descends(model, gb, body)
                         or not (model.geom_contype[g] or model.geom_conaffinity[g])):
                     continue
-                s = model.geom_size[g]
-                size = {"box": tuple(2.0 * s), "cylinder": (s[0], 2.0 * s[1]),
-                        "sphere": (s[0],)}[kind]
-                pose = Pose(np.array(scratch.geom_xmat[g]).reshape(3, 3),
-                            np.array(scratch.geom_xpos[g]))
-                name = f"{inst}/{model.geom(g).name or f'geom{g}'}~{k}"
-                out.setdefault(inst, []).append(
-                    Obstacle(name, kind, tuple(float(x) for x in size), pose))
+                out.setdefault(inst, []).append(_obstacle(model, scratch, g, kind, inst, f"~{k}"))
     return out
+
+
+def _obstacle(model: Any, data: Any, g: int, kind: str, instance: str, suffix: str = ""
+              ) -> Obstacle:
+    """MuJoCo geom ``g`` where ``data`` has it, as an obstacle named ``instance/geom``."""
+    s = model.geom_size[g]
+    size = {"box": tuple(2.0 * s), "cylinder": (s[0], 2.0 * s[1]), "sphere": (s[0],)}[kind]
+    pose = Pose(np.array(data.geom_xmat[g]).reshape(3, 3), np.array(data.geom_xpos[g]))
+    name = f"{instance}/{model.geom(g).name or f'geom{g}'}{suffix}"
+    return Obstacle(name, kind, tuple(float(v) for v in size), pose)
 
 
 def _descends(model: Any, body: int, ancestor: int) -> bool:
