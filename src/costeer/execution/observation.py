@@ -47,6 +47,8 @@ class Observation:
     """Tared force along the force condition's axis [N], when the state has one."""
     R_w_input: np.ndarray = field(default_factory=lambda: np.eye(3))
     """Rotation from the input device's frame to the world."""
+    T_w_entry_measured: Pose | None = None
+    """Measured pose of the actuated frame at entry: displacement transitions count from it."""
     steering: str = ""
     """Role of the source in control when the tick began (``user`` or ``auto``): a person
     who has handed over to the Automaton keeps their hands off the stick."""

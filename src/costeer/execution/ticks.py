@@ -106,7 +106,7 @@ class Tick:
             time_s=snap.time_s, tick=self.ex.tick, state=self.state,
             state_time_s=snap.time_s - a.entered_s, mapping=a.mapping,
             T_w_actuated=self.T_w_set, T_w_measured=measured, T_w_target=target,
-            T_w_entry=a.T_w_entry_set, force_n=force_n)
+            T_w_entry=a.T_w_entry_set, force_n=force_n, T_w_entry_measured=a.T_w_entry_measured)
         return obs, measured, force_w
 
     def _log(self, event: str, t_s: float, **fields: object) -> None:

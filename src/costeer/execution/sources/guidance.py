@@ -4,7 +4,7 @@ Both the Automaton (exactly) and the simulated user (through noisy, delayed perc
 steer with :func:`goal_of` and :func:`steer`. A goal is where the actuated frame must go
 for the state's transition to fire: the target position or pose; for a force transition a
 point a little beyond the target along the push direction (contact must build force); for a
-1-D motion the point ``threshold`` along the axis from the entry pose.
+1-D motion the point ``threshold`` along the axis from where the frame was measured at entry.
 """
 
 from __future__ import annotations
@@ -45,7 +45,12 @@ def goal_of(obs: Observation) -> Goal:
     if isinstance(obs.mapping, Axis1D):
         a = obs.mapping.direction_w(obs.context())
         d = float(tr.threshold or 0.0) + 0.002  # a hair past the threshold
-        return Goal(obs.T_w_entry.translation_m + a * d)
+        start = obs.T_w_entry.translation_m
+        if obs.T_w_entry_measured is not None:  # the transition counts from where the
+            # frame really was: a hand that sat 4 mm above its set-point when a lift began
+            # stopped 4 mm short of the threshold, for the 60 s timeout
+            d += max(0.0, float((obs.T_w_entry_measured.translation_m - start) @ a))
+        return Goal(start + a * d)
     if tr.force is not None:
         push_w = -target.axis(tr.force.axis)  # the reaction is along +axis: push along -axis
         return Goal(target.translation_m + push_w * FORCE_OVERSHOOT_M, None, True)
