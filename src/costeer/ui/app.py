@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import threading
 import time
+import traceback
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -228,7 +230,11 @@ class OperatorStation:
                     for panel in panels:
                         panel.refresh(view)
             except Exception as exc:  # keep the station alive; the log shows what happened
-                session.note(f"viewer error: {type(exc).__name__}: {exc}")
+                # (seen: viser 1.1's message buffer sets an asyncio.Event from this thread,
+                # which races with its event loop: "deque mutated during iteration")
+                where = traceback.extract_tb(exc.__traceback__)[-1]
+                session.note(f"viewer error: {type(exc).__name__}: {exc} "
+                             f"({Path(where.filename).name}:{where.lineno})", headline=False)
                 time.sleep(0.5)
             n += 1
             time.sleep(max(0.0, SCENE_PERIOD_S - (time.perf_counter() - t0)))

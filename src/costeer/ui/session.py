@@ -76,10 +76,12 @@ class Session:
         self.refresh_goals()
 
     # -- planning -------------------------------------------------------------------------
-    def note(self, text: str) -> None:
-        """A line for the event log panel (stamped with the robot clock)."""
+    def note(self, text: str, headline: bool = True) -> None:
+        """A line for the event log panel (stamped with the robot clock); with ``headline``
+        it is also the status line's message."""
         with self._lock:
-            self.message = text
+            if headline:
+                self.message = text
             self.messages.append(f"{self.relay.time_s:7.2f}  {text}")
             self.version += 1
 
