@@ -101,3 +101,18 @@ def test_hand_over_mid_path_in_both_directions_keeps_the_progress() -> None:
     assert points[:, 2].max() > 0.5 + 0.8 * UP_M
     # seamless: no set-point jump larger than one tick at the fastest mapping speed
     assert np.linalg.norm(np.diff(points, axis=0), axis=1).max() <= 0.15 * 0.01 + 1e-9
+
+
+def test_a_planner_error_is_logged_and_the_state_goes_straight() -> None:
+    from costeer.errors import MotionError
+
+    class Broken:
+        def plan(self, request: MotionRequest) -> MotionPlan:
+            raise MotionError("no model for this arm")
+
+    robot = press_robot()
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=Broken())
+    result = ex.run()
+    assert result.success, result.fault
+    assert "no model for this arm" in ex.log.of("motion_not_planned")[0]["reason"]

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from costeer.errors import CosteerError
 from costeer.execution.active import ActiveState
 from costeer.execution.command import Command
 from costeer.execution.follow import PathFollower
@@ -21,7 +22,7 @@ from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
 from costeer.execution.transitions import TransitionInputs, check_transition
 from costeer.geometry import Pose
-from costeer.motion.online import MotionRequest
+from costeer.motion.online import MotionPlan, MotionRequest
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
 
@@ -197,7 +198,10 @@ class Tick:
             max_speed_m_s=spec.speed_mps or a.mapping.shaping.max_speed_m_s,
             max_rate_rad_s=spec.angular_speed_radps or a.mapping.shaping.max_rate_rad_s,
             seed=state.index)
-        plan = ex.motion.plan(request)
+        try:
+            plan = ex.motion.plan(request)
+        except CosteerError as exc:  # a model error: go on with the Cartesian controller
+            plan = MotionPlan(False, f"{type(exc).__name__}: {exc}")
         ex.plan_s.append(plan.plan_time_s)
         path = plan.path
         if path is None:
