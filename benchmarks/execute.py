@@ -7,7 +7,10 @@ seeded with k too). A run succeeds when every state was executed, the goal holds
 final symbolic state and that state agrees with the physics. Reported: success rate,
 simulated completion time of the successful runs, constraint violations (ticks where the
 measured actuated frame left the active constraint by more than 5 mm), recoveries, and the
-executor's own compute time per tick (everything but the physics step), pooled over runs.
+executor's own compute time per tick (everything but the physics step), pooled over runs,
+and the time of each motion planned at a state's entry. ``--motion both`` runs the baseline
+(point-to-point states on the Cartesian controller alone) on the same seeds in the same run
+and prints the ratio of the success rates.
 """
 
 from __future__ import annotations
@@ -47,11 +50,12 @@ def _one(args: tuple[int, str, int, bool]) -> dict[str, Any]:
         report = execute_task(world, library, autonomy=SOURCES[source], seed=seed,
                               plan_motions=planned)
     except Exception as exc:  # a planner or model error is a failed run, with its reason
-        return {"demo": demo, "source": source, "seed": seed, "success": False,
+        return {"demo": demo, "source": source, "seed": seed, "planned": planned,
+                "success": False,
                 "error": f"{type(exc).__name__}: {exc}", "ticks_ms": [], "plans_ms": []}
     r = report.result
     ok = bool(r.success and r.goal_satisfied and report.physics_agrees)
-    return {"demo": demo, "source": source, "seed": seed, "success": ok,
+    return {"demo": demo, "source": source, "seed": seed, "planned": planned, "success": ok,
             "time_s": r.sim_time_s, "violations": r.violation_ticks,
             "recoveries": r.recoveries, "fault": str(r.fault) if r.fault else None,
             "goal_satisfied": r.goal_satisfied, "physics_agrees": report.physics_agrees,
@@ -78,8 +82,9 @@ def _parallel(jobs_list: list[tuple[int, str, int, bool]], jobs: int) -> list[di
     outcomes = [queue.get() for _ in jobs_list]
     for p in procs:
         p.join()
-    order = {job[:3]: i for i, job in enumerate(jobs_list)}
-    return sorted(outcomes, key=lambda o: order[(o["demo"], o["source"], o["seed"])])
+    order = {job: i for i, job in enumerate(jobs_list)}
+    return sorted(outcomes,
+                  key=lambda o: order[(o["demo"], o["source"], o["seed"], o["planned"])])
 
 
 @click.command(name="execute")
@@ -90,11 +95,13 @@ def _parallel(jobs_list: list[tuple[int, str, int, bool]], jobs: int) -> list[di
               help="Command sources: auto (the Automaton), user (the simulated user).")
 @click.option("--jobs", default=1, show_default=True, type=int,
               help="Worker processes (tick times are measured per process).")
-@click.option("--cartesian", is_flag=True,
-              help="Drive point-to-point states with the Cartesian controller alone (the "
-                   "behaviour before motions were planned at each state's entry).")
+@click.option("--motion", "motion", type=click.Choice(["planned", "cartesian", "both"]),
+              default="planned", show_default=True,
+              help="Point-to-point states: planned at their entry, the Cartesian controller "
+                   "alone (the behaviour before planned motions), or both in one run (the "
+                   "baseline next to the feature, with the ratio).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write JSON here.")
-def command(runs: int, demos: str, sources: str, jobs: int, cartesian: bool,
+def command(runs: int, demos: str, sources: str, jobs: int, motion: str,
             json_out: str | None) -> None:
     """Success rate, completion time and tick time of SCT execution (Table II demos)."""
     demo_ids = [int(d) for d in demos.split(",") if d.strip()]
@@ -105,50 +112,75 @@ def command(runs: int, demos: str, sources: str, jobs: int, cartesian: bool,
     for d in demo_ids:
         if d not in DEMOS:
             raise click.UsageError(f"unknown demo {d}; valid: 1, 2, 3")
-    jobs_list = [(d, s, k, not cartesian) for d in demo_ids for s in source_ids
+    modes = {"planned": [True], "cartesian": [False], "both": [True, False]}[motion]
+    jobs_list = [(d, s, k, m) for m in modes for d in demo_ids for s in source_ids
                  for k in range(runs)]
     if jobs > 1:
         outcomes = _parallel(jobs_list, jobs)
     else:
         outcomes = [_one(j) for j in jobs_list]
 
-    results, rows, ticks, plans = [], [], [], []
-    for d in demo_ids:
-        for s in source_ids:
-            mine = [o for o in outcomes if o["demo"] == d and o["source"] == s]
-            ok = [o for o in mine if o["success"]]
-            ticks.extend(t for o in mine for t in o["ticks_ms"])
-            plans.extend(t for o in mine for t in o["plans_ms"])
-            times = summary([o["time_s"] for o in ok]) if ok else {"median": float("nan")}
-            entry = {
-                "demo": d, "source": s, "runs": len(mine),
-                "motion": "cartesian" if cartesian else "planned",
-                "success_rate": len(ok) / len(mine) if mine else float("nan"),
-                "time_s": times,
-                "constraint_violations": {
-                    "runs_with_any": sum(1 for o in mine if o.get("violations", 0) > 0),
-                    "ticks_total": sum(o.get("violations", 0) for o in mine)},
-                "recoveries": sum(o.get("recoveries", 0) for o in mine),
-                "failures": [{"seed": o["seed"], "why": o.get("fault") or o.get("error")}
-                             for o in mine if not o["success"]][:20],
-                "per_seed": [{k: o.get(k) for k in _PER_SEED} for o in mine],
-            }
-            results.append(entry)
-            rows.append((d, s, len(mine), f"{entry['success_rate']:.0%}", times["median"],
-                         entry["constraint_violations"]["runs_with_any"],
-                         entry["recoveries"]))
-    tick = summary(ticks) if ticks else {"median": float("nan"), "p99": float("nan")}
-    print_table(("demo", "source", "runs", "success", "time_s median", "runs w/ violations",
-                 "recoveries"), rows, title="SCT execution on randomised scenes")
+    results, rows = [], []
+    ticks: dict[bool, list[float]] = {m: [] for m in modes}
+    plans: list[float] = []
+    for m in modes:
+        for d in demo_ids:
+            for s in source_ids:
+                mine = [o for o in outcomes
+                        if o["demo"] == d and o["source"] == s and o["planned"] == m]
+                ok = [o for o in mine if o["success"]]
+                ticks[m].extend(t for o in mine for t in o["ticks_ms"])
+                plans.extend(t for o in mine for t in o["plans_ms"])
+                times = summary([o["time_s"] for o in ok]) if ok else {"median": float("nan")}
+                entry = {
+                    "demo": d, "source": s, "runs": len(mine),
+                    "motion": "planned" if m else "cartesian",
+                    "success_rate": len(ok) / len(mine) if mine else float("nan"),
+                    "time_s": times,
+                    "constraint_violations": {
+                        "runs_with_any": sum(1 for o in mine if o.get("violations", 0) > 0),
+                        "ticks_total": sum(o.get("violations", 0) for o in mine)},
+                    "recoveries": sum(o.get("recoveries", 0) for o in mine),
+                    "failures": [{"seed": o["seed"], "why": o.get("fault") or o.get("error")}
+                                 for o in mine if not o["success"]][:20],
+                    "per_seed": [{k: o.get(k) for k in _PER_SEED} for o in mine],
+                }
+                results.append(entry)
+                rows.append((d, s, entry["motion"], len(mine), f"{entry['success_rate']:.0%}",
+                             times["median"], entry["constraint_violations"]["runs_with_any"],
+                             entry["recoveries"]))
+    print_table(("demo", "source", "motion", "runs", "success", "time_s median",
+                 "runs w/ violations", "recoveries"), rows,
+                title="SCT execution on randomised scenes")
+    if len(modes) == 2:
+        for d in demo_ids:
+            for s in source_ids:
+                a, b = (next(r for r in results if r["demo"] == d and r["source"] == s
+                             and r["motion"] == name) for name in ("planned", "cartesian"))
+                ratio = a["success_rate"] / b["success_rate"] if b["success_rate"] else None
+                print(f"demo {d} {s}: success planned / cartesian = "
+                      f"{a['success_rate']:.0%} / {b['success_rate']:.0%}"
+                      + (f" (x{ratio:.2f})" if ratio is not None else ""))
+    tick = _tick_summary(ticks[modes[0]])
     print(f"executor tick (without physics): median {tick['median']:.3f} ms, "
-          f"p99 {tick.get('p99', float('nan')):.3f} ms over {len(ticks)} ticks")
+          f"p99 {tick.get('p99', float('nan')):.3f} ms over {len(ticks[modes[0]])} ticks")
     plan = summary(plans) if plans else {"median": float("nan"), "p99": float("nan")}
     if plans:
         print(f"motion planned at state entry: median {plan['median']:.0f} ms, "
               f"p99 {plan.get('p99', float('nan')):.0f} ms over {len(plans)} motions "
               "(the robot holds meanwhile; not in the tick times)")
-    write_json(json_out, {"results": results,
-                          "tick_ms": {"median": tick["median"], "p99": tick.get("p99"),
-                                      "mean": tick.get("mean"), "ticks": len(ticks)},
-                          "motion_plan_ms": {"median": plan["median"], "p99": plan.get("p99"),
-                                             "motions": len(plans)}})
+    out: dict[str, Any] = {
+        "results": results,
+        "tick_ms": {"median": tick["median"], "p99": tick.get("p99"), "mean": tick.get("mean"),
+                    "ticks": len(ticks[modes[0]])},
+        "motion_plan_ms": {"median": plan["median"], "p99": plan.get("p99"),
+                           "motions": len(plans)}}
+    if len(modes) == 2:
+        base = _tick_summary(ticks[False])
+        out["tick_ms_cartesian"] = {"median": base["median"], "p99": base.get("p99"),
+                                    "ticks": len(ticks[False])}
+    write_json(json_out, out)
+
+
+def _tick_summary(values: list[float]) -> dict[str, float]:
+    return summary(values) if values else {"median": float("nan"), "p99": float("nan")}

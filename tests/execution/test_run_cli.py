@@ -70,14 +70,17 @@ def test_bad_goal_is_one_line_and_exit_2(capsys) -> None:
 def test_bench_execute_reports_its_figures(capsys, tmp_path) -> None:
     out = tmp_path / "bench.json"
     code = main(["bench", "execute", "--runs", "1", "--demos", "3", "--sources", "auto,user",
-                 "--json", str(out)])
+                 "--motion", "both", "--json", str(out)])
     assert code == 0
     data = json.loads(out.read_text())
-    assert [(r["demo"], r["source"], r["runs"]) for r in data["results"]] == [
-        (3, "auto", 1), (3, "user", 1)]
+    assert [(r["demo"], r["source"], r["motion"], r["runs"]) for r in data["results"]] == [
+        (3, "auto", "planned", 1), (3, "user", "planned", 1),
+        (3, "auto", "cartesian", 1), (3, "user", "cartesian", 1)]
+    assert data["tick_ms_cartesian"]["ticks"] > 0
     assert all(r["success_rate"] == 1.0 for r in data["results"])
     assert data["tick_ms"]["median"] > 0 and data["tick_ms"]["p99"] >= data["tick_ms"]["median"]
     assert data["motion_plan_ms"]["motions"] >= 2 and data["motion_plan_ms"]["median"] > 0
     seeds = data["results"][0]["per_seed"]
     assert [(x["seed"], x["success"]) for x in seeds] == [(0, True)]
-    assert "executor tick" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "executor tick" in printed and "success planned / cartesian = 100% / 100%" in printed
