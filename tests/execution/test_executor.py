@@ -146,3 +146,28 @@ def test_a_force_transition_hands_on_the_measured_pose_not_the_push() -> None:
     d_m, _ = handed["set"].distance_to(handed["measured"])
     assert d_m < 1e-9
     assert handed["measured"].translation_m[0] > WALL_X - 0.01  # in contact with the wall
+
+
+def test_a_force_transition_holds_the_robot_before_the_measured_pose() -> None:
+    """The controller's own eased set-point may still lead into the contact: hold drops it."""
+    robot = press_robot()
+    calls: list[tuple[str, float]] = []
+    hold, command_pose = robot.hold, robot.command_pose
+
+    def spy_hold() -> None:
+        calls.append(("hold", robot.t))
+        hold()
+
+    def spy_pose(frame, T, **kw):  # type: ignore[no-untyped-def]
+        calls.append(("pose", robot.t))
+        command_pose(frame, T, **kw)
+
+    robot.hold, robot.command_pose = spy_hold, spy_pose  # type: ignore[method-assign]
+    arbiter = Arbiter(None, Automaton(), initial="auto")
+    ex = Executor(press_sct(), robot, arbiter, log=EventLog())
+    result = ex.run()
+    assert result.success, result.fault
+    t_force = next(e["t"] for e in ex.log.of("state_left") if e["cause"] == "force")
+    at_force = [name for name, t in calls if abs(t - t_force) < 1e-9]
+    assert "hold" in at_force and at_force.index("hold") < len(at_force) - 1
+    assert at_force[at_force.index("hold") + 1] == "pose"

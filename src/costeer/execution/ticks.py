@@ -168,8 +168,12 @@ class Tick:
             if self.state.transition.force is not None:
                 # Contact reached: stop pushing. In contact the set-point leads the measured
                 # pose (up to max_lead_m); handing it on would press on, and a latch that
-                # gives way then spikes the force. Continue from where the link really is.
+                # gives way then spikes the force. Continue from where the link really is;
+                # hold first, so that a controller which eases its own set-point towards a
+                # new target does not keep pressing while it eases back (a person's key
+                # push, 5 cm ahead, took 0.5 s to retract and hit the 60 N stop).
                 self.T_w_link_set = snap.frames[a.command_frame]
+                robot.hold()
                 robot.command_pose(a.command_frame, self.T_w_link_set)
             return TickOutcome(cause=cause, duration_s=obs.state_time_s)
         robot.step(ex.dt_s)
