@@ -161,10 +161,10 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str,
                 print(f"demo {d} {s}: success planned / cartesian = "
                       f"{a['success_rate']:.0%} / {b['success_rate']:.0%}"
                       + (f" (x{ratio:.2f})" if ratio is not None else ""))
-    tick = _tick_summary(ticks[modes[0]])
+    tick = _summary_or_nan(ticks[modes[0]])
     print(f"executor tick (without physics): median {tick['median']:.3f} ms, "
           f"p99 {tick.get('p99', float('nan')):.3f} ms over {len(ticks[modes[0]])} ticks")
-    plan = summary(plans) if plans else {"median": float("nan"), "p99": float("nan")}
+    plan = _summary_or_nan(plans)
     if plans:
         print(f"motion planned at state entry: median {plan['median']:.0f} ms, "
               f"p99 {plan.get('p99', float('nan')):.0f} ms over {len(plans)} motions "
@@ -176,11 +176,11 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str,
         "motion_plan_ms": {"median": plan["median"], "p99": plan.get("p99"),
                            "motions": len(plans)}}
     if len(modes) == 2:
-        base = _tick_summary(ticks[False])
+        base = _summary_or_nan(ticks[False])
         out["tick_ms_cartesian"] = {"median": base["median"], "p99": base.get("p99"),
                                     "ticks": len(ticks[False])}
     write_json(json_out, out)
 
 
-def _tick_summary(values: list[float]) -> dict[str, float]:
+def _summary_or_nan(values: list[float]) -> dict[str, float]:
     return summary(values) if values else {"median": float("nan"), "p99": float("nan")}

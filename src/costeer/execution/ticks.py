@@ -191,7 +191,6 @@ class Tick:
             return None
         assert ex.motion is not None
         tol = state.transition
-        spec = state.mapping
         goal = a.link_for(a.target_pose(snap.frames, self.T_w_set))
         info = ex.robot.info
         request = MotionRequest(
@@ -199,8 +198,8 @@ class Tick:
             position_tol_m=tol.tolerance_m / (2 * np.sqrt(3)),
             angle_tol_rad=tol.angle_tolerance_rad / 2, finger_names=info.finger_joints,
             fingers=snap.fingers, held=tuple(self.held), workspace=ex.config.limits.workspace,
-            max_speed_m_s=spec.speed_mps or a.mapping.shaping.max_speed_m_s,
-            max_rate_rad_s=spec.angular_speed_radps or a.mapping.shaping.max_rate_rad_s,
+            max_speed_m_s=a.mapping.shaping.max_speed_m_s,
+            max_rate_rad_s=a.mapping.shaping.max_rate_rad_s,
             seed=state.index)
         try:
             plan = ex.motion.plan(request)
