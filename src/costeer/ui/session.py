@@ -63,6 +63,7 @@ class Session:
         self.goals: tuple[GoalChoice, ...] = ()
         self.mode = "shared"
         self.executor: Executor | None = None
+        self._planner: Any = None
         self.result: ExecutionResult | None = None
         self._thread: threading.Thread | None = None
         self.messages: deque[str] = deque(maxlen=200)
@@ -152,10 +153,15 @@ class Session:
         return ExecutorConfig(limits=SafetyLimits.wheelchair(), realtime=self.realtime)
 
     def _motion(self) -> Any:
-        """As ``costeer run``: point-to-point motions planned from the scene as it is then."""
-        from costeer.motion.online import OnlinePlanner
+        """As ``costeer run``: point-to-point motions planned from the scene as it is then.
 
-        return OnlinePlanner.for_simulation(self.world, self.sim, self.sim_lock)
+        Built at the first Execute and kept: the robots and the static scene do not change
+        (affordance corrections move objects, which the planner reads live each time)."""
+        if self._planner is None:
+            from costeer.motion.online import OnlinePlanner
+
+            self._planner = OnlinePlanner.for_simulation(self.world, self.sim, self.sim_lock)
+        return self._planner
 
     def _recovery(self) -> CallbackRecovery:
         """A failed state (timeout, slip): read the facts from the scene and replan."""
