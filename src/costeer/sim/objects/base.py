@@ -26,6 +26,7 @@ __all__ = [
     "ObjectModel",
     "add_box",
     "add_cylinder",
+    "add_free_body",
     "pose_of",
     "properties",
 ]
@@ -119,3 +120,11 @@ def pose_of(instance: Instance) -> tuple[list[float], list[float]]:
     if instance.pose is None:
         return [0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]
     return (instance.pose.translation_m.tolist(), instance.pose.quat_wxyz.tolist())
+
+
+def add_free_body(spec: Any, instance: Instance) -> Any:
+    """A body at the instance's pose on a free joint ``<name>/free`` (a loose object)."""
+    pos, quat = pose_of(instance)
+    body = spec.worldbody.add_body(name=instance.name, pos=pos, quat=quat)
+    body.add_freejoint(name=f"{instance.name}/free")
+    return body

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from costeer.sim.objects.base import BuiltObject, add_cylinder, pose_of
+from costeer.sim.objects.base import BuiltObject, add_cylinder, add_free_body
 from costeer.world import Instance
 
 __all__ = ["BottleModel"]
@@ -42,9 +42,7 @@ class BottleModel:
     def build(self, spec: Any, instance: Instance, params: Mapping[str, float],
               facts: frozenset[str]) -> BuiltObject:
         name = instance.name
-        pos, quat = pose_of(instance)
-        body = spec.worldbody.add_body(name=name, pos=pos, quat=quat)
-        body.add_freejoint(name=f"{name}/free")
+        body = add_free_body(spec, instance)
         r, h, m = params["radius"], params["body_height"], params["mass"]
         rn, hn = params["neck_radius"], params["neck_height"]
         friction = [params["friction"], 0.005, 0.0001]

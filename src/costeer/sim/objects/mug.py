@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from costeer.sim.objects.base import BuiltObject, add_box, add_cylinder, pose_of
+from costeer.sim.objects.base import BuiltObject, add_box, add_cylinder, add_free_body
 from costeer.world import Instance
 
 __all__ = ["MugModel"]
@@ -32,9 +32,7 @@ class MugModel:
     def build(self, spec: Any, instance: Instance, params: Mapping[str, float],
               facts: frozenset[str]) -> BuiltObject:
         name = instance.name
-        pos, quat = pose_of(instance)
-        body = spec.worldbody.add_body(name=name, pos=pos, quat=quat)
-        body.add_freejoint(name=f"{name}/free")
+        body = add_free_body(spec, instance)
         r, h, m = params["radius"], params["height"], params["mass"]
         friction = [params["friction"], 0.005, 0.0001]
         add_cylinder(body, f"{name}/wall", r, h / 2, (0, 0, h / 2), _RED, mass=0.9 * m,
