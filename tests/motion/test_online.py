@@ -75,7 +75,9 @@ def test_the_open_door_is_where_the_simulation_has_it(demo2) -> None:
     _world, sct, sim, planner = demo2
     _set_door(sim, 0.0)
     closed = _pre_grasp_request(sct, sim)
-    assert not planner.plan(closed).ok  # the pre-grasp is inside the shut microwave
+    refused = planner.plan(closed)  # the pre-grasp is inside the shut microwave
+    assert not refused.ok and refused.blocked
+    assert refused.reason.startswith("the target is taken") and "door_panel" in refused.reason
     _set_door(sim, 1.6)
     plan = planner.plan(_pre_grasp_request(sct, sim))
     assert plan.ok, plan.reason

@@ -212,8 +212,8 @@ class Tick:
                       plan_ms=round(plan.plan_time_s * 1e3, 1), blocked=plan.blocked)
             if plan.blocked:  # a straight motion would end in the obstacle: do not start it
                 self._entry_fault = Fault(
-                    "target_blocked", f"the target of {state.operation} is taken: "
-                    f"{plan.reason} ({state.grounded_action}, block {state.block})",
+                    "target_blocked", f"{state.operation} cannot start: {plan.reason} "
+                    f"({state.grounded_action}, block {state.block})",
                     state.index, snap.time_s, recoverable=True)
             return None
         self._log("motion_planned", snap.time_s, method=path.method,

@@ -148,9 +148,12 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
         detour, why = _detour(model, q_prev, traj.q_final, c, traj, min_distance_m, seed,
                               goal_constraints)
         if detour is None:
-            return MotionVerdict(False, f"collision on the way: {pair} "
-                                 f"({distance * 100:.1f} cm); {why}", residual, traj, distance,
-                                 "-", traj.q_final, blocked=why == _BLOCKED)
+            blocked = why == _BLOCKED
+            reason = (f"the target is taken: {why} (closest on the way: {pair}, "
+                      f"{distance * 100:.1f} cm)" if blocked else
+                      f"collision on the way: {pair} ({distance * 100:.1f} cm); {why}")
+            return MotionVerdict(False, reason, residual, traj, distance, "-", traj.q_final,
+                                 blocked=blocked)
         traj, method = detour, "path"
         distance, pair = closest(model, samples_along(traj))
         residual = max(traj.violations["target"].values())
