@@ -1,0 +1,1 @@
+"""Affordance fitting: vectorised RANSAC primitives and template fits from a hint."""

@@ -1,0 +1,227 @@
+"""Human-assisted affordance fitting (the DRC's section 5.1): a hint, primitives, a pose.
+
+The operator picks what the object is and clicks near it; :func:`select_near_ray` keeps the
+points near the click's ray, RANSAC finds the supporting surface and the object's primitives,
+and the object's pose and parameters (within their ranges) follow from them:
+
+- an upright cylinder with a handle (a mug): a circle in the plane of the support; its yaw is
+  observed only through the handle (the one feature that breaks the symmetry) and is reported
+  as unobserved when no handle points are seen;
+- a box standing on a support (a microwave): its top plane and its front face (the face the
+  sensor sees, +X of the object, out through the door);
+- a horizontal top (a table): its plane and the extent of its points.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from costeer.errors import InputError
+from costeer.geometry import Pose
+from costeer.perception.fitting.ransac import fit_circle_xy, fit_plane
+
+__all__ = ["Fit", "FitError", "Hint", "fit_box_on_support", "fit_table_top",
+           "fit_upright_cylinder", "select_near_ray"]
+
+_UP = np.array([0.0, 0.0, 1.0])
+
+
+class FitError(InputError):
+    """The points near the hint do not show the object (too few, or no primitive found)."""
+
+
+@dataclass(frozen=True)
+class Hint:
+    """A click: the ray from the camera through the clicked pixel (world frame)."""
+
+    origin_m: np.ndarray
+    direction: np.ndarray
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A fitted affordance: pose of the object frame, parameters, and how good it is."""
+
+    T_world_object: Pose
+    params: dict[str, float]
+    inliers: int
+    points: int
+    time_ms: float
+    observed: dict[str, bool] = field(default_factory=dict)
+    """Which degrees of freedom the data fixed (``yaw`` False: kept from the prior)."""
+
+
+def select_near_ray(points_m: np.ndarray, hint: Hint, radius_m: float) -> np.ndarray:
+    """Points in front of the hint's origin within ``radius_m`` of its ray."""
+    p = np.asarray(points_m, np.float32)
+    d = np.asarray(hint.direction, np.float32)
+    d = d / np.linalg.norm(d)
+    rel = p - np.asarray(hint.origin_m, np.float32)
+    along = rel @ d
+    perp = rel - along[:, None] * d
+    keep = (along > 0) & (np.einsum("ij,ij->i", perp, perp) < radius_m**2)
+    return p[keep]
+
+
+def _horizontal_planes(points: np.ndarray, rng: np.random.Generator, *, count: int = 3,
+                       min_inliers: int = 50) -> list[tuple[float, np.ndarray]]:
+    """Up to ``count`` horizontal planes (height, inlier mask), largest first."""
+    left = np.ones(len(points), bool)
+    out: list[tuple[float, np.ndarray]] = []
+    for _ in range(count):
+        idx = np.flatnonzero(left)
+        if len(idx) < min_inliers:
+            break
+        plane = fit_plane(points[idx], normal_near=_UP, max_angle_rad=np.radians(8.0), rng=rng)
+        if plane is None or plane.inliers.sum() < min_inliers:
+            break
+        mask = np.zeros(len(points), bool)
+        mask[idx[plane.inliers]] = True
+        out.append((float(points[mask, 2].mean()), mask))
+        left &= ~mask
+    return out
+
+
+def _support(points: np.ndarray, rng: np.random.Generator) -> float:
+    """Height of the surface the object stands on: the lowest large horizontal plane.
+
+    Seen from above, a box's own top can be the largest plane near the hint; the support is
+    the lowest plane at least a sixth the size of the largest.
+    """
+    return _support_of(_horizontal_planes(points, rng))
+
+
+def _support_of(planes: list[tuple[float, np.ndarray]]) -> float:
+    if not planes:
+        raise FitError("no supporting surface near the hint: click on the object where it "
+                       "stands on the table")
+    largest = max(int(m.sum()) for _, m in planes)
+    return min(z for z, m in planes if m.sum() >= largest / 6)
+
+
+def fit_upright_cylinder(points_m: np.ndarray, hint: Hint, *, radius_m: tuple[float, float],
+                         height_m: tuple[float, float], prior_yaw_rad: float = 0.0,
+                         handle_reach_m: float = 0.035, seed: int = 0,
+                         region_m: float = 0.15, tol_m: float = 0.004) -> Fit:
+    """A mug: origin at the bottom centre on its support, +X towards the handle."""
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    region = select_near_ray(points_m, hint, region_m)
+    if len(region) < 100:
+        raise FitError(f"only {len(region)} points near the hint (need 100)")
+    z0 = _support(region, rng)
+    above = region[(region[:, 2] > z0 + 0.006) & (region[:, 2] < z0 + height_m[1] + 0.02)]
+    if len(above) < 30:
+        raise FitError(f"only {len(above)} points stand above the support near the hint")
+    # The object nearest the ray: keep the points within a mug's reach of the nearest one.
+    circle = fit_circle_xy(above, radius_m=radius_m, tol_m=tol_m, rng=rng)
+    if circle is None or circle.inliers.sum() < 30:
+        raise FitError("no cylinder of radius "
+                       f"{radius_m[0]:.3f}-{radius_m[1]:.3f} m near the hint")
+    c, r = circle.centre_xy_m, circle.radius_m
+    # The support's height where the object stands (a plane fitted over the whole region
+    # may tilt by a fraction of a degree: millimetres at the object).
+    rho = np.linalg.norm(region[:, :2] - c, axis=1)
+    ring = region[(rho > r + 0.01) & (rho < r + 0.10) & (np.abs(region[:, 2] - z0) < 0.015)]
+    if len(ring) >= 30:
+        z0 = float(np.median(ring[:, 2]))
+    wall = above[circle.inliers]
+    height = float(np.clip(np.percentile(wall[:, 2], 99.5) - z0, *height_m))
+    # The handle: points well outside the wall (3 sd of the wall's noise) within its reach.
+    rho = np.linalg.norm(above[:, :2] - c, axis=1)
+    handle = above[(rho > r + max(3 * tol_m, 0.010)) & (rho < r + handle_reach_m + tol_m)
+                   & (above[:, 2] < z0 + height)]
+    observed = len(handle) >= 15
+    if observed:
+        angles = np.arctan2(handle[:, 1] - c[1], handle[:, 0] - c[0])
+        mean = np.arctan2(np.sin(angles).mean(), np.cos(angles).mean())
+        spread = np.angle(np.exp(1j * (angles - mean)))
+        yaw = float(mean + np.median(spread))  # the circular median: robust to stray points
+    else:
+        yaw = prior_yaw_rad
+    pose = Pose.from_xyz_rpy([c[0], c[1], z0], [0.0, 0.0, yaw])
+    return Fit(pose, {"radius": r, "height": height}, int(circle.inliers.sum()),
+               len(points_m), (time.perf_counter() - t0) * 1e3,
+               {"position": True, "yaw": observed})
+
+
+def fit_box_on_support(points_m: np.ndarray, hint: Hint, *, front_offset_m: float = 0.0,
+                       seed: int = 0, region_m: float = 0.35,
+                       size_m: dict[str, tuple[float, float]] | None = None) -> Fit:
+    """A box on a support (a microwave): origin at the bottom centre, +X out of its front.
+
+    ``front_offset_m`` is how far the front face stands in front of the box's own +X face
+    (a microwave's door thickness).
+    """
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    region = select_near_ray(points_m, hint, region_m)
+    if len(region) < 200:
+        raise FitError(f"only {len(region)} points near the hint (need 200)")
+    planes = _horizontal_planes(region, rng, count=4)
+    z0 = _support_of(planes)
+    tops = [(z, m) for z, m in planes if z > z0 + 0.05]
+    if not tops:
+        raise FitError("no top face found above the support near the hint")
+    z_top, top_mask = max(tops, key=lambda zm: int(zm[1].sum()))
+    above = region[region[:, 2] > z0 + 0.02]
+    top_pts = region[top_mask]
+    sides = above[above[:, 2] < z_top - 0.02]
+    front = fit_plane(sides, normal_near=_UP, max_angle_rad=np.pi, rng=rng, tol_m=0.006)
+    if front is None or abs(front.normal[2]) > np.sin(np.radians(8.0)):
+        front = _vertical_plane(sides, rng)
+    n = np.array([front.normal[0], front.normal[1], 0.0])
+    n /= np.linalg.norm(n)
+    if n @ (np.asarray(hint.origin_m) - sides[front.inliers].mean(axis=0)) < 0:
+        n = -n  # +X faces the sensor: the side it sees
+    t = np.cross(_UP, n)
+    along, across = top_pts[:, :2] @ n[:2], top_pts[:, :2] @ t[:2]
+    x_front = float(sides[front.inliers, :2].mean(axis=0) @ n[:2]) - front_offset_m
+    x_back = float(np.percentile(along, 0.5))
+    y_lo, y_hi = np.percentile(across, [0.5, 99.5])
+    depth, width, height = x_front - x_back, float(y_hi - y_lo), z_top - z0
+    if size_m:
+        depth = float(np.clip(depth, *size_m.get("depth", (depth, depth))))
+        width = float(np.clip(width, *size_m.get("width", (width, width))))
+        height = float(np.clip(height, *size_m.get("height", (height, height))))
+    centre = (x_front - depth / 2) * n[:2] + (y_lo + y_hi) / 2 * t[:2]
+    yaw = float(np.arctan2(n[1], n[0]))
+    pose = Pose.from_xyz_rpy([centre[0], centre[1], z0], [0.0, 0.0, yaw])
+    return Fit(pose, {"depth": depth, "width": width, "height": height},
+               int(top_mask.sum() + front.inliers.sum()), len(points_m),
+               (time.perf_counter() - t0) * 1e3, {"position": True, "yaw": True})
+
+
+def _vertical_plane(points: np.ndarray, rng: np.random.Generator):
+    """The largest plane whose normal is horizontal (within 8 degrees)."""
+    best = None
+    for _ in range(3):
+        plane = fit_plane(points, rng=rng, hypotheses=256)
+        if plane is not None and abs(plane.normal[2]) < np.sin(np.radians(8.0)):
+            if best is None or plane.inliers.sum() > best.inliers.sum():
+                best = plane
+    if best is None:
+        raise FitError("no vertical face found near the hint")
+    return best
+
+
+def fit_table_top(points_m: np.ndarray, hint: Hint, *, seed: int = 0,
+                  region_m: float = 0.6) -> Fit:
+    """A table: origin on the floor below the top's centre, the top's height and extent."""
+    t0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    region = select_near_ray(points_m, hint, region_m)
+    plane = fit_plane(region, normal_near=_UP, max_angle_rad=np.radians(8.0), rng=rng)
+    if plane is None or plane.inliers.sum() < 100:
+        raise FitError("no horizontal top near the hint")
+    top = region[plane.inliers]
+    lo, hi = np.percentile(top[:, :2], [0.5, 99.5], axis=0)
+    centre = (lo + hi) / 2
+    z = float(top[:, 2].mean())
+    pose = Pose.from_xyz_rpy([centre[0], centre[1], 0.0], [0.0, 0.0, 0.0])
+    return Fit(pose, {"height": z, "depth": float(hi[0] - lo[0]), "width": float(hi[1] - lo[1])},
+               int(plane.inliers.sum()), len(points_m), (time.perf_counter() - t0) * 1e3,
+               {"position": True, "yaw": False})
