@@ -32,6 +32,8 @@ class RunReport:
     physics_facts: list[str] = field(default_factory=list)
     physics_agrees: bool | None = None
     log_events: int = 0
+    perception: dict[str, Any] | None = None
+    """With ``--perceive``: the fit errors per object and those never seen."""
 
     def to_dict(self) -> dict[str, Any]:
         r = self.result
@@ -39,7 +41,8 @@ class RunReport:
                 "final_facts": list(r.final_facts), "sim_time_s": round(r.sim_time_s, 3),
                 "states": r.states, "switches": r.switches, "recoveries": r.recoveries,
                 "physics_agrees": self.physics_agrees, "physics_facts": self.physics_facts,
-                "plan": self.plan, "fault": str(r.fault) if r.fault else None}
+                "plan": self.plan, "fault": str(r.fault) if r.fault else None,
+                **({"perception": self.perception} if self.perception is not None else {})}
 
 
 def default_schedule(sct: Any) -> tuple[Any, ...]:
@@ -59,8 +62,12 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
                  auto_states: str | None = None, recover: bool = True,
                  rate_hz: float = 100.0, max_time_s: float = 600.0,
                  settle_s: float = 1.5, user_model: Any = None,
-                 plan_motions: bool = True) -> RunReport:
-    """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics."""
+                 plan_motions: bool = True, perceive: bool = False) -> RunReport:
+    """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics.
+
+    With ``perceive`` the simulation stands where ``world`` says, costeer gets perturbed
+    priors and plans and executes on what it fits (:mod:`costeer.perception.perceive`).
+    """
     from costeer.execution import (
         Arbiter,
         Automaton,
@@ -79,12 +86,28 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     from costeer.sim.facts import CHECKED_PREDICATES, facts_from_truth
     from costeer.world import WorldState
 
+    sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
+    perception = None
+    if perceive:
+        from costeer.perception.belief import PerceivedRobot
+        from costeer.perception.perceive import Perception, perturb_priors
+
+        prior = perturb_priors(world, seed)
+        first = plan_task(prior, library, goal)
+        if not first.found or first.sct is None:
+            raise _NoPlan(f"no plan for {first.result.goal}: {first.result.reason}")
+        robot = PerceivedRobot.of_simulation(sim, sim.robot(first.sct.states[0].robot
+                                                            if first.sct.states else None))
+        perception = Perception(sim, robot, prior, seed=seed)
+        perception.need(sorted({a for step in first.sct.plan for a in step.args}))
+        perception.look()
+        world = perception.world
     task = plan_task(world, library, goal)
     if not task.found or task.sct is None:
         raise _NoPlan(f"no plan for {task.result.goal}: {task.result.reason}")
     sct = task.sct
-    sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
-    robot = sim.robot(sct.states[0].robot if sct.states else None)
+    if perception is None:
+        robot = sim.robot(sct.states[0].robot if sct.states else None)
     user = None
     if autonomy in ("shared", "mixed"):
         user = KeyboardSource() if device == "keyboard" else SimulatedUser(seed, user_model)
@@ -101,7 +124,8 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         return facts_from_truth(sim, believed.facts)
 
     def replan(state: WorldState) -> Any:
-        return plan_task(world, library, task.result.goal, state).sct
+        belief = perception.world if perception is not None else world
+        return plan_task(belief, library, task.result.goal, state).sct
 
     recovery = CallbackRecovery(estimate, replan) if recover else None
     motion = OnlinePlanner.for_simulation(world, sim) if plan_motions else None
@@ -120,8 +144,12 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     finally:
         arbiter.close()
         log.close()
+        if perception is not None:
+            perception.close()
+    seen = ({"fitted": perception.fitted, "never_seen": perception.pending}
+            if perception is not None else None)
     return RunReport(result, [str(s) for s in sct.plan], sorted(str(a) for a in physics),
-                     agrees, len(log.events))
+                     agrees, len(log.events), seen)
 
 
 class _NoPlan(Exception):
@@ -152,13 +180,16 @@ class _NoPlan(Exception):
 @click.option("--cartesian", is_flag=True,
               help="Drive point-to-point states with the Cartesian controller alone, "
                    "without motions planned at their entry.")
+@click.option("--perceive", is_flag=True,
+              help="Start from priors perturbed by up to 10 cm / 30 deg and fit the objects "
+                   "the plan needs from the head camera (a simulated operator's clicks).")
 @click.option("--max-time", "max_time_s", default=600.0, show_default=True, type=float,
               help="Stop after this much simulated time [s].")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: str,
             seed: int, randomize_seed: int | None, device: str, auto_states: str | None,
             log_path: str | None, rate_hz: float, no_recover: bool, cartesian: bool,
-            max_time_s: float, as_json: bool) -> int:
+            perceive: bool, max_time_s: float, as_json: bool) -> int:
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
 
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
@@ -181,7 +212,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
         report = execute_task(world, library, parsed, autonomy=autonomy, seed=seed,
                               log_path=log_path, device=device, auto_states=auto_states,
                               recover=not no_recover, rate_hz=rate_hz, max_time_s=max_time_s,
-                              plan_motions=not cartesian)
+                              plan_motions=not cartesian, perceive=perceive)
     except _NoPlan as exc:
         click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
         return EXIT_NO_PLAN
@@ -196,6 +227,12 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
                    f"{'satisfied' if r.goal_satisfied else 'NOT satisfied'}; physics "
                    f"{'agrees' if report.physics_agrees else 'DISAGREES'}")
         click.echo("final facts: " + " ".join(r.final_facts))
+        if report.perception is not None:
+            fits = ", ".join(f"{n} {1e3 * f['pos_err_m']:.1f} mm"
+                             for n, f in report.perception["fitted"].items())
+            click.echo(f"perceived: {fits or 'nothing'}"
+                       + (f"; never seen: {', '.join(report.perception['never_seen'])}"
+                          if report.perception["never_seen"] else ""))
     if r.fault is not None:
         raise ExecutionError(f"execution stopped: {r.fault}"
                              + (f" (log: {log_path})" if log_path else ""))

@@ -2,7 +2,8 @@
 
 The operator picks the instance (its class says which fitter applies: a registry by class,
 inherited by subclasses) and clicks near it in the image; the points of a window around the
-click (224 x 224 pixels, about 50k points) go to the fitter with the click's ray as the hint.
+click (224 x 224 pixels for a mug, about 50k points; more for a large object) go to the
+fitter with the click's ray as the hint.
 Parameter ranges are the instance's properties +-50% (the object template's min/max once a
 template declares them). :func:`apply_fit` returns the world with the fitted pose and
 parameters; the next plan uses it.
@@ -11,7 +12,7 @@ parameters; the next plan uses it.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -26,12 +27,25 @@ from costeer.perception.fitting.fit import (
 )
 from costeer.world import World
 
-__all__ = ["FITTERS", "WINDOW_PX", "apply_fit", "fit_instance", "fitter_for"]
+__all__ = ["FITTERS", "WINDOW_PX", "Fitter", "apply_fit", "fit_instance", "fitter_for"]
 
 WINDOW_PX = 224
 """Side of the pixel window around a click whose points are fitted (about 50k points)."""
 
-Fitter = Callable[[np.ndarray, Hint, dict[str, float], float, int], Fit]
+FitFn = Callable[[np.ndarray, Hint, dict[str, float], float, int], Fit]
+
+
+@dataclass(frozen=True)
+class Fitter:
+    """How one kind of object is fitted: the function and the image window it needs."""
+
+    fit: FitFn
+    window_px: int = WINDOW_PX
+    """Side of the window around the click; a large object needs its whole outline."""
+    click_lift_m: float = 0.05
+    """Where on the object a person clicks: this far above its origin (its bottom centre)."""
+    size_m: float = 0.06
+    """About how far the object's visible surface lies in front of that point."""
 
 
 def _range(props: dict[str, float], key: str, default: float) -> tuple[float, float]:
@@ -42,8 +56,7 @@ def _range(props: dict[str, float], key: str, default: float) -> tuple[float, fl
 def _mug(points: np.ndarray, hint: Hint, props: dict[str, float], prior_yaw: float,
          seed: int) -> Fit:
     return fit_upright_cylinder(points, hint, radius_m=_range(props, "radius", 0.035),
-                                height_m=_range(props, "height", 0.10), prior_yaw_rad=prior_yaw,
-                                seed=seed)
+                                height_m=_range(props, "height", 0.10), seed=seed)
 
 
 def _microwave(points: np.ndarray, hint: Hint, props: dict[str, float], prior_yaw: float,
@@ -51,7 +64,7 @@ def _microwave(points: np.ndarray, hint: Hint, props: dict[str, float], prior_ya
     size = {k: _range(props, k, d) for k, d in (("depth", 0.36), ("width", 0.5), ("height", 0.3))}
     return fit_box_on_support(points, hint, front_offset_m=float(props.get("door_thickness",
                                                                            0.02)),
-                              size_m=size, seed=seed)
+                              size_m=size, prior_yaw_rad=prior_yaw, seed=seed)
 
 
 def _table(points: np.ndarray, hint: Hint, props: dict[str, float], prior_yaw: float,
@@ -59,8 +72,9 @@ def _table(points: np.ndarray, hint: Hint, props: dict[str, float], prior_yaw: f
     return fit_table_top(points, hint, seed=seed)
 
 
-FITTERS: dict[str, Fitter] = {"_mug": _mug, "_container": _mug, "_microwave": _microwave,
-                              "_table": _table}
+FITTERS: dict[str, Fitter] = {"_mug": Fitter(_mug), "_container": Fitter(_mug),
+                              "_microwave": Fitter(_microwave, 400, 0.15, 0.35),
+                              "_table": Fitter(_table, 480, 0.72, 0.4)}
 """Class -> fitter; an instance uses the fitter of its class or nearest ancestor."""
 
 
@@ -78,14 +92,14 @@ def fit_instance(world: World, instance: str, frame: Any, click_uv: tuple[float,
     """Fit ``instance`` to a :class:`~costeer.perception.sensors.CameraFrame` from a click."""
     fitter = fitter_for(world, instance)
     u, v = click_uv
-    half = WINDOW_PX // 2
+    half = fitter.window_px // 2
     points = frame.points_world_m(window=(u - half, v - half, u + half, v + half))
     origin, direction = frame.ray(u, v)
     inst = world.instance(instance)
     props = {k: float(x) for k, x in inst.properties.items()
              if isinstance(x, int | float) and not isinstance(x, bool)}
     prior_yaw = float(inst.pose.rpy[2]) if inst.pose is not None else 0.0
-    return fitter(points, Hint(origin, direction), props, prior_yaw, seed)
+    return fitter.fit(points, Hint(origin, direction), props, prior_yaw, seed)
 
 
 def apply_fit(world: World, instance: str, fit: Fit) -> World:

@@ -5,8 +5,9 @@ points near the click's ray, RANSAC finds the supporting surface and the object'
 and the object's pose and parameters (within their ranges) follow from them:
 
 - an upright cylinder with a handle (a mug): a circle in the plane of the support; its yaw is
-  observed only through the handle (the one feature that breaks the symmetry) and is reported
-  as unobserved when no handle points are seen;
+  observed only through the handle (the one feature that breaks the symmetry); when no handle
+  points are seen the handle is taken to face away from the sensor (the hidden side) and the
+  yaw is reported as unobserved;
 - a box standing on a support (a microwave): its top plane and its front face (the face the
   sensor sees, +X of the object, out through the door);
 - a horizontal top (a table): its plane and the extent of its points.
@@ -103,7 +104,7 @@ def _support_of(planes: list[tuple[float, np.ndarray]]) -> float:
 
 
 def fit_upright_cylinder(points_m: np.ndarray, hint: Hint, *, radius_m: tuple[float, float],
-                         height_m: tuple[float, float], prior_yaw_rad: float = 0.0,
+                         height_m: tuple[float, float],
                          handle_reach_m: float = 0.035, seed: int = 0,
                          region_m: float = 0.15, tol_m: float = 0.004) -> Fit:
     """A mug: origin at the bottom centre on its support, +X towards the handle."""
@@ -141,7 +142,9 @@ def fit_upright_cylinder(points_m: np.ndarray, hint: Hint, *, radius_m: tuple[fl
         spread = np.angle(np.exp(1j * (angles - mean)))
         yaw = float(mean + np.median(spread))  # the circular median: robust to stray points
     else:
-        yaw = prior_yaw_rad
+        # No handle in view: it is on the side the sensor cannot see, facing away from it.
+        away = c - np.asarray(hint.origin_m, float)[:2]
+        yaw = float(np.arctan2(away[1], away[0]))
     pose = Pose.from_xyz_rpy([c[0], c[1], z0], [0.0, 0.0, yaw])
     return Fit(pose, {"radius": r, "height": height}, int(circle.inliers.sum()),
                len(points_m), (time.perf_counter() - t0) * 1e3,
@@ -149,12 +152,13 @@ def fit_upright_cylinder(points_m: np.ndarray, hint: Hint, *, radius_m: tuple[fl
 
 
 def fit_box_on_support(points_m: np.ndarray, hint: Hint, *, front_offset_m: float = 0.0,
-                       seed: int = 0, region_m: float = 0.35,
+                       prior_yaw_rad: float = 0.0, seed: int = 0, region_m: float = 0.35,
                        size_m: dict[str, tuple[float, float]] | None = None) -> Fit:
     """A box on a support (a microwave): origin at the bottom centre, +X out of its front.
 
     ``front_offset_m`` is how far the front face stands in front of the box's own +X face
-    (a microwave's door thickness).
+    (a microwave's door thickness). ``prior_yaw_rad`` (the pose the operator was given)
+    tells the front from a side when both are in view.
     """
     t0 = time.perf_counter()
     rng = np.random.default_rng(seed)
@@ -170,9 +174,11 @@ def fit_box_on_support(points_m: np.ndarray, hint: Hint, *, front_offset_m: floa
     above = region[region[:, 2] > z0 + 0.02]
     top_pts = region[top_mask]
     sides = above[above[:, 2] < z_top - 0.02]
-    front = fit_plane(sides, normal_near=_UP, max_angle_rad=np.pi, rng=rng, tol_m=0.006)
-    if front is None or abs(front.normal[2]) > np.sin(np.radians(8.0)):
-        front = _vertical_plane(sides, rng)
+    faces = _vertical_planes(sides, rng)
+    prior_x = np.array([np.cos(prior_yaw_rad), np.sin(prior_yaw_rad)])
+    # A turned box shows two faces; the front is the large one that faces the prior's +X
+    # (the prior may be 30 degrees off: a side is 90 degrees off).
+    front = max(faces, key=lambda f: abs(f.normal[:2] @ prior_x) * np.sqrt(f.inliers.sum()))
     n = np.array([front.normal[0], front.normal[1], 0.0])
     n /= np.linalg.norm(n)
     if n @ (np.asarray(hint.origin_m) - sides[front.inliers].mean(axis=0)) < 0:
@@ -180,8 +186,8 @@ def fit_box_on_support(points_m: np.ndarray, hint: Hint, *, front_offset_m: floa
     t = np.cross(_UP, n)
     along, across = top_pts[:, :2] @ n[:2], top_pts[:, :2] @ t[:2]
     x_front = float(sides[front.inliers, :2].mean(axis=0) @ n[:2]) - front_offset_m
-    x_back = float(np.percentile(along, 0.5))
-    y_lo, y_hi = np.percentile(across, [0.5, 99.5])
+    x_back = _extent(along)[0]
+    y_lo, y_hi = _extent(across)
     depth, width, height = x_front - x_back, float(y_hi - y_lo), z_top - z0
     if size_m:
         depth = float(np.clip(depth, *size_m.get("depth", (depth, depth))))
@@ -195,17 +201,44 @@ def fit_box_on_support(points_m: np.ndarray, hint: Hint, *, front_offset_m: floa
                (time.perf_counter() - t0) * 1e3, {"position": True, "yaw": True})
 
 
-def _vertical_plane(points: np.ndarray, rng: np.random.Generator):
-    """The largest plane whose normal is horizontal (within 8 degrees)."""
-    best = None
-    for _ in range(3):
-        plane = fit_plane(points, rng=rng, hypotheses=256)
-        if plane is not None and abs(plane.normal[2]) < np.sin(np.radians(8.0)):
-            if best is None or plane.inliers.sum() > best.inliers.sum():
-                best = plane
-    if best is None:
+def _extent(values: np.ndarray, bin_m: float = 0.01, min_count: int = 3) -> tuple[float, float]:
+    """The ends of the unbroken run of occupied bins around the median of ``values``.
+
+    Something else at the height of a box's top (a hand in front of it) joins its plane
+    but not its run: a gap of one empty bin ends the box.
+    """
+    lo = float(values.min())
+    counts = np.bincount(((values - lo) / bin_m).astype(np.int64))
+    occupied = counts >= min_count
+    i = j = int((np.median(values) - lo) / bin_m)
+    while i > 0 and occupied[i - 1]:
+        i -= 1
+    while j + 1 < len(occupied) and occupied[j + 1]:
+        j += 1
+    inside = values[(values >= lo + i * bin_m) & (values < lo + (j + 1) * bin_m)]
+    return float(np.percentile(inside, 0.5)), float(np.percentile(inside, 99.5))
+
+
+def _vertical_planes(points: np.ndarray, rng: np.random.Generator, count: int = 3,
+                     min_inliers: int = 100) -> list:
+    """Up to ``count`` planes whose normal is horizontal (within 8 degrees), largest first."""
+    left = np.ones(len(points), bool)
+    out = []
+    for _ in range(3 * count):
+        idx = np.flatnonzero(left)
+        if len(idx) < min_inliers or len(out) == count:
+            break
+        plane = fit_plane(points[idx], rng=rng, hypotheses=256)
+        if plane is None or plane.inliers.sum() < min_inliers:
+            break
+        mask = np.zeros(len(points), bool)
+        mask[idx[plane.inliers]] = True
+        left &= ~mask
+        if abs(plane.normal[2]) < np.sin(np.radians(8.0)):
+            out.append(type(plane)(plane.normal, plane.offset_m, mask))
+    if not out:
         raise FitError("no vertical face found near the hint")
-    return best
+    return out
 
 
 def fit_table_top(points_m: np.ndarray, hint: Hint, *, seed: int = 0,

@@ -33,20 +33,24 @@ class Circle:
 
 
 def local_triples(sub: np.ndarray, hypotheses: int, local_m: float,
-                  rng: np.random.Generator, pool_size: int = 512) -> np.ndarray:
-    """Index triples (H x 3) whose second and third points lie within ``local_m`` of the first.
+                  rng: np.random.Generator) -> np.ndarray:
+    """Index triples (H x 3) of points that share a grid cell of side ``local_m``.
 
     In clutter, three points drawn from anywhere rarely share a surface; drawn from one
-    neighbourhood they mostly do.
+    neighbourhood they mostly do. Points are sorted by cell once, and each hypothesis draws
+    its anchor anywhere and its two partners from the anchor's cell.
     """
-    anchors = rng.integers(0, len(sub), size=hypotheses)
-    pool = rng.choice(len(sub), size=min(pool_size, len(sub)), replace=False)
-    diff = sub[anchors, None, :] - sub[None, pool, :]
-    d2 = np.einsum("hpk,hpk->hp", diff, diff)
-    score = rng.random(d2.shape, dtype=np.float32)
-    score[(d2 > local_m**2) | (d2 == 0)] = -1.0
-    pick = pool[np.argpartition(-score, 2, axis=1)[:, :2]]
-    return np.column_stack([anchors, pick])
+    cell = np.floor(sub / local_m).astype(np.int64)
+    key = cell[:, 0] * 73856093
+    for axis, prime in zip(range(1, cell.shape[1]), (19349663, 83492791), strict=False):
+        key ^= cell[:, axis] * prime
+    order = np.argsort(key, kind="stable")
+    keys = key[order]
+    anchor = rng.integers(0, len(sub), size=hypotheses)
+    lo = np.searchsorted(keys, keys[anchor], "left")
+    hi = np.searchsorted(keys, keys[anchor], "right")
+    partners = lo[:, None] + (rng.random((hypotheses, 2)) * (hi - lo)[:, None]).astype(np.int64)
+    return order[np.column_stack([anchor, partners])]
 
 
 def fit_plane(points_m: np.ndarray, *, tol_m: float = 0.006, hypotheses: int = 192,
