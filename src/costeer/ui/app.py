@@ -148,6 +148,30 @@ class OperatorStation:
         self._require_control(cid)
         self.session.reset()
 
+    # -- perception (views for anyone authorised; fits for the control holder) ------------
+    def require_control(self, cid: int) -> None:
+        self._require_control(cid)
+
+    def fittable(self) -> tuple[str, ...]:
+        from costeer.perception.fitting.affordance import FITTERS
+
+        world = self.session.world
+        return tuple(n for n, inst in world.instances.items() if not inst.is_robot
+                     and any(c in FITTERS for c in world.ancestors(inst.class_name)))
+
+    def request_view(self, cid: int, request: Any) -> Any:
+        if not self.lock.is_authorised(cid):
+            raise InputError("not authorised: enter the access token first")
+        return self.session.request_view(request)
+
+    def fit(self, cid: int, name: str, origin: Any, direction: Any) -> Any:
+        self._require_control(cid)
+        return self.session.fit(name, origin, direction)
+
+    def accept_fit(self, cid: int, name: str, fit: Any) -> None:
+        self._require_control(cid)
+        self.session.accept_fit(name, fit)
+
     def move_instance(self, cid: int, name: str, pose: Pose) -> None:
         self._require_control(cid)
         self.session.move_instance(name, pose)

@@ -82,6 +82,9 @@ class ClientPanel:
                 lambda: station.overlay.set_frames_visible(self.frames.value)))
             self.adjust = gui.add_checkbox("Adjust affordances", initial_value=False)
             self.adjust.on_update(self._guard(self._sync_adjusters))
+        from costeer.ui.perception_panel import PerceptionPanel
+
+        self.perception = PerceptionPanel(station, client, self._guard)
         with gui.add_folder("Keys", expand_by_default=False):
             gui.add_markdown("\n".join(f"- **{k}**: {v}" for k, v in keys_help()))
 

@@ -16,6 +16,8 @@ import time
 from collections import deque
 from typing import Any
 
+import numpy as np
+
 from costeer.cat import CatLibrary
 from costeer.errors import CosteerError, InputError
 from costeer.execution import (
@@ -64,6 +66,7 @@ class Session:
         self.mode = "shared"
         self.executor: Executor | None = None
         self._planner: Any = None
+        self._perception: Any = None
         self.result: ExecutionResult | None = None
         self._thread: threading.Thread | None = None
         self.messages: deque[str] = deque(maxlen=200)
@@ -120,6 +123,44 @@ class Session:
             self.task = None
             x, y, z = pose.translation_m
             self.note(f"corrected {name} to ({x:.3f}, {y:.3f}, {z:.3f}) m; plan again")
+
+    # -- perception -----------------------------------------------------------------------
+    def perception(self) -> Any:
+        """The robot side's perception data server (built at the first request)."""
+        with self._lock:
+            if self._perception is None:
+                from costeer.perception.server import PerceptionServer
+
+                self._perception = PerceptionServer(self.sim)
+            return self._perception
+
+    def request_view(self, request: Any) -> Any:
+        """Answer a view request from the current sensor data (LIDAR scans up to now)."""
+        server = self.perception()
+        with self.sim_lock:
+            server.update()
+            return server.request(request)
+
+    def fit(self, name: str, origin_m: Any, direction: Any) -> Any:
+        """Fit instance ``name`` to the head camera's points near a click's ray."""
+        from costeer.perception.fitting.affordance import fit_instance_on
+        from costeer.perception.fitting.fit import Hint
+
+        server = self.perception()
+        with self.sim_lock:
+            frame = server.cameras["head"].read(self.sim, frames=4)
+        return fit_instance_on(self.world, name, frame.points_world_m(),
+                               Hint(np.asarray(origin_m, float), np.asarray(direction, float)))
+
+    def accept_fit(self, name: str, fit: Any) -> None:
+        """An accepted fit: the next plan uses the fitted pose and parameters."""
+        from costeer.perception.fitting.affordance import apply_fit
+
+        with self._lock:
+            self.world = apply_fit(self.world, name, fit)
+            self.task = None
+            x, y, z = fit.T_world_object.translation_m
+            self.note(f"fitted {name} at ({x:.3f}, {y:.3f}, {z:.3f}) m; plan again")
 
     # -- execution ------------------------------------------------------------------------
     @property
@@ -269,6 +310,8 @@ class Session:
             assert self._thread is not None
             self._thread.join(timeout=5.0)
         self._idle.join(timeout=2.0)
+        if self._perception is not None:
+            self._perception.close()
 
     def hand_pose(self) -> Pose:
         return self.relay.frame_pose(self.relay.info.hand_frame)

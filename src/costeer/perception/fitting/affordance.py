@@ -27,7 +27,8 @@ from costeer.perception.fitting.fit import (
 )
 from costeer.world import World
 
-__all__ = ["FITTERS", "WINDOW_PX", "Fitter", "apply_fit", "fit_instance", "fitter_for"]
+__all__ = ["FITTERS", "WINDOW_PX", "Fitter", "apply_fit", "fit_instance", "fit_instance_on",
+           "fitter_for"]
 
 WINDOW_PX = 224
 """Side of the pixel window around a click whose points are fitted (about 50k points)."""
@@ -95,11 +96,18 @@ def fit_instance(world: World, instance: str, frame: Any, click_uv: tuple[float,
     half = fitter.window_px // 2
     points = frame.points_world_m(window=(u - half, v - half, u + half, v + half))
     origin, direction = frame.ray(u, v)
+    return fit_instance_on(world, instance, points, Hint(origin, direction), seed=seed)
+
+
+def fit_instance_on(world: World, instance: str, points_world_m: np.ndarray, hint: Hint, *,
+                    seed: int = 0) -> Fit:
+    """Fit ``instance`` to world points with a hint ray (a click in the 3-D view)."""
+    fitter = fitter_for(world, instance)
     inst = world.instance(instance)
     props = {k: float(x) for k, x in inst.properties.items()
              if isinstance(x, int | float) and not isinstance(x, bool)}
     prior_yaw = float(inst.pose.rpy[2]) if inst.pose is not None else 0.0
-    return fitter.fit(points, Hint(origin, direction), props, prior_yaw, seed)
+    return fitter.fit(points_world_m, hint, props, prior_yaw, seed)
 
 
 def apply_fit(world: World, instance: str, fit: Fit) -> World:
