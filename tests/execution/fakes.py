@@ -99,13 +99,13 @@ class PointRobot:
         self.mode = "pose"
         self.commands += 1
 
-    def command_joints(self, q: Sequence[float]) -> None:
+    def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         self.mode = "joints"
         if self.joint_pose is not None:  # a fake "arm": the hand pose of a joint value
             self.target = self.joint_pose(np.asarray(q, dtype=float))
             self.joint_commands += 1
 
-    def command_fingers(self, targets: Sequence[float]) -> None:
+    def command_fingers(self, targets: Sequence[float] | np.ndarray) -> None:
         self.finger_target = np.asarray(targets, dtype=float)
 
     def hold(self) -> None:

@@ -18,6 +18,7 @@ from lark import Token, Tree
 from costeer.cat.ast import Block, CatAction, Operation, Parameter, Ref, Use
 from costeer.errors import CatError, SourceLocation, format_choices
 from costeer.world.facts import (
+    Atom,
     Formula,
     Literal,
     ParseError,
@@ -101,7 +102,8 @@ def _syntax_error(exc: lark.exceptions.UnexpectedInput, text: str, source: str) 
             "end of line" if tok.type == "_NL" else repr(str(tok)))
     elif isinstance(exc, lark.exceptions.UnexpectedCharacters):
         expected = set(exc.allowed or ())
-        found = repr(text[exc.pos_in_stream]) if exc.pos_in_stream < len(text) else "end"
+        pos = exc.pos_in_stream
+        found = repr(text[pos]) if pos is not None and pos < len(text) else "end"
     else:  # UnexpectedEOF
         expected = set(getattr(exc, "expected", ()) or ())
         found = "end of file"
@@ -116,18 +118,18 @@ class _Builder:
     def __init__(self, text: str, name: str, source: str):
         self.text, self.name, self.source = text, name, source
 
-    def loc(self, item: Tree | Token) -> SourceLocation:
+    def loc(self, item: Tree[Token] | Token) -> SourceLocation:
         meta = item if isinstance(item, Token) else item.meta
         line = getattr(meta, "line", 0) or 0
         column = getattr(meta, "column", 0) or 0
         return SourceLocation.of(self.source, line, column)
 
-    def fail(self, message: str, item: Tree | Token | SourceLocation | None) -> CatError:
+    def fail(self, message: str, item: Tree[Token] | Token | SourceLocation | None) -> CatError:
         loc = item if isinstance(item, SourceLocation) or item is None else self.loc(item)
         return CatError(f"{self.name}: {message}", loc)
 
     # -- structure ------------------------------------------------------------------------
-    def action(self, tree: Tree) -> CatAction:
+    def action(self, tree: Tree[Token]) -> CatAction:
         parts = {c.data: c for c in tree.children if isinstance(c, Tree) and c.data != "block"}
         params = self.parameters(parts["header"])
         variables = {p.variable for p in params}
@@ -154,7 +156,7 @@ class _Builder:
         return CatAction(self.name, params, precondition, tuple(uses), tuple(blocks),
                          self.source)
 
-    def parameters(self, header: Tree) -> tuple[Parameter, ...]:
+    def parameters(self, header: Tree[Token]) -> tuple[Parameter, ...]:
         sexpr = _child(header, "sexpr")
         items = [c for c in sexpr.children if isinstance(c, Tree | Token)
                  and not (isinstance(c, Token) and c.type in {"LPAR", "RPAR"})]
@@ -191,7 +193,7 @@ class _Builder:
             raise self.fail("an action needs at least one parameter", sexpr)
         return tuple(params)
 
-    def uses(self, sets: Tree | None, params: set[str]) -> list[Use]:
+    def uses(self, sets: Tree[Token] | None, params: set[str]) -> list[Use]:
         out: list[Use] = []
         if sets is None:
             return out
@@ -208,7 +210,7 @@ class _Builder:
             out.append(Use(ref, str(alias_tok), self.loc(ut)))
         return out
 
-    def block(self, bt: Tree, variables: set[str]) -> Block:
+    def block(self, bt: Tree[Token], variables: set[str]) -> Block:
         header = bt.children[0]
         name = str(header)[len("@block."):]
         operations: list[Operation] = []
@@ -232,7 +234,7 @@ class _Builder:
                 except ValueError as exc:
                     raise self.fail(str(exc), sexpr) from None
                 self.check_variables(formula, variables, sexpr, f"effect of block {name!r}")
-                atoms = {}
+                atoms: dict[Atom, bool] = {}
                 for lit in lits:
                     if lit.atom in atoms and atoms[lit.atom] != lit.positive:
                         raise self.fail(f"effect of block {name!r} both adds and deletes "
@@ -244,7 +246,7 @@ class _Builder:
                             "operation(...)", header)
         return Block(name, tuple(operations), bindings, effect or (), self.loc(header))
 
-    def operation(self, st: Tree) -> Operation:
+    def operation(self, st: Tree[Token]) -> Operation:
         positional: list[Any] = []
         keywords: dict[str, Any] = {}
         kw_locs: dict[str, SourceLocation] = {}
@@ -271,7 +273,7 @@ class _Builder:
         return Operation(motion, op_type, target, keywords, self.loc(st), kw_locs)
 
     # -- values ---------------------------------------------------------------------------
-    def value(self, node: Tree | Token) -> Any:
+    def value(self, node: Tree[Token] | Token) -> Any:
         if isinstance(node, Token):  # pragma: no cover - the grammar wraps every value
             return str(node)
         kind = node.data
@@ -292,6 +294,7 @@ class _Builder:
             out: dict[str, Any] = {}
             for pair in (c for c in node.children if isinstance(c, Tree)):
                 key_tok = pair.children[0]
+                assert isinstance(key_tok, Token)  # the grammar: (NAME | STRING) COLON value
                 key = _unquote(str(key_tok)) if key_tok.type == "STRING" else str(key_tok)
                 if key in out:
                     raise self.fail(f"key {key!r} appears twice in a dict", key_tok)
@@ -299,7 +302,7 @@ class _Builder:
             return out
         raise self.fail(f"unexpected value {kind}", node)  # pragma: no cover
 
-    def ref(self, node: Tree) -> Ref:
+    def ref(self, node: Tree[Token]) -> Ref:
         toks = [t for t in node.children if isinstance(t, Token)]
         root = str(toks[0])
         path: list[tuple[str, str]] = []
@@ -313,7 +316,7 @@ class _Builder:
                 i += 3
         return Ref(root, tuple(path), self.loc(node))
 
-    def formula(self, sexpr: Tree) -> Formula:
+    def formula(self, sexpr: Tree[Token]) -> Formula:
         start = sexpr.meta.start_pos
         end = sexpr.meta.end_pos
         try:
@@ -322,7 +325,7 @@ class _Builder:
             line, col = _line_col(self.text, start + exc.offset)
             raise self.fail(str(exc), SourceLocation.of(self.source, line, col)) from None
 
-    def check_variables(self, formula: Formula, variables: set[str], where: Tree,
+    def check_variables(self, formula: Formula, variables: set[str], where: Tree[Token],
                         what: str) -> None:
         for atom in atoms_of(formula):
             for arg in atom.args:
@@ -350,7 +353,7 @@ class _Builder:
                 self.check_roots(v, roots, bindings, block)
 
 
-def _child(tree: Tree, data: str) -> Tree:
+def _child(tree: Tree[Token], data: str) -> Tree[Token]:
     for c in tree.children:
         if isinstance(c, Tree) and c.data == data:
             return c

@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
 from costeer.cli import EXIT_NO_PLAN, EXIT_OK
+
+if TYPE_CHECKING:
+    from costeer.motion.feasibility import RepairReport
 
 __all__ = ["command"]
 
@@ -111,7 +115,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
     return EXIT_OK
 
 
-def _print_check(repair, verbose: bool) -> None:  # type: ignore[no-untyped-def]
+def _print_check(repair: RepairReport, verbose: bool) -> None:
     for n, attempt in enumerate(repair.attempts, start=1):
         plan = ", ".join(attempt.plan) or "(none)"
         avoid = f" avoiding {', '.join(attempt.excluded)}" if attempt.excluded else ""
@@ -132,7 +136,7 @@ def _print_check(repair, verbose: bool) -> None:  # type: ignore[no-untyped-def]
         click.echo(f"check: no feasible plan: {last.reason}")
 
 
-def _report_infeasible(repair, as_json: bool) -> int:  # type: ignore[no-untyped-def]
+def _report_infeasible(repair: RepairReport, as_json: bool) -> int:
     if as_json:
         click.echo(json.dumps({"plan": None, "reason": repair.attempts[-1].reason,
                                "check": repair.to_dict()}))

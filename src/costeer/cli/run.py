@@ -112,8 +112,10 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         result = ex.run()
         robot.hold()
         sim.step(settle_s)  # let the physics settle (a released door swings open)
-        physics = facts_from_truth(sim, frozenset(result.world_state.facts))
-        checked = {a for a in result.world_state.facts if a.predicate in CHECKED_PREDICATES}
+        final = result.world_state
+        assert final is not None  # the executor always reports the state it ended in
+        physics = facts_from_truth(sim, frozenset(final.facts))
+        checked = {a for a in final.facts if a.predicate in CHECKED_PREDICATES}
         agrees = {a for a in physics if a.predicate in CHECKED_PREDICATES} == checked
         log.write("physics", sim.time_s, ex.tick, facts=sorted(str(a) for a in physics),
                   agrees=agrees)

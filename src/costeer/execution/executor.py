@@ -28,6 +28,7 @@ from costeer.execution.observation import Observation
 from costeer.execution.recovery import Recovery
 from costeer.execution.sources.arbiter import Arbiter
 from costeer.execution.ticks import Tick, TickOutcome
+from costeer.geometry import Pose
 from costeer.motion.online import MotionPlanner
 from costeer.robot.interface import Robot
 from costeer.sct.model import SCT
@@ -180,7 +181,8 @@ class Executor:
             sct = new
             T_w_hand_set = self.robot.frame_pose(self.hand_frame)
 
-    def _run_sct(self, sct: SCT, T_w_hand_set, t_start: float):  # type: ignore[no-untyped-def]
+    def _run_sct(self, sct: SCT, T_w_hand_set: Pose,
+                 t_start: float) -> tuple[Fault | None, Pose]:
         block_ends = {b.last: b for b in sct.blocks}
         for state in sct.states:
             runner = Tick(self, state, T_w_hand_set)

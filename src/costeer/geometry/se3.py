@@ -90,23 +90,25 @@ def quat_from_matrix(R: np.ndarray) -> np.ndarray:
     else:
         s = 2.0 * np.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
         q = [(R[1, 0] - R[0, 1]) / s, (R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s]
-    q = np.asarray(q)
-    q /= np.linalg.norm(q)
-    return -q if q[0] < 0 else q
+    q_unit: np.ndarray = np.asarray(q) / np.linalg.norm(q)
+    return -q_unit if q_unit[0] < 0 else q_unit
 
 
 def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
-def rotation_exp(omega: Sequence[float]) -> np.ndarray:
+def rotation_exp(omega: Sequence[float] | np.ndarray) -> np.ndarray:
     """Rotation matrix of a rotation vector [rad] (axis times angle), Rodrigues' formula."""
     w = np.asarray(omega, dtype=float)
     theta = np.linalg.norm(w)
     K = _skew(w)
+    R: np.ndarray
     if theta < 1e-9:
-        return np.eye(3) + K + 0.5 * K @ K
-    return np.eye(3) + np.sin(theta) / theta * K + (1 - np.cos(theta)) / theta**2 * K @ K
+        R = np.eye(3) + K + 0.5 * K @ K
+    else:
+        R = np.eye(3) + np.sin(theta) / theta * K + (1 - np.cos(theta)) / theta**2 * K @ K
+    return R
 
 
 def rotation_log(R: np.ndarray) -> np.ndarray:
@@ -115,9 +117,9 @@ def rotation_log(R: np.ndarray) -> np.ndarray:
     w, v = q[0], q[1:]
     s = np.linalg.norm(v)
     if s < 1e-12:
-        return 2.0 * v  # small-angle limit
+        return np.asarray(2.0 * v)  # small-angle limit
     angle = 2.0 * np.arctan2(s, w)
-    return v / s * angle
+    return np.asarray(v / s * angle)
 
 
 def angle_between_rotations(R_a: np.ndarray, R_b: np.ndarray) -> float:
@@ -197,8 +199,9 @@ class Pose:
         Rt = self.rotation.T
         return Pose(Rt, -Rt @ self.translation_m)
 
-    def transform_point(self, point: Sequence[float]) -> np.ndarray:
-        return self.rotation @ np.asarray(point, dtype=float) + self.translation_m
+    def transform_point(self, point: Sequence[float] | np.ndarray) -> np.ndarray:
+        p: np.ndarray = self.rotation @ np.asarray(point, dtype=float) + self.translation_m
+        return p
 
     def distance_to(self, other: Pose) -> tuple[float, float]:
         """(translation distance [m], rotation angle [rad]) to another pose."""

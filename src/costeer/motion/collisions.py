@@ -79,7 +79,7 @@ class CollisionQueries:
         :meth:`distances` reports a pair ``workspace`` / ``<link>`` at minus the distance.
         """
         previous = getattr(self, "_keep_inside", None)
-        self._keep_inside = (link, box)
+        self._keep_inside: tuple[str, Any] | None = (link, box)
         try:
             yield
         finally:
@@ -109,8 +109,9 @@ class CollisionQueries:
         out = [(float(p.distance), self._geometry_label(p.id_A, inspector),
                 self._geometry_label(p.id_B, inspector)) for p in pairs]
         outside = self._outside_m()
-        if outside > 0.0:
-            out.append((-outside, "workspace", self._keep_inside[0]))
+        keep = getattr(self, "_keep_inside", None)
+        if outside > 0.0 and keep is not None:
+            out.append((-outside, "workspace", keep[0]))
         return sorted(out)
 
     def in_collision(self, q: Any, clearance_m: float = 0.0) -> bool:

@@ -11,7 +11,7 @@ the conflicting set: how far the request is from being met.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from costeer.motion.constraints.base import Constraint
@@ -41,7 +41,7 @@ def named(constraints: Sequence[Constraint]) -> list[Constraint]:
     """Copies with unique names (their labels), so results can be matched across subsets."""
     out = []
     for label, c in zip(labels(constraints), constraints, strict=True):
-        out.append(c if getattr(c, "name", None) == label else replace(c, name=label))
+        out.append(c if getattr(c, "name", None) == label else c.with_name(label))
     return out
 
 

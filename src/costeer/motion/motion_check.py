@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -84,7 +84,7 @@ def _smooth(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
             options: TrajectoryOptions, extra: Sequence[Constraint] = ()) -> TrajectoryResult:
     alphas = np.linspace(0.0, 1.0, options.knots)[:, None]
     seed = (1 - alphas) * q_prev + alphas * q_goal
-    at_end = [replace(k, window=(1.0, 1.0)) for k in (c, *extra)]
+    at_end = [k.with_window((1.0, 1.0)) for k in (c, *extra)]
     return solve_trajectory(model, at_end, q_prev, options=options, nominal_q=q_prev,
                             seed_knots=seed)
 

@@ -124,7 +124,7 @@ class DiffIKController:
         self._target = T_world_target
         self._mode = "pose"
 
-    def set_joint_target(self, q: Sequence[float]) -> None:
+    def set_joint_target(self, q: Sequence[float] | np.ndarray) -> None:
         target = np.asarray(q, dtype=float)
         if target.shape != (len(self.arm_joints),):
             raise RobotError(f"joint target needs {len(self.arm_joints)} values "

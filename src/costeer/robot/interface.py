@@ -180,11 +180,11 @@ class Robot(Protocol):
         """
         ...
 
-    def command_joints(self, q: Sequence[float]) -> None:
+    def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         """Track arm joint positions [rad] (e.g. a planned trajectory's samples)."""
         ...
 
-    def command_fingers(self, targets: Sequence[float]) -> None:
+    def command_fingers(self, targets: Sequence[float] | np.ndarray) -> None:
         """Move the fingers to ``targets`` (one per finger joint) with the grasp force limit."""
         ...
 

@@ -11,10 +11,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from costeer.errors import RobotError
+
+if TYPE_CHECKING:
+    import trimesh
+
+RGBA = tuple[float, float, float, float]
 
 __all__ = ["MeshPart", "check_same_extent", "convert_mesh", "mesh_bounds"]
 
@@ -29,16 +35,21 @@ class MeshPart:
     """Colour of the part (from the source material), each in [0, 1]."""
 
 
-def _parts(source: Path) -> list[tuple[object, tuple[float, float, float, float]]]:
+def _parts(source: Path) -> list[tuple[trimesh.Trimesh, RGBA]]:
     import trimesh
 
     loaded = trimesh.load(str(source))
     if isinstance(loaded, trimesh.Trimesh):
         return [(loaded, _colour(loaded))]
+    if not isinstance(loaded, trimesh.Scene):
+        raise RobotError(f"mesh {source} is a {type(loaded).__name__}, not a mesh or a scene")
     parts = []
     for node in loaded.graph.nodes_geometry:
         transform, geom_name = loaded.graph[node]
-        mesh = loaded.geometry[geom_name].copy()
+        geometry = loaded.geometry[geom_name]
+        if not isinstance(geometry, trimesh.Trimesh):
+            continue  # lines and points in a scene have no surface to collide with or draw
+        mesh = geometry.copy()
         mesh.apply_transform(transform)
         parts.append((mesh, _colour(mesh)))
     if not parts:
@@ -68,7 +79,7 @@ def convert_mesh(source: Path, out_dir: Path, stem: str, split_colours: bool) ->
 
     parts = _parts(source)
     if not split_colours or len(parts) == 1:
-        merged = trimesh.util.concatenate([p for p, _ in parts])
+        merged = cast("trimesh.Trimesh", trimesh.util.concatenate([p for p, _ in parts]))
         groups = [(merged, parts[0][1])]
     else:
         groups = parts
@@ -86,7 +97,7 @@ def mesh_bounds(paths: list[Path]) -> np.ndarray:
     """Axis-aligned bounds (2x3, [m]) of the union of meshes."""
     import trimesh
 
-    meshes = [trimesh.load(str(p), force="mesh") for p in paths]
+    meshes = [trimesh.load_mesh(str(p)) for p in paths]
     vertices = np.vstack([m.vertices for m in meshes])
     return np.array([vertices.min(axis=0), vertices.max(axis=0)])
 

@@ -53,7 +53,8 @@ def _subtree(spec_body) -> list:
     return out
 
 
-def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree, out_dir: Path) -> list[tuple[str, str]]:
+def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree[ET.Element],
+               out_dir: Path) -> list[tuple[str, str]]:
     """Write ``out_dir/robot.xml``; return the self-collision exclusions (body-name pairs)."""
     import mujoco
 
@@ -71,7 +72,7 @@ def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree, out_dir: Path) -> list[tup
     mj.compiler.degree = False
     mj.meshdir = "."
 
-    finger_bodies = set()
+    finger_bodies: set[str] = set()
     for joint_name in spec.finger_joints:
         finger_bodies.update(b.name for b in _subtree(mj.joint(joint_name).parent))
     arm_bodies = set(b.name for b in _subtree(mj.body(spec.arm_base_link)))
@@ -164,7 +165,8 @@ def _full_precision_bodies(mj, xml: str) -> str:
     ``MjSpec.to_xml`` prints 6 significant digits (``0.707107``), which moves a Panda's hand
     by about 1e-6 m; Drake reads the URDF's exact values, and the two must agree closely.
     """
-    tree = ET.ElementTree(ET.fromstring(xml))
+    root = ET.fromstring(xml)
+    tree = ET.ElementTree(root)
     for element in tree.iter("body"):
         name = element.get("name")
         if not name:
@@ -176,13 +178,14 @@ def _full_precision_bodies(mj, xml: str) -> str:
         if np.any(quat != np.array([1.0, 0.0, 0.0, 0.0])):
             element.set("quat", " ".join(repr(float(v)) for v in quat))
     ET.indent(tree)
-    return ET.tostring(tree.getroot(), encoding="unicode")
+    return ET.tostring(root, encoding="unicode")
 
 
-def _effort(urdf: ET.ElementTree, joint_name: str) -> float:
+def _effort(urdf: ET.ElementTree[ET.Element], joint_name: str) -> float:
     for joint in urdf.getroot().findall("joint"):
         if joint.get("name") == joint_name:
             limit = joint.find("limit")
-            if limit is not None and float(limit.get("effort", 0)) > 0:
-                return float(limit.get("effort"))
+            effort = float(limit.get("effort", 0)) if limit is not None else 0.0
+            if effort > 0:
+                return effort
     return 50.0

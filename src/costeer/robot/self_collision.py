@@ -55,10 +55,10 @@ def self_collision_exclusions(model, samples: int = 400, seed: int = 0) -> list[
         for j in range(model.njnt):
             data.qpos[model.jnt_qposadr[j]] = rng.uniform(lo[j], hi[j])
         mujoco.mj_forward(model, data)
-        touching = set()
+        touching: set[tuple[int, int]] = set()
         for c in data.contact[: data.ncon]:
-            pair = tuple(sorted((int(model.geom_bodyid[c.geom1]), int(model.geom_bodyid[c.geom2]))))
-            touching.add(pair)
+            a, b = int(model.geom_bodyid[c.geom1]), int(model.geom_bodyid[c.geom2])
+            touching.add((min(a, b), max(a, b)))
         for pair in touching:
             counts[pair] = counts.get(pair, 0) + 1
     for pair, n in counts.items():

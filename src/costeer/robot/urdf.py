@@ -112,7 +112,7 @@ def _rewrite_link(link: ET.Element, convert: _Converter, mesh_dir: Path) -> None
                                   f"{v_source.name} of link {link.get('name')!r}", tol_m=0.01)
 
 
-def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree:
+def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
     """Write ``out_dir/robot.urdf`` and ``out_dir/meshes/*.obj``; return the URDF tree."""
     share = example_robot_data_dir()
     source = share / "robots" / spec.urdf

@@ -199,8 +199,9 @@ def to_dot(sct: SCT) -> str:
         for s in sct.states[b.first:b.last + 1]:
             lines.append(f'    s{s.index} [label="{_label(s)}"];')
         lines.append("  }")
-    for a, b in zip(sct.states, sct.states[1:], strict=False):
-        lines.append(f'  s{a.index} -> s{b.index} [label="{transition_text(a.transition)}"];')
+    for s_from, s_to in zip(sct.states, sct.states[1:], strict=False):
+        lines.append(f'  s{s_from.index} -> s{s_to.index} '
+                     f'[label="{transition_text(s_from.transition)}"];')
     if sct.states:
         last = sct.states[-1]
         lines.append('  done [shape=doublecircle, label="goal"];')

@@ -54,9 +54,8 @@ def _model_of(world: World, name: str) -> str | None:
 
 def _support_of(world: World, name: str) -> str | None:
     for atom in world.init:
-        args = getattr(atom, "args", ())
-        if getattr(atom, "predicate", None) == "on" and len(args) == 2 and args[0] == name:
-            return str(args[1])
+        if atom.predicate == "on" and len(atom.args) == 2 and atom.args[0] == name:
+            return str(atom.args[1])
     return None
 
 

@@ -61,9 +61,10 @@ class SimRobot:
             instance=instance, model=d.name, joint_names=d.arm_joints,
             finger_joints=d.finger_joints, hand_frame=name(d.hand_link),
             wrist_frame=name(d.hand_link),
-            q_lower=[lim.lower for lim in d.arm_limits],
-            q_upper=[lim.upper for lim in d.arm_limits],
-            qd_max=[limits.joint_speed_fraction * lim.velocity for lim in d.arm_limits],
+            q_lower=np.array([lim.lower for lim in d.arm_limits]),
+            q_upper=np.array([lim.upper for lim in d.arm_limits]),
+            qd_max=np.array([limits.joint_speed_fraction * lim.velocity
+                             for lim in d.arm_limits]),
             finger_lower=lo, finger_upper=hi, control_rate_hz=control_rate_hz)
 
     # -- reading ------------------------------------------------------------------------------
@@ -129,10 +130,10 @@ class SimRobot:
                              f"(e.g. {self._info.hand_frame!r}) or a frame with 'link:'")
         self.controller.set_pose_target(frame, T_world_target, track_orientation)
 
-    def command_joints(self, q: Sequence[float]) -> None:
+    def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         self.controller.set_joint_target(q)
 
-    def command_fingers(self, targets: Sequence[float]) -> None:
+    def command_fingers(self, targets: Sequence[float] | np.ndarray) -> None:
         values = np.asarray(targets, dtype=float)
         n = len(self._info.finger_joints)
         if values.shape != (n,):

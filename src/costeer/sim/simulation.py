@@ -77,8 +77,8 @@ class Simulation:
                 d.qpos[latch.door_qpos] = built.params["door_open_angle"]
             latch.set(d, latched=not is_open)
         mujoco.mj_forward(m, d)
-        for robot in self.robots.values():
-            robot.reset()
+        for sim_robot in self.robots.values():
+            sim_robot.reset()
         mujoco.mj_forward(m, d)  # sensors with the servos holding the initial configuration
         self._steps = 0
 

@@ -112,7 +112,8 @@ class GroundTruth:
             out.append(Contact(m.body(m.geom_bodyid[c.geom1]).name,
                                m.body(m.geom_bodyid[c.geom2]).name,
                                m.geom(c.geom1).name, m.geom(c.geom2).name,
-                               float(abs(force[0])), tuple(float(v) for v in c.pos)))
+                               float(abs(force[0])),
+                               (float(c.pos[0]), float(c.pos[1]), float(c.pos[2]))))
         return out
 
     def in_contact(self, a: str, b: str) -> bool:

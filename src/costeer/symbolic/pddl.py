@@ -9,12 +9,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from costeer.cat.library import CatLibrary
 from costeer.errors import GoalError, format_choices
 from costeer.symbolic.names import NameTable
 from costeer.world.facts import And, Atom, Formula, Imply, Literal, Not, Or, atoms_of
 from costeer.world.model import World
+
+if TYPE_CHECKING:
+    from costeer.symbolic.plan import GroundedAction
 
 __all__ = ["PddlTask", "render"]
 
@@ -71,7 +75,7 @@ def _uses_disjunction(f: Formula) -> bool:
 
 
 def render(library: CatLibrary, world: World, goal: Formula,
-           init: Iterable[Atom] | None = None, exclude: Iterable[object] = (),
+           init: Iterable[Atom] | None = None, exclude: Iterable[GroundedAction] = (),
            objects: set[str] | None = None) -> PddlTask:
     """Render domain and problem; ``init`` defaults to the world's initial facts.
 
@@ -115,10 +119,10 @@ def render(library: CatLibrary, world: World, goal: Formula,
 
     forbidden: dict[str, list[tuple[str, ...]]] = {}
     for g in exclude:
-        library.action(g.action)  # type: ignore[attr-defined]
-        if objects is not None and not objects.issuperset(g.args):  # type: ignore[attr-defined]
+        library.action(g.action)
+        if objects is not None and not objects.issuperset(g.args):
             continue  # a grounding over pruned objects cannot occur in this task anyway
-        forbidden.setdefault(g.action, []).append(tuple(g.args))  # type: ignore[attr-defined]
+        forbidden.setdefault(g.action, []).append(tuple(g.args))
     forbid_init: list[str] = []
     action_texts = []
     for action in library.actions.values():
@@ -130,11 +134,11 @@ def render(library: CatLibrary, world: World, goal: Formula,
             pred_lines.append(f"    ({token} "
                               + " ".join(f"?x{i} - object" for i in range(len(action.parameters)))
                               + ")")
-            variables = " ".join(names.variable(p.variable) for p in action.parameters)
-            pre = f"(and {pre} (not ({token} {variables})))"
-            for args in forbidden[action.name]:
+            arg_vars = " ".join(names.variable(p.variable) for p in action.parameters)
+            pre = f"(and {pre} (not ({token} {arg_vars})))"
+            for ground_args in forbidden[action.name]:
                 forbid_init.append(f"    ({token} " + " ".join(names.encode("o", a)
-                                                              for a in args) + ")")
+                                                              for a in ground_args) + ")")
         eff = _literals(action.effect, names, names.variable)
         action_texts.append(
             f"  (:action {names.encode('a', action.name)}\n"
@@ -153,13 +157,13 @@ def render(library: CatLibrary, world: World, goal: Formula,
     def obj(name: str) -> str:
         return names.encode("o", name)
 
-    objects = "\n".join(f"    {obj(i.name)} - {names.encode('t', i.class_name)}"
-                        for i in world.instances.values()
-                        if objects is None or i.name in objects)
+    object_lines = "\n".join(f"    {obj(i.name)} - {names.encode('t', i.class_name)}"
+                             for i in world.instances.values()
+                             if objects is None or i.name in objects)
     init_text = "\n".join([f"    {_formula(a, names, obj)}" for a in facts] + forbid_init)
     problem = (
         "(define (problem costeer-task) (:domain costeer)\n"
-        "  (:objects\n" + objects + ")\n"
+        "  (:objects\n" + object_lines + ")\n"
         "  (:init\n" + init_text + ")\n"
         f"  (:goal {_formula(goal, names, obj)}))\n"
     )

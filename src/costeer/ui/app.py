@@ -97,7 +97,7 @@ class OperatorStation:
             self.session.note(f"client {client.client_id} disconnected: control released")
         self.lock.forget(client.client_id)
         for table in (self._pressed, self._samples, self._jog, self._taps):
-            table.pop(client.client_id, None)  # type: ignore[attr-defined]
+            table.pop(client.client_id, None)
 
     def _panel(self, cid: int) -> ClientPanel | None:
         with self._panel_lock:

@@ -23,6 +23,7 @@ The browser tests read this line to decide which key to hold, as a person would.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -83,15 +84,15 @@ class Guide:
 def guide(obs: Observation, T_w_entry_measured: Pose | None = None) -> Guide:
     """The guide for ``obs``; ``T_w_entry_measured``: the measured pose at state entry."""
     state = obs.state
-    base = {"state": state.index, "operation": state.operation, "time_s": obs.time_s,
-            "automaton": obs.steering == "auto"}
+    base = functools.partial(Guide, state=state.index, operation=state.operation,
+                             time_s=obs.time_s, automaton=obs.steering == "auto")
     mapping = obs.mapping
     if isinstance(mapping, NoMotion | CoupledRotation):
-        return Guide(keys=(), **base)
+        return base(keys=())
     goal = goal_of(obs)
     if isinstance(mapping, PathStartStop):
         d = float(np.linalg.norm(obs.T_w_target.translation_m - obs.T_w_measured.translation_m))
-        return Guide(keys=(), hold="Space", to_go_m=d, **base)
+        return base(keys=(), hold="Space", to_go_m=d)
     here = obs.T_w_measured.translation_m
     error_w = goal.point_m - here
     if isinstance(mapping, Axis1D):
@@ -107,4 +108,4 @@ def guide(obs: Observation, T_w_entry_measured: Pose | None = None) -> Guide:
     tr = state.transition
     if tr.force is not None:
         force = (float(obs.force_n or 0.0), float(tr.force.value_n))
-    return Guide(keys=tuple(keys), force_n=force, **base)
+    return base(keys=tuple(keys), force_n=force)

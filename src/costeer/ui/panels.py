@@ -68,8 +68,11 @@ class ClientPanel:
         with gui.add_folder("Jog (hold)", expand_by_default=False):
             for label, direction in JOG.items():
                 button = gui.add_button(label)
-                button.on_hold(self._guard_event(
-                    lambda _ev, d=direction: station.jog(self.cid, d)), callback_hz=10.0)
+
+                def jog(_ev: Any, d: tuple[int, int, int] = direction) -> None:
+                    station.jog(self.cid, d)
+
+                button.on_hold(self._guard_event(jog), callback_hz=10.0)
         with gui.add_folder("Plan and SCT"):
             self.plan = gui.add_html("")
         with gui.add_folder("Symbolic state"):
@@ -140,9 +143,12 @@ class ClientPanel:
             handle = self.client.scene.add_transform_controls(
                 f"/adjust/{inst.name}", scale=0.25, position=tuple(inst.pose.translation_m),
                 wxyz=tuple(inst.pose.quat_wxyz), disable_sliders=True)
-            handle.on_update(self._guard_event(
-                lambda ev, name=inst.name: self._moved(name, ev.target)
-                if getattr(ev, "phase", "end") == "end" else None))
+
+            def moved(ev: Any, name: str = inst.name) -> None:
+                if getattr(ev, "phase", "end") == "end":
+                    self._moved(name, ev.target)
+
+            handle.on_update(self._guard_event(moved))
             self._adjusters.append(handle)
 
     def _moved(self, name: str, handle: Any) -> None:

@@ -16,6 +16,8 @@ from __future__ import annotations
 import threading
 from collections.abc import Sequence
 
+import numpy as np
+
 from costeer.errors import RobotError
 from costeer.geometry import Pose
 from costeer.robot.interface import WORLD_FRAME, Robot, RobotInfo, RobotState, Wrench
@@ -81,13 +83,13 @@ class StopRelay:
         with self.lock:
             self._robot.command_pose(frame, T_world_target, track_orientation=track_orientation)
 
-    def command_joints(self, q: Sequence[float]) -> None:
+    def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         if self.is_open:
             return
         with self.lock:
             self._robot.command_joints(q)
 
-    def command_fingers(self, targets: Sequence[float]) -> None:
+    def command_fingers(self, targets: Sequence[float] | np.ndarray) -> None:
         if self.is_open:
             return
         with self.lock:

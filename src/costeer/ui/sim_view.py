@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -69,7 +69,8 @@ def _geom_mesh(model: Any, g: int) -> Any:
 def _rgba(model: Any, g: int) -> tuple[float, float, float, float]:
     mat = int(model.geom_matid[g])
     rgba = model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[g]
-    return tuple(round(float(c), 3) for c in rgba)  # type: ignore[return-value]
+    r, g_, b, a = (round(float(c), 3) for c in rgba)
+    return (r, g_, b, a)
 
 
 def simplify(vertices: np.ndarray, faces: np.ndarray, cell_m: float) -> tuple[np.ndarray,
@@ -97,7 +98,7 @@ def body_meshes(model: Any, cell_m: float | None = 0.003) -> list[BodyMesh]:
     """
     import trimesh
 
-    groups: dict[tuple[int, tuple[float, ...]], list[Any]] = defaultdict(list)
+    groups: dict[tuple[int, tuple[float, float, float, float]], list[Any]] = defaultdict(list)
     for g in range(model.ngeom):
         body = int(model.geom_bodyid[g])
         if body == 0 or int(model.geom_group[g]) in _HIDDEN_GROUPS:
@@ -110,13 +111,12 @@ def body_meshes(model: Any, cell_m: float | None = 0.003) -> list[BodyMesh]:
             groups[(body, rgba)].append(mesh)
     out = []
     for (body, rgba), meshes in groups.items():
-        merged = trimesh.util.concatenate(meshes)
-        vertices = np.asarray(merged.vertices, float)
-        faces = np.asarray(merged.faces, np.int32)
+        merged = cast("trimesh.Trimesh", trimesh.util.concatenate(meshes))  # meshes in, a mesh out
+        vertices = np.asarray(merged.vertices, dtype=float)
+        faces = np.asarray(merged.faces, dtype=np.int32)
         if cell_m is not None and len(faces) > 2000:
             vertices, faces = simplify(vertices, faces, cell_m)
-        out.append(BodyMesh(body, model.body(body).name, vertices, faces,
-                            rgba))  # type: ignore[arg-type]
+        out.append(BodyMesh(body, model.body(body).name, vertices, faces, rgba))
     return out
 
 

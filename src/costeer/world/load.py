@@ -101,7 +101,7 @@ def _to_python(node: yaml.Node, path: tuple[Any, ...], marks: Marks) -> Any:
     return _scalar(node)
 
 
-def _scalar(node: yaml.ScalarNode) -> Any:
+def _scalar(node: yaml.Node) -> Any:
     constructor = yaml.SafeLoader.__new__(yaml.SafeLoader)
     yaml.SafeLoader.__init__(constructor, "")
     return constructor.construct_object(node)
@@ -161,10 +161,10 @@ def parse_world(text: str, source: str = "<string>") -> World:
         key = ".".join(str(x) for x in loc) or "(top level)"
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
-            parent = _WorldModel if len(loc) == 1 else None
+            parent_model = _WorldModel if len(loc) == 1 else None
             valid = (
-                sorted(k.alias or n for n, k in parent.model_fields.items())
-                if parent else None
+                sorted(k.alias or n for n, k in parent_model.model_fields.items())
+                if parent_model else None
             )
             line, col = _mark(marks, (*loc, "__key__"))
             msg = f"unknown key {loc[-1]!r}" + (f"; valid keys: {', '.join(valid)}"
@@ -183,7 +183,8 @@ def parse_world(text: str, source: str = "<string>") -> World:
             raise fail(f"class {name!r} has unknown parent {parent!r}; "
                        f"{format_choices(parent, classes, 'classes')}", line, col)
     for name in classes:
-        seen, cur = set(), name
+        seen: set[str] = set()
+        cur: str | None = name
         while cur is not None:
             if cur in seen:
                 line, col = _mark(marks, ("classes", name))

@@ -5,6 +5,7 @@ Also serves as the executor's workspace limit: a box in the robot base frame.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,7 +34,8 @@ class Box(PositionConstraint):
         object.__setattr__(self, "half_extents_m", h)
 
     @classmethod
-    def from_bounds(cls, lower_m: np.ndarray, upper_m: np.ndarray) -> Box:
+    def from_bounds(cls, lower_m: Sequence[float] | np.ndarray,
+                    upper_m: Sequence[float] | np.ndarray) -> Box:
         """An axis-aligned box in world coordinates from its lower and upper corners [m]."""
         lo, hi = np.asarray(lower_m, dtype=float), np.asarray(upper_m, dtype=float)
         if np.any(hi < lo):
@@ -46,4 +48,5 @@ class Box(PositionConstraint):
         clipped = np.clip(local, -self.half_extents_m, self.half_extents_m)
         if np.array_equal(local, clipped):
             return np.asarray(p_w, dtype=float)
-        return R @ clipped + c
+        on_box: np.ndarray = R @ clipped + c
+        return on_box

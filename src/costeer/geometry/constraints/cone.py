@@ -58,4 +58,5 @@ class Cone(PositionConstraint):
         # onto the generator line in the plane of the axis and the point
         e_r = radial / r
         u = np.cos(self.half_angle_rad) * self.axis_w + np.sin(self.half_angle_rad) * e_r
-        return self.apex_m + float(v @ u) * u
+        on_generator: np.ndarray = self.apex_m + float(v @ u) * u
+        return on_generator

@@ -22,7 +22,8 @@ def _unit(v: np.ndarray, what: str) -> np.ndarray:
     n = np.linalg.norm(v)
     if n < 1e-12:
         raise ValueError(f"{what} has zero length")
-    return v / n
+    unit: np.ndarray = v / n
+    return unit
 
 
 @dataclass(frozen=True, eq=False)

@@ -33,4 +33,5 @@ class Sphere(PositionConstraint):
         n = float(np.linalg.norm(v))
         if n <= self.radius_m:
             return p
-        return self.centre_m + v * (self.radius_m / n)
+        on_surface: np.ndarray = self.centre_m + v * (self.radius_m / n)
+        return on_surface

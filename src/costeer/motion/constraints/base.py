@@ -13,7 +13,7 @@ import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Self
 
 import numpy as np
 
@@ -82,6 +82,16 @@ class Constraint:
     @property
     def window_(self) -> Window | None:
         return getattr(self, "window", None)
+
+    def with_name(self, name: str) -> Self:
+        """A copy with this name (every constraint class has ``name`` and ``window`` fields)."""
+        changes: dict[str, Any] = {"name": name}
+        return dataclasses.replace(self, **changes)
+
+    def with_window(self, window: Window | None) -> Self:
+        """A copy active in this time window (``None``: the whole trajectory)."""
+        changes: dict[str, Any] = {"window": window}
+        return dataclasses.replace(self, **changes)
 
     def satisfied(self, model: KinematicModel, q: np.ndarray) -> bool:
         """True when every violation is within :data:`CHECK_SLACK` of its unit."""

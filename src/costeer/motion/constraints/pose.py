@@ -103,8 +103,9 @@ class PositionConstraint(Constraint):
         return {"position_m": _box_excess_m(p, np.asarray(self.lower_m), np.asarray(self.upper_m))}
 
     def relaxed(self, position_m: float, angle_rad: float) -> PositionConstraint:
-        return replace(self, lower_m=tuple(v - position_m for v in self.lower_m),
-                       upper_m=tuple(v + position_m for v in self.upper_m))
+        lo, hi, d = self.lower_m, self.upper_m, position_m
+        return replace(self, lower_m=(lo[0] - d, lo[1] - d, lo[2] - d),
+                       upper_m=(hi[0] + d, hi[1] + d, hi[2] + d))
 
 
 @dataclass(frozen=True)

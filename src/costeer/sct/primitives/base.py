@@ -12,7 +12,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, overload
 
 from costeer.errors import CatError, SourceLocation, format_choices
 from costeer.sct.model import (
@@ -49,8 +49,15 @@ class GroundedOperation:
         loc = self.keyword_locations.get(key, self.location) if key else self.location
         return CatError(f"{self.where}: {message}", loc)
 
+    @overload
+    def number(self, key: str, default: float, *, required: bool = False,
+               positive: bool = False) -> float: ...
+    @overload
+    def number(self, key: str, default: None = None, *, required: bool = False,
+               positive: bool = False) -> float | None: ...
     def number(self, key: str, default: float | None = None, *, required: bool = False,
                positive: bool = False) -> float | None:
+        """The keyword's value as a float (checked), or ``default`` when it is absent."""
         if key not in self.keywords:
             if required:
                 raise self.fail(f"keyword {key!r} is required")
