@@ -83,7 +83,12 @@ def test_the_library_loads_and_validates(kitchen, cats_dir) -> None:
          'operation(rob, "move_fingers" rmset.open_hand)\neffect = (and (free',
          "x.cat:19:31", ["syntax error", "','"]),
         ("(and (free ?rob) (enclosed ?micro))", "(and (free ?rob) (enclosed ?micro)",
-         "x.cat:", ["syntax error"]),
+         "x.cat:4:1:", ["syntax error: unclosed '('", "the file ends inside it"]),
+        ('operation(rob, "move_fingers", rmset.open_hand)\noperation(rob.frames',
+         'operation(rob, "move_fingers", rmset.open_hand\noperation(rob.frames',
+         "x.cat:8:10:", ["unclosed '('", "'operation' at 9:1 is still inside it", "')'"]),
+        ("effect = (and (not (free ?rob)))", "effect = (and (not (free ?rob))",
+         "x.cat:10:10:", ["unclosed '('", "the file ends inside it"]),
         ("effect = (and (free ?rob))", "effect = (and (free ?robot))", "x.cat:20:10",
          ["?robot", "not a parameter", "?rob"]),
         ("@block.go_back", "@block.push_button", "x.cat:18:1", ["used twice"]),
@@ -142,6 +147,8 @@ def test_a_predicate_only_the_world_uses_is_a_warning(kitchen) -> None:
     lib = for_world(load_library(kitchen / "cats"), world)[0]
     warnings = validate(lib, world, known_operations())
     assert len(warnings) == 1 and "'fre'" in warnings[0]
+    line = text.splitlines().index("  - (fre edan_arm)") + 1
+    assert warnings[0].startswith(f"w.yaml:{line}:5: predicate 'fre'"), warnings[0]
 
 
 _MUTATIONS = ["(", ")", "{", "}", "[", "]", ",", "=", '"', "?", "@", "@block.x", ".", ":",

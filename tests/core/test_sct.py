@@ -97,7 +97,33 @@ def test_a_missing_name_reports_action_block_operation_and_valid_names(demo1) ->
     msg = str(info.value)
     for part in ["poke.cat:7:46", "_microwave.poke(lab_microwave, edan_arm)", "block 'push'",
                  "operation 1 ('reach_position')", "'buton_contact'",
-                 "did you mean 'button_contact'", "button_approach"]:
+                 "did you mean 'button_contact'", "button_approach", "valid frames:"]:
+        assert part in msg, msg
+
+
+@pytest.mark.parametrize(
+    ("ref", "words"),
+    [
+        ("micro.mass_kgg", ["no property of 'lab_microwave' named 'mass_kgg'",
+                            "valid attributes:", "frames"]),
+        ("micro.sets.opn[rob].fingertip", ["no set of 'lab_microwave' named 'opn'",
+                                           "did you mean 'open'", "valid sets:"]),
+        ("micro.sets.open[robo].fingertip", ["no parameter named 'robo'", "valid parameters:"]),
+        ("micro.sets.open[rob].fingertp", ["named 'fingertp'", "valid entries:"]),
+    ],
+)
+def test_every_missing_name_is_said_in_plain_words(demo1, ref, words) -> None:
+    text = (
+        "(?micro - _microwave ?rob - _manipulator)\n@precondition\n(and (free ?rob))\n"
+        "@block.push\n"
+        f'operation(rob.frames.hand, "reach_position", {ref})\n'
+    )
+    lib = CatLibrary.of([parse_cat(text, "_microwave.poke", "poke.cat")])
+    with pytest.raises(GroundingError) as info:
+        generate([GroundedAction("_microwave.poke", ("lab_microwave", "edan_arm"))], lib, demo1)
+    msg = str(info.value)
+    assert "nameds" not in msg and "s:" in msg, msg
+    for part in words:
         assert part in msg, msg
 
 

@@ -138,9 +138,11 @@ def validate(library: CatLibrary, world: World,
     facts = list(world.init) + (list(atoms_of(world.goal)) if world.goal is not None else [])
     for atom in facts:
         if atom.predicate not in arity:
-            warnings.append(f"{world.source}: predicate {atom.predicate!r} in {atom} is not "
+            where = world.fact_locations.get(atom) or world.source
+            warnings.append(f"{where}: predicate {atom.predicate!r} in {atom} is not "
                             "mentioned by any CAT of the library (a typo?)")
         elif arity[atom.predicate][0] != len(atom.args):
-            raise CatError(f"{world.source}: {atom} has {len(atom.args)} arguments but the "
-                           f"CATs use {atom.predicate!r} with {arity[atom.predicate][0]}")
+            raise CatError(f"{atom} has {len(atom.args)} arguments but the CATs use "
+                           f"{atom.predicate!r} with {arity[atom.predicate][0]}",
+                           world.fact_locations.get(atom) or SourceLocation.of(world.source))
     return sorted(set(warnings))

@@ -8,6 +8,7 @@ classes and the registered operation types are in :mod:`costeer.cat.validate`.
 from __future__ import annotations
 
 import functools
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -44,27 +45,42 @@ _READABLE = {
 
 
 class _DropNewlinesInBrackets:
-    """Postlexer: a statement continues on the next line while a bracket is open."""
+    """Postlexer: a statement continues on the next line while a bracket is open.
+
+    It keeps the brackets still open (per thread: the parser is shared), so that a syntax
+    error after an unclosed bracket can point at the bracket instead of the next statement.
+    """
 
     always_accept = ("_NL",)
 
+    def __init__(self) -> None:
+        self._local = threading.local()
+
+    def open_brackets(self) -> list[Token]:
+        """The brackets open when the last parse in this thread stopped, outermost first."""
+        return list(getattr(self._local, "stack", ()))
+
     def process(self, stream: Iterator[Token]) -> Iterator[Token]:
-        depth = 0
+        stack: list[Token] = []
+        self._local.stack = stack
         for tok in stream:
             if tok.type in _OPEN:
-                depth += 1
-            elif tok.type in _CLOSE:
-                depth = max(0, depth - 1)
-            if tok.type == "_NL" and depth > 0:
+                stack.append(tok)
+            elif tok.type in _CLOSE and stack:
+                stack.pop()
+            if tok.type == "_NL" and stack:
                 continue
             yield tok
+
+
+_POSTLEXER = _DropNewlinesInBrackets()
 
 
 @functools.cache
 def _parser() -> lark.Lark:
     grammar = (Path(__file__).with_name("grammar.lark")).read_text()
     return lark.Lark(grammar, parser="lalr", lexer="contextual",
-                     postlex=_DropNewlinesInBrackets(), propagate_positions=True,
+                     postlex=_POSTLEXER, propagate_positions=True,
                      maybe_placeholders=False)
 
 
@@ -109,7 +125,30 @@ def _syntax_error(exc: lark.exceptions.UnexpectedInput, text: str, source: str) 
         found = "end of file"
     names = sorted({_READABLE.get(e, e) for e in expected if e not in {"COMMENT", "WS"}})
     hint = f"; expected {', '.join(names)}" if names else ""
+    unclosed = _unclosed_before(loc, found, text)
+    if unclosed is not None:
+        opened = SourceLocation.of(source, unclosed.line or 0, unclosed.column or 0)
+        where = ("the file ends inside it" if found == "end of file" else
+                 f"{found} at {loc.line}:{loc.column} is still inside it")
+        return CatError(f"syntax error: unclosed {_READABLE[unclosed.type]}: {where}"
+                        f"{hint}", opened)
     return CatError(f"syntax error: unexpected {found}{hint}", loc)
+
+
+def _unclosed_before(loc: SourceLocation, found: str, text: str) -> Token | None:
+    """The innermost bracket still open at a syntax error that ends the file or starts a
+    later line: newlines inside brackets do not end a statement, so the parser notices a
+    missing ``)`` only at the next statement (or the end of the file)."""
+    stack = [t for t in _POSTLEXER.open_brackets()
+             if (t.line, t.column) != (loc.line, loc.column)]  # not the offending token
+    if not stack:
+        return None
+    innermost = stack[-1]
+    if found == "end of file":
+        return innermost
+    lines = text.splitlines()
+    starts_line = 0 < loc.line <= len(lines) and not lines[loc.line - 1][:loc.column - 1].strip()
+    return innermost if starts_line and (innermost.line or 0) < loc.line else None
 
 
 class _Builder:

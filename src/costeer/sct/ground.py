@@ -81,9 +81,11 @@ class Grounder:
         return value
 
     # -- walking --------------------------------------------------------------------------
-    def _missing(self, where: str, ref: Ref, name: str, valid: Any, what: str) -> GroundingError:
+    def _missing(self, where: str, ref: Ref, name: str, valid: Any, what: str,
+                 plural: str) -> GroundingError:
+        """``no WHAT 'name'; valid PLURAL: ...`` (``what`` reads before the name)."""
         return GroundingError(f"{where}: cannot ground {str(ref)!r}: no {what} {name!r}; "
-                              f"{format_choices(name, valid, what + 's')}", ref.location)
+                              f"{format_choices(name, valid, plural)}", ref.location)
 
     def _walk(self, ref: Ref, bindings: Mapping[str, Any], where: str) -> Any:
         if ref.root in self.binding:
@@ -94,7 +96,7 @@ class Grounder:
             return self.resolve(bindings[ref.root], bindings, where)
         else:
             valid = set(self.binding) | set(self.aliases) | set(bindings)
-            raise self._missing(where, ref, ref.root, valid, "name")
+            raise self._missing(where, ref, ref.root, valid, "name", "names")
         for kind, name in ref.path:
             node = self._step(node, kind, name, ref, where)
         return node
@@ -111,20 +113,22 @@ class Grounder:
             if name == "name":
                 return inst.name
             valid = {"frames", "sets", "name", *inst.properties}
-            raise self._missing(where, ref, name, valid, f"property of {inst.name!r} named")
+            raise self._missing(where, ref, name, valid, f"property of {inst.name!r} named",
+                                "attributes")
         if isinstance(node, _Frames) and kind == "attr":
             if name not in node.instance.frames:
                 raise self._missing(where, ref, name, node.instance.frames,
-                                    f"frame of {node.instance.name!r} named")
+                                    f"frame of {node.instance.name!r} named", "frames")
             return (node.instance, node.instance.frames[name], None, None)
         if isinstance(node, _Sets) and kind == "attr":
             if name not in node.instance.sets:
                 raise self._missing(where, ref, name, node.instance.sets,
-                                    f"set of {node.instance.name!r} named")
+                                    f"set of {node.instance.name!r} named", "sets")
             return _SetName(node.instance, name)
         if isinstance(node, _SetName) and kind == "index":
             if name not in self.binding:
-                raise self._missing(where, ref, name, self.binding, "parameter named")
+                raise self._missing(where, ref, name, self.binding, "parameter named",
+                                    "parameters")
             robot = self.binding[name]
             per_robot = node.instance.sets[node.set_name]
             if robot.name not in per_robot:
@@ -137,14 +141,14 @@ class Grounder:
             if name not in node.entries:
                 raise self._missing(where, ref, name, node.entries,
                                     f"entry of set {node.set_name!r} of {node.owner.name!r} "
-                                    f"for {node.robot.name!r} named")
+                                    f"for {node.robot.name!r} named", "entries")
             entry = node.entries[name]
             if isinstance(entry, FrameSpec):
                 return (node.owner, entry, node.robot, f"{node.set_name}/{node.robot.name}")
             return entry
         if isinstance(node, Mapping) and kind == "attr":
             if name not in node:
-                raise self._missing(where, ref, name, node, "key")
+                raise self._missing(where, ref, name, node, "key", "keys")
             return node[name]
         raise GroundingError(f"{where}: cannot ground {str(ref)!r}: "
                              f"'{'.' if kind == 'attr' else '['}{name}' does not apply here",

@@ -230,6 +230,7 @@ def parse_world(text: str, source: str = "<string>") -> World:
         )
 
     init: set[Atom] = set()
+    locations: dict[Atom, SourceLocation] = {}
     for i, text_fact in enumerate(model.init):
         formula = _parse_pddl(text_fact, marks, ("init", i), fail)
         if not isinstance(formula, Atom):
@@ -238,17 +239,20 @@ def parse_world(text: str, source: str = "<string>") -> World:
                        f"got {text_fact!r} (closed world: list only true facts)", line, col)
         _check_objects(formula, text_fact, names, marks, ("init", i), fail)
         init.add(formula)
+        locations.setdefault(formula, SourceLocation.of(source, *_mark(marks, ("init", i))))
 
     goal = None
     if model.goal is not None:
         goal = _parse_pddl(model.goal, marks, ("goal",), fail)
         _check_objects(goal, model.goal, names, marks, ("goal",), fail)
+        for atom in atoms_of(goal):
+            locations.setdefault(atom, SourceLocation.of(source, *_mark(marks, ("goal",))))
 
     meta = dict(model.meta)
     if model.description:
         meta["description"] = model.description
     return World(classes=classes, instances=instances, init=frozenset(init), goal=goal,
-                 source=source, meta=meta)
+                 source=source, meta=meta, fact_locations=locations)
 
 
 def _check_relative(fm: _FrameModel, names: set[str], marks: Marks, path: tuple[Any, ...],

@@ -9,9 +9,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import Any, TypeVar
 
-from costeer.errors import WorldError, format_choices
+from costeer.errors import SourceLocation, WorldError, format_choices
 from costeer.geometry import Pose
 from costeer.world.facts import Atom, Formula
 
@@ -23,6 +23,9 @@ __all__ = [
     "SetEntry",
     "World",
 ]
+
+_K = TypeVar("_K")
+_V = TypeVar("_V")
 
 WORLD = "world"
 """Name of the world frame in ``relative_to``."""
@@ -52,7 +55,7 @@ SetEntry = FrameSpec | Fingers | Any
 """An object-robot set entry: a frame, a finger configuration, or a property value."""
 
 
-def _frozen_map(d: Mapping[str, Any] | None) -> Mapping[str, Any]:
+def _frozen_map(d: Mapping[_K, _V] | None) -> Mapping[_K, _V]:
     return MappingProxyType(dict(d or {}))
 
 
@@ -97,11 +100,15 @@ class World:
     goal: Formula | None = None
     source: str = "<memory>"
     meta: Mapping[str, Any] = field(default_factory=dict)
+    fact_locations: Mapping[Atom, SourceLocation] = field(
+        default_factory=dict, compare=False, repr=False)
+    """Where each ``init`` fact and goal atom is written, for messages about them."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "classes", _frozen_map(self.classes))
         object.__setattr__(self, "instances", _frozen_map(self.instances))
         object.__setattr__(self, "meta", _frozen_map(self.meta))
+        object.__setattr__(self, "fact_locations", _frozen_map(self.fact_locations))
 
     # -- class hierarchy ----------------------------------------------------------------
     def ancestors(self, class_name: str) -> list[str]:
