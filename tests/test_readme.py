@@ -7,6 +7,8 @@ import re
 import shlex
 from pathlib import Path
 
+import pytest
+
 from costeer.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -25,6 +27,7 @@ def test_readme_starts_with_install_and_run_then_install_and_test() -> None:
     assert tests.strip() in ci
 
 
+@pytest.mark.slow
 def test_the_main_job_reaches_the_goal(capsys) -> None:
     main_job = _first_commands()[0]
     args = shlex.split(main_job.split(".venv/bin/costeer ", 1)[1])

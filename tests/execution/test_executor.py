@@ -101,7 +101,10 @@ def test_runs_at_other_rates(rate_hz: float) -> None:
     assert ex.dt_s == pytest.approx(1.0 / rate_hz)
 
 
-@pytest.mark.parametrize("freeze", [True, False])
+@pytest.mark.parametrize("freeze", [
+    pytest.param(True, marks=pytest.mark.slow),  # a full collection of the suite's heap: 6 s
+    False,
+])
 def test_the_heap_is_frozen_for_the_run_and_released_after(freeze: bool) -> None:
     # A full garbage collection of the heap the planner and the simulator leave behind
     # took 100-400 ms inside one tick; the run moves it out of the collector's reach.

@@ -70,6 +70,7 @@ def test_axis_motion_stays_on_the_axis(shaping, v, here, target, axis) -> None:
     assert d.translation_m @ a * (v @ a) >= 0  # moves the way the stick points
 
 
+@pytest.mark.slow
 @settings(deadline=None, max_examples=30)
 @given(poses, poses)
 def test_path_go_reaches_target_with_rotation_and_translation_together(start, target) -> None:

@@ -24,7 +24,6 @@ def demo3():
     return world, library
 
 
-@pytest.mark.slow
 def test_demo3_is_feasible_state_by_state(demo3):
     world, library = demo3
     task = plan_task(world, library)
@@ -37,7 +36,6 @@ def test_demo3_is_feasible_state_by_state(demo3):
     json.dumps(report.to_dict())
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("demo", ["demo1.yaml", "demo2.yaml"])
 def test_demos_one_and_two_are_feasible_carrying_the_mug(demo):
     world, library, _ = load_inputs(KITCHEN / demo, KITCHEN / "cats")
@@ -62,7 +60,6 @@ def test_demos_one_and_two_are_feasible_carrying_the_mug(demo):
     json.dumps(report.to_dict())
 
 
-@pytest.mark.slow
 def test_out_of_reach_target_is_reported_and_replanning_is_tried(demo3):
     world, library = demo3
     far = world.with_instance_pose("lab_microwave", Pose.from_xyz_rpy([2.6, 0.05, 0.72],
@@ -110,7 +107,6 @@ def two_mugs(tmp_path_factory):
     return world, library, parse_goal("(taken_from lab_table)", world, library)
 
 
-@pytest.mark.slow
 def test_repair_takes_the_other_mug_when_the_chosen_one_is_out_of_reach(two_mugs):
     world, library, goal = two_mugs
     (step,) = plan_task(world, library, goal).result.steps
@@ -130,7 +126,6 @@ def test_repair_takes_the_other_mug_when_the_chosen_one_is_out_of_reach(two_mugs
     assert repair.task.result.steps[0].args[1] == other
 
 
-@pytest.mark.slow
 def test_the_check_is_deterministic():
     world, library, _ = load_inputs(KITCHEN / "demo1.yaml", KITCHEN / "cats")
     task = plan_task(world, library)

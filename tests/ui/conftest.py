@@ -2,7 +2,9 @@
 headless Chromium driven by Playwright.
 
 Chromium is Debian's (``.ci/apt-packages.txt``); Playwright's own browser download is not
-used. Without Chromium or the Playwright client the browser tests are skipped with a reason.
+used. Without Chromium or the Playwright client the browser tests are skipped with a reason,
+except in CI (``CI=true``, which ``.ci/run`` sets): there a missing browser is a failure, so
+that the browser tests cannot silently stop running.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Generator, Iterator
 from pathlib import Path
 
 import pytest
@@ -24,6 +26,31 @@ TIMEOUT_MS = 60_000
 """Generous: a loaded 2-core machine renders WebGL in software."""
 
 
+def in_ci() -> bool:
+    return os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}
+
+
+def unavailable(reason: str) -> None:
+    """Skip a browser test for this reason, or fail it in CI."""
+    if in_ci():
+        pytest.fail(f"{reason}; CI=true requires the browser tests to run", pytrace=False)
+    pytest.skip(reason)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_make_collect_report(
+        collector: pytest.Collector) -> Generator[None, pytest.CollectReport, pytest.CollectReport]:
+    """In CI a test module of this folder skipped whole (``pytest.importorskip`` of the
+    Playwright client) is a collection failure."""
+    report = yield
+    if in_ci() and report.skipped and isinstance(collector, pytest.Module):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else report.longrepr
+        report.outcome = "failed"
+        report.longrepr = (f"{collector.path.name} would be skipped ({reason}); "
+                           "CI=true requires the browser tests to run")
+    return report
+
+
 def chromium_path() -> str | None:
     for candidate in (os.environ.get("COSTEER_CHROMIUM"), "/usr/bin/chromium",
                       shutil.which("chromium"), shutil.which("chromium-browser")):
@@ -34,10 +61,14 @@ def chromium_path() -> str | None:
 
 @pytest.fixture(scope="session")
 def browser() -> Iterator[object]:
-    sync_api = pytest.importorskip("playwright.sync_api")
+    try:
+        import playwright.sync_api as sync_api
+    except ImportError:
+        unavailable("the Playwright client is not installed (pip install -e '.[test]')")
     path = chromium_path()
     if path is None:
-        pytest.skip("Chromium is not installed (apt-get install chromium)")
+        unavailable("Chromium is not installed (apt-get install chromium)")
+    assert path is not None
     profile = tempfile.mkdtemp(prefix="costeer-chromium-")
     with sync_api.sync_playwright() as p:
         context = p.chromium.launch_persistent_context(

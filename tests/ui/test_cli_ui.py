@@ -24,7 +24,6 @@ def test_loopback_addresses() -> None:
     assert not is_loopback("0.0.0.0") and not is_loopback("192.168.1.5")
 
 
-@pytest.mark.slow
 def test_serves_on_loopback_and_exits(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["ui", "--port", "0", "--duration", "0.5", "--token", "auto"]) == 0
     out = capsys.readouterr().out

@@ -65,7 +65,6 @@ def test_a_corrected_affordance_moves_the_next_plan(demo: Session) -> None:
     assert np.allclose(after.translation_m - before.translation_m, [0.0, 0.05, 0.0])
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("demo", ["demo3"], indirect=True)
 def test_autonomy_runs_the_real_executor(demo: Session) -> None:
     demo.plan("(not (enclosed lab_microwave))")
@@ -78,7 +77,6 @@ def test_autonomy_runs_the_real_executor(demo: Session) -> None:
     assert "(enclosed lab_microwave)" in demo.view().goals  # closing it is reachable now
 
 
-@pytest.mark.slow
 def test_stop_ends_the_run_and_holds(demo: Session) -> None:
     demo.plan("(on red_mug lab_microwave)")
     demo.execute()  # shared control, nobody steering: state 1 waits for "go"
@@ -104,7 +102,6 @@ def test_demo1_then_back_to_the_table(demo: Session) -> None:
         assert demo.result.goal_satisfied and goal in demo.view().facts
 
 
-@pytest.mark.slow
 def test_the_guide_line_names_the_keys(demo: Session) -> None:
     """Shared control: the path state asks for Space; holding it leads to keys to press."""
     from costeer.ui.view import guide_line
