@@ -79,8 +79,9 @@ def test_the_baseline_plans_with_files_and_the_driver_script(bench, inputs, monk
         assert Path(args[3]).read_text().startswith("(define (problem")
         return real_run(args, **kwargs)
 
-    monkeypatch.setattr(bench.subprocess, "run", spy)
-    seconds, steps = bench.baseline(world, library, world.goal)
+    with monkeypatch.context() as patch:
+        patch.setattr(bench.subprocess, "run", spy)
+        seconds, steps = bench.baseline(world, library, world.goal)
     assert len(calls) == 1 and calls[0][1].endswith("fast-downward.py")
     assert steps == [str(s) for s in plan_task(world, library).result.steps]
     assert seconds > 0

@@ -1,6 +1,6 @@
-"""``costeer bench ik`` measures what it says: seeded reachable targets, and a success that
-is checked by forward kinematics for every method (a method that reports success without
-reaching the target is not counted)."""
+"""``costeer bench ik`` measures what it says: seeded reachable targets that costeer's IK
+solves, and a success rate that counts only targets reached (checked by forward kinematics
+with the same rule for every method)."""
 
 from __future__ import annotations
 
@@ -64,8 +64,8 @@ def test_targets_are_seeded_reachable_hand_poses(ik, panda: KinematicModel) -> N
 
 
 def test_every_method_fails_a_target_out_of_reach(ik, panda: KinematicModel) -> None:
-    """3 m ahead of the wheelchair: no configuration reaches it, so a method whose success
-    were taken from its solver's status (not checked by FK) would show up here."""
+    """3 m ahead of the wheelchair no configuration reaches: each method counts a failure
+    (mink after its whole step budget), so a success rate is never a count of attempts."""
     hand = LinkFrame(panda.description.hand_link)
     far = [Pose.from_xyz_rpy([3.0, 0.0, 1.0])]
     ik_figures, trajectory = ik.run_costeer(panda, hand, far)
