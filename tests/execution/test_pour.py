@@ -19,8 +19,6 @@ from costeer.pipeline import load_inputs, plan_task
 from costeer.resources import default_cats, library_dir
 from costeer.sim.simulation import Simulation
 
-pytestmark = pytest.mark.slow
-
 BOTTLE, CUP = "green_bottle", "red_cup"
 TILT_LIMIT_RAD = 1.6
 POUR_ANGLE_RAD = 1.35
@@ -77,6 +75,7 @@ def test_pour_plans_with_fast_downward_and_the_sct_has_a_limited_coupled_rotatio
     assert s.motion_ref.anchor == BOTTLE and s.motion_ref.link is None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("autonomy", ["auto", "shared"])
 def test_pour_reaches_the_goal_within_the_tilt_limit_about_the_tip(monkeypatch, autonomy):
     rows = _record(monkeypatch)
@@ -101,6 +100,7 @@ def test_pour_reaches_the_goal_within_the_tilt_limit_about_the_tip(monkeypatch, 
     assert rows[-1][3] < 0.1  # set upright again
 
 
+@pytest.mark.slow
 def test_the_tilt_limit_holds_while_the_stick_keeps_pushing(monkeypatch):
     """The pour state is made endless (its threshold unreachable, an 8 s timeout): the
     Automaton pushes the stick fully down the whole time (3.2 rad worth at 0.4 rad/s), and
