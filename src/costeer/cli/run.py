@@ -88,6 +88,7 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
 
     sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
     perception = None
+    robot: Any = None
     if perceive:
         from costeer.perception.belief import PerceivedRobot
         from costeer.perception.perceive import Perception, perturb_priors

@@ -107,6 +107,7 @@ class DepthCamera:
         self._rng = np.random.default_rng(seed)
         self._renderer: Any = None
         self._model: Any = None
+        self._worker: Any = None
 
     @property
     def focal_px(self) -> float:
@@ -121,7 +122,32 @@ class DepthCamera:
         ``frames > 1`` averages that many frames of a scene that holds still (what a robot
         does before fitting): they differ only in their noise, so one render with ``frames``
         noise draws averaged per pixel is exactly those frames' mean (noise / sqrt(frames)).
+        Rendering runs on the camera's own thread: an OpenGL context is current in one
+        thread at a time, and callers (the station's callbacks) come from many.
         """
+        if self._worker is None:
+            from concurrent.futures import ThreadPoolExecutor
+
+            self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="costeer-camera")
+        T = self.pose(sim)
+        rgb, depth = self._worker.submit(self._render, sim, T).result()
+        lo, hi = self.spec.range_m
+        depth[(depth < lo) | (depth > hi)] = np.nan
+        a, b = self.spec.noise_sd_m
+        sd = a + b * depth**2
+        total = np.zeros(depth.shape, np.float64)
+        seen = np.zeros(depth.shape, np.int64)
+        for _ in range(max(1, frames)):
+            noisy = depth + self._rng.standard_normal(depth.shape) * sd
+            ok = np.isfinite(noisy) & (self._rng.random(depth.shape) >= self.spec.dropout)
+            total[ok] += noisy[ok]
+            seen += ok
+        with np.errstate(invalid="ignore", divide="ignore"):
+            depth = (total / seen).astype(np.float32)
+        depth[seen == 0] = np.nan
+        return CameraFrame(rgb, depth, T, self.focal_px, float(sim.data.time))
+
+    def _render(self, sim: Any, T: Pose) -> tuple[np.ndarray, np.ndarray]:
         from costeer.sim.render import ensure_gl_backend
 
         ensure_gl_backend()
@@ -139,7 +165,6 @@ class DepthCamera:
             finally:
                 m.vis.quality.offsamples = samples
             self._model = m
-        T = self.pose(sim)
         forward = T.rotation[:, 2]
         cam = mujoco.MjvCamera()
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
@@ -162,26 +187,17 @@ class DepthCamera:
             r.disable_depth_rendering()
         finally:
             m.vis.global_.fovy = fovy
-        lo, hi = self.spec.range_m
-        depth[(depth < lo) | (depth > hi)] = np.nan
-        a, b = self.spec.noise_sd_m
-        sd = a + b * depth**2
-        total = np.zeros(depth.shape, np.float64)
-        seen = np.zeros(depth.shape, np.int64)
-        for _ in range(max(1, frames)):
-            noisy = depth + self._rng.standard_normal(depth.shape) * sd
-            ok = np.isfinite(noisy) & (self._rng.random(depth.shape) >= self.spec.dropout)
-            total[ok] += noisy[ok]
-            seen += ok
-        with np.errstate(invalid="ignore", divide="ignore"):
-            depth = (total / seen).astype(np.float32)
-        depth[seen == 0] = np.nan
-        return CameraFrame(rgb, depth, T, self.focal_px, float(sim.data.time))
+        return rgb, depth
 
     def close(self) -> None:
+        """Free the renderer (on its own thread) and stop the thread."""
+        if self._worker is None:
+            return
         if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+            renderer, self._renderer = self._renderer, None
+            self._worker.submit(renderer.close).result()
+        self._worker.shutdown(wait=True)
+        self._worker = None
 
 
 class Lidar:

@@ -22,7 +22,7 @@ import numpy as np
 
 from costeer.errors import InputError
 from costeer.geometry import Pose
-from costeer.perception.fitting.ransac import fit_circle_xy, fit_plane
+from costeer.perception.fitting.ransac import Plane, fit_circle_xy, fit_plane
 
 __all__ = ["Fit", "FitError", "Hint", "fit_box_on_support", "fit_table_top",
            "fit_upright_cylinder", "select_near_ray"]
@@ -220,10 +220,10 @@ def _extent(values: np.ndarray, bin_m: float = 0.01, min_count: int = 3) -> tupl
 
 
 def _vertical_planes(points: np.ndarray, rng: np.random.Generator, count: int = 3,
-                     min_inliers: int = 100) -> list:
+                     min_inliers: int = 100) -> list[Plane]:
     """Up to ``count`` planes whose normal is horizontal (within 8 degrees), largest first."""
     left = np.ones(len(points), bool)
-    out = []
+    out: list[Plane] = []
     for _ in range(3 * count):
         idx = np.flatnonzero(left)
         if len(idx) < min_inliers or len(out) == count:
@@ -235,7 +235,7 @@ def _vertical_planes(points: np.ndarray, rng: np.random.Generator, count: int = 
         mask[idx[plane.inliers]] = True
         left &= ~mask
         if abs(plane.normal[2]) < np.sin(np.radians(8.0)):
-            out.append(type(plane)(plane.normal, plane.offset_m, mask))
+            out.append(Plane(plane.normal, plane.offset_m, mask))
     if not out:
         raise FitError("no vertical face found near the hint")
     return out
@@ -243,18 +243,31 @@ def _vertical_planes(points: np.ndarray, rng: np.random.Generator, count: int = 
 
 def fit_table_top(points_m: np.ndarray, hint: Hint, *, seed: int = 0,
                   region_m: float = 0.6) -> Fit:
-    """A table: origin on the floor below the top's centre, the top's height and extent."""
+    """A table: origin on the floor below the top's centre, the top's height and extent.
+
+    Of the horizontal planes near the hint, the top is the first one the click's ray meets
+    where the plane has points (a box standing on the table has a higher, smaller plane).
+    """
     t0 = time.perf_counter()
     rng = np.random.default_rng(seed)
     region = select_near_ray(points_m, hint, region_m)
-    plane = fit_plane(region, normal_near=_UP, max_angle_rad=np.radians(8.0), rng=rng)
-    if plane is None or plane.inliers.sum() < 100:
-        raise FitError("no horizontal top near the hint")
-    top = region[plane.inliers]
-    lo, hi = np.percentile(top[:, :2], [0.5, 99.5], axis=0)
-    centre = (lo + hi) / 2
-    z = float(top[:, 2].mean())
-    pose = Pose.from_xyz_rpy([centre[0], centre[1], 0.0], [0.0, 0.0, 0.0])
-    return Fit(pose, {"height": z, "depth": float(hi[0] - lo[0]), "width": float(hi[1] - lo[1])},
-               int(plane.inliers.sum()), len(points_m), (time.perf_counter() - t0) * 1e3,
+    planes = _horizontal_planes(region, rng, count=4, min_inliers=100)
+    origin = np.asarray(hint.origin_m, float)
+    d = np.asarray(hint.direction, float) / np.linalg.norm(hint.direction)
+    hits = []
+    for z, mask in planes:
+        if abs(d[2]) < 1e-6 or (z - origin[2]) / d[2] <= 0:
+            continue
+        at = origin + (z - origin[2]) / d[2] * d
+        near = np.linalg.norm(region[mask, :2] - at[:2], axis=1) < 0.05
+        if near.sum() >= 20:
+            hits.append(((z - origin[2]) / d[2], z, mask))
+    if not hits:
+        raise FitError("no horizontal top under the click")
+    _, z, mask = min(hits, key=lambda h: h[0])
+    top = region[mask]
+    (x0, x1), (y0, y1) = _extent(top[:, 0]), _extent(top[:, 1])
+    pose = Pose.from_xyz_rpy([(x0 + x1) / 2, (y0 + y1) / 2, 0.0], [0.0, 0.0, 0.0])
+    return Fit(pose, {"height": z, "depth": x1 - x0, "width": y1 - y0}, int(mask.sum()),
+               len(points_m), (time.perf_counter() - t0) * 1e3,
                {"position": True, "yaw": False})
