@@ -63,9 +63,13 @@ def load_inputs(world_path: str | Path, cats_dir: str | Path) -> tuple[World, Ca
     """Load and cross-check a world file and a CAT library; return warnings too.
 
     The library is narrowed to the actions whose object class the world declares (a shared
-    library serves worlds with and without bottles; see ``costeer.cat.for_world``).
+    library serves worlds with and without bottles; see ``costeer.cat.for_world``). Every
+    physical object gets its template's frames and parameter defaults
+    (``costeer.objects.with_templates``); one without a template is an :class:`InputError`.
     """
-    world = load_world(world_path)
+    from costeer.objects import with_templates
+
+    world = with_templates(load_world(world_path))
     library, _unused = for_world(load_library(cats_dir), world)
     warnings = validate(library, world, known_operations())
     return world, library, warnings

@@ -48,16 +48,16 @@ def test_fingertip_frame_is_on_the_hand(demo1):
     np.testing.assert_allclose(tip.translation_m, hand.transform_point([0, 0, 0.105]), atol=1e-9)
 
 
-def test_a_class_without_a_model_is_an_error_naming_the_known_models(demo1):
+def test_a_class_without_a_template_is_an_error_naming_the_known_templates(demo1):
     classes = {**demo1.classes, "_toaster": "_object"}
     mug = replace(demo1.instances["red_mug"], class_name="_toaster")
     world = replace(demo1, classes=classes, instances={**demo1.instances, "red_mug": mug})
     known = "_bottle, _microwave, _mug, _table"
-    with pytest.raises(WorldError, match=rf"'_toaster'.*valid models: {known}"):
+    with pytest.raises(WorldError, match=rf"'_toaster'.*valid templates: {known}"):
         build_scene(world)
 
 
-def test_a_subclass_uses_its_ancestors_model(demo1):
+def test_a_subclass_uses_its_ancestors_template(demo1):
     classes = {**demo1.classes, "_cup": "_mug"}
     mug = replace(demo1.instances["red_mug"], class_name="_cup")
     world = replace(demo1, classes=classes, instances={**demo1.instances, "red_mug": mug})

@@ -76,7 +76,7 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     from costeer.motion.online import OnlinePlanner
     from costeer.pipeline import plan_task
     from costeer.sim import Simulation, build_scene
-    from costeer.sim.facts import CHECKED_PREDICATES, facts_from_truth
+    from costeer.sim.facts import checked_predicates, facts_from_truth
     from costeer.world import WorldState
 
     task = plan_task(world, library, goal)
@@ -113,8 +113,9 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         robot.hold()
         sim.step(settle_s)  # let the physics settle (a released door swings open)
         physics = facts_from_truth(sim, frozenset(result.world_state.facts))
-        checked = {a for a in result.world_state.facts if a.predicate in CHECKED_PREDICATES}
-        agrees = {a for a in physics if a.predicate in CHECKED_PREDICATES} == checked
+        decided = checked_predicates(sim)
+        checked = {a for a in result.world_state.facts if a.predicate in decided}
+        agrees = {a for a in physics if a.predicate in decided} == checked
         log.write("physics", sim.time_s, ex.tick, facts=sorted(str(a) for a in physics),
                   agrees=agrees)
     finally:

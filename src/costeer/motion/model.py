@@ -35,7 +35,8 @@ class Obstacle:
 
     name: str
     shape: str
-    """``box`` (size: full extents x, y, z), ``sphere`` (radius), ``cylinder`` (radius, length)."""
+    """``box`` (size: full extents x, y, z), ``sphere`` (radius), ``cylinder`` (radius, length),
+    ``capsule`` (radius, length of the straight part; both along the shape's Z)."""
     size_m: tuple[float, ...]
     pose: Pose
     """``T_world_shape``: the shape's centre and axes in the world [m, rad]."""
@@ -48,7 +49,7 @@ def _rigid(pose: Pose) -> Any:
 
 
 def _shape(obstacle: Obstacle) -> Any:
-    from pydrake.geometry import Box, Cylinder, Sphere
+    from pydrake.geometry import Box, Capsule, Cylinder, Sphere
 
     s = obstacle.size_m
     if obstacle.shape == "box" and len(s) == 3:
@@ -57,8 +58,10 @@ def _shape(obstacle: Obstacle) -> Any:
         return Sphere(s[0])
     if obstacle.shape == "cylinder" and len(s) == 2:
         return Cylinder(s[0], s[1])
+    if obstacle.shape == "capsule" and len(s) == 2:
+        return Capsule(s[0], s[1])
     raise MotionError(f"obstacle {obstacle.name!r}: bad shape {obstacle.shape!r} with size {s}; "
-                      "valid shapes: box (3 sizes), cylinder (2), sphere (1)")
+                      "valid shapes: box (3 sizes), cylinder (2), capsule (2), sphere (1)")
 
 
 class KinematicModel(CollisionQueries):

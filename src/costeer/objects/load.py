@@ -104,7 +104,8 @@ def _template(top: dict[str, Node], source: str, base_dir: Path) -> Template:
     parameters = {}
     for name, node in (top["parameters"].items() if "parameters" in top else []):
         if isinstance(node.value, int | float) and not isinstance(node.value, bool):
-            parameters[name] = Parameter(name, float(node.value), where=str(node.where))
+            parameters[name] = Parameter(name, float(node.value),
+                                         where=str(node.key_where or node.where))
             continue
         p = node.mapping({"default", "min", "max", "unit", "doc"}, {"default"})
         values = {}
@@ -122,7 +123,7 @@ def _template(top: dict[str, Node], source: str, base_dir: Path) -> Template:
         parameters[name] = Parameter(name, values["default"], values.get("min"),
                                      values.get("max"), str(p["unit"].value) if "unit" in p
                                      else "", str(p["doc"].value) if "doc" in p else "",
-                                     str(node.where))
+                                     str(node.key_where or node.where))
     derived = {name: _num(node) for name, node in
                (top["derived"].items() if "derived" in top else [])}
     colors = {name: _rgba(node) for name, node in (top["colors"].items() if "colors" in top

@@ -21,8 +21,23 @@ from costeer.world import Instance
 __all__ = ["parameters_of", "resolve"]
 
 
+_ENV: dict[tuple[Any, ...], tuple[Template, dict[str, float]]] = {}
+
+
 def parameters_of(template: Template, instance: Instance, source: str = "") -> dict[str, float]:
     """The instance's parameter values (properties over defaults) and the derived values."""
+    given = tuple(repr(instance.properties.get(n)) for n in template.parameters)
+    hit = _ENV.get((id(template), given))
+    if hit is not None and hit[0] is template:
+        return dict(hit[1])
+    values = _parameters(template, instance, source)
+    if len(_ENV) > 512:
+        _ENV.clear()
+    _ENV[(id(template), given)] = (template, values)
+    return dict(values)
+
+
+def _parameters(template: Template, instance: Instance, source: str) -> dict[str, float]:
     where = f" in {source}" if source else ""
     values: dict[str, float] = {}
     for name, p in template.parameters.items():
@@ -66,12 +81,40 @@ def _own_frames(instance: Instance) -> dict[str, Pose]:
             if spec.link is None and spec.relative_to in (None, instance.name)}
 
 
+_CACHE: dict[tuple[Any, ...], tuple[Template, tuple[Any, ...]]] = {}
+"""Resolved parts by (template, parameter values, own frames): identical mugs share them."""
+
+
 def resolve(template: Template, instance: Instance, source: str = "") -> ObjectModel:
     """The object model of ``instance`` (its class uses ``template``); errors name the key."""
     env = parameters_of(template, instance, source)
+    own = _own_frames(instance)
+    key = (id(template), tuple(env.items()),
+           tuple((n, p.as_matrix().tobytes()) for n, p in own.items()))
+    hit = _CACHE.get(key)
+    if hit is None or hit[0] is not template:
+        if len(_CACHE) > 512:
+            _CACHE.clear()
+        hit = (template, _parts(template, instance, env, own))
+        _CACHE[key] = hit
+    elif instance.frames and any(f in instance.frames and f not in own
+                                 for f in _placing_frames(hit[1][0])):
+        _parts(template, instance, env, own)  # raises the error for this instance
+    links, frames, mechanisms, facts, supports, regions = hit[1]
+    return ObjectModel(instance.name, template, env, links, frames, mechanisms, facts,
+                       supports, regions)
+
+
+def _placing_frames(links: Any) -> set[str]:
+    return {p.frame for link in links for p in (link.placement, *(s.placement for s in
+                                                                   link.shapes))
+            if p.frame is not None}
+
+
+def _parts(template: Template, instance: Instance, env: dict[str, float],
+           own: dict[str, Pose]) -> tuple[Any, ...]:
     links = _numbers(template.links, env)
     frames = {name: _numbers(f.placement, env).pose() for name, f in template.frames.items()}
-    own = _own_frames(instance)
     frames.update(own)
     for link in links:
         for shape in link.shapes:
@@ -90,6 +133,5 @@ def resolve(template: Template, instance: Instance, source: str = "") -> ObjectM
             if lo > hi:
                 raise WorldError(f"instance {instance.name!r}: joint {link.joint.name!r} of "
                                  f"{template.source} has range [{lo}, {hi}] (lower > upper)")
-    return ObjectModel(instance.name, template, env, links, frames,
-                       _numbers(template.mechanisms, env), _numbers(template.facts, env),
-                       _numbers(template.supports, env), _numbers(template.regions, env))
+    return (links, frames, _numbers(template.mechanisms, env), _numbers(template.facts, env),
+            _numbers(template.supports, env), _numbers(template.regions, env))

@@ -14,33 +14,37 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from costeer.objects.state import fact_predicates, object_facts, resting_on
 from costeer.world.facts import Atom
 
 if TYPE_CHECKING:
     from costeer.sim.simulation import Simulation
 
-__all__ = ["CHECKED_PREDICATES", "facts_from_truth"]
+__all__ = ["BASE_PREDICATES", "checked_predicates", "facts_from_truth"]
 
-CHECKED_PREDICATES = frozenset({"on", "enclosed", "grasped", "free"})
-"""The predicates :func:`facts_from_truth` decides; other facts are carried over."""
-SHUT_RAD = 0.1
+BASE_PREDICATES = frozenset({"on", "grasped", "free"})
+"""The predicates decided for every scene; templates add their own (``enclosed``)."""
+
+
+def checked_predicates(sim: Simulation) -> frozenset[str]:
+    """The predicates :func:`facts_from_truth` decides; other facts are carried over."""
+    return BASE_PREDICATES | fact_predicates(sim.object_models().values())
 
 
 def facts_from_truth(sim: Simulation, keep: frozenset[Atom] = frozenset()) -> frozenset[Atom]:
     """The kitchen facts that hold in the simulation now, plus ``keep``'s other predicates."""
     truth = sim.truth
-    objects = sim.scene.objects
-    movable = [n for n, o in objects.items() if "free_joint" in o.parts]
-    surfaces = [n for n, o in objects.items() if o.model in ("_table", "_microwave")]
-    facts = {a for a in keep if a.predicate not in CHECKED_PREDICATES}
-    for name, built in objects.items():
-        if built.model == "_microwave" and (truth.latched(name)
-                                            or truth.door_angle_rad(name) < SHUT_RAD):
-            facts.add(Atom("enclosed", (name,)))
+    models = sim.object_models()
+    states = sim.object_states()
+    movable = [n for n, m in models.items() if m.is_free]
+    checked = checked_predicates(sim)
+    facts = {a for a in keep if a.predicate not in checked}
+    for name, model in models.items():
+        facts |= object_facts(model, states[name])
     for robot in sim.scene.robots:
         held = False
         for obj in movable:
-            support = [s for s in surfaces if truth.is_on(obj, s)]
+            support = resting_on(obj, models, states)
             for s in support:
                 facts.add(Atom("on", (obj, s)))
             if not support and truth.in_contact(obj, robot):

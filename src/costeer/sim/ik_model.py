@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from costeer.sim.objects.base import pose_of
+from costeer.sim.compile import pose_of
 from costeer.sim.scene import Scene
 
 __all__ = ["build_ik_model", "self_collision_pairs"]
@@ -37,7 +37,7 @@ def build_ik_model(scene: Scene, robot: str) -> Any:
         child.delete(actuator)
     for sensor in list(child.sensors):
         child.delete(sensor)
-    pos, quat = pose_of(scene.world.instances[robot])
+    pos, quat = pose_of(scene.world.instances[robot].pose)
     frame = spec.worldbody.add_frame(pos=pos, quat=quat)
     spec.attach(child, prefix=scene_robot.prefix, frame=frame)
     for info in scene.frames.values():

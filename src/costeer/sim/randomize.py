@@ -1,6 +1,6 @@
 """Seeded perturbation of object poses, for success-rate benchmarks.
 
-Each object class model has a documented range (:data:`RANGES`): a uniform offset in the
+Each object template's class has a documented range (:data:`RANGES`): a uniform offset in the
 floor plane within ``+-xy_m`` and a yaw within ``+-yaw_rad``. An object inside a container
 uses the tighter range of :data:`INSIDE_RANGES`: a mug in the microwave was put there by a
 hand through a 0.35 m opening, so it sits near the place pose; a 20 degree yaw there asks
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.sim.objects import MODELS
+from costeer.objects import library_for
 from costeer.world import World
 
 __all__ = ["INSIDE_RANGES", "RANGES", "PoseRange", "randomize_world"]
@@ -39,17 +39,17 @@ RANGES: dict[str, PoseRange] = {
     "_microwave": PoseRange(xy_m=0.02, yaw_rad=0.05),
     "_mug": PoseRange(xy_m=0.03, yaw_rad=0.35),
 }
-"""Perturbation ranges by class model."""
+"""Perturbation ranges by template class."""
 
 INSIDE_RANGES: dict[tuple[str, str], PoseRange] = {
     ("_mug", "_microwave"): PoseRange(xy_m=0.015, yaw_rad=0.10),
 }
-"""Ranges of an object (class model, support's class model) resting inside a container."""
+"""Ranges of an object (template class, support's template class) resting inside a container."""
 
 
 def _model_of(world: World, name: str) -> str | None:
-    return next((a for a in world.ancestors(world.instances[name].class_name) if a in MODELS),
-                None)
+    template = library_for(world).template_for(world, world.instances[name].class_name)
+    return template.class_name if template is not None else None
 
 
 def _support_of(world: World, name: str) -> str | None:

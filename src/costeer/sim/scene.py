@@ -1,10 +1,11 @@
-"""Build the MuJoCo model of a world file: robots, objects from the class models, frames.
+"""Build the MuJoCo model of a world file: robots, objects from their templates, frames.
 
 The result is a :class:`Scene`: the compiled model plus the names the simulation needs (each
 object's parts, each robot's description, each frame's site). Robots are attached from their
 prepared MJCF (:func:`costeer.robot.prepare`) at the robot instance's pose with the prefix
 ``<instance>/``, so a link's body is named ``<instance>/<link>`` -- the robot interface's
-frame name.
+frame name. Objects come from their templates (``costeer.objects``, compiled by
+:mod:`costeer.sim.compile`); the template's frames become sites like the world file's.
 """
 
 from __future__ import annotations
@@ -17,10 +18,10 @@ from typing import Any
 import numpy as np
 
 from costeer.errors import WorldError, format_choices
+from costeer.objects import object_models, with_templates
 from costeer.robot.description import RobotDescription, prepare
+from costeer.sim.compile import BuiltObject, add_object, pose_of
 from costeer.sim.frames import FrameInfo, add_frame_sites
-from costeer.sim.objects import BuiltObject, model_for, properties
-from costeer.sim.objects.base import pose_of
 from costeer.world import World
 
 __all__ = ["TIMESTEP_S", "Scene", "SceneRobot", "build_scene"]
@@ -122,10 +123,11 @@ def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:
     """The MuJoCo scene of a world; bad worlds raise :class:`WorldError`."""
     import mujoco
 
+    world = with_templates(world)
+    models = object_models(world)
     spec = mujoco.MjSpec()
     spec.modelname = "costeer_scene"
     _stage(spec, timestep_s)
-    facts = frozenset(str(a) for a in world.init)
     robots: dict[str, SceneRobot] = {}
     objects: dict[str, BuiltObject] = {}
     for inst in world.instances.values():
@@ -136,18 +138,19 @@ def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:
             for key in list(child.keys):
                 child.delete(key)
             child.nkey = 0
-            pos, quat = pose_of(inst)
+            pos, quat = pose_of(inst.pose)
             frame = spec.worldbody.add_frame(pos=pos, quat=quat)
             spec.attach(child, prefix=f"{inst.name}/", frame=frame)
             robots[inst.name] = SceneRobot(inst.name, description, f"{inst.name}/")
-        else:
-            _class_model, model = model_for(world, inst.class_name)
-            built = model.build(spec, inst, properties(inst, model.defaults), facts)
-            objects[inst.name] = built
+        elif inst.name in models:
+            objects[inst.name] = add_object(spec, models[inst.name], inst.pose)
 
     def body_of(instance: str) -> str:
         if instance in robots:
             return robots[instance].name(robots[instance].description.base_link)
+        if instance not in objects:
+            raise WorldError(f"instance {instance!r} is symbolic (no pose, no template): "
+                             "nothing in the scene to fix a frame to")
         return instance
 
     link_names = {r: _links(spec, sr.prefix) for r, sr in robots.items()}
@@ -164,7 +167,7 @@ def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:
     frames = dict(add_frame_sites(spec, world, body_of, link_body))
     from costeer.geometry import Pose
 
-    for name in world.instances:
+    for name in (*robots, *objects):
         frames.setdefault(name, FrameInfo(name, body_of(name), Pose.identity(),
                                           robot=name if name in robots else None))
     for robot, links in link_names.items():

@@ -2,20 +2,25 @@
 
 ``Simulation(scene)`` owns the ``MjData``. :meth:`Simulation.step` advances physics at the
 scene's timestep, runs every robot's controller at its control rate (ticks fall on fixed
-physics steps, so runs are reproducible) and the microwave latches after every step.
+physics steps, so runs are reproducible) and the objects' mechanisms (latches, detents)
+after every step. :meth:`Simulation.object_states` gives the measurements (object poses,
+joint positions, latches) that the motion engine and the facts readback work from.
 The same world, seed and command sequence give bit-identical trajectories.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from costeer.errors import InputError, RobotError, format_choices
 from costeer.geometry import Pose
+from costeer.objects import ObjectModel
+from costeer.objects.state import ObjectState, initial_state
 from costeer.robot.controllers import DEFAULT_LIMITS, ControllerLimits
-from costeer.sim.mechanisms import Latch
+from costeer.sim.mechanisms import Detent, Latch
 from costeer.sim.robot import SimRobot
 from costeer.sim.scene import Scene
 from costeer.world import WORLD
@@ -39,8 +44,15 @@ class Simulation:
         dt = float(self.model.opt.timestep)
         self.steps_per_tick = max(1, round(1.0 / (control_rate_hz * dt)))
         rate = 1.0 / (self.steps_per_tick * dt)
-        self.latches = {name: Latch.of(self.model, built) for name, built in scene.objects.items()
-                        if built.model == "_microwave"}
+        self.latches = {(name, spec.name): Latch.of(self.model, built, spec)
+                        for name, built in scene.objects.items()
+                        for spec in built.object.latches()}
+        """Latches by (instance, latch name)."""
+        self.detents = [Detent.of(self.model, built, spec) for built in scene.objects.values()
+                        for spec in built.object.detents()]
+        self._joints = {name: {j.name: self.model.joint(built.element(j.name))
+                               for j in built.object.joints}
+                        for name, built in scene.objects.items()}
         self.robots = {name: SimRobot(self, name, rate, limits) for name in scene.robots}
         self._steps = 0
         self.reset()
@@ -70,12 +82,13 @@ class Simulation:
                 d.qpos[m.joint(robot.name(joint)).qposadr[0]] = value
             for joint, value in zip(desc.finger_joints, desc.finger_open, strict=True):
                 d.qpos[m.joint(robot.name(joint)).qposadr[0]] = value
-        for name, latch in self.latches.items():
-            built = self.scene.objects[name]
-            is_open = built.params["initially_open"] > 0
-            if is_open:
-                d.qpos[latch.door_qpos] = built.params["door_open_angle"]
-            latch.set(d, latched=not is_open)
+        init = self.scene.world.init
+        for name, built in self.scene.objects.items():
+            joints, latched = initial_state(built.object, init)
+            for joint, q in joints.items():
+                d.qpos[self._joints[name][joint].qposadr[0]] = q
+            for latch, engaged in latched.items():
+                self.latches[(name, latch)].set(d, latched=engaged)
         mujoco.mj_forward(m, d)
         for robot in self.robots.values():
             robot.reset()
@@ -91,7 +104,7 @@ class Simulation:
         n = round(duration_s / self.model.opt.timestep)
         m, d = self.model, self.data
         robots = list(self.robots.values())
-        latches = list(self.latches.values())
+        mechanisms = [*self.latches.values(), *self.detents]
         k = self.steps_per_tick
         # Between calls the data are "after mj_step1": positions, velocities, frames and the
         # joint sensors belong to the current state; the wrist force/torque reading (an
@@ -101,8 +114,8 @@ class Simulation:
                 for robot in robots:
                     robot.control_tick()
             mujoco.mj_step2(m, d)
-            for latch in latches:
-                latch.update(d)
+            for mechanism in mechanisms:
+                mechanism.update(d)
             mujoco.mj_step1(m, d)
             self._steps += 1
 
@@ -123,6 +136,24 @@ class Simulation:
     def body_pose(self, body: str) -> Pose:
         i = self.model.body(body).id
         return Pose(self.data.xmat[i].reshape(3, 3), self.data.xpos[i])
+
+    def object_models(self) -> Mapping[str, ObjectModel]:
+        """The resolved template of every object in the scene, by instance."""
+        return {name: built.object for name, built in self.scene.objects.items()}
+
+    def object_states(self) -> dict[str, ObjectState]:
+        """Every object as measured now: pose, joint positions and velocities, latches."""
+        d = self.data
+        out = {}
+        for name in self.scene.objects:
+            joints = self._joints[name]
+            out[name] = ObjectState(
+                self.body_pose(name),
+                {j: float(d.qpos[jt.qposadr[0]]) for j, jt in joints.items()},
+                {j: float(d.qvel[jt.dofadr[0]]) for j, jt in joints.items()},
+                {la: latch.engaged(d) for (inst, la), latch in self.latches.items()
+                 if inst == name})
+        return out
 
     def qpos(self) -> np.ndarray:
         return self.data.qpos.copy()

@@ -13,6 +13,8 @@ import numpy as np
 
 from costeer.errors import WorldError, format_choices
 from costeer.geometry import Pose
+from costeer.objects.state import resting_on
+from costeer.sim.compile import BuiltObject
 
 if TYPE_CHECKING:
     from costeer.sim.simulation import Simulation
@@ -40,29 +42,38 @@ class GroundTruth:
     def __init__(self, sim: Simulation):
         self._sim = sim
 
-    def _object(self, name: str, model: str | None = None):
+    def _object(self, name: str) -> BuiltObject:
         objects = self._sim.scene.objects
-        if name not in objects or (model and objects[name].model != model):
-            valid = [n for n, o in objects.items() if model is None or o.model == model]
-            raise WorldError(f"no {model or 'object'} instance {name!r}; "
-                             f"{format_choices(name, valid, 'instances')}")
+        if name not in objects:
+            raise WorldError(f"no object instance {name!r}; "
+                             f"{format_choices(name, objects, 'instances')}")
         return objects[name]
 
-    # -- microwave --------------------------------------------------------------------------
-    def door_angle_rad(self, microwave: str) -> float:
-        built = self._object(microwave, "_microwave")
-        joint = self._sim.model.joint(built.parts["door_joint"])
-        return float(self._sim.data.qpos[joint.qposadr[0]])
+    # -- joints and latches ---------------------------------------------------------------
+    def joint_position(self, instance: str, joint: str) -> float:
+        """A hinge [rad] or slide [m] of an object's template, now."""
+        built = self._object(instance)
+        built.object.joint(joint)  # a clear error for a joint the template lacks
+        jnt = self._sim.model.joint(built.element(joint))
+        return float(self._sim.data.qpos[jnt.qposadr[0]])
 
-    def button_travel_m(self, microwave: str) -> float:
-        built = self._object(microwave, "_microwave")
-        joint = self._sim.model.joint(built.parts["button_joint"])
-        return float(self._sim.data.qpos[joint.qposadr[0]])
+    def door_angle_rad(self, instance: str) -> float:
+        """The ``door_hinge`` of a microwave (or any template with a joint of that name)."""
+        return self.joint_position(instance, "door_hinge")
 
-    def latched(self, microwave: str) -> bool:
-        self._object(microwave, "_microwave")
-        latch = self._sim.latches[microwave]
-        return bool(self._sim.data.eq_active[latch.eq_id])
+    def button_travel_m(self, instance: str) -> float:
+        return self.joint_position(instance, "button_slide")
+
+    def latched(self, instance: str, latch: str | None = None) -> bool:
+        """True when the latch (the object's first, by default) is engaged."""
+        built = self._object(instance)
+        names = [la.name for la in built.object.latches()]
+        if latch is None and names:
+            latch = names[0]
+        if latch not in names:
+            raise WorldError(f"{instance!r} has no latch {latch!r}; "
+                             f"{format_choices(str(latch), names, 'latches')}")
+        return self._sim.latches[(instance, latch)].engaged(self._sim.data)
 
     # -- objects --------------------------------------------------------------------------
     def object_pose(self, name: str) -> Pose:
@@ -72,32 +83,33 @@ class GroundTruth:
         self._object(name)
         return self._sim.body_pose(name)
 
-    def is_inside(self, obj: str, microwave: str, margin_m: float = 0.0) -> bool:
-        """True when ``obj``'s origin (bottom centre) is within the microwave's cavity."""
-        p = self._in_frame_of(obj, microwave)
-        c = self._object(microwave, "_microwave").params
-        return bool(c["cavity_x0"] - margin_m <= p[0] <= c["cavity_x1"] + margin_m
-                    and c["cavity_y0"] - margin_m <= p[1] <= c["cavity_y1"] + margin_m
-                    and c["cavity_z0"] - 0.01 <= p[2] <= c["cavity_z1"])
+    def is_inside(self, obj: str, container: str, margin_m: float = 0.0,
+                  region: str | None = None) -> bool:
+        """True when ``obj``'s origin is within a region (the first, by default) of
+        ``container``'s template, grown by ``margin_m`` in X and Y."""
+        built = self._object(container)
+        regions = {r.name: r for r in built.object.regions}
+        name = region or next(iter(regions), None)
+        if name not in regions:
+            raise WorldError(f"{container!r} has no region {region!r}; "
+                             f"{format_choices(str(region), regions, 'regions')}")
+        r = regions[str(name)]
+        T_world_link = self._sim.body_pose(built.body(r.link))
+        p = T_world_link.inverse().transform_point(self.object_pose(obj).translation_m)
+        grow = np.array([margin_m, margin_m, 0.0])
+        lo = np.asarray(r.min_m, dtype=float) - grow
+        hi = np.asarray(r.max_m, dtype=float) + grow
+        return bool(np.all(lo <= p) and np.all(p <= hi))
 
-    def is_on(self, obj: str, surface: str, tol_m: float = 0.01) -> bool:
-        """True when ``obj`` rests upright on ``surface``: on its table top (within its
-        footprint, bottom at the top's height) or on a microwave's cavity floor."""
+    def is_on(self, obj: str, surface: str) -> bool:
+        """True when ``obj`` rests on one of ``surface``'s supports (its template's)."""
         built = self._object(surface)
-        if built.model == "_microwave":
-            p = self._in_frame_of(obj, surface)
-            return self.is_inside(obj, surface) and abs(p[2] - built.params["cavity_z0"]) < tol_m
-        if built.model != "_table":
-            raise WorldError(f"{surface!r} is not a surface (a table or a microwave)")
-        p = self._in_frame_of(obj, surface)
-        prm = built.params
-        upright = self.object_pose(obj).axis("z")[2] > np.cos(np.radians(10))
-        return bool(abs(p[0]) <= prm["depth"] / 2 and abs(p[1]) <= prm["width"] / 2
-                    and abs(p[2] - prm["height"]) < tol_m and upright)
-
-    def _in_frame_of(self, obj: str, holder: str) -> np.ndarray:
-        T_world_holder = self._sim.body_pose(holder)
-        return T_world_holder.inverse().transform_point(self.object_pose(obj).translation_m)
+        if not built.object.supports:
+            with_supports = [n for n, o in self._sim.scene.objects.items() if o.object.supports]
+            raise WorldError(f"{surface!r} has no support surface in its template; "
+                             f"{format_choices(surface, with_supports, 'surfaces')}")
+        states = self._sim.object_states()
+        return surface in resting_on(obj, {surface: built.object}, states)
 
     # -- contacts -------------------------------------------------------------------------
     def contacts(self) -> list[Contact]:
