@@ -7,7 +7,7 @@ import importlib
 import pytest
 
 PACKAGES = ["costeer", "costeer.geometry", "costeer.world", "costeer.cat", "costeer.symbolic",
-            "costeer.sct", "costeer.errors", "costeer.pipeline"]
+            "costeer.sct", "costeer.errors", "costeer.pipeline", "costeer.objects"]
 
 
 @pytest.mark.parametrize("name", PACKAGES)
@@ -22,8 +22,10 @@ def test_the_pure_core_imports_no_heavy_backend() -> None:
     import sys
 
     code = ("import sys, costeer.world, costeer.cat, costeer.symbolic, costeer.sct, "
-            "costeer.geometry, costeer.pipeline\n"
-            "bad = [m for m in ('mujoco', 'pydrake', 'viser', 'lcm', 'mink') if m in sys.modules]\n"
+            "costeer.geometry, costeer.pipeline, costeer.objects, costeer.objects.shapes, "
+            "costeer.objects.state\n"
+            "bad = [m for m in ('mujoco', 'pydrake', 'viser', 'lcm', 'mink', 'trimesh') "
+            "if m in sys.modules]\n"
             "print(','.join(bad))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == ""

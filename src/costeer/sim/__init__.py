@@ -1,10 +1,13 @@
 """The MuJoCo simulation of a world file: scene builder, robots, mechanisms, ground truth.
 
 - :func:`build_scene` turns a :class:`costeer.world.World` into a :class:`Scene` (compiled
-  model plus names); object class models live in :mod:`costeer.sim.objects`.
+  model plus names); objects come from their templates (:mod:`costeer.objects`, compiled by
+  :mod:`costeer.sim.compile`).
 - :class:`Simulation` runs it; :meth:`Simulation.robot` gives the :class:`SimRobot` that
   implements the robot interface (:class:`costeer.robot.Robot`).
-- :class:`GroundTruth` (``sim.truth``) answers door angle, latch, poses, containment, contacts.
+- :class:`GroundTruth` (``sim.truth``) answers joint positions, latches, poses, containment,
+  support and contacts; :meth:`Simulation.object_states` gives the measurements the motion
+  engine and the facts readback use.
 - :func:`randomize_world` perturbs object poses with a seed; :func:`render_png` draws a view.
 - :func:`open_world` does load + build + simulate in one call.
 
