@@ -166,3 +166,10 @@ def test_a_template_beside_the_world_file_is_found_first(tmp_path) -> None:
     model = object_models(world)["c"]
     assert model.links[0].shapes[0].size_m == (0.3, 0.3, 0.3)
     assert Instance  # the public types are importable together
+
+
+def test_the_root_link_is_the_instance_frame_and_meshes_must_exist() -> None:
+    assert "the root link is the instance's frame" in _error(
+        MINIMAL.replace("  body:\n", "  body:\n    xyz: [0, 0, 1]\n"))
+    assert "no mesh file 'hull.stl'" in _error(MINIMAL.replace("box: [side, side, side]",
+                                                                "mesh: hull.stl"))

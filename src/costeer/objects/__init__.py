@@ -31,6 +31,14 @@ from costeer.objects.model import (
     Template,
 )
 from costeer.objects.resolve import parameters_of, resolve
+from costeer.objects.shapes import PlacedShape, link_poses, shapes_at
+from costeer.objects.state import (
+    ObjectState,
+    initial_state,
+    object_facts,
+    resting_on,
+    rests_on,
+)
 
 __all__ = [
     "Detent",
@@ -42,7 +50,9 @@ __all__ = [
     "Latch",
     "Link",
     "ObjectModel",
+    "ObjectState",
     "Parameter",
+    "PlacedShape",
     "Placement",
     "Region",
     "Shape",
@@ -50,12 +60,18 @@ __all__ = [
     "Support",
     "Template",
     "TemplateLibrary",
+    "initial_state",
     "library_for",
+    "link_poses",
     "load_template",
     "needs_template",
+    "object_facts",
     "object_models",
     "parameters_of",
     "parse_template",
     "resolve",
+    "resting_on",
+    "rests_on",
+    "shapes_at",
     "with_templates",
 ]

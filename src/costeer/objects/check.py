@@ -46,6 +46,12 @@ def check_template(t: Template, top: Mapping[str, Node]) -> None:
         node = links[link.name]
         if i == 0 and link.parent is not None:
             raise node.fail("the first link is the root: it has no parent", at_key=True)
+        if i == 0:
+            for key in ("xyz", "rpy", "frame"):
+                if key in node.value:
+                    raise node.value[key].fail("the root link is the instance's frame: it has "
+                                               "no placement (place its shapes instead)",
+                                               at_key=True)
         if i > 0 and link.parent is None:
             raise node.fail(f"only the first link ({t.links[0].name!r}) has no parent; "
                             "give this one a parent", at_key=True)

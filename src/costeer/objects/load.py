@@ -201,7 +201,10 @@ def _shape(name: str, node: Node, colors: dict[str, Any], base_dir: Path) -> Sha
     size: tuple[Expr, ...] = ()
     mesh = None
     if kind == "mesh":
-        mesh = str((base_dir / m["mesh"].text()).resolve())
+        mesh_path = (base_dir / m["mesh"].text()).resolve()
+        if not mesh_path.is_file():
+            raise m["mesh"].fail(f"no mesh file {m['mesh'].text()!r} beside the template")
+        mesh = str(mesh_path)
     elif SHAPE_KINDS[kind] == 1 and not isinstance(m[kind].value, list):
         size = (_num(m[kind]),)
     else:
