@@ -173,3 +173,24 @@ def test_the_root_link_is_the_instance_frame_and_meshes_must_exist() -> None:
         MINIMAL.replace("  body:\n", "  body:\n    xyz: [0, 0, 1]\n"))
     assert "no mesh file 'hull.stl'" in _error(MINIMAL.replace("box: [side, side, side]",
                                                                 "mesh: hull.stl"))
+
+
+def test_the_documented_example_loads_and_simulates(tmp_path) -> None:
+    import re
+
+    from costeer.sim import Simulation, build_scene
+    from costeer.sim.facts import facts_from_truth
+
+    doc = (ROOT / "docs" / "object-templates.md").read_text()
+    section = doc.split("## A complete example", 1)[1]
+    block = re.search(r"```yaml\n(.*?)```", section, re.S).group(1)
+    (tmp_path / "objects").mkdir()
+    (tmp_path / "objects" / "crate.yaml").write_text(block)
+    (tmp_path / "w.yaml").write_text(
+        "classes: {_object: null, _crate: _object}\n"
+        "instances:\n  c: {class: _crate, pose: {xyz: [1, 0, 0]}}\ninit: ['(open c)']\n")
+    sim = Simulation(build_scene(load_world(tmp_path / "w.yaml")))
+    sim.step(1.0)  # the detent holds the lid open against its closing spring
+    assert sim.truth.joint_position("c", "lid_hinge") > math.radians(95)
+    assert "(open c)" in {str(a) for a in facts_from_truth(sim)}
+    assert sim.frame_pose("c/lid_handle").translation_m[2] == pytest.approx(0.30)
