@@ -57,11 +57,25 @@ def link_poses(model: ObjectModel, T_world_object: Pose,
         if link.parent is None:
             poses[link.name] = T_world_object
             continue
-        T = poses[link.parent] @ link.placement.pose(model.frames)
+        T = poses[link.parent] @ _placement_pose(model, link.name)
         if link.joint is not None:
             T = T @ joint_motion(link.joint, float(q.get(link.joint.name, 0.0)))
         poses[link.name] = T
     return poses
+
+
+def _placement_pose(model: ObjectModel, link: str) -> Pose:
+    """``T_parent_link`` at joint 0, computed once per resolved model."""
+    cache = _PLACEMENTS.get(id(model))
+    if cache is None or cache[0] is not model:
+        if len(_PLACEMENTS) > 1024:
+            _PLACEMENTS.clear()
+        cache = (model, {k.name: k.placement.pose(model.frames) for k in model.links})
+        _PLACEMENTS[id(model)] = cache
+    return cache[1][link]
+
+
+_PLACEMENTS: dict[int, tuple[ObjectModel, dict[str, Pose]]] = {}
 
 
 def moving_links(model: ObjectModel) -> set[str]:
@@ -73,6 +87,7 @@ def moving_links(model: ObjectModel) -> set[str]:
     return out
 
 
+@lru_cache(maxsize=4096)
 def shape_pose(shape: Shape) -> Pose:
     """``T_link_shape`` (a mesh: the centre of its bounding box)."""
     T = shape.placement.pose()
