@@ -90,8 +90,8 @@ class Simulation:
             for latch, engaged in latched.items():
                 self.latches[(name, latch)].set(d, latched=engaged)
         mujoco.mj_forward(m, d)
-        for robot in self.robots.values():
-            robot.reset()
+        for sim_robot in self.robots.values():
+            sim_robot.reset()
         mujoco.mj_forward(m, d)  # sensors with the servos holding the initial configuration
         self._steps = 0
 
