@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import math
+import operator
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
@@ -27,10 +28,11 @@ FUNCTIONS: Mapping[str, Callable[..., float]] = {
 CONSTANTS: Mapping[str, float] = {"pi": math.pi}
 """Names every expression knows."""
 
-_ARITH = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b,
-          ast.Mult: lambda a, b: a * b, ast.Div: lambda a, b: a / b}
-_COMPARE = {ast.Lt: lambda a, b: a < b, ast.LtE: lambda a, b: a <= b,
-            ast.Gt: lambda a, b: a > b, ast.GtE: lambda a, b: a >= b}
+_ARITH: Mapping[type[ast.operator], Callable[[float, float], float]] = {
+    ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+    ast.Div: operator.truediv}
+_COMPARE: Mapping[type[ast.cmpop], Callable[[float, float], bool]] = {
+    ast.Lt: operator.lt, ast.LtE: operator.le, ast.Gt: operator.gt, ast.GtE: operator.ge}
 
 
 class ExprError(WorldError):
@@ -85,6 +87,10 @@ class Expr:
             raise self.error(f"the value is {result}")
         return float(result)
 
+    def __float__(self) -> float:
+        """The value of a constant expression (one that names nothing)."""
+        return self.value({})
+
     def holds(self, env: Mapping[str, float]) -> bool:
         """The truth of a condition (a nonzero number counts as true)."""
         return bool(self._eval(self._tree, env))
@@ -128,6 +134,7 @@ class Expr:
 
     def _eval(self, node: ast.expr, env: Mapping[str, float]) -> float | bool:
         if isinstance(node, ast.Constant):
+            assert isinstance(node.value, int | float)  # _check refused anything else
             return float(node.value)
         if isinstance(node, ast.Name):
             if node.id in env:

@@ -8,6 +8,7 @@ latches. The values themselves are computed per instance by :func:`costeer.objec
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -97,7 +98,7 @@ def _placement(m: dict[str, Node]) -> Placement:
     return Placement(xyz, rpy)  # type: ignore[arg-type]
 
 
-def _template(top: dict[str, Node], source: str, base_dir: Path) -> Template:
+def _template(top: Mapping[str, Node], source: str, base_dir: Path) -> Template:
     class_name = top["class"].text()
     if not class_name.startswith("_"):
         raise top["class"].fail(f"a class name starts with '_', got {class_name!r}")

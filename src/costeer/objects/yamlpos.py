@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,7 +39,7 @@ class Node:
         return Located(f"{self.key}: {message}" if self.key else message, where)
 
     # -- mappings -----------------------------------------------------------------------
-    def mapping(self, allowed: set[str] | None = None, required: set[str] = frozenset()
+    def mapping(self, allowed: Collection[str] | None = None, required: Collection[str] = ()
                 ) -> Mapping[str, Node]:
         if not isinstance(self.value, dict):
             raise self.fail(f"expected a mapping, got {_kind(self.value)}")

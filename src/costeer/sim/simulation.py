@@ -104,7 +104,7 @@ class Simulation:
         n = round(duration_s / self.model.opt.timestep)
         m, d = self.model, self.data
         robots = list(self.robots.values())
-        mechanisms = [*self.latches.values(), *self.detents]
+        mechanisms: list[Latch | Detent] = [*self.latches.values(), *self.detents]
         k = self.steps_per_tick
         # Between calls the data are "after mj_step1": positions, velocities, frames and the
         # joint sensors belong to the current state; the wrist force/torque reading (an
