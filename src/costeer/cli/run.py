@@ -83,7 +83,7 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     from costeer.motion.online import OnlinePlanner
     from costeer.pipeline import plan_task
     from costeer.sim import Simulation, build_scene
-    from costeer.sim.facts import CHECKED_PREDICATES, facts_from_truth
+    from costeer.sim.facts import checked_predicates, facts_from_truth
     from costeer.world import WorldState
 
     sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
@@ -140,8 +140,9 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         final = result.world_state
         assert final is not None  # the executor always reports the state it ended in
         physics = facts_from_truth(sim, frozenset(final.facts))
-        checked = {a for a in final.facts if a.predicate in CHECKED_PREDICATES}
-        agrees = {a for a in physics if a.predicate in CHECKED_PREDICATES} == checked
+        decided = checked_predicates(sim)
+        checked = {a for a in final.facts if a.predicate in decided}
+        agrees = {a for a in physics if a.predicate in decided} == checked
         log.write("physics", sim.time_s, ex.tick, facts=sorted(str(a) for a in physics),
                   agrees=agrees)
     finally:
