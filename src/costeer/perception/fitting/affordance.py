@@ -4,9 +4,11 @@ The operator picks the instance (its class says which fitter applies: a registry
 inherited by subclasses) and clicks near it in the image; the points of a window around the
 click (224 x 224 pixels for a mug, about 50k points; more for a large object) go to the
 fitter with the click's ray as the hint.
-Parameter ranges are the instance's properties +-50% (the object template's min/max once a
-template declares them). :func:`apply_fit` returns the world with the fitted pose and
-parameters; the next plan uses it.
+Parameters are searched near the world's values (+-30%) within the object template's min/max
+(``library/objects``); the feature that
+breaks a symmetric object's symmetry (a mug's handle: the shapes its template's ``symmetry``
+excepts) tells how far to look for it. :func:`apply_fit` returns the world with the fitted
+pose and parameters; the next plan uses it.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from costeer.errors import InputError, format_choices
+from costeer.geometry import Pose
 from costeer.perception.fitting.fit import (
     Fit,
     Hint,
@@ -27,13 +30,32 @@ from costeer.perception.fitting.fit import (
 )
 from costeer.world import World
 
-__all__ = ["FITTERS", "WINDOW_PX", "Fitter", "apply_fit", "fit_instance", "fit_instance_on",
+__all__ = ["FITTERS", "WINDOW_PX", "Fitter", "Known", "known_of", "apply_fit", "fit_instance", "fit_instance_on",
            "fitter_for"]
 
 WINDOW_PX = 224
 """Side of the pixel window around a click whose points are fitted (about 50k points)."""
 
-FitFn = Callable[[np.ndarray, Hint, dict[str, float], float, int], Fit]
+FitFn = Callable[[np.ndarray, Hint, "Known", float, int], Fit]
+
+
+@dataclass(frozen=True)
+class Known:
+    """What is known before a fit: parameter values and the ranges a fit may search.
+
+    Ranges are the world's value +-30% within the template's min/max.
+    """
+
+    values: dict[str, float]
+    ranges: dict[str, tuple[float, float]]
+    feature_reach_m: float | None = None
+    """How far the symmetry-breaking feature (a handle) stands out of the body [m]."""
+
+    def range(self, key: str, default: float) -> tuple[float, float]:
+        if key in self.ranges:
+            return self.ranges[key]
+        value = self.values.get(key, default)
+        return 0.7 * value, 1.3 * value
 
 
 @dataclass(frozen=True)
@@ -49,28 +71,54 @@ class Fitter:
     """About how far the object's visible surface lies in front of that point."""
 
 
-def _range(props: dict[str, float], key: str, default: float) -> tuple[float, float]:
-    value = float(props.get(key, default))
-    return 0.5 * value, 1.5 * value
+def _mug(points: np.ndarray, hint: Hint, known: Known, prior_yaw: float, seed: int) -> Fit:
+    return fit_upright_cylinder(points, hint, radius_m=known.range("radius", 0.035),
+                                height_m=known.range("height", 0.10),
+                                handle_reach_m=known.feature_reach_m or 0.035, seed=seed)
 
 
-def _mug(points: np.ndarray, hint: Hint, props: dict[str, float], prior_yaw: float,
-         seed: int) -> Fit:
-    return fit_upright_cylinder(points, hint, radius_m=_range(props, "radius", 0.035),
-                                height_m=_range(props, "height", 0.10), seed=seed)
-
-
-def _microwave(points: np.ndarray, hint: Hint, props: dict[str, float], prior_yaw: float,
+def _microwave(points: np.ndarray, hint: Hint, known: Known, prior_yaw: float,
                seed: int) -> Fit:
-    size = {k: _range(props, k, d) for k, d in (("depth", 0.36), ("width", 0.5), ("height", 0.3))}
-    return fit_box_on_support(points, hint, front_offset_m=float(props.get("door_thickness",
-                                                                           0.02)),
+    size = {k: known.range(k, d) for k, d in (("depth", 0.36), ("width", 0.5), ("height", 0.3))}
+    return fit_box_on_support(points, hint,
+                              front_offset_m=known.values.get("door_thickness", 0.02),
                               size_m=size, prior_yaw_rad=prior_yaw, seed=seed)
 
 
-def _table(points: np.ndarray, hint: Hint, props: dict[str, float], prior_yaw: float,
-           seed: int) -> Fit:
+def _table(points: np.ndarray, hint: Hint, known: Known, prior_yaw: float, seed: int) -> Fit:
     return fit_table_top(points, hint, seed=seed)
+
+
+def known_of(world: World, instance: str) -> Known:
+    """The instance's parameters and ranges from its template, and its feature's reach."""
+    from costeer.objects import library_for, resolve, shapes_at
+
+    inst = world.instance(instance)
+    values = {k: float(x) for k, x in inst.properties.items()
+              if isinstance(x, int | float) and not isinstance(x, bool)}
+    template = library_for(world).template_for(world, inst.class_name)
+    if template is None:
+        return Known(values, {})
+    ranges = {}
+    for name, p in template.parameters.items():
+        v = values.setdefault(name, float(p.default))
+        # Near the value the world gives (+-30%: a RANSAC over every mug size finds circles
+        # in clutter), never outside the template's own limits.
+        lo, hi = 0.7 * v, 1.3 * v
+        ranges[name] = (max(lo, p.min) if p.min is not None else lo,
+                        min(hi, p.max) if p.max is not None else hi)
+    reach = None
+    excepted = set(template.symmetry.get("except", ()))
+    if excepted:
+        model = resolve(template, inst, world.source)
+        radius = values.get("radius", 0.0)
+        for shape in shapes_at(model, Pose.identity(), collides_only=False):
+            if shape.name.split("/", 1)[-1] in excepted:
+                xy = shape.T_world_shape.translation_m[:2]
+                half = 0.5 * shape.size_m[0] if shape.kind == "box" else 0.0
+                r = float(np.linalg.norm(xy)) + half - radius
+                reach = r if reach is None else max(reach, r)
+    return Known(values, ranges, reach)
 
 
 FITTERS: dict[str, Fitter] = {"_mug": Fitter(_mug), "_container": Fitter(_mug),
@@ -104,10 +152,8 @@ def fit_instance_on(world: World, instance: str, points_world_m: np.ndarray, hin
     """Fit ``instance`` to world points with a hint ray (a click in the 3-D view)."""
     fitter = fitter_for(world, instance)
     inst = world.instance(instance)
-    props = {k: float(x) for k, x in inst.properties.items()
-             if isinstance(x, int | float) and not isinstance(x, bool)}
     prior_yaw = float(inst.pose.rpy[2]) if inst.pose is not None else 0.0
-    return fitter.fit(points_world_m, hint, props, prior_yaw, seed)
+    return fitter.fit(points_world_m, hint, known_of(world, instance), prior_yaw, seed)
 
 
 def apply_fit(world: World, instance: str, fit: Fit) -> World:
