@@ -30,8 +30,17 @@ from costeer.perception.fitting.fit import (
 )
 from costeer.world import World
 
-__all__ = ["FITTERS", "WINDOW_PX", "Fitter", "Known", "known_of", "apply_fit", "fit_instance", "fit_instance_on",
-           "fitter_for"]
+__all__ = [
+    "FITTERS",
+    "WINDOW_PX",
+    "Fitter",
+    "Known",
+    "apply_fit",
+    "fit_instance",
+    "fit_instance_on",
+    "fitter_for",
+    "known_of",
+]
 
 WINDOW_PX = 224
 """Side of the pixel window around a click whose points are fitted (about 50k points)."""
