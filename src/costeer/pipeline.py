@@ -16,9 +16,17 @@ from costeer.errors import GoalError, SourceLocation, format_choices
 from costeer.sct import SCT, generate, known_operations
 from costeer.symbolic import GroundedAction, PlanResult, plan
 from costeer.world import Atom, Formula, World, WorldState, atoms_of, load_world, parse_formula
-from costeer.world.facts import ParseError
+from costeer.world.facts import MAX_FORMULA_LENGTH, ParseError
 
-__all__ = ["PlannedTask", "Timings", "load_inputs", "parse_goal", "plan_task"]
+__all__ = ["PlannedTask", "Timings", "clip", "load_inputs", "parse_goal", "plan_task"]
+
+
+def clip(text: str, limit: int = 120) -> str:
+    """``text`` cut to ``limit`` characters with a count of what was left out, for messages
+    that quote what a user typed (a 20,000-character goal is not echoed whole)."""
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text) - limit} more characters)"
 
 
 @dataclass(frozen=True)
@@ -73,22 +81,30 @@ def load_inputs(world_path: str | Path, cats_dir: str | Path) -> tuple[World, Ca
 
 def parse_goal(text: str, world: World, library: CatLibrary | None = None,
                source: str = "--goal") -> Formula:
-    """Parse a goal given by a user and check its objects (and predicates) exist."""
+    """Parse a goal given by a user and check its objects (and predicates) exist.
+
+    Goals longer than :data:`~costeer.world.facts.MAX_FORMULA_LENGTH` characters or nested
+    deeper than :data:`~costeer.world.facts.MAX_NESTING` are bad input (the limits).
+    """
+    if len(text) > MAX_FORMULA_LENGTH:
+        raise GoalError(f"the goal is {len(text)} characters long; the limit is "
+                        f"{MAX_FORMULA_LENGTH}", SourceLocation(source))
     try:
         goal = parse_formula(text)
     except ParseError as exc:
-        raise GoalError(f"{exc} (in {text!r})", SourceLocation(source, 1, exc.offset + 1)) \
-            from None
+        raise GoalError(f"{exc} (in {clip(text)!r})",
+                        SourceLocation(source, 1, exc.offset + 1)) from None
     predicates = set(library.predicates()) | {a.predicate for a in world.init} \
         if library is not None else None
     for atom in atoms_of(goal):
         for arg in atom.args:
             if arg not in world.instances:
-                raise GoalError(f"unknown object {arg!r} in goal {atom}; "
+                raise GoalError(f"unknown object {clip(arg)!r} in goal {clip(str(atom))}; "
                                 f"{format_choices(arg, world.instances, 'instances')}",
                                 SourceLocation(source, 1, text.find(arg) + 1))
         if predicates is not None and atom.predicate not in predicates:
-            raise GoalError(f"unknown predicate {atom.predicate!r} in goal {atom}; "
+            raise GoalError(f"unknown predicate {clip(atom.predicate)!r} in goal "
+                            f"{clip(str(atom))}; "
                             f"{format_choices(atom.predicate, predicates, 'predicates')}",
                             SourceLocation(source, 1, text.find(atom.predicate) + 1))
     return goal

@@ -18,6 +18,7 @@ from lark import Token, Tree
 from costeer.cat.ast import Block, CatAction, Operation, Parameter, Ref, Use
 from costeer.errors import CatError, SourceLocation, format_choices
 from costeer.world.facts import (
+    MAX_NESTING,
     Formula,
     Literal,
     ParseError,
@@ -42,6 +43,14 @@ _READABLE = {
 }
 
 
+class _TooDeep(Exception):
+    """Brackets nested deeper than :data:`MAX_NESTING` (raised by the postlexer)."""
+
+    def __init__(self, token: Token):
+        super().__init__(str(token))
+        self.token = token
+
+
 class _DropNewlinesInBrackets:
     """Postlexer: a statement continues on the next line while a bracket is open."""
 
@@ -52,6 +61,8 @@ class _DropNewlinesInBrackets:
         for tok in stream:
             if tok.type in _OPEN:
                 depth += 1
+                if depth > MAX_NESTING:
+                    raise _TooDeep(tok)
             elif tok.type in _CLOSE:
                 depth = max(0, depth - 1)
             if tok.type == "_NL" and depth > 0:
@@ -88,6 +99,10 @@ def parse_cat(text: str, name: str, source: str = "<string>") -> CatAction:
         tree = _parser().parse(text)
     except lark.exceptions.UnexpectedInput as exc:
         raise _syntax_error(exc, text, source) from None
+    except _TooDeep as exc:
+        raise CatError(f"{name}: brackets nested deeper than {MAX_NESTING} levels (the limit)",
+                       SourceLocation.of(source, exc.token.line or 0,
+                                         exc.token.column or 0)) from None
     return _Builder(text, name, source).action(tree)
 
 

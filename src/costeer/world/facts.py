@@ -10,6 +10,8 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 __all__ = [
+    "MAX_FORMULA_LENGTH",
+    "MAX_NESTING",
     "And",
     "Atom",
     "Formula",
@@ -26,6 +28,15 @@ __all__ = [
     "parse_sexpr",
     "to_pddl",
 ]
+
+
+MAX_NESTING = 100
+"""Deepest nesting of parentheses a PDDL text may have (a real goal or precondition is a few
+levels deep); deeper texts are bad input, reported at the parenthesis that goes too deep,
+before any recursive code (ours, Fast Downward's translator) sees them."""
+
+MAX_FORMULA_LENGTH = 20_000
+"""Longest goal text [characters] the CLI and the operator station accept."""
 
 
 class ParseError(ValueError):
@@ -138,6 +149,9 @@ def parse_sexpr(text: str) -> SExpr:
         if result is not None:
             raise ParseError(f"unexpected {tok!r} after the end of the expression", off)
         if tok == "(":
+            if len(stack) >= MAX_NESTING:
+                raise ParseError(f"nested deeper than {MAX_NESTING} levels of parentheses "
+                                 "(the limit)", off)
             stack.append((off, []))
         elif tok == ")":
             if not stack:
