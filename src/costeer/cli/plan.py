@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import click
 
 from costeer.cli import EXIT_NO_PLAN, EXIT_OK
+from costeer.cli.options import FiniteFloat, OutputFile, OutputFolder, save_pddl, write_output
 
 __all__ = ["command"]
 
@@ -19,14 +19,15 @@ __all__ = ["command"]
               help="Folder of *.cat files; default: the kitchen library.")
 @click.option("--goal", default=None, help="PDDL goal; default: the world file's goal.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
-@click.option("--sct", "sct_out", type=click.Path(dir_okay=False), help="Write the SCT as JSON.")
-@click.option("--dot", "dot_out", type=click.Path(dir_okay=False), help="Write a DOT diagram.")
-@click.option("--mermaid", "mermaid_out", type=click.Path(dir_okay=False),
+@click.option("--sct", "sct_out", type=OutputFile(), help="Write the SCT as JSON.")
+@click.option("--dot", "dot_out", type=OutputFile(), help="Write a DOT diagram.")
+@click.option("--mermaid", "mermaid_out", type=OutputFile(),
               help="Write a Mermaid state diagram.")
-@click.option("--pddl", "pddl_dir", type=click.Path(file_okay=False),
+@click.option("--pddl", "pddl_dir", type=OutputFolder(),
               help="Write domain.pddl and problem.pddl into this folder.")
-@click.option("--timeout", "timeout_s", default=30.0, show_default=True, type=float,
-              help="Planner time limit [s].")
+@click.option("--timeout", "timeout_s", default=30.0, show_default=True,
+              type=FiniteFloat(0.0, 86400.0, low_open=True),
+              help="Planner time limit [s], 0 < S <= 86400.")
 @click.option("--check", is_flag=True,
               help="Check every SCT target and the motions between them (Drake IK, "
                    "collisions) before accepting the plan; replan around failures.")
@@ -64,14 +65,14 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         task = plan_task(world, library, goal, timeout_s=timeout_s)
     result, sct = task.result, task.sct
     if pddl_dir and result.task is not None:
-        result.task.save(pddl_dir)
+        save_pddl("--pddl", result.task, pddl_dir)
     if sct is not None:
         if sct_out:
-            Path(sct_out).write_text(export.to_json(sct) + "\n")
+            write_output("--sct", sct_out, export.to_json(sct) + "\n")
         if dot_out:
-            Path(dot_out).write_text(export.to_dot(sct))
+            write_output("--dot", dot_out, export.to_dot(sct))
         if mermaid_out:
-            Path(mermaid_out).write_text(export.to_mermaid(sct))
+            write_output("--mermaid", mermaid_out, export.to_mermaid(sct))
 
     if as_json:
         out = {

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import click
 
+from costeer.cli.options import FiniteFloat
+
 os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
 
@@ -24,9 +26,10 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
               help="Camera of the scene: overview, front or side.")
 @click.option("--width", default=1280, show_default=True, type=click.IntRange(16, 1600))
 @click.option("--height", default=960, show_default=True, type=click.IntRange(16, 1200))
-@click.option("--seed", default=None, type=int, help="Randomise object poses with this seed.")
+@click.option("--seed", default=None, type=click.IntRange(min=0),
+              help="Randomise object poses with this seed.")
 @click.option("--settle", "settle_s", default=0.5, show_default=True,
-              type=click.FloatRange(0.0, 60.0), help="Simulated seconds before drawing.")
+              type=FiniteFloat(0.0, 60.0), help="Simulated seconds before drawing.")
 def command(world_path: Path, out_path: Path, camera: str, width: int, height: int,
             seed: int | None, settle_s: float) -> int:
     """Render the world's scene to a PNG."""
@@ -37,6 +40,9 @@ def command(world_path: Path, out_path: Path, camera: str, width: int, height: i
         raise InputError(f"--world: no such file {world_path}")
     sim = open_world(world_path, seed=seed)
     sim.step(settle_s)
-    path = render_png(sim, out_path, camera=camera, width=width, height=height)
+    try:
+        path = render_png(sim, out_path, camera=camera, width=width, height=height)
+    except OSError as exc:
+        raise InputError(f"--out {out_path}: cannot write: {exc.strerror or exc}") from None
     click.echo(f"wrote {path} ({width}x{height}, camera {camera}, t={sim.time_s:.2f} s)")
     return 0
