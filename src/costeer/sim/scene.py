@@ -174,11 +174,32 @@ def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:
                 raise WorldError(f"frame {full!r} names both a world-file frame and a link of "
                                  f"{robot!r}; rename the frame")
             frames[full] = FrameInfo(full, full, Pose.identity(), robot=robot)
-    try:
-        model = spec.compile()
-    except ValueError as exc:
-        raise WorldError(f"the scene of {world.source} does not compile: {exc}") from exc
+    model = _compile(spec, world)
     return Scene(world, model, objects, robots, frames)
+
+
+ARENA_BYTES_PER_ELEMENT = 64 * 1024
+"""MuJoCo's automatic arena size fails to allocate for large scenes (a world of 5,000 mugs:
+"Could not allocate memory"); such scenes are compiled again with an arena of this many
+bytes per body and geom (5,000 mugs: about 1 GB of address space, touched as needed)."""
+
+
+def _compile(spec: Any, world: World) -> Any:
+    """Compile the scene; a too-large automatic arena is retried with an explicit size."""
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        if "allocate memory" not in str(exc):
+            raise WorldError(f"the scene of {world.source} does not compile: {exc}") from None
+    elements = len(spec.bodies) + len(spec.geoms)
+    spec.memory = ARENA_BYTES_PER_ELEMENT * elements
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        raise WorldError(f"the scene of {world.source} is too large for the simulator "
+                         f"({len(world.instances)} instances, {len(spec.bodies)} bodies, "
+                         f"{len(spec.geoms)} geoms; {spec.memory / 2**20:.0f} MB of "
+                         f"simulator memory tried): {exc}") from None
 
 
 def _links(spec: Any, prefix: str) -> list[str]:
