@@ -12,12 +12,26 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from costeer.errors import InputError, format_choices
+from costeer.errors import CosteerError, InputError, format_choices
 
 if TYPE_CHECKING:
     from costeer.sim.simulation import Simulation
 
-__all__ = ["ensure_gl_backend", "render_image", "render_png"]
+__all__ = ["RenderError", "ensure_gl_backend", "render_image", "render_png"]
+
+
+_HINTS = {
+    "egl": "EGL comes with the graphics driver: install libegl1, or use software rendering "
+           "with MUJOCO_GL=osmesa and libosmesa6",
+    "osmesa": "install libosmesa6, or use EGL with MUJOCO_GL=egl and libegl1",
+    "glfw": "GLFW needs a display: use MUJOCO_GL=egl (libegl1) on a machine without one",
+}
+
+
+class RenderError(CosteerError):
+    """No offscreen OpenGL backend on this machine: exit code 4 (a backend failure)."""
+
+    exit_code = 4
 
 
 def ensure_gl_backend() -> str:
@@ -37,7 +51,13 @@ def render_image(sim: Simulation, *, camera: str = "overview", width: int = 1280
         raise InputError(f"unknown camera {camera!r}; {format_choices(camera, cameras, 'cameras')}")
     width = min(width, m.vis.global_.offwidth)
     height = min(height, m.vis.global_.offheight)
-    renderer = mujoco.Renderer(m, height=height, width=width)
+    try:
+        renderer = mujoco.Renderer(m, height=height, width=width)
+    except Exception as exc:  # ImportError, PyOpenGL's NullFunctionError, a GL error ...
+        backend = os.environ.get("MUJOCO_GL", "")
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise RenderError(f"cannot render offscreen with MUJOCO_GL={backend}: {first} "
+                          f"({_HINTS.get(backend, _HINTS['egl'])})") from None
     try:
         options = mujoco.MjvOption()
         options.geomgroup[:] = [1, 1, 1, 0, 0, 0]  # solid and visual geoms; no collision meshes
