@@ -148,6 +148,11 @@ class OperatorStation:
         self._require_control(cid)
         self.session.reset()
 
+    def set_frames_visible(self, cid: int, visible: bool) -> None:
+        """Show or hide the object frames: the 3-D scene is shared, so only the holder may."""
+        self._require_control(cid)
+        self.overlay.set_frames_visible(bool(visible))
+
     def move_instance(self, cid: int, name: str, pose: Pose) -> None:
         self._require_control(cid)
         self.session.move_instance(name, pose)

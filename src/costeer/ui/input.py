@@ -88,7 +88,7 @@ def _floats(values: Any, n: int | None = None) -> tuple[float, ...]:
     for v in values if isinstance(values, list | tuple) else []:
         try:
             f = float(v)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):  # junk, or an int of 400 digits
             f = 0.0
         out.append(f if np.isfinite(f) else 0.0)
     if n is not None:

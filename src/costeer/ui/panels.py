@@ -78,8 +78,7 @@ class ClientPanel:
             self.log = gui.add_markdown("")
         with gui.add_folder("View", expand_by_default=False):
             self.frames = gui.add_checkbox("Show frames", initial_value=True)
-            self.frames.on_update(self._guard(
-                lambda: station.overlay.set_frames_visible(self.frames.value)))
+            self.frames.on_update(self._guard(self._frames_changed))
             self.adjust = gui.add_checkbox("Adjust affordances", initial_value=False)
             self.adjust.on_update(self._guard(self._sync_adjusters))
         with gui.add_folder("Keys", expand_by_default=False):
@@ -120,6 +119,17 @@ class ClientPanel:
     def _take(self) -> None:
         self.station.take(self.cid)
         self._sync_adjusters()
+
+    def _frames_changed(self) -> None:
+        """The holder's "Show frames" shows or hides them for everyone; anyone else's box
+        springs back (the refusal is said in this panel only)."""
+        shown = self.station.overlay.show_frames
+        if bool(self.frames.value) == shown:
+            return
+        try:
+            self.station.set_frames_visible(self.cid, bool(self.frames.value))
+        finally:
+            self.frames.value = self.station.overlay.show_frames
 
     def _picked(self) -> None:
         if self.pick.value != "(choose)":
@@ -186,6 +196,11 @@ class ClientPanel:
         self._set(self.plan, "plan", _plan_html(view))
         self._set(self.facts, "facts", "\n".join(f"- `{f}`" for f in view.facts) or "(none)")
         self._set(self.log, "log", "  \n".join(_md(m) for m in view.messages[-12:]))
+        shown = self.station.overlay.show_frames
+        if self._drawn.get("frames") != shown:  # the holder changed it: every box follows
+            self._drawn["frames"] = shown
+            if bool(self.frames.value) != shown:
+                self.frames.value = shown
         if self._drawn.get("adjust_holder") != status.is_holder:
             self._drawn["adjust_holder"] = status.is_holder
             self._sync_adjusters()

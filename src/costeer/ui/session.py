@@ -29,7 +29,7 @@ from costeer.execution import (
     SafetyLimits,
 )
 from costeer.geometry import Pose
-from costeer.pipeline import PlannedTask, parse_goal, plan_task
+from costeer.pipeline import PlannedTask, clip, parse_goal, plan_task
 from costeer.sim import Simulation, build_scene
 from costeer.ui.goals import GoalChoice, reachable_goals
 from costeer.ui.relay import StopRelay
@@ -37,7 +37,10 @@ from costeer.ui.source import BrowserSource
 from costeer.ui.view import SessionView, make_view
 from costeer.world import World, WorldState
 
-__all__ = ["MODES", "Session"]
+__all__ = ["MODES", "NOTE_LENGTH", "Session"]
+
+NOTE_LENGTH = 400
+"""Longest line of the event log panel [characters]; longer ones are clipped."""
 
 MODES = ("shared", "auto")
 """Shared control (the person steers) and supervised autonomy (the Automaton steers)."""
@@ -79,7 +82,9 @@ class Session:
     # -- planning -------------------------------------------------------------------------
     def note(self, text: str, headline: bool = True) -> None:
         """A line for the event log panel (stamped with the robot clock); with ``headline``
-        it is also the status line's message."""
+        it is also the status line's message. Long lines are clipped (:data:`NOTE_LENGTH`):
+        every viewer's log shows them, and a line quotes what somebody typed."""
+        text = clip(text, NOTE_LENGTH)
         with self._lock:
             if headline:
                 self.message = text
@@ -106,11 +111,11 @@ class Session:
             self.goal_text = text
             self.task = task
             if task.found:
-                self.note(f"planned {text}: {len(task.result.steps)} CATs, "
+                self.note(f"planned {clip(text)}: {len(task.result.steps)} CATs, "
                           f"{len(task.sct.states) if task.sct else 0} SCT states "
                           f"({task.timings.total_s * 1e3:.0f} ms)")
             else:
-                self.note(f"no plan for {text}: {task.result.reason}")
+                self.note(f"no plan for {clip(text)}: {clip(task.result.reason, 300)}")
             return task
 
     def move_instance(self, name: str, pose: Pose) -> None:
@@ -146,7 +151,7 @@ class Session:
             self._thread = threading.Thread(target=self._run, args=(self.executor,),
                                             name="costeer-executor", daemon=True)
             self._thread.start()
-            self.note(f"executing {self.goal_text} in {self.mode} mode")
+            self.note(f"executing {clip(self.goal_text)} in {self.mode} mode")
 
     def _config(self) -> ExecutorConfig:
         """As ``costeer run``: the same workspace box, paced to the wall clock."""
