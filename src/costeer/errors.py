@@ -19,6 +19,8 @@ __all__ = [
     "GoalError",
     "GroundingError",
     "InputError",
+    "InternalError",
+    "Interrupted",
     "MotionError",
     "PlannerError",
     "PlannerTimeout",
@@ -120,3 +122,30 @@ class ExecutionError(CosteerError):
     """Execution of an SCT stopped on a fault."""
 
     exit_code = 5
+
+
+class InternalError(CosteerError):
+    """A bug in costeer caught where it could be reported (the robot was stopped): exit 1."""
+
+    exit_code = 1
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM arrived: work stops as on Ctrl-C; exit code 128 + the signal.
+
+    A :class:`KeyboardInterrupt`, so every place that stops cleanly on Ctrl-C stops the same
+    way on SIGTERM (the executor holds the robot and closes its log, a search is killed).
+    """
+
+    def __init__(self, signum: int):
+        import signal
+
+        self.signum = int(signum)
+        self.name = signal.Signals(self.signum).name
+        self.detail = ""
+        """What the interrupted command did about it (set by the command), for the CLI line."""
+        super().__init__(self.name)
+
+    @property
+    def exit_code(self) -> int:
+        return 128 + self.signum

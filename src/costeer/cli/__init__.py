@@ -10,6 +10,7 @@ Subcommands live one per file in this folder and are imported only when called, 
 3     no plan exists for the goal
 4     planner or solver failure, or timeout
 5     execution stopped on a fault (the robot was stopped; the log is kept)
+130   stopped by SIGINT (Ctrl-C); 143: stopped by SIGTERM (the robot held, the log closed)
 ====  ==========================================================
 """
 
@@ -20,7 +21,7 @@ import sys
 
 import click
 
-from costeer.errors import CosteerError
+from costeer.errors import CosteerError, Interrupted
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_NO_PLAN", "EXIT_OK", "EXIT_PLANNER", "cli", "main"]
 
@@ -80,23 +81,33 @@ def cli() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: user mistakes become one line on stderr and a documented exit code."""
-    try:
-        result = cli.main(args=argv, prog_name="costeer", standalone_mode=False)
-    except CosteerError as exc:
-        click.echo(f"costeer: error: {exc}", err=True)
-        return exc.exit_code
-    except click.exceptions.Exit as exc:
-        return int(exc.exit_code)
-    except click.ClickException as exc:
-        click.echo(f"costeer: error: {exc.format_message()}", err=True)
-        return EXIT_BAD_INPUT
-    except click.exceptions.Abort:
-        click.echo("costeer: aborted", err=True)
-        return 130
-    except KeyboardInterrupt:
-        click.echo("costeer: interrupted", err=True)
-        return 130
+    from costeer.cli.signals import stop_on_signals
+
+    with stop_on_signals():
+        try:
+            result = cli.main(args=argv, prog_name="costeer", standalone_mode=False)
+        except CosteerError as exc:
+            click.echo(f"costeer: error: {exc}", err=True)
+            return exc.exit_code
+        except click.exceptions.Exit as exc:
+            return int(exc.exit_code)
+        except click.ClickException as exc:
+            click.echo(f"costeer: error: {exc.format_message()}", err=True)
+            return EXIT_BAD_INPUT
+        except click.exceptions.Abort as exc:  # click wraps KeyboardInterrupt in Abort
+            return _interrupted(exc.__cause__)
+        except KeyboardInterrupt as exc:
+            return _interrupted(exc)
     return result if isinstance(result, int) else EXIT_OK
+
+
+def _interrupted(exc: BaseException | None) -> int:
+    if isinstance(exc, Interrupted):
+        click.echo(f"costeer: stopped by {exc.name}" + (f": {exc.detail}" if exc.detail else ""),
+                   err=True)
+        return exc.exit_code
+    click.echo("costeer: interrupted", err=True)
+    return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -19,6 +19,7 @@ from typing import Any
 import click
 
 from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
+from costeer.cli.options import FiniteFloat, OutputFile
 
 __all__ = ["RunReport", "command", "default_schedule", "execute_task"]
 
@@ -32,6 +33,8 @@ class RunReport:
     physics_facts: list[str] = field(default_factory=list)
     physics_agrees: bool | None = None
     log_events: int = 0
+    traceback: str = ""
+    """The traceback of a bug caught in the executor (empty otherwise)."""
 
     def to_dict(self) -> dict[str, Any]:
         r = self.result
@@ -83,14 +86,15 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     if not task.found or task.sct is None:
         raise _NoPlan(f"no plan for {task.result.goal}: {task.result.reason}")
     sct = task.sct
+    schedule: tuple[Any, ...] = ()
+    if autonomy == "mixed":
+        schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
+        _check_schedule(schedule, len(sct.states))
     sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
     robot = sim.robot(sct.states[0].robot if sct.states else None)
     user = None
     if autonomy in ("shared", "mixed"):
         user = KeyboardSource() if device == "keyboard" else SimulatedUser(seed, user_model)
-    schedule: tuple[Any, ...] = ()
-    if autonomy == "mixed":
-        schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
     arbiter = Arbiter(user, Automaton(), initial="auto" if autonomy == "auto" else "user",
                       schedule=schedule)
     limits = SafetyLimits.wheelchair()
@@ -121,11 +125,21 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         arbiter.close()
         log.close()
     return RunReport(result, [str(s) for s in sct.plan], sorted(str(a) for a in physics),
-                     agrees, len(log.events))
+                     agrees, len(log.events), ex.traceback)
 
 
 class _NoPlan(Exception):
     pass
+
+
+def _check_schedule(schedule: tuple[Any, ...], n_states: int) -> None:
+    """``--auto-states`` names states of the planned SCT (0 .. n-1)."""
+    from costeer.errors import InputError
+
+    for entry in schedule:
+        if entry.first < 0 or entry.last >= n_states:
+            raise InputError(f"--auto-states {entry.first}-{entry.last}: the SCT has "
+                             f"{n_states} states (0-{n_states - 1})")
 
 
 @click.command(name="run")
@@ -136,24 +150,25 @@ class _NoPlan(Exception):
 @click.option("--goal", default=None, help="PDDL goal; default: the world file's goal.")
 @click.option("--autonomy", type=click.Choice(["shared", "auto", "mixed"]), default="auto",
               show_default=True, help="Who steers: a person, the Automaton, or both.")
-@click.option("--seed", default=0, show_default=True, type=int,
+@click.option("--seed", default=0, show_default=True, type=click.IntRange(min=0),
               help="Seed of the simulated user.")
-@click.option("--randomize", "randomize_seed", type=int, default=None,
+@click.option("--randomize", "randomize_seed", type=click.IntRange(min=0), default=None,
               help="Perturb object poses with this seed before planning.")
 @click.option("--device", type=click.Choice(["sim", "keyboard"]), default="sim",
               show_default=True, help="The person's device for shared/mixed autonomy.")
 @click.option("--auto-states", default=None,
               help="Mixed autonomy: SCT states the Automaton steers, e.g. 3-5,8.")
-@click.option("--log", "log_path", type=click.Path(dir_okay=False),
+@click.option("--log", "log_path", type=OutputFile(),
               help="Write the event log (JSON lines) here.")
-@click.option("--rate", "rate_hz", default=100.0, show_default=True, type=float,
-              help="Executor tick rate [Hz].")
+@click.option("--rate", "rate_hz", default=100.0, show_default=True,
+              type=FiniteFloat(1.0, 1000.0), help="Executor tick rate [Hz], 1 to 1000.")
 @click.option("--no-recover", is_flag=True, help="Stop on a failed state instead of replanning.")
 @click.option("--cartesian", is_flag=True,
               help="Drive point-to-point states with the Cartesian controller alone, "
                    "without motions planned at their entry.")
-@click.option("--max-time", "max_time_s", default=600.0, show_default=True, type=float,
-              help="Stop after this much simulated time [s].")
+@click.option("--max-time", "max_time_s", default=600.0, show_default=True,
+              type=FiniteFloat(0.0, 86400.0, low_open=True),
+              help="Stop after this much simulated time [s], 0 < S <= 86400.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: str,
             seed: int, randomize_seed: int | None, device: str, auto_states: str | None,
@@ -164,7 +179,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
     (the robot was stopped; the log is kept).
     """
-    from costeer.errors import ExecutionError
+    from costeer.errors import ExecutionError, InternalError, Interrupted
+    from costeer.execution import parse_schedule
     from costeer.pipeline import load_inputs, parse_goal
     from costeer.resources import default_cats, default_world
 
@@ -177,6 +193,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
 
         world = randomize_world(world, randomize_seed)
     parsed = parse_goal(goal, world, library) if goal else None
+    if auto_states:
+        parse_schedule(auto_states)  # its syntax, before planning
     try:
         report = execute_task(world, library, parsed, autonomy=autonomy, seed=seed,
                               log_path=log_path, device=device, auto_states=auto_states,
@@ -185,7 +203,15 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
     except _NoPlan as exc:
         click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
         return EXIT_NO_PLAN
+    except Interrupted as exc:
+        exc.detail = "the robot was held" + (f"; log: {log_path}" if log_path else "")
+        raise
     r = report.result
+    if r.fault is not None and r.fault.kind == "internal_error":
+        where = (f"the log {log_path} has the traceback (event internal_error)" if log_path
+                 else f"traceback:\n{report.traceback}")
+        raise InternalError(f"internal error in the executor: {r.fault.message}; the robot "
+                            f"was stopped; please report it: {where}")
     if as_json:
         click.echo(json.dumps(report.to_dict()))
     else:

@@ -7,6 +7,8 @@ import time
 
 import click
 
+from costeer.cli.options import FiniteFloat
+
 __all__ = ["command", "is_loopback"]
 
 
@@ -27,23 +29,24 @@ def is_loopback(host: str) -> bool:
               help="Folder of *.cat files; default: the kitchen library.")
 @click.option("--host", default="127.0.0.1", show_default=True,
               help="Address to bind; anything but loopback needs --token.")
-@click.option("--port", default=8080, show_default=True, type=int,
+@click.option("--port", default=8080, show_default=True, type=click.IntRange(0, 65535),
               help="Port (0: any free port; a busy port moves to the next free one).")
 @click.option("--token", default=None,
               help="Access token a browser must present (?token=...); 'auto' makes one.")
-@click.option("--perturb", "perturb_seed", type=int, default=None,
+@click.option("--perturb", "perturb_seed", type=click.IntRange(min=0), default=None,
               help="Move the simulated objects away from the world file (seeded), so the "
                    "affordances must be corrected by hand.")
 @click.option("--device", type=click.Choice(["spacemouse", "joystick"]), default=None,
               help="A local input device on this computer (pyspacemouse or pygame).")
-@click.option("--duration", "duration_s", type=float, default=None,
-              help="Serve this long, then exit [s] (default: until Ctrl-C).")
+@click.option("--duration", "duration_s", type=FiniteFloat(0.0), default=None,
+              help="Serve this long, then exit [s] (default: until Ctrl-C or SIGTERM).")
 def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
             token: str | None, perturb_seed: int | None, device: str | None,
             duration_s: float | None) -> int:
     """Serve the operator station: 3-D view, goal, plan, execute, shared control, autonomy.
 
-    Exit codes: 0 after Ctrl-C or --duration, 2 bad input (e.g. --host without --token).
+    Exit codes: 0 after Ctrl-C, SIGTERM or --duration, 2 bad input (e.g. --host without
+    --token).
     """
     from costeer.errors import InputError
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import gc
 import time
+import traceback
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -124,11 +125,19 @@ class Executor:
         self.violation_ticks = 0
         self._force_w = np.zeros(3)
         self._force_t: float | None = None
+        self.traceback = ""
+        """The traceback of a bug caught mid-run (also in the ``internal_error`` event)."""
 
     # -- the loop ---------------------------------------------------------------------------
     def run(self) -> ExecutionResult:
-        """Execute until the SCT ends or a fault stops the robot; never raises for faults."""
+        """Execute until the SCT ends or a fault stops the robot; never raises for faults.
+
+        A ``KeyboardInterrupt`` (Ctrl-C, or SIGTERM as :class:`costeer.errors.Interrupted`)
+        holds the robot, logs ``stopped`` and ``finished`` and is raised again. A bug holds the
+        robot and logs ``internal_error`` with the traceback; the result's fault says so.
+        """
         fault: Fault | None = None
+        interrupt: KeyboardInterrupt | None = None
         t_start = self.robot.time_s
         if self.config.freeze_gc:
             gc.collect()
@@ -137,9 +146,15 @@ class Executor:
             fault = self._run_all(t_start)
         except CosteerError as exc:  # a robot or model error mid-run: stop and report
             fault = Fault("robot_error", str(exc), None, self.robot.time_s)
+        except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM (costeer.errors.Interrupted)
+            interrupt = exc
+            name = getattr(exc, "name", "SIGINT")
+            fault = Fault("stopped", f"{name} received: the robot holds", None,
+                          self.robot.time_s)
         except Exception as exc:  # a bug: still stop the robot and keep the log
             fault = Fault("internal_error", f"{type(exc).__name__}: {exc}", None,
                           self.robot.time_s)
+            self.traceback = traceback.format_exc()
         finally:
             if self.config.freeze_gc:
                 gc.unfreeze()
@@ -156,6 +171,8 @@ class Executor:
             plan_s=tuple(self.plan_s),
             world_state=self.world_state)
         self.log.write("finished", self.robot.time_s, self.tick, **result.to_dict())
+        if interrupt is not None:
+            raise interrupt  # the process is asked to stop: the caller exits after cleanup
         return result
 
     def _run_all(self, t_start: float) -> Fault | None:
@@ -219,11 +236,19 @@ class Executor:
 
     # -- faults and recovery ----------------------------------------------------------------
     def _stop(self, fault: Fault) -> None:
+        """Hold the robot, then log why: ``stopped`` (a signal), ``internal_error`` (a bug,
+        with its traceback) or ``fault``."""
         try:
             self.robot.hold()
         finally:
-            self.log.write("fault", fault.time_s, self.tick, kind=fault.kind,
-                           state=fault.state_index, message=fault.message)
+            if fault.kind == "stopped":
+                self.log.write("stopped", fault.time_s, self.tick, message=fault.message)
+            elif fault.kind == "internal_error":
+                self.log.write("internal_error", fault.time_s, self.tick,
+                               message=fault.message, traceback=self.traceback)
+            else:
+                self.log.write("fault", fault.time_s, self.tick, kind=fault.kind,
+                               state=fault.state_index, message=fault.message)
 
     def _recover(self, fault: Fault) -> SCT | None:
         assert self.recovery is not None

@@ -3,20 +3,27 @@
 The translator (``fast_downward.translate``) runs in this process on the rendered texts (no
 files); it keeps options in module globals and prints to stdout, so calls are serialised
 with a lock and its output is captured. The search binary reads the SAS task on stdin and
-writes the plan with ``--internal-plan-file``. A timeout kills the search's whole process
-group, so no child is left behind.
+writes the plan with ``--internal-plan-file``. A timeout, Ctrl-C or SIGTERM kills the
+search's whole process group and removes its folder; the search also dies when its parent
+is killed outright (``PR_SET_PDEATHSIG``), and folders such a kill left behind are removed
+at the next search.
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import functools
 import io
 import os
+import shutil
 import signal
 import subprocess
+import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -99,12 +106,13 @@ def search(sas: str, timeout_s: float = 30.0, config: str = DEFAULT_SEARCH) -> S
     if config == DEFAULT_SEARCH and "begin_rule" in sas:
         config = AXIOM_SEARCH
     start = time.perf_counter()
-    with tempfile.TemporaryDirectory(prefix="costeer-fd-") as tmp:
+    remove_stale_folders()
+    with tempfile.TemporaryDirectory(prefix=f"{TEMP_PREFIX}{os.getpid()}-") as tmp:
         plan_file = Path(tmp) / "plan"
         cmd = [str(search_binary()), "--search", config, "--internal-plan-file", str(plan_file)]
         proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True, cwd=tmp,
-                                start_new_session=True)
+                                start_new_session=True, preexec_fn=_die_with_parent())
         try:
             stdout, stderr = proc.communicate(sas, timeout=timeout_s)
         except subprocess.TimeoutExpired:
@@ -130,6 +138,66 @@ def search(sas: str, timeout_s: float = 30.0, config: str = DEFAULT_SEARCH) -> S
         tail = (stderr or stdout).strip().splitlines()[-3:]
         raise PlannerError(f"Fast Downward search failed with exit code {code}: "
                            + " | ".join(tail))
+
+
+TEMP_PREFIX = "costeer-fd-"
+"""Search folders are ``costeer-fd-<pid>-<random>`` in the temporary directory."""
+
+_PR_SET_PDEATHSIG = 1
+
+
+def _die_with_parent() -> Callable[[], None] | None:
+    """A ``preexec_fn`` that makes the search get SIGKILL when its parent dies (Linux).
+
+    The kernel sends the signal when the *thread* that forked the child ends, not the
+    process: :func:`search` waits for the child in the thread that started it, so that
+    thread outlives the child unless the whole process dies -- which is the case to cover
+    (SIGKILL of ``costeer plan``; the search is in its own session, so the terminal's
+    signals do not reach it). ``prctl`` is looked up here, before the fork; the child only
+    calls it and checks that the parent did not die in between.
+    """
+    if not sys.platform.startswith("linux"):
+        return None
+    try:
+        prctl = ctypes.CDLL(None, use_errno=True).prctl
+    except (OSError, AttributeError):
+        return None
+    parent = os.getpid()
+
+    def preexec() -> None:
+        prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        if os.getppid() != parent:  # the parent died before prctl took effect
+            os._exit(1)
+
+    return preexec
+
+
+@functools.cache
+def remove_stale_folders() -> tuple[str, ...]:
+    """Remove search folders left by runs that were killed (their process is gone); once
+    per process. Returns the folders removed."""
+    removed = []
+    root = Path(tempfile.gettempdir())
+    for folder in root.glob(f"{TEMP_PREFIX}*"):
+        pid_text = folder.name[len(TEMP_PREFIX):].split("-", 1)[0]
+        if not pid_text.isdigit() or not folder.is_dir():
+            continue
+        pid = int(pid_text)
+        if pid == os.getpid() or _alive(pid):
+            continue
+        shutil.rmtree(folder, ignore_errors=True)
+        removed.append(str(folder))
+    return tuple(removed)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def _kill_group(proc: subprocess.Popen[str]) -> None:
