@@ -14,7 +14,7 @@ import html
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from costeer.errors import CosteerError
+from costeer.errors import CosteerError, InputError
 from costeer.geometry import Pose
 from costeer.ui.input import keys_help
 from costeer.ui.view import SessionView
@@ -156,7 +156,10 @@ class ClientPanel:
             self._adjusters.append(handle)
 
     def _moved(self, name: str, handle: Any) -> None:
-        pose = Pose.from_xyz_quat(handle.position, handle.wxyz)
+        try:
+            pose = Pose.from_xyz_quat(handle.position, handle.wxyz)
+        except ValueError as exc:  # a NaN from the browser: refuse it, keep the old pose
+            raise InputError(f"{name}: the dragged pose is not valid ({exc})") from None
         self.station.move_instance(self.cid, name, pose)
         self.say(f"{name} corrected; the next plan uses the new pose.")
 
