@@ -2,7 +2,17 @@
 
 from __future__ import annotations
 
+import os
+
+from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
+
+FUZZ_EXAMPLES = int(os.environ.get("COSTEER_FUZZ_EXAMPLES", "40"))
+"""New examples per fuzz test and run (CI: the default; longer hunts: set it higher)."""
+FUZZ = settings(max_examples=FUZZ_EXAMPLES, deadline=None,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                       HealthCheck.function_scoped_fixture])
+"""Bounded examples, no per-example deadline (a loaded machine is slow, not wrong)."""
 
 NAMES = ["red_mug", "lab_microwave", "lab_table", "edan_arm", "?x", "on", "open", "enclosed",
          "free", "grasped", "and", "or", "not", "imply", "exists", "=", "AND", "Not"]

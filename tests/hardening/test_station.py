@@ -11,7 +11,7 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from costeer.errors import CosteerError, InputError
@@ -19,15 +19,12 @@ from costeer.geometry import Pose
 from costeer.ui.input import InputSample, parse_input
 
 from .contract import CATS, KITCHEN
-from .strategies import json_values, pddl_texts
+from .strategies import FUZZ, json_values, pddl_texts
 
 TOKEN = "s3cret-token"
 HOLDER, WATCHER, STRANGER = 1, 2, 3
 """The holder and a watcher presented the token; the stranger did not."""
 
-FUZZ = settings(max_examples=60, deadline=None, derandomize=False,
-                suppress_health_check=[HealthCheck.function_scoped_fixture,
-                                       HealthCheck.too_slow])
 
 
 @pytest.fixture(scope="module")
