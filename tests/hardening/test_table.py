@@ -229,3 +229,10 @@ def test_an_exception_in_the_executor_exits_1_asking_for_a_report(tmp_path,
     names = [e["event"] for e in events]
     assert "internal_error" in names and names[names.index("internal_error") + 1] == "finished"
     assert "_run_sct" in events[names.index("internal_error")]["traceback"]
+
+
+def test_a_log_onto_a_full_disk_stops_the_run_as_a_fault() -> None:
+    answer = invoke("run", "--world", DEMO3, "--autonomy", "auto", "--log", "/dev/full",
+                    "--max-time", "5")
+    assert_contract(answer, 5, "log_error", "/dev/full cannot be written",
+                    "No space left on device")

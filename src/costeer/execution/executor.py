@@ -145,7 +145,8 @@ class Executor:
         try:
             fault = self._run_all(t_start)
         except CosteerError as exc:  # a robot or model error mid-run: stop and report
-            fault = Fault("robot_error", str(exc), None, self.robot.time_s)
+            kind = "log_error" if self.log.error else "robot_error"  # e.g. a full disk
+            fault = Fault(kind, str(exc), None, self.robot.time_s)
         except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM (costeer.errors.Interrupted)
             interrupt = exc
             name = getattr(exc, "name", "SIGINT")
