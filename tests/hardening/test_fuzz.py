@@ -9,6 +9,7 @@ committed) replays what an earlier run found first.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import shutil
 import tempfile
@@ -142,7 +143,8 @@ PLAN_OPTIONS = {
     "--mermaid": _paths("mmd"), "--pddl": _paths("pddl"), "--timeout": numbers,
     "--world": st.sampled_from([DEMO3, str(KITCHEN / "demo1.yaml"), "/nonexistent.yaml", "/",
                                 str(CATS), "/dev/null"]),
-    "--cats": st.sampled_from([str(CATS), "/nonexistent", "/", str(KITCHEN), "/dev/null"]),
+    "--cats": st.sampled_from([str(CATS), "/nonexistent", str(KITCHEN), "/dev/null",
+                               "/proc/self/fdinfo", "a\x00b"]),
 }
 
 
@@ -194,9 +196,10 @@ RUN_OPTIONS = {
 @example(chosen={"--max-time": "-1"})
 @example(chosen={"--autonomy": "mixed", "--auto-states": "999"})
 @example(chosen={"--log": str(OUT / "missing" / "run.jsonl")})
-def test_run_options_reach_the_simulator_only_when_valid(chosen, monkeypatch_module) -> None:
+def test_run_options_reach_the_simulator_only_when_valid(chosen) -> None:
     try:
-        answer = invoke("run", "--world", DEMO3, *_argv(RUN_OPTIONS, chosen))
+        with tripwires():
+            answer = invoke("run", "--world", DEMO3, *_argv(RUN_OPTIONS, chosen))
     except _Reached:
         rate = float(chosen.get("--rate", 100))
         max_time = float(chosen.get("--max-time", 600))
@@ -225,10 +228,11 @@ UI_OPTIONS = {
 
 @FUZZ
 @given(chosen=option_sets(RENDER_OPTIONS))
-def test_render_options(chosen, monkeypatch_module) -> None:
+def test_render_options(chosen) -> None:
     chosen.setdefault("--out", str(OUT / "x.png"))
     try:
-        answer = invoke("render", "--world", DEMO3, *_argv(RENDER_OPTIONS, chosen))
+        with tripwires():
+            answer = invoke("render", "--world", DEMO3, *_argv(RENDER_OPTIONS, chosen))
     except _Reached:
         assert 0.0 <= float(chosen.get("--settle", 0.5)) <= 60.0
         return
@@ -237,9 +241,10 @@ def test_render_options(chosen, monkeypatch_module) -> None:
 
 @FUZZ
 @given(chosen=option_sets(UI_OPTIONS))
-def test_ui_options(chosen, monkeypatch_module) -> None:
+def test_ui_options(chosen) -> None:
     try:
-        answer = invoke("ui", "--world", DEMO3, *_argv(UI_OPTIONS, chosen))
+        with tripwires():
+            answer = invoke("ui", "--world", DEMO3, *_argv(UI_OPTIONS, chosen))
     except _Reached:
         assert 0 <= int(chosen.get("--port", 8080)) <= 65535
         assert math.isfinite(float(chosen.get("--duration", 0)))
@@ -251,33 +256,32 @@ def test_ui_options(chosen, monkeypatch_module) -> None:
 @given(argv=st.lists(st.one_of(st.sampled_from(["plan", "run", "render", "ui", "bench", "-h",
                                                  "--version", "--nope", "plan-x", "sim"]),
                                st.text(max_size=6)), min_size=1, max_size=3))
-def test_commands_and_unknown_options(argv, monkeypatch_module) -> None:
+def test_commands_and_unknown_options(argv) -> None:
     # Not the benchmarks themselves (minutes each): their names, and their options
     assume(not (argv[0] == "bench" and len(argv) > 1 and argv[1] in BENCHMARKS))
     try:
-        answer = invoke(*argv)
+        with tripwires():
+            answer = invoke(*argv)
     except _Reached:
         return
     assert_contract(answer)
 
 
-@pytest.fixture(scope="module")
-def monkeypatch_module():  # type: ignore[no-untyped-def]
+@contextlib.contextmanager
+def tripwires():  # type: ignore[no-untyped-def]
     """The simulator, the renderer and the station's server are replaced by a tripwire:
     these tests are about the options; the real work is tested elsewhere."""
     import costeer.sim
     import costeer.ui
 
-    mp = pytest.MonkeyPatch()
-
     def reached(*_a, **_k):  # type: ignore[no-untyped-def]
         raise _Reached
 
-    mp.setattr(costeer.sim, "build_scene", reached)
-    mp.setattr(costeer.sim, "open_world", reached)
-    mp.setattr(costeer.ui, "Session", reached)
-    yield mp
-    mp.undo()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(costeer.sim, "build_scene", reached)
+        mp.setattr(costeer.sim, "open_world", reached)
+        mp.setattr(costeer.ui, "Session", reached)
+        yield
 
 
 def test_names_used_by_the_strategies_exist() -> None:

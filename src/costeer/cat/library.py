@@ -63,10 +63,14 @@ class CatLibrary:
 def load_library(folder: str | Path) -> CatLibrary:
     """Load every ``*.cat`` under a folder (recursively); names must be unique."""
     folder = Path(folder)
-    if not folder.is_dir():
-        raise CatError("CAT library folder does not exist or is not a folder",
-                       SourceLocation.of(folder))
-    files = sorted(folder.rglob("*.cat"))
+    try:
+        if not folder.is_dir():
+            raise CatError("CAT library folder does not exist or is not a folder",
+                           SourceLocation.of(folder))
+        files = sorted(folder.rglob("*.cat"))
+    except (OSError, ValueError) as exc:  # an unreadable subfolder, a NUL in the name
+        raise CatError(f"cannot read the CAT library folder: {exc}",
+                       SourceLocation.of(folder)) from None
     if not files:
         raise CatError("no *.cat files in the CAT library folder", SourceLocation.of(folder))
     return CatLibrary.of((load_cat(f) for f in files), str(folder))

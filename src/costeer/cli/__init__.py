@@ -91,6 +91,11 @@ def main(argv: list[str] | None = None) -> int:
             return exc.exit_code
         except click.exceptions.Exit as exc:
             return int(exc.exit_code)
+        except click.exceptions.NoArgsIsHelpError as exc:  # "costeer", "costeer bench"
+            click.echo(exc.ctx.get_help() if exc.ctx is not None else "")
+            click.echo("costeer: error: no command given (the commands are listed above)",
+                       err=True)
+            return EXIT_BAD_INPUT
         except click.ClickException as exc:
             click.echo(f"costeer: error: {exc.format_message()}", err=True)
             return EXIT_BAD_INPUT

@@ -40,7 +40,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
     """Plan GOAL (or the world's goal) and generate the Shared Control Template.
 
     Exit codes: 0 plan found, 3 no plan exists (with --check: no feasible plan), 2 bad
-    input, 4 planner failure or timeout.
+    input, 4 planner failure or timeout, 130/143 stopped by SIGINT/SIGTERM (the search is
+    killed).
     """
     from costeer.pipeline import load_inputs, plan_task
     from costeer.resources import default_cats, default_world

@@ -36,13 +36,17 @@ def command(world_path: Path, out_path: Path, camera: str, width: int, height: i
     from costeer.errors import InputError
     from costeer.sim import open_world, render_png
 
-    if not world_path.is_file():
-        raise InputError(f"--world: no such file {world_path}")
+    try:
+        if not world_path.is_file():
+            raise InputError(f"--world: no such file {world_path}")
+    except ValueError as exc:  # a NUL in the name
+        raise InputError(f"--world {str(world_path)!r}: {exc}") from None
     sim = open_world(world_path, seed=seed)
     sim.step(settle_s)
     try:
         path = render_png(sim, out_path, camera=camera, width=width, height=height)
-    except OSError as exc:
-        raise InputError(f"--out {out_path}: cannot write: {exc.strerror or exc}") from None
+    except (OSError, ValueError) as exc:  # a full disk, a file for a folder, a NUL
+        text = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise InputError(f"--out {str(out_path)!r}: cannot write: {text}") from None
     click.echo(f"wrote {path} ({width}x{height}, camera {camera}, t={sim.time_s:.2f} s)")
     return 0

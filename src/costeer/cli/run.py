@@ -177,7 +177,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
 
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
-    (the robot was stopped; the log is kept).
+    (the robot was stopped; the log is kept), 1 a bug (the robot was stopped; please report
+    it), 130/143 stopped by SIGINT/SIGTERM (the robot held, the log closed).
     """
     from costeer.errors import ExecutionError, InternalError, Interrupted
     from costeer.execution import parse_schedule
