@@ -19,6 +19,7 @@ import pytest
 from hypothesis import assume, example, given
 from hypothesis import strategies as st
 
+import costeer.ui.app  # noqa: F401 -- imported before any tripwire is set (it binds build_scene)
 from costeer.cat import CatLibrary, for_world, validate
 from costeer.cat.load import parse_cat
 from costeer.errors import CosteerError, InputError

@@ -21,9 +21,10 @@ import sys
 
 import click
 
-from costeer.errors import CosteerError, Interrupted
+from costeer.errors import CosteerError, InternalError, Interrupted
 
-__all__ = ["EXIT_BAD_INPUT", "EXIT_NO_PLAN", "EXIT_OK", "EXIT_PLANNER", "cli", "main"]
+__all__ = ["EXIT_BAD_INPUT", "EXIT_NO_PLAN", "EXIT_OK", "EXIT_PLANNER", "cli", "main",
+           "one_line"]
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
@@ -87,7 +88,8 @@ def main(argv: list[str] | None = None) -> int:
         try:
             result = cli.main(args=argv, prog_name="costeer", standalone_mode=False)
         except CosteerError as exc:
-            click.echo(f"costeer: error: {exc}", err=True)
+            text = str(exc) if isinstance(exc, InternalError) else one_line(str(exc))
+            click.echo(f"costeer: error: {text}", err=True)  # a bug's traceback stays whole
             return exc.exit_code
         except click.exceptions.Exit as exc:
             return int(exc.exit_code)
@@ -97,13 +99,21 @@ def main(argv: list[str] | None = None) -> int:
                        err=True)
             return EXIT_BAD_INPUT
         except click.ClickException as exc:
-            click.echo(f"costeer: error: {exc.format_message()}", err=True)
+            click.echo(f"costeer: error: {one_line(exc.format_message())}", err=True)
             return EXIT_BAD_INPUT
         except click.exceptions.Abort as exc:  # click wraps KeyboardInterrupt in Abort
             return _interrupted(exc.__cause__)
         except KeyboardInterrupt as exc:
             return _interrupted(exc)
     return result if isinstance(result, int) else EXIT_OK
+
+
+def one_line(text: str) -> str:
+    """``text`` on one line: control characters a user typed (a newline in a goal, a
+    carriage return as an argument) are shown escaped."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def _interrupted(exc: BaseException | None) -> int:

@@ -17,7 +17,8 @@ import click
 
 from costeer.errors import InputError
 
-__all__ = ["FiniteFloat", "OutputFile", "OutputFolder", "save_pddl", "write_output"]
+__all__ = ["FiniteFloat", "InputPath", "OutputFile", "OutputFolder", "save_pddl",
+           "write_output"]
 
 
 class FiniteFloat(click.ParamType):
@@ -48,6 +49,18 @@ class FiniteFloat(click.ParamType):
         low = "" if self.low is None else f"{self.low:g} {'<' if self.low_open else '<='} "
         high = "" if self.high is None else f" <= {self.high:g}"
         return f"expected {low}x{high}"
+
+
+class InputPath(click.Path):
+    """``click.Path`` that reports a name the OS refuses (a NUL byte) as bad input, not a
+    ``ValueError`` traceback (only in-process callers can pass one; a shell cannot)."""
+
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> Any:
+        try:
+            return super().convert(value, param, ctx)
+        except ValueError as exc:
+            self.fail(f"{value!r}: {exc}", param, ctx)
 
 
 def _writable_folder(folder: Path) -> str | None:

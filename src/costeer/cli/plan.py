@@ -7,15 +7,22 @@ import json
 import click
 
 from costeer.cli import EXIT_NO_PLAN, EXIT_OK
-from costeer.cli.options import FiniteFloat, OutputFile, OutputFolder, save_pddl, write_output
+from costeer.cli.options import (
+    FiniteFloat,
+    InputPath,
+    OutputFile,
+    OutputFolder,
+    save_pddl,
+    write_output,
+)
 
 __all__ = ["command"]
 
 
 @click.command(name="plan")
-@click.option("--world", "world_path", type=click.Path(dir_okay=False),
+@click.option("--world", "world_path", type=InputPath(dir_okay=False),
               help="World file (YAML object database); default: the kitchen demo 1.")
-@click.option("--cats", "cats_dir", type=click.Path(file_okay=False),
+@click.option("--cats", "cats_dir", type=InputPath(file_okay=False),
               help="Folder of *.cat files; default: the kitchen library.")
 @click.option("--goal", default=None, help="PDDL goal; default: the world file's goal.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")

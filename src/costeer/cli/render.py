@@ -12,15 +12,15 @@ from pathlib import Path
 
 import click
 
-from costeer.cli.options import FiniteFloat
+from costeer.cli.options import FiniteFloat, InputPath
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
 
 
 @click.command(name="render")
-@click.option("--world", "world_path", required=True, type=click.Path(path_type=Path),
+@click.option("--world", "world_path", required=True, type=InputPath(path_type=Path),
               help="World file (YAML).")
-@click.option("--out", "out_path", required=True, type=click.Path(path_type=Path),
+@click.option("--out", "out_path", required=True, type=InputPath(path_type=Path),
               help="PNG file to write.")
 @click.option("--camera", default="overview", show_default=True,
               help="Camera of the scene: overview, front or side.")

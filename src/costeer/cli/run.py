@@ -19,7 +19,7 @@ from typing import Any
 import click
 
 from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
-from costeer.cli.options import FiniteFloat, OutputFile
+from costeer.cli.options import FiniteFloat, InputPath, OutputFile
 
 __all__ = ["RunReport", "command", "default_schedule", "execute_task"]
 
@@ -143,9 +143,9 @@ def _check_schedule(schedule: tuple[Any, ...], n_states: int) -> None:
 
 
 @click.command(name="run")
-@click.option("--world", "world_path", type=click.Path(dir_okay=False),
+@click.option("--world", "world_path", type=InputPath(dir_okay=False),
               help="World file; default: the kitchen demo 1.")
-@click.option("--cats", "cats_dir", type=click.Path(file_okay=False),
+@click.option("--cats", "cats_dir", type=InputPath(file_okay=False),
               help="Folder of *.cat files; default: the kitchen library.")
 @click.option("--goal", default=None, help="PDDL goal; default: the world file's goal.")
 @click.option("--autonomy", type=click.Choice(["shared", "auto", "mixed"]), default="auto",

@@ -7,7 +7,7 @@ import time
 
 import click
 
-from costeer.cli.options import FiniteFloat
+from costeer.cli.options import FiniteFloat, InputPath
 
 __all__ = ["command", "is_loopback"]
 
@@ -23,9 +23,9 @@ def is_loopback(host: str) -> bool:
 
 
 @click.command(name="ui")
-@click.option("--world", "world_path", type=click.Path(dir_okay=False),
+@click.option("--world", "world_path", type=InputPath(dir_okay=False),
               help="World file; default: the kitchen demo 1.")
-@click.option("--cats", "cats_dir", type=click.Path(file_okay=False),
+@click.option("--cats", "cats_dir", type=InputPath(file_okay=False),
               help="Folder of *.cat files; default: the kitchen library.")
 @click.option("--host", default="127.0.0.1", show_default=True,
               help="Address to bind; anything but loopback needs --token.")
