@@ -236,3 +236,40 @@ def test_a_log_onto_a_full_disk_stops_the_run_as_a_fault() -> None:
                     "--max-time", "5")
     assert_contract(answer, 5, "log_error", "/dev/full cannot be written",
                     "No space left on device")
+
+
+# -- scene size --------------------------------------------------------------------------------
+def _many_mugs(tmp_path, n: int) -> str:  # type: ignore[no-untyped-def]
+    text = (KITCHEN / "demo3.yaml").read_text()
+    mugs = "".join(f"  mug_{k:04d}:\n    class: _mug\n    pose: {{xyz: [{3 + (k % 70) * 0.15:.2f}, "
+                   f"{-5 + (k // 70) * 0.15:.2f}, 0.0], rpy: [0, 0, 0]}}\n" for k in range(n))
+    text = text.replace("\ninit:", "\n" + mugs + "\ninit:", 1)
+    return _world(tmp_path, text)
+
+
+@pytest.mark.slow
+def test_a_world_of_5000_instances_is_refused_by_the_simulator_with_the_limit(
+        tmp_path, monkeypatch) -> None:
+    world = _many_mugs(tmp_path, 4996)
+    answer = invoke("run", "--world", world, "--autonomy", "auto")
+    assert_contract(answer, 2, "world.yaml", "5000 instances", "at most 1000")
+    # Planning takes it (only the objects the goal involves are searched over).
+    assert_contract(invoke("plan", "--world", world), 0)
+
+
+@pytest.mark.slow
+def test_mujocos_automatic_arena_failing_is_retried_with_an_explicit_one() -> None:
+    import mujoco
+
+    from costeer.sim.scene import _compile
+    from costeer.world import load_world
+
+    spec = mujoco.MjSpec()
+    for i in range(5000):  # plain free bodies: MuJoCo's automatic arena fails to allocate
+        body = spec.worldbody.add_body(pos=[(i % 70) * 0.1, (i // 70) * 0.1, 0.1])
+        body.add_freejoint()
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.03, 0, 0])
+    model = _compile(spec, load_world(DEMO3))
+    assert model.nbody == 5001 and spec.memory > 0
+    data = mujoco.MjData(model)
+    mujoco.mj_step(model, data)

@@ -205,7 +205,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
         click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
         return EXIT_NO_PLAN
     except Interrupted as exc:
-        exc.detail = "the robot was held" + (f"; log: {log_path}" if log_path else "")
+        if exc.detail and log_path:  # the executor held the robot and closed the log
+            exc.detail += f"; log: {log_path}"
         raise
     r = report.result
     if r.fault is not None and r.fault.kind == "internal_error":

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from costeer.errors import CosteerError
+from costeer.errors import CosteerError, Interrupted
 from costeer.execution.active import PathShape
 from costeer.execution.command import Command, Shaping
 from costeer.execution.log import EventLog
@@ -173,6 +173,8 @@ class Executor:
             world_state=self.world_state)
         self.log.write("finished", self.robot.time_s, self.tick, **result.to_dict())
         if interrupt is not None:
+            if isinstance(interrupt, Interrupted):
+                interrupt.detail = "the robot was held"
             raise interrupt  # the process is asked to stop: the caller exits after cleanup
         return result
 

@@ -16,17 +16,23 @@ from typing import Any
 
 import numpy as np
 
-from costeer.errors import WorldError, format_choices
+from costeer.errors import SourceLocation, WorldError, format_choices
 from costeer.robot.description import RobotDescription, prepare
 from costeer.sim.frames import FrameInfo, add_frame_sites
 from costeer.sim.objects import BuiltObject, model_for, properties
 from costeer.sim.objects.base import pose_of
 from costeer.world import World
 
-__all__ = ["TIMESTEP_S", "Scene", "SceneRobot", "build_scene"]
+__all__ = ["MAX_SCENE_INSTANCES", "TIMESTEP_S", "Scene", "SceneRobot", "build_scene"]
 
 TIMESTEP_S = 0.002
 """Physics step [s]."""
+
+MAX_SCENE_INSTANCES = 1000
+"""Largest world the simulator takes. Measured on the 2-core development machine: 1,000 mugs
+build and run (about 50x slower than real time, 1.4 GB); 5,000 took 90 s to build, stepped
+far slower still, and a motion planned among them grew past 8 GB. Larger worlds are bad input
+naming this limit; planning (``costeer plan``) has none."""
 IMPRATIO = 20.0
 """Elliptic friction cones' impedance ratio: higher values make sticking friction stiffer."""
 
@@ -121,6 +127,11 @@ def _stage(spec: Any, timestep_s: float) -> None:
 def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:
     """The MuJoCo scene of a world; bad worlds raise :class:`WorldError`."""
     import mujoco
+
+    if len(world.instances) > MAX_SCENE_INSTANCES:
+        raise WorldError(f"the world has {len(world.instances)} instances; the simulator takes "
+                         f"at most {MAX_SCENE_INSTANCES} (planning has no such limit; see "
+                         "docs/errors.md)", SourceLocation.of(world.source or "world"))
 
     spec = mujoco.MjSpec()
     spec.modelname = "costeer_scene"
