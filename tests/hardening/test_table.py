@@ -273,3 +273,10 @@ def test_mujocos_automatic_arena_failing_is_retried_with_an_explicit_one() -> No
     assert model.nbody == 5001 and spec.memory > 0
     data = mujoco.MjData(model)
     mujoco.mj_step(model, data)
+
+
+@pytest.mark.parametrize("option", ["--sct", "--pddl", "--mermaid"])
+def test_a_nul_byte_in_an_output_name_is_bad_input(option) -> None:
+    # Only in-process callers can pass one (found by the fuzz suite): pathlib's checks say
+    # "no such file", open() raises ValueError.
+    assert_contract(invoke("plan", "--world", DEMO3, option, "a\x00b"), 2, option, "NUL")

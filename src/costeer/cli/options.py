@@ -81,6 +81,8 @@ class OutputFile(click.ParamType):
 
     def convert(self, value: Any, param: click.Parameter | None,
                 ctx: click.Context | None) -> str:
+        if "\x00" in os.fsdecode(value):  # pathlib's checks answer False, open() raises
+            self.fail(f"cannot write {value!r}: a file name has no NUL byte", param, ctx)
         try:
             return self._check(Path(os.fsdecode(value)), param, ctx)
         except (OSError, ValueError) as exc:  # an embedded NUL, a name too long
@@ -107,6 +109,8 @@ class OutputFolder(click.ParamType):
 
     def convert(self, value: Any, param: click.Parameter | None,
                 ctx: click.Context | None) -> str:
+        if "\x00" in os.fsdecode(value):
+            self.fail(f"cannot write into {value!r}: a folder name has no NUL byte", param, ctx)
         path = Path(os.fsdecode(value))
         try:
             if path.exists():
@@ -124,13 +128,17 @@ def write_output(option: str, path: str | Path, text: str) -> None:
     """Write an output file; an OS error (disk full, permissions) is bad input naming it."""
     try:
         Path(path).write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{option} {path}: cannot write: {exc.strerror or exc}") from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{option} {path!s}: cannot write: {_why(exc)}") from None
 
 
 def save_pddl(option: str, task: Any, folder: str) -> None:
     """Write ``domain.pddl`` and ``problem.pddl`` (:meth:`PlanningTask.save`) as an output."""
     try:
         task.save(folder)
-    except OSError as exc:
-        raise InputError(f"{option} {folder}: cannot write: {exc.strerror or exc}") from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{option} {folder}: cannot write: {_why(exc)}") from None
+
+
+def _why(exc: Exception) -> str:
+    return getattr(exc, "strerror", None) or str(exc)
