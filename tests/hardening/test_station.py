@@ -63,6 +63,34 @@ def test_a_watcher_toggling_show_frames_changes_nothing(station) -> None:
     station.set_frames_visible(HOLDER, True)
 
 
+class _Box:
+    """A checkbox handle as the panel sees it."""
+
+    def __init__(self, value: bool):
+        self.value = value
+
+
+def _panel(station, cid: int, frames: bool):  # type: ignore[no-untyped-def]
+    from costeer.ui.panels import ClientPanel
+
+    panel = ClientPanel.__new__(ClientPanel)  # the callbacks, without a browser
+    panel.station, panel.cid, panel.frames = station, cid, _Box(frames)
+    return panel
+
+
+def test_a_watchers_show_frames_box_springs_back(station) -> None:
+    watcher = _panel(station, WATCHER, frames=False)  # unticked by the watcher
+    with pytest.raises(InputError, match="take control first"):
+        watcher._frames_changed()
+    assert watcher.frames.value is True and station.overlay.show_frames
+    holder = _panel(station, HOLDER, frames=False)
+    holder._frames_changed()
+    assert holder.frames.value is False and not station.overlay.show_frames
+    holder.frames.value = True
+    holder._frames_changed()
+    assert station.overlay.show_frames
+
+
 def test_a_gamepad_axis_of_400_digits_is_dropped_not_raised(station) -> None:
     huge = int("4" * 400)
     payload = json.loads(json.dumps({"pads": [{"axes": [huge, -huge, 0.5, huge],
@@ -96,14 +124,11 @@ def test_a_goal_nested_3000_deep_is_bad_input_in_the_station(station) -> None:
 
 
 def test_a_nan_pose_from_a_dragged_handle_is_refused(station) -> None:
-    from costeer.ui.panels import ClientPanel
-
     class Handle:
         position = (float("nan"), 0.0, 0.0)
         wxyz = (1.0, 0.0, 0.0, 0.0)
 
-    panel = ClientPanel.__new__(ClientPanel)
-    panel.station, panel.cid = station, HOLDER
+    panel = _panel(station, HOLDER, frames=True)
     world = station.session.world
     with pytest.raises(InputError, match="red_mug: the dragged pose is not valid"):
         panel._moved("red_mug", Handle())
