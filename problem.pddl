@@ -1,11 +1,8 @@
 (define (problem costeer-task) (:domain costeer)
   (:objects
     o-edan-arm - t-manipulator
-    o-lab-table - t-table
-    o-lab-microwave - t-microwave
-    o-red-mug - t-mug)
+    o-lab-microwave - t-microwave)
   (:init
     (p-enclosed o-lab-microwave)
-    (p-free o-edan-arm)
-    (p-on o-red-mug o-lab-table))
-  (:goal (p-on o-red-mug o-lab-microwave)))
+    (p-free o-edan-arm))
+  (:goal (not (p-enclosed o-lab-microwave))))

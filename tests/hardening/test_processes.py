@@ -13,6 +13,7 @@ from .contract import KITCHEN, costeer_cmd, costeer_env
 
 DEMO3 = str(KITCHEN / "demo3.yaml")
 SLOW_SEARCH = str(Path(__file__).with_name("slow_search.py"))
+pytestmark = pytest.mark.slow  # real processes: each starts Python, most import MuJoCo
 
 
 def _run(cmd: list[str], **env: str) -> subprocess.CompletedProcess[str]:
@@ -42,7 +43,6 @@ def test_a_search_over_its_time_limit_exits_4() -> None:
     _one_line(done, 4, "timed out after 0.5 s")
 
 
-@pytest.mark.slow
 def test_a_run_stopped_by_its_time_limit_exits_5() -> None:
     done = _run(costeer_cmd("run", "--world", DEMO3, "--autonomy", "auto", "--max-time", "0.3",
                             "--no-recover"))

@@ -16,6 +16,7 @@ from .contract import KITCHEN, costeer_cmd, costeer_env
 
 DEMO3 = str(KITCHEN / "demo3.yaml")
 SLOW_SEARCH = str(Path(__file__).with_name("slow_search.py"))
+pytestmark = pytest.mark.slow  # real processes: each starts Python, most import MuJoCo
 WAIT_S = 180.0
 """Generous: imports and the first plan take long on a loaded 2-core machine."""
 
@@ -65,7 +66,6 @@ def _alive(pid: int) -> bool:
     return stat[stat.rindex(")") + 2] != "Z"
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_a_signal_during_run_holds_logs_stopped_and_finished(tmp_path, signum) -> None:
     log = tmp_path / "run.jsonl"
@@ -138,7 +138,6 @@ def test_sigkill_of_plan_takes_the_search_along_and_the_next_start_cleans_up(tmp
     assert not list(tmp_path.glob("costeer-fd-*"))
 
 
-@pytest.mark.slow
 def test_sigterm_stops_the_operator_station_as_ctrl_c(tmp_path) -> None:
     proc = subprocess.Popen(costeer_cmd("ui", "--world", DEMO3, "--port", "0"),
                             env=costeer_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,

@@ -205,6 +205,7 @@ def test_the_goal_parser_reports_limits_as_goal_errors() -> None:
 
 
 # -- a bug inside the executor (real planner and simulator) -------------------------------------
+@pytest.mark.slow
 def test_an_exception_in_the_executor_exits_1_asking_for_a_report(tmp_path,
                                                                    monkeypatch) -> None:
     import json
@@ -231,6 +232,7 @@ def test_an_exception_in_the_executor_exits_1_asking_for_a_report(tmp_path,
     assert "_run_sct" in events[names.index("internal_error")]["traceback"]
 
 
+@pytest.mark.slow
 def test_a_log_onto_a_full_disk_stops_the_run_as_a_fault() -> None:
     answer = invoke("run", "--world", DEMO3, "--autonomy", "auto", "--log", "/dev/full",
                     "--max-time", "5")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import TYPE_CHECKING
 
 import click
 
@@ -15,6 +16,9 @@ from costeer.cli.options import (
     save_pddl,
     write_output,
 )
+
+if TYPE_CHECKING:
+    from costeer.motion.feasibility import RepairReport
 
 __all__ = ["command"]
 
@@ -120,7 +124,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
     return EXIT_OK
 
 
-def _print_check(repair, verbose: bool) -> None:  # type: ignore[no-untyped-def]
+def _print_check(repair: RepairReport, verbose: bool) -> None:
     for n, attempt in enumerate(repair.attempts, start=1):
         plan = ", ".join(attempt.plan) or "(none)"
         avoid = f" avoiding {', '.join(attempt.excluded)}" if attempt.excluded else ""
@@ -141,7 +145,7 @@ def _print_check(repair, verbose: bool) -> None:  # type: ignore[no-untyped-def]
         click.echo(f"check: no feasible plan: {last.reason}")
 
 
-def _report_infeasible(repair, as_json: bool) -> int:  # type: ignore[no-untyped-def]
+def _report_infeasible(repair: RepairReport, as_json: bool) -> int:
     if as_json:
         click.echo(json.dumps({"plan": None, "reason": repair.attempts[-1].reason,
                                "check": repair.to_dict()}))
