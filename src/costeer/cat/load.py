@@ -19,6 +19,7 @@ from lark import Token, Tree
 from costeer.cat.ast import Block, CatAction, Operation, Parameter, Ref, Use
 from costeer.errors import CatError, SourceLocation, format_choices
 from costeer.world.facts import (
+    MAX_NESTING,
     Atom,
     Formula,
     Literal,
@@ -44,6 +45,14 @@ _READABLE = {
 }
 
 
+class _TooDeep(Exception):
+    """Brackets nested deeper than :data:`MAX_NESTING` (raised by the postlexer)."""
+
+    def __init__(self, token: Token):
+        super().__init__(str(token))
+        self.token = token
+
+
 class _DropNewlinesInBrackets:
     """Postlexer: a statement continues on the next line while a bracket is open.
 
@@ -66,6 +75,8 @@ class _DropNewlinesInBrackets:
         for tok in stream:
             if tok.type in _OPEN:
                 stack.append(tok)
+                if len(stack) > MAX_NESTING:
+                    raise _TooDeep(tok)
             elif tok.type in _CLOSE and stack:
                 stack.pop()
             if tok.type == "_NL" and stack:
@@ -105,6 +116,10 @@ def parse_cat(text: str, name: str, source: str = "<string>") -> CatAction:
         tree = _parser().parse(text)
     except lark.exceptions.UnexpectedInput as exc:
         raise _syntax_error(exc, text, source) from None
+    except _TooDeep as exc:
+        raise CatError(f"{name}: brackets nested deeper than {MAX_NESTING} levels (the limit)",
+                       SourceLocation.of(source, exc.token.line or 0,
+                                         exc.token.column or 0)) from None
     return _Builder(text, name, source).action(tree)
 
 

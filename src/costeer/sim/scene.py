@@ -17,17 +17,23 @@ from typing import Any
 
 import numpy as np
 
-from costeer.errors import WorldError, format_choices
+from costeer.errors import SourceLocation, WorldError, format_choices
 from costeer.objects import object_models, with_templates
 from costeer.robot.description import RobotDescription, prepare
 from costeer.sim.compile import BuiltObject, add_object, pose_of
 from costeer.sim.frames import FrameInfo, add_frame_sites
 from costeer.world import World
 
-__all__ = ["TIMESTEP_S", "Scene", "SceneRobot", "build_scene"]
+__all__ = ["MAX_SCENE_INSTANCES", "TIMESTEP_S", "Scene", "SceneRobot", "build_scene"]
 
 TIMESTEP_S = 0.002
 """Physics step [s]."""
+
+MAX_SCENE_INSTANCES = 1000
+"""Largest world the simulator takes. Measured on the 2-core development machine: 1,000 mugs
+build and run (about 50x slower than real time, 1.4 GB); 5,000 took 90 s to build, stepped
+far slower still, and a motion planned among them grew past 8 GB. Larger worlds are bad input
+naming this limit; planning (``costeer plan``) has none."""
 IMPRATIO = 20.0
 """Elliptic friction cones' impedance ratio: higher values make sticking friction stiffer."""
 
@@ -123,6 +129,11 @@ def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:
     """The MuJoCo scene of a world; bad worlds raise :class:`WorldError`."""
     import mujoco
 
+    if len(world.instances) > MAX_SCENE_INSTANCES:
+        raise WorldError(f"the world has {len(world.instances)} instances; the simulator takes "
+                         f"at most {MAX_SCENE_INSTANCES} (planning has no such limit; see "
+                         "docs/errors.md)", SourceLocation.of(world.source or "world"))
+
     world = with_templates(world)
     models = object_models(world)
     spec = mujoco.MjSpec()
@@ -177,11 +188,32 @@ def build_scene(world: World, *, timestep_s: float = TIMESTEP_S) -> Scene:
                 raise WorldError(f"frame {full!r} names both a world-file frame and a link of "
                                  f"{robot!r}; rename the frame")
             frames[full] = FrameInfo(full, full, Pose.identity(), robot=robot)
-    try:
-        model = spec.compile()
-    except ValueError as exc:
-        raise WorldError(f"the scene of {world.source} does not compile: {exc}") from exc
+    model = _compile(spec, world)
     return Scene(world, model, objects, robots, frames)
+
+
+ARENA_BYTES_PER_ELEMENT = 64 * 1024
+"""MuJoCo's automatic arena size fails to allocate for large scenes (a world of 5,000 mugs:
+"Could not allocate memory"); such scenes are compiled again with an arena of this many
+bytes per body and geom (5,000 mugs: about 1 GB of address space, touched as needed)."""
+
+
+def _compile(spec: Any, world: World) -> Any:
+    """Compile the scene; a too-large automatic arena is retried with an explicit size."""
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        if "allocate memory" not in str(exc):
+            raise WorldError(f"the scene of {world.source} does not compile: {exc}") from None
+    elements = len(spec.bodies) + len(spec.geoms)
+    spec.memory = ARENA_BYTES_PER_ELEMENT * elements
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        raise WorldError(f"the scene of {world.source} is too large for the simulator "
+                         f"({len(world.instances)} instances, {len(spec.bodies)} bodies, "
+                         f"{len(spec.geoms)} geoms; {spec.memory / 2**20:.0f} MB of "
+                         f"simulator memory tried): {exc}") from None
 
 
 def _links(spec: Any, prefix: str) -> list[str]:
