@@ -1,0 +1,108 @@
+"""Terrains for the humanoid as data: flat-topped convex patches the feet may stand on.
+
+A terrain is a list of :class:`Patch` es: convex polygons (counter-clockwise, in the world's
+x-y plane) at a height. Patches at height zero are the floor (MuJoCo draws one plane for it);
+a raised patch is also a box from the floor up to its top. The footstep planner reads the
+patches, the scene builder reads the boxes: one description, two consumers.
+
+The named terrains (:data:`TERRAINS`): ``flat``; ``step`` (a 10 cm step up, 1 m ahead of the
+start); ``blocks`` (a row of five 40 cm blocks rising 5 cm at a time to 15 cm and down again,
+like the cinder-block course of the DRC Trials' terrain task, but with level tops).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from costeer.errors import InputError, format_choices
+
+__all__ = ["TERRAINS", "Patch", "Terrain", "terrain"]
+
+
+@dataclass(frozen=True)
+class Patch:
+    """A convex, level region a foot may stand on."""
+
+    name: str
+    vertices_xy_m: tuple[tuple[float, float], ...]
+    """Corners (x, y) in the world frame [m], counter-clockwise."""
+    height_m: float
+    """Height of the top surface above the floor [m]."""
+
+    def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(A, b)`` with ``A @ p <= b`` exactly for points ``p`` (x, y) inside the polygon."""
+        v = np.asarray(self.vertices_xy_m, dtype=float)
+        edges = np.roll(v, -1, axis=0) - v
+        normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)  # outward for CCW order
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        return normals, np.einsum("ij,ij->i", normals, v)
+
+    def contains(self, xy: np.ndarray, margin_m: float = 0.0) -> bool:
+        A, b = self.halfplanes()
+        return bool(np.all(A @ np.asarray(xy, dtype=float) <= b - margin_m + 1e-9))
+
+    @property
+    def centroid_xy_m(self) -> np.ndarray:
+        return np.asarray(self.vertices_xy_m, dtype=float).mean(axis=0)
+
+
+@dataclass(frozen=True)
+class Terrain:
+    """A named set of patches; raised patches are boxes standing on the floor."""
+
+    name: str
+    patches: tuple[Patch, ...]
+
+    def patch(self, name: str) -> Patch:
+        for p in self.patches:
+            if p.name == name:
+                return p
+        names = [p.name for p in self.patches]
+        raise InputError(f"terrain {self.name!r} has no patch {name!r}; "
+                         f"{format_choices(name, names, 'patches')}")
+
+    def patch_at(self, xy: np.ndarray, margin_m: float = 0.0) -> Patch | None:
+        """The highest patch holding the point (x, y), or None off the terrain."""
+        inside = [p for p in self.patches if p.contains(xy, margin_m)]
+        return max(inside, key=lambda p: p.height_m) if inside else None
+
+    def height_at(self, xy: np.ndarray) -> float:
+        patch = self.patch_at(xy)
+        return 0.0 if patch is None else patch.height_m
+
+
+def _box(name: str, x0: float, x1: float, y0: float, y1: float, h: float) -> Patch:
+    return Patch(name, ((x0, y0), (x1, y0), (x1, y1), (x0, y1)), h)
+
+
+def _flat() -> Terrain:
+    return Terrain("flat", (_box("floor", -2.0, 5.0, -2.5, 2.5, 0.0),))
+
+
+def _step() -> Terrain:
+    return Terrain("step", (_box("floor", -2.0, 1.0, -2.0, 2.0, 0.0),
+                            _box("step", 1.0, 3.5, -2.0, 2.0, 0.10)))
+
+
+def _blocks() -> Terrain:
+    heights = (0.05, 0.10, 0.15, 0.10, 0.05)
+    x0, length = 0.8, 0.40
+    patches = [_box("floor", -2.0, x0, -1.5, 1.5, 0.0)]
+    for i, h in enumerate(heights):
+        a = x0 + i * length
+        patches.append(_box(f"block{i + 1}", a, a + length, -0.6, 0.6, h))
+    end = x0 + len(heights) * length
+    patches.append(_box("floor_far", end, end + 2.0, -1.5, 1.5, 0.0))
+    return Terrain("blocks", tuple(patches))
+
+
+TERRAINS = {"flat": _flat, "step": _step, "blocks": _blocks}
+
+
+def terrain(name: str) -> Terrain:
+    """A named terrain; an unknown name lists the valid ones."""
+    if name not in TERRAINS:
+        raise InputError(f"unknown terrain {name!r}; {format_choices(name, list(TERRAINS), 'terrains')}")
+    return TERRAINS[name]()
