@@ -54,8 +54,8 @@ def build_scene(terrain: Terrain, spec: HumanoidSpec = G1) -> Any:
                        pos=[centre[0], centre[1], patch.height_m / 2],
                        rgba=[shade, shade * 0.9, 0.75, 1], contype=1, conaffinity=2, condim=3,
                        friction=[1.0, 0.01, 1e-4])
-    world.add_light(name="sun", pos=[0, 0, 5], dir=[0.2, 0.3, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
-                    diffuse=[0.8, 0.8, 0.8])
+    world.add_light(name="sun", pos=[0, 0, 5], dir=[0.2, 0.3, -1], diffuse=[0.8, 0.8, 0.8],
+                    type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
     world.add_light(name="fill", pos=[2, -3, 3], dir=[-0.3, 0.6, -0.5], diffuse=[0.3, 0.3, 0.3])
     side = world.add_camera(name="side", pos=[1.2, -2.6, 1.2])
     side.mode = mujoco.mjtCamLight.mjCAMLIGHT_TARGETBODY

@@ -13,6 +13,7 @@ like the cinder-block course of the DRC Trials' terrain task, but with level top
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -33,11 +34,7 @@ class Patch:
 
     def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
         """``(A, b)`` with ``A @ p <= b`` exactly for points ``p`` (x, y) inside the polygon."""
-        v = np.asarray(self.vertices_xy_m, dtype=float)
-        edges = np.roll(v, -1, axis=0) - v
-        normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)  # outward for CCW order
-        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-        return normals, np.einsum("ij,ij->i", normals, v)
+        return _halfplanes(self.vertices_xy_m)
 
     def contains(self, xy: np.ndarray, margin_m: float = 0.0) -> bool:
         A, b = self.halfplanes()
@@ -73,6 +70,18 @@ class Terrain:
         return 0.0 if patch is None else patch.height_m
 
 
+@lru_cache(maxsize=4096)
+def _halfplanes(vertices: tuple[tuple[float, float], ...]) -> tuple[np.ndarray, np.ndarray]:
+    v = np.asarray(vertices, dtype=float)
+    edges = np.roll(v, -1, axis=0) - v
+    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1)  # outward for CCW order
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    b = np.einsum("ij,ij->i", normals, v)
+    normals.setflags(write=False)
+    b.setflags(write=False)
+    return normals, b
+
+
 def _box(name: str, x0: float, x1: float, y0: float, y1: float, h: float) -> Patch:
     return Patch(name, ((x0, y0), (x1, y0), (x1, y1), (x0, y1)), h)
 
@@ -104,5 +113,6 @@ TERRAINS = {"flat": _flat, "step": _step, "blocks": _blocks}
 def terrain(name: str) -> Terrain:
     """A named terrain; an unknown name lists the valid ones."""
     if name not in TERRAINS:
-        raise InputError(f"unknown terrain {name!r}; {format_choices(name, list(TERRAINS), 'terrains')}")
+        choices = format_choices(name, list(TERRAINS), "terrains")
+        raise InputError(f"unknown terrain {name!r}; {choices}")
     return TERRAINS[name]()
