@@ -1,0 +1,24 @@
+"""Walking in MuJoCo: ZMP preview control, swing paths, an inverse-dynamics QP controller."""
+
+from costeer.humanoid.walking.gait import GaitOptions, GaitPlan, Phase, Reference, plan_gait
+from costeer.humanoid.walking.lipm import ComPlan, zmp_preview
+from costeer.humanoid.walking.swing import SwingPath
+from costeer.humanoid.walking.walker import Walker, WalkResult, start_stance, walk
+from costeer.humanoid.walking.wbc import ControllerGains, WholeBodyController
+
+__all__ = [
+    "ComPlan",
+    "ControllerGains",
+    "GaitOptions",
+    "GaitPlan",
+    "Phase",
+    "Reference",
+    "SwingPath",
+    "WalkResult",
+    "Walker",
+    "WholeBodyController",
+    "plan_gait",
+    "start_stance",
+    "walk",
+    "zmp_preview",
+]
