@@ -52,9 +52,12 @@ def _goals(seed: int, name: str, n: int, count: int) -> list[FootstepProblem]:
     return problems
 
 
-def _time(planner: FootstepPlanner, problem: FootstepProblem, n: int | None):
-    t0 = time.perf_counter()
+def _time(planner: FootstepPlanner, problem: FootstepProblem, n: int | None, cpu: list):
+    """Wall-clock ms of one search (appends its process CPU ms to ``cpu``): on a shared
+    machine the wall clock also counts other jobs, the CPU time much less."""
+    t0, c0 = time.perf_counter(), time.process_time()
     plan = planner.plan(problem) if n is None else planner.plan_fixed(problem, n)
+    cpu.append((time.process_time() - c0) * 1e3)
     return (time.perf_counter() - t0) * 1e3, plan
 
 
@@ -68,23 +71,26 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
     """Fixed-N footstep search times and success on reachable goals, against Drake."""
     ours, base = FootstepPlanner(), FootstepPlanner(solver="drake", warm_start=False)
     results, search_ms, search_steps, search_ok, search_n = [], [], [], 0, []
+    search_cpu: list[float] = []
     total = n_max * len(TERRAIN_NAMES) * count
     with Progress(transient=True) as progress:
         task = progress.add_task("footsteps", total=total)
         for n in range(1, n_max + 1):
             row = {"n": n, "terrains": {}}
             all_ms, all_ok, all_base_ms, all_base_ok = [], [], [], []
+            cpu: list[float] = []
+            b_cpu: list[float] = []
             for name in TERRAIN_NAMES:
                 ms, ok, b_ms, b_ok = [], [], [], []
                 for problem in _goals(seed, name, n, count):
-                    t, plan = _time(ours, problem, n)
+                    t, plan = _time(ours, problem, n, cpu)
                     ms.append(t)
                     ok.append(bool(plan is not None and plan.reached))
                     if not no_baseline:
-                        t, plan = _time(base, problem, n)
+                        t, plan = _time(base, problem, n, b_cpu)
                         b_ms.append(t)
                         b_ok.append(bool(plan is not None and plan.reached))
-                    t, plan = _time(ours, problem, None)
+                    t, plan = _time(ours, problem, None, search_cpu)
                     search_ms.append(t)
                     search_n.append(n)
                     search_ok += int(plan.reached)
@@ -98,12 +104,14 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
                 all_base_ok += b_ok
             s = summary(all_ms)
             row.update(median_ms=s["median"], p90_ms=s["p90"], success_rate=float(np.mean(all_ok)),
-                       goals=len(all_ms))
+                       goals=len(all_ms), median_cpu_ms=summary(cpu)["median"])
             if all_base_ms:
                 b = summary(all_base_ms)
                 row.update(baseline_median_ms=b["median"], baseline_p90_ms=b["p90"],
                            baseline_success_rate=float(np.mean(all_base_ok)),
-                           ratio=b["median"] / s["median"])
+                           baseline_median_cpu_ms=summary(b_cpu)["median"],
+                           ratio=b["median"] / s["median"],
+                           cpu_ratio=summary(b_cpu)["median"] / summary(cpu)["median"])
             results.append(row)
     search = summary(search_ms)
     report = {
@@ -114,15 +122,17 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
         "target_median_ms": TARGET_MS,
         "results": results,
         "search": {"median_ms": search["median"], "p90_ms": search["p90"],
+                   "median_cpu_ms": summary(search_cpu)["median"],
                    "success_rate": search_ok / max(len(search_ms), 1),
                    "mean_steps": float(np.mean(search_steps)),
                    "mean_steps_of_goal_sequences": float(np.mean(search_n))},
         "baseline": "the same search with Drake MathematicalProgram + Solve per QP, no warm start",
     }
-    rows = [[r["n"], r["median_ms"], r["p90_ms"], r["success_rate"],
+    rows = [[r["n"], r["median_ms"], r["p90_ms"], r["median_cpu_ms"], r["success_rate"],
              *(r.get(k, float("nan")) for k in ("baseline_median_ms", "baseline_success_rate",
                                                 "ratio"))] for r in results]
-    print_table(["N", "median ms", "p90 ms", "success", "drake ms", "drake success", "ratio"],
+    print_table(["N", "median ms", "p90 ms", "cpu ms", "success", "drake ms", "drake success",
+                 "ratio"],
                 rows, title=f"fixed-N footstep search ({count} goals x {len(TERRAIN_NAMES)} "
                             f"terrains per N; target {TARGET_MS} ms)")
     print(f"search N=1..{n_max}: median {search['median']:.3g} ms, success "

@@ -17,7 +17,7 @@ import numpy as np
 from costeer.errors import InputError
 from costeer.humanoid.footsteps.qp import QP, QPResult, solve_daqp, solve_drake
 from costeer.humanoid.footsteps.reachability import G1_REACHABILITY, Reachability
-from costeer.humanoid.footsteps.regions import assignments, patch_path
+from costeer.humanoid.footsteps.regions import assignments, patch_path, project_onto
 from costeer.humanoid.footsteps.types import (
     Foot,
     FootPose,
@@ -36,6 +36,8 @@ W_GOAL = 1000.0
 W_STEP = 1.0
 """Weight of a step's squared deviation from the relaxed stance offset [1/m^2]."""
 W_YAW_REF = 0.1
+GIVE_UP_M = 0.1
+"""A fixed assignment ending this far from the goal means too few steps: stop trying others."""
 
 
 @dataclass(frozen=True)
@@ -114,14 +116,16 @@ class FootstepPlanner:
             names = [p.name for p in path]
             prev_index = names.index(prev_patch.name) if prev_patch is not None and \
                 prev_patch.name in names else None
+            if not _may_reach(problem, stance0, last_foot, n):
+                continue
             for assignment in assignments(path, n, stance0.xy, mid_goal, prev_index):
                 plan = self._solve(problem, n, lead, [path[k] for k in assignment], assignment)
                 if plan is None:
                     continue
                 if best is None or (plan.reached, -plan.cost) > (best.reached, -best.cost):
                     best = plan
-                if plan.reached:
-                    break
+                if plan.reached or plan.position_error_m > GIVE_UP_M:
+                    break  # reached, or too few steps: other patch choices will not help
             if best is not None and best.reached:
                 break  # the other lead could only be cheaper at the same count: not searched
         return best
@@ -150,6 +154,8 @@ class FootstepPlanner:
         final = {n - 1: problem.goal.foot(feet[n - 1])}
         if n >= 2:
             final[n - 2] = problem.goal.foot(feet[n - 2])
+        if not _chain_possible(problem, stance0, patches, final):
+            return None
         key = (n, lead, assignment)
         yaws = self._yaws(problem, feet, stance0, final, key)
         if yaws is None:
@@ -245,6 +251,31 @@ class FootstepPlanner:
         lower = np.full(n_rows, -1e30)
         result = self._qp(("xy", *key), QP(H, f, A, lower, upper))
         return None if result.x is None else result.x.reshape(n, 2)
+
+
+def _may_reach(problem: FootstepProblem, stance0: FootPose, last_foot: Foot, n: int) -> bool:
+    """A necessary condition: no step moves farther than the reach's radius or turns more."""
+    reach = problem.reach
+    turn = max(abs(v) for v in reach.dyaw_rad)
+    goal = problem.goal.foot(last_foot)
+    far = float(np.linalg.norm(goal.xy - stance0.xy))
+    return far <= n * reach.radius_m + 1e-9 and \
+        abs(_wrap(goal.yaw_rad - stance0.yaw_rad)) <= n * turn + 1e-9
+
+
+def _chain_possible(problem: FootstepProblem, stance0: FootPose, patches: list,
+                    final: dict[int, FootPose]) -> bool:
+    """A necessary condition for an assignment: step i can get to its patch in i steps and
+    from there to each final foothold in the steps left."""
+    radius = problem.reach.radius_m
+    for i, patch in enumerate(patches):
+        poly = np.asarray(patch.vertices_xy_m, dtype=float)
+        if np.linalg.norm(project_onto(poly, stance0.xy) - stance0.xy) > (i + 1) * radius:
+            return False
+        for j, goal in final.items():
+            if j > i and np.linalg.norm(project_onto(poly, goal.xy) - goal.xy) > (j - i) * radius:
+                return False
+    return True
 
 
 def _leads(problem: FootstepProblem) -> tuple[Foot, Foot]:

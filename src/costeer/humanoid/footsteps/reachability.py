@@ -8,6 +8,7 @@ part is a polygon ``A @ (dx, dy) <= b``; height and heading changes are interval
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -31,8 +32,7 @@ class Reachability:
 
     def halfplanes(self, swing: Foot) -> tuple[np.ndarray, np.ndarray]:
         """``(A, b)`` on (dx, dy) in the stance frame for the given swing foot (mirrored)."""
-        A = np.asarray(self.A_xy, dtype=float) * np.array([1.0, side_sign(swing)])
-        return A, np.asarray(self.b_xy, dtype=float)
+        return _halfplanes(self.A_xy, self.b_xy, side_sign(swing))
 
     def yaw_range(self, swing: Foot) -> tuple[float, float]:
         lo, hi = self.dyaw_rad
@@ -50,9 +50,38 @@ class Reachability:
                     and lo - tol <= dyaw <= hi + tol)
 
     @property
+    def radius_m(self) -> float:
+        """The farthest a step can land from its stance foot [m] (the polygon's far vertex)."""
+        return _radius(self.A_xy, self.b_xy)
+
+    @property
     def max_reach_m(self) -> float:
         """An upper bound of the step's horizontal length (for the patch graph)."""
         return 0.6
+
+
+@lru_cache(maxsize=32)
+def _halfplanes(A_xy: tuple, b_xy: tuple, sign: float) -> tuple[np.ndarray, np.ndarray]:
+    A = np.asarray(A_xy, dtype=float) * np.array([1.0, sign])
+    b = np.asarray(b_xy, dtype=float)
+    A.setflags(write=False)
+    b.setflags(write=False)
+    return A, b
+
+
+@lru_cache(maxsize=32)
+def _radius(A_xy: tuple, b_xy: tuple) -> float:
+    A, b = np.asarray(A_xy, float), np.asarray(b_xy, float)
+    best = 0.0
+    for i in range(len(b)):
+        for j in range(i + 1, len(b)):
+            M = A[[i, j]]
+            if abs(np.linalg.det(M)) < 1e-12:
+                continue
+            v = np.linalg.solve(M, b[[i, j]])
+            if np.all(A @ v <= b + 1e-9):
+                best = max(best, float(np.linalg.norm(v)))
+    return best
 
 
 G1_REACHABILITY = Reachability(

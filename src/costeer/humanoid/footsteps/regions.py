@@ -19,10 +19,10 @@ import numpy as np
 from costeer.humanoid.footsteps.reachability import Reachability
 from costeer.humanoid.terrain import Patch, Terrain
 
-__all__ = ["assignments", "patch_path", "polygon_gap_m"]
+__all__ = ["assignments", "patch_path", "polygon_gap_m", "project_onto"]
 
 
-def _project(poly: np.ndarray, p: np.ndarray) -> np.ndarray:
+def project_onto(poly: np.ndarray, p: np.ndarray) -> np.ndarray:
     """The point of a convex polygon nearest to ``p``."""
     normals = np.stack([np.roll(poly, -1, 0)[:, 1] - poly[:, 1],
                         poly[:, 0] - np.roll(poly, -1, 0)[:, 0]], axis=1)
@@ -41,8 +41,8 @@ def _project(poly: np.ndarray, p: np.ndarray) -> np.ndarray:
 def polygon_gap_m(a: Patch, b: Patch) -> float:
     """Horizontal distance between two convex patches (0 when they touch or overlap)."""
     pa, pb = np.asarray(a.vertices_xy_m), np.asarray(b.vertices_xy_m)
-    gaps = [np.linalg.norm(v - _project(pb, v)) for v in pa]
-    gaps += [np.linalg.norm(v - _project(pa, v)) for v in pb]
+    gaps = [np.linalg.norm(v - project_onto(pb, v)) for v in pa]
+    gaps += [np.linalg.norm(v - project_onto(pa, v)) for v in pb]
     return float(min(gaps))
 
 
@@ -101,7 +101,7 @@ def _boundaries(path: tuple[Patch, ...], start_xy: np.ndarray, goal_xy: np.ndarr
     """Fraction of the path's length at which each patch after the first is entered."""
     points = [np.asarray(start_xy, float)]
     for patch in path[1:]:
-        points.append(_project(np.asarray(patch.vertices_xy_m, float), points[-1]))
+        points.append(project_onto(np.asarray(patch.vertices_xy_m, float), points[-1]))
     points.append(np.asarray(goal_xy, float))
     lengths = np.linalg.norm(np.diff(np.asarray(points), axis=0), axis=1)
     total = max(float(lengths.sum()), 1e-9)

@@ -28,7 +28,7 @@ class GaitOptions:
     double_support_s: float = 0.35
     first_shift_s: float = 1.0
     final_rest_s: float = 1.2
-    com_height_m: float = 0.62
+    com_height_m: float = 0.64
     """CoM height above the ZMP's ground [m] (the pendulum's z_c)."""
     clearance_m: float = 0.06
     """Swing sole's height above the higher of its start and end [m]."""
@@ -157,7 +157,7 @@ def plan_gait(plan: FootstepPlan, com0_xy: np.ndarray,
     yaw = np.interp(times, kt, ky)
     com = zmp_preview(zmp[:, :2], dt, options.com_height_m, np.asarray(com0_xy, float))
     # the CoM's height follows the ground under the ZMP, smoothed over a step
-    window = max(1, int(round((options.single_support_s + options.double_support_s) / dt)))
+    window = max(1, round((options.single_support_s + options.double_support_s) / dt))
     kernel = np.ones(window) / window
     height = np.convolve(np.pad(zmp[:, 2], (window, window), mode="edge"), kernel, "same")
     height = height[window:-window]

@@ -82,7 +82,7 @@ def zmp_preview(zmp_ref: np.ndarray, dt: float, z_c: float, com0: np.ndarray,
 
     The reference is held at its last value beyond its end, so the plan comes to rest.
     """
-    steps = int(round(preview_s / dt))
+    steps = round(preview_s / dt)
     Gi, Gx, Gd = preview_gains(dt, z_c, steps)
     A, B, C = _system(dt, z_c)
     T = len(zmp_ref)

@@ -63,7 +63,7 @@ class Walker:
     """A simulation of the humanoid on one terrain, ready to walk plans one after another."""
 
     def __init__(self, terrain: Terrain, spec: HumanoidSpec = G1,
-                 gains: ControllerGains = ControllerGains()):
+                 gains: ControllerGains | None = None):
         import mujoco
 
         from costeer.humanoid.scene import build_scene
@@ -75,7 +75,7 @@ class Walker:
         self.data = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("standing").id)
         mujoco.mj_forward(self.model, self.data)
-        self.controller = WholeBodyController(self.model, spec, gains)
+        self.controller = WholeBodyController(self.model, spec, gains or ControllerGains())
         self.sole_geoms = {self.model.geom(f"{link}_sole").id for link in spec.feet}
         self.terrain_geoms = {i for i in range(self.model.ngeom)
                               if self.model.geom_bodyid[i] == 0}
@@ -112,15 +112,16 @@ class Walker:
         xy = self.data.xpos[self.pelvis][:2]
         return self.terrain.height_at(xy)
 
-    def walk(self, plan: FootstepPlan, options: GaitOptions = GaitOptions(),
+    def walk(self, plan: FootstepPlan, options: GaitOptions | None = None,
              on_tick: Callable[[float], None] | None = None, record: bool = False) -> WalkResult:
         """Execute ``plan`` from the current state; stop early on a fall."""
         mj, m, d = self.mujoco, self.model, self.data
+        options = options or GaitOptions()
         mj.mj_forward(m, d)
         com0 = d.subtree_com[self.pelvis][:2].copy()
         gait = plan_gait(plan, com0, options)
         dt = m.opt.timestep
-        n_ticks = int(round(gait.duration_s / dt))
+        n_ticks = round(gait.duration_s / dt)
         landing: list[float] = []
         phase_seen = -1
         failures = 0
@@ -160,6 +161,6 @@ class Walker:
                           trace if record else {})
 
 
-def walk(terrain: Terrain, plan: FootstepPlan, options: GaitOptions = GaitOptions()) -> WalkResult:
+def walk(terrain: Terrain, plan: FootstepPlan, options: GaitOptions | None = None) -> WalkResult:
     """Walk ``plan`` on ``terrain`` from the standing keyframe (a fresh simulation)."""
     return Walker(terrain).walk(plan, options)

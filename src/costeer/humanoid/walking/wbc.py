@@ -126,7 +126,8 @@ class WholeBodyController:
         mj.mj_jacSubtreeCom(m, data, jcom, self.pelvis)
         com = data.subtree_com[self.pelvis]
         vcom = jcom @ qvel
-        a_com = ref.com_acc_m_s2 + g.com_kp * (ref.com_m - com) + g.com_kd * (ref.com_vel_m_s - vcom)
+        a_com = (ref.com_acc_m_s2 + g.com_kp * (ref.com_m - com)
+                 + g.com_kd * (ref.com_vel_m_s - vcom))
         task(jcom, a_com, g.com_w)
         # pelvis and torso upright, facing the reference heading
         R_des = _rz(ref.yaw_rad)

@@ -1,0 +1,86 @@
+"""``costeer bench walk``: the G1 walks footstep plans in MuJoCo on flat ground, a step, blocks.
+
+Per terrain, ``--runs`` seeded goals (flat: 0.5-1.5 m ahead, up to 0.3 m aside, heading within
+0.5 rad; step: on the 10 cm step, 0.3-1.0 m past its edge; blocks: on the third to fifth block
+or beyond), each planned by the footstep planner (N up to 20) and walked from the standing
+keyframe in a fresh simulation. A run succeeds when the robot walks the whole plan without a
+fall. ``drift_m_per_step`` is the final feet midpoint's distance from the plan's, divided by
+the number of steps (the DRC reported about 2 cm per step on Atlas, with a real state
+estimator; here the controller reads the simulator's state).
+"""
+
+from __future__ import annotations
+
+import time
+
+import click
+import numpy as np
+from rich.progress import Progress
+
+from _common import print_table, summary, write_json
+from costeer.humanoid import G1, terrain
+from costeer.humanoid.footsteps import FootstepPlanner, FootstepProblem, Stance
+from costeer.humanoid.walking import Walker
+
+TERRAIN_NAMES = ("flat", "step", "blocks")
+
+
+def _goal(rng: np.random.Generator, name: str) -> tuple[float, float, float]:
+    if name == "flat":
+        return rng.uniform(0.5, 1.5), rng.uniform(-0.3, 0.3), rng.uniform(-0.5, 0.5)
+    if name == "step":
+        return rng.uniform(1.3, 2.0), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3)
+    x = float(rng.choice([1.75, 2.15, 2.55, 3.4]))
+    return x, rng.uniform(-0.15, 0.15), rng.uniform(-0.2, 0.2)
+
+
+@click.command(name="walk")
+@click.option("--runs", default=5, show_default=True, help="Walks per terrain.")
+@click.option("--seed", default=0, show_default=True)
+@click.option("--terrain", "names", multiple=True, type=click.Choice(TERRAIN_NAMES),
+              help="Terrains to walk (default: all).")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write results here.")
+def command(runs: int, seed: int, names: tuple[str, ...], json_out: str | None) -> None:
+    """Walking success, falls and drift per terrain in MuJoCo."""
+    planner = FootstepPlanner()
+    rows, out = [], []
+    names = names or TERRAIN_NAMES
+    with Progress(transient=True) as progress:
+        task = progress.add_task("walking", total=runs * len(names))
+        for name in names:
+            ground = terrain(name)
+            rng = np.random.default_rng([seed, TERRAIN_NAMES.index(name)])
+            ok, falls, unplanned, drift, landing, wall, reasons = 0, 0, 0, [], [], [], []
+            for _ in range(runs):
+                x, y, yaw = _goal(rng, name)
+                walker = Walker(ground)
+                goal = Stance.at(x, y, yaw, G1.stance_width_m,
+                                 z_m=ground.height_at(np.array([x, y])))
+                plan = planner.plan(FootstepProblem(ground, walker.stance(), goal), n_max=20)
+                progress.advance(task)
+                if not plan.reached:
+                    unplanned += 1
+                    continue
+                t0 = time.perf_counter()
+                result = walker.walk(plan)
+                wall.append(time.perf_counter() - t0)
+                if result.fell:
+                    falls += 1
+                    reasons.append(result.reason)
+                    continue
+                ok += 1
+                drift.append(result.drift_m_per_step)
+                landing += list(result.landing_errors_m)
+            entry = {"terrain": name, "runs": runs, "success_rate": ok / runs, "falls": falls,
+                     "not_planned": unplanned,
+                     "drift_m_per_step": float(np.mean(drift)) if drift else float("nan"),
+                     "landing_error_median_m": summary(landing)["median"],
+                     "wall_s_per_walk": summary(wall)["median"], "fall_reasons": reasons}
+            out.append(entry)
+            rows.append([name, runs, entry["success_rate"], falls, unplanned,
+                         entry["drift_m_per_step"], entry["landing_error_median_m"],
+                         entry["wall_s_per_walk"]])
+    print_table(["terrain", "runs", "success", "falls", "no plan", "drift m/step",
+                 "landing err m", "wall s/walk"], rows, title="G1 walking in MuJoCo")
+    write_json(json_out, {"benchmark": "walk", "seed": seed, "terrains": out,
+                          "state": "simulator ground truth (no estimator)"})

@@ -1,0 +1,64 @@
+"""``costeer walk --terrain step --goal X Y YAW``: plan footsteps and walk the G1 in MuJoCo.
+
+Headless. Exit 0 when the robot walked the plan, 3 when no plan of at most ``--max-steps``
+reaches the goal (nothing is walked), 5 when the robot fell (the reason is printed).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import click
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
+
+from costeer.humanoid.terrain import TERRAINS
+
+
+@click.command(name="walk")
+@click.option("--terrain", "terrain_name", default="flat", show_default=True,
+              type=click.Choice(sorted(TERRAINS)), help="Terrain to walk on.")
+@click.option("--goal", nargs=3, type=float, required=True, metavar="X Y YAW",
+              help="Where the feet should end: their midpoint [m] and heading [rad].")
+@click.option("--max-steps", default=10, show_default=True, type=click.IntRange(1, 30),
+              help="Largest number of steps the planner tries (it tries 1..max).")
+@click.option("--plan-only", is_flag=True, help="Plan the footsteps, do not walk.")
+@click.option("--png", "png_path", type=click.Path(path_type=Path),
+              help="Draw the robot at the end of the walk into this PNG.")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
+            plan_only: bool, png_path: Path | None, as_json: bool) -> int:
+    """Plan footsteps to a goal and walk them in the simulator."""
+    from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN
+    from costeer.humanoid.job import plan_and_walk
+
+    job = plan_and_walk(terrain_name, *goal, max_steps=max_steps, walk=not plan_only)
+    if png_path is not None and job.walker is not None:
+        from costeer.sim.render import render_png
+
+        render_png(job.walker, png_path, camera="side")
+    if as_json:
+        click.echo(json.dumps(job.to_dict()))
+    else:
+        plan = job.plan
+        click.echo(f"footsteps: {plan.n_steps} steps in {job.plan_ms:.1f} ms "
+                   f"(reached: {plan.reached}, searched N={plan.searched_n[0]}.."
+                   f"{plan.searched_n[-1]})")
+        for s in plan.steps:
+            click.echo(f"  {s.foot:5s} x={s.x_m:6.3f} y={s.y_m:6.3f} z={s.z_m:5.3f} "
+                       f"yaw={s.yaw_rad:6.3f}  on {s.patch}")
+        if job.result is not None:
+            r = job.result
+            state = f"FELL ({r.reason})" if r.fell else "walked"
+            click.echo(f"{state} in {r.duration_s:.2f} s simulated; final error "
+                       f"{r.final_error_m * 100:.1f} cm, {r.drift_m_per_step * 100:.2f} cm/step")
+    if not job.plan.reached:
+        if not as_json:
+            click.echo(f"costeer: no plan of at most {max_steps} steps reaches the goal (the "
+                       f"closest ends {job.plan.position_error_m:.2f} m away)", err=True)
+        return EXIT_NO_PLAN
+    if job.result is not None and job.result.fell:
+        return EXIT_FAULT
+    return 0

@@ -1,0 +1,67 @@
+"""One walking job: plan footsteps to a goal on a named terrain, walk them in MuJoCo.
+
+The composition behind ``costeer walk`` (and any UI that wants the same): a fresh simulation
+of the G1 standing at the origin, the DRC-style footstep search, the walking controller.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from costeer.humanoid.footsteps import FootstepPlan, FootstepPlanner, FootstepProblem, Stance
+from costeer.humanoid.g1 import G1
+from costeer.humanoid.terrain import terrain as named_terrain
+
+__all__ = ["WalkJob", "plan_and_walk"]
+
+
+@dataclass(frozen=True)
+class WalkJob:
+    """A planned (and maybe walked) goal."""
+
+    terrain: str
+    plan: FootstepPlan
+    plan_ms: float
+    result: Any | None
+    """The :class:`~costeer.humanoid.walking.WalkResult`, or None when not walked."""
+    walker: Any | None
+    """The simulation after the walk (for pictures), or None."""
+
+    def to_dict(self) -> dict:
+        steps = [{"foot": s.foot, "x_m": s.x_m, "y_m": s.y_m, "z_m": s.z_m,
+                  "yaw_rad": s.yaw_rad, "patch": s.patch} for s in self.plan.steps]
+        out: dict = {"terrain": self.terrain, "reached": self.plan.reached,
+                     "n_steps": self.plan.n_steps, "plan_ms": self.plan_ms,
+                     "plan_error_m": self.plan.position_error_m, "steps": steps}
+        if self.result is not None:
+            r = self.result
+            out["walk"] = {"fell": r.fell, "reason": r.reason, "duration_s": r.duration_s,
+                           "final_error_m": r.final_error_m,
+                           "drift_m_per_step": r.drift_m_per_step,
+                           "landing_errors_m": list(r.landing_errors_m),
+                           "qp_failures": r.qp_failures}
+        return out
+
+
+def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
+                  max_steps: int = 10, walk: bool = True) -> WalkJob:
+    """Plan footsteps from the standing G1 to the feet centred on (x, y) facing ``yaw_rad``;
+    walk them when the plan reaches the goal and ``walk`` is set."""
+    import time
+
+    from costeer.humanoid.walking import Walker
+
+    ground = named_terrain(terrain_name)
+    walker = Walker(ground)
+    goal = Stance.at(x_m, y_m, yaw_rad, G1.stance_width_m,
+                     z_m=ground.height_at(np.array([x_m, y_m])))
+    t0 = time.perf_counter()
+    plan = FootstepPlanner().plan(FootstepProblem(ground, walker.stance(), goal),
+                                  n_max=max_steps)
+    plan_ms = (time.perf_counter() - t0) * 1e3
+    if not (plan.reached and walk):
+        return WalkJob(terrain_name, plan, plan_ms, None, walker)
+    return WalkJob(terrain_name, plan, plan_ms, walker.walk(plan), walker)
