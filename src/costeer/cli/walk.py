@@ -26,19 +26,19 @@ from costeer.humanoid.terrain import TERRAINS
               help="Largest number of steps the planner tries (it tries 1..max).")
 @click.option("--plan-only", is_flag=True, help="Plan the footsteps, do not walk.")
 @click.option("--png", "png_path", type=click.Path(path_type=Path),
-              help="Draw the robot at the end of the walk into this PNG.")
+              help="Draw the robot and its footsteps into this PNG.")
+@click.option("--png-at", "png_at_s", type=click.FloatRange(0.0), default=None,
+              help="Simulated time of the picture [s] (default: the end of the walk).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
-            plan_only: bool, png_path: Path | None, as_json: bool) -> int:
+            plan_only: bool, png_path: Path | None, png_at_s: float | None,
+            as_json: bool) -> int:
     """Plan footsteps to a goal and walk them in the simulator."""
     from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN
     from costeer.humanoid.job import plan_and_walk
 
-    job = plan_and_walk(terrain_name, *goal, max_steps=max_steps, walk=not plan_only)
-    if png_path is not None and job.walker is not None:
-        from costeer.sim.render import render_png
-
-        render_png(job.walker, png_path, camera="side")
+    job = plan_and_walk(terrain_name, *goal, max_steps=max_steps, walk=not plan_only,
+                        picture=png_path, picture_at_s=png_at_s)
     if as_json:
         click.echo(json.dumps(job.to_dict()))
     else:

@@ -7,6 +7,7 @@ of the G1 standing at the origin, the DRC-style footstep search, the walking con
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -47,11 +48,14 @@ class WalkJob:
 
 
 def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
-                  max_steps: int = 10, walk: bool = True) -> WalkJob:
+                  max_steps: int = 10, walk: bool = True, picture: Path | None = None,
+                  picture_at_s: float | None = None) -> WalkJob:
     """Plan footsteps from the standing G1 to the feet centred on (x, y) facing ``yaw_rad``;
-    walk them when the plan reaches the goal and ``walk`` is set."""
+    walk them when the plan reaches the goal and ``walk`` is set. With ``picture``, draw the
+    robot and the footsteps into that PNG at ``picture_at_s`` (default: the end)."""
     import time
 
+    from costeer.humanoid.render import render_walk
     from costeer.humanoid.walking import Walker
 
     ground = named_terrain(terrain_name)
@@ -63,5 +67,17 @@ def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
                                   n_max=max_steps)
     plan_ms = (time.perf_counter() - t0) * 1e3
     if not (plan.reached and walk):
+        if picture is not None:
+            render_walk(walker.model, walker.data, picture, plan)
         return WalkJob(terrain_name, plan, plan_ms, None, walker)
-    return WalkJob(terrain_name, plan, plan_ms, walker.walk(plan), walker)
+    taken = []
+
+    def snap(t: float) -> None:
+        if picture is not None and picture_at_s is not None and not taken \
+                and t >= picture_at_s:
+            taken.append(render_walk(walker.model, walker.data, picture, plan))
+
+    result = walker.walk(plan, on_tick=snap)
+    if picture is not None and not taken:
+        render_walk(walker.model, walker.data, picture, plan)
+    return WalkJob(terrain_name, plan, plan_ms, result, walker)

@@ -37,6 +37,9 @@ def build_scene(terrain: Terrain, spec: HumanoidSpec = G1) -> Any:
                              rgb1=[0.82, 0.82, 0.80], rgb2=[0.70, 0.70, 0.68],
                              width=256, height=256)
     del checker
+    mj.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+                   builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT, rgb1=[0.75, 0.85, 0.95],
+                   rgb2=[0.35, 0.45, 0.6], width=256, height=256)
     mat = mj.add_material(name="floor")
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "grid"
     mat.texrepeat = [8, 8]
@@ -48,17 +51,20 @@ def build_scene(terrain: Terrain, spec: HumanoidSpec = G1) -> Any:
         v = np.asarray(patch.vertices_xy_m)
         lo, hi = v.min(axis=0), v.max(axis=0)
         centre, half = (lo + hi) / 2, (hi - lo) / 2
-        shade = 0.45 + 2.0 * patch.height_m
+        shade = 0.75 - 1.5 * patch.height_m
         world.add_geom(name=f"terrain_{patch.name}", type=mujoco.mjtGeom.mjGEOM_BOX,
                        size=[half[0], half[1], patch.height_m / 2],
                        pos=[centre[0], centre[1], patch.height_m / 2],
-                       rgba=[shade, shade * 0.9, 0.75, 1], contype=1, conaffinity=2, condim=3,
-                       friction=[1.0, 0.01, 1e-4])
+                       rgba=[shade, shade * 0.85, shade * 0.7, 1], contype=1, conaffinity=2,
+                       condim=3, friction=[1.0, 0.01, 1e-4])
     world.add_light(name="sun", pos=[0, 0, 5], dir=[0.2, 0.3, -1], diffuse=[0.8, 0.8, 0.8],
                     type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
     world.add_light(name="fill", pos=[2, -3, 3], dir=[-0.3, 0.6, -0.5], diffuse=[0.3, 0.3, 0.3])
     side = world.add_camera(name="side", pos=[1.2, -2.6, 1.2])
     side.mode = mujoco.mjtCamLight.mjCAMLIGHT_TARGETBODY
     side.targetbody = spec.base_link
+    follow = world.add_camera(name="follow", pos=[2.4, -2.2, 1.6])
+    follow.mode = mujoco.mjtCamLight.mjCAMLIGHT_TARGETBODY
+    follow.targetbody = spec.base_link
     world.add_camera(name="overview", pos=[1.0, -3.5, 2.2], xyaxes=[1, 0, 0, 0, 0.5, 0.866])
     return mj.compile()

@@ -92,13 +92,21 @@ class FootstepPlanner:
                 return _with_searched(plan, tried)
             if best is None or plan.position_error_m < best.position_error_m:
                 best = plan
+        closest = self.plan_fixed(problem, n_max, prune=False)  # none reaches: the closest
+        if closest is not None and (best is None or
+                                    closest.position_error_m < best.position_error_m):
+            best = closest
         if best is None:
             return FootstepPlan((), problem.start, problem.goal, False, float("inf"),
                                 float("inf"), float("inf"), tuple(tried))
         return _with_searched(best, tried)
 
-    def plan_fixed(self, problem: FootstepProblem, n: int) -> FootstepPlan | None:
-        """The best plan with exactly ``n`` steps (either foot leading), or None if none fits."""
+    def plan_fixed(self, problem: FootstepProblem, n: int,
+                   prune: bool = True) -> FootstepPlan | None:
+        """The best plan with exactly ``n`` steps (either foot leading), or None if none fits.
+
+        ``prune`` skips step counts and assignments that provably cannot reach the goal;
+        without it the plan that ends closest is returned even when far from the goal."""
         terrain = problem.terrain
         best: FootstepPlan | None = None
         for lead in _leads(problem):
@@ -116,9 +124,15 @@ class FootstepPlanner:
             names = [p.name for p in path]
             prev_index = names.index(prev_patch.name) if prev_patch is not None and \
                 prev_patch.name in names else None
-            if not _may_reach(problem, stance0, last_foot, n):
+            if prune and not _may_reach(problem, stance0, last_foot, n):
                 continue
+            finals = {n - 1: problem.goal.foot(last_foot).xy}
+            if n >= 2:
+                finals[n - 2] = problem.goal.foot(other_foot(last_foot)).xy
+            gaps = _gaps(path, stance0.xy, finals)
             for assignment in assignments(path, n, stance0.xy, mid_goal, prev_index):
+                if prune and not _chain_possible(assignment, gaps, problem.reach.radius_m):
+                    continue
                 plan = self._solve(problem, n, lead, [path[k] for k in assignment], assignment)
                 if plan is None:
                     continue
@@ -154,8 +168,6 @@ class FootstepPlanner:
         final = {n - 1: problem.goal.foot(feet[n - 1])}
         if n >= 2:
             final[n - 2] = problem.goal.foot(feet[n - 2])
-        if not _chain_possible(problem, stance0, patches, final):
-            return None
         key = (n, lead, assignment)
         yaws = self._yaws(problem, feet, stance0, final, key)
         if yaws is None:
@@ -263,17 +275,25 @@ def _may_reach(problem: FootstepProblem, stance0: FootPose, last_foot: Foot, n: 
         abs(_wrap(goal.yaw_rad - stance0.yaw_rad)) <= n * turn + 1e-9
 
 
-def _chain_possible(problem: FootstepProblem, stance0: FootPose, patches: list,
-                    final: dict[int, FootPose]) -> bool:
+def _gaps(path: tuple, start_xy: np.ndarray,
+          finals: dict[int, np.ndarray]) -> dict[int, list[float]]:
+    """Distances from the stance foot (key -1) and each final foothold to each path patch."""
+    out = {}
+    for key, xy in ((-1, start_xy), *finals.items()):
+        out[key] = [float(np.linalg.norm(project_onto(np.asarray(p.vertices_xy_m, float), xy)
+                                         - xy)) for p in path]
+    return out
+
+
+def _chain_possible(assignment: tuple[int, ...], gaps: dict[int, list[float]],
+                    radius: float) -> bool:
     """A necessary condition for an assignment: step i can get to its patch in i steps and
     from there to each final foothold in the steps left."""
-    radius = problem.reach.radius_m
-    for i, patch in enumerate(patches):
-        poly = np.asarray(patch.vertices_xy_m, dtype=float)
-        if np.linalg.norm(project_onto(poly, stance0.xy) - stance0.xy) > (i + 1) * radius:
+    for i, k in enumerate(assignment):
+        if gaps[-1][k] > (i + 1) * radius:
             return False
-        for j, goal in final.items():
-            if j > i and np.linalg.norm(project_onto(poly, goal.xy) - goal.xy) > (j - i) * radius:
+        for j, row in gaps.items():
+            if j > i and row[k] > (j - i) * radius:
                 return False
     return True
 
