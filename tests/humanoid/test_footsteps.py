@@ -100,8 +100,11 @@ def test_a_goal_off_the_terrain_is_an_input_error() -> None:
     goal = Stance.at(30.0, 0.0, 0.0, G1.stance_width_m)
     with pytest.raises(InputError, match="off the terrain"):
         FootstepPlanner().plan(FootstepProblem(terrain("flat"), START, goal))
-    with pytest.raises(InputError, match="valid terrains: blocks, flat, step"):
+    with pytest.raises(InputError, match="valid terrains: blocks, flat, step, table"):
         terrain("stairs")
+    under_the_table = Stance.at(2.3, 0.0, 0.0, G1.stance_width_m)
+    with pytest.raises(InputError, match="off the terrain 'table'"):
+        FootstepPlanner().plan(FootstepProblem(terrain("table"), START, under_the_table))
 
 
 def test_the_drake_baseline_finds_the_same_plan() -> None:

@@ -29,16 +29,19 @@ from costeer.humanoid.terrain import TERRAINS
               help="Draw the robot and its footsteps into this PNG.")
 @click.option("--png-at", "png_at_s", type=click.FloatRange(0.0), default=None,
               help="Simulated time of the picture [s] (default: the end of the walk).")
+@click.option("--reach", "reach", nargs=4, default=None, metavar="HAND X Y Z",
+              type=(click.Choice(["left", "right"]), float, float, float),
+              help="After the walk, reach with that hand to the point (x, y, z) [m].")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
             plan_only: bool, png_path: Path | None, png_at_s: float | None,
-            as_json: bool) -> int:
+            reach: tuple[str, float, float, float] | None, as_json: bool) -> int:
     """Plan footsteps to a goal and walk them in the simulator."""
     from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN
     from costeer.humanoid.job import plan_and_walk
 
     job = plan_and_walk(terrain_name, *goal, max_steps=max_steps, walk=not plan_only,
-                        picture=png_path, picture_at_s=png_at_s)
+                        picture=png_path, picture_at_s=png_at_s, reach=reach)
     if as_json:
         click.echo(json.dumps(job.to_dict()))
     else:
@@ -54,6 +57,8 @@ def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
             state = f"FELL ({r.reason})" if r.fell else "walked"
             click.echo(f"{state} in {r.duration_s:.2f} s simulated; final error "
                        f"{r.final_error_m * 100:.1f} cm, {r.drift_m_per_step * 100:.2f} cm/step")
+        if job.reach is not None:
+            click.echo(_reach_line(job))
     if not job.plan.reached:
         if not as_json:
             click.echo(f"costeer: no plan of at most {max_steps} steps reaches the goal (the "
@@ -61,4 +66,24 @@ def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
         return EXIT_NO_PLAN
     if job.result is not None and job.result.fell:
         return EXIT_FAULT
+    if job.reach is not None and not job.reach.ok:
+        if not as_json:
+            click.echo(f"costeer: the reach target cannot be reached standing there "
+                       f"({job.reach.status})", err=True)
+        return EXIT_NO_PLAN
+    if job.reach_result is not None and job.reach_result.fell:
+        return EXIT_FAULT
     return 0
+
+
+def _reach_line(job) -> str:  # type: ignore[no-untyped-def]
+    planned = job.reach
+    if not planned.ok:
+        return f"reach: not planned ({planned.status}) in {planned.solve_ms:.0f} ms"
+    line = f"reach: planned in {planned.solve_ms:.0f} ms"
+    done = job.reach_result
+    if done is None:
+        return line
+    if done.fell:
+        return f"{line}; FELL ({done.reason})"
+    return f"{line}; executed, hand {job.hand_error_m * 100:.1f} cm from the target"

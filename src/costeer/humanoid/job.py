@@ -28,8 +28,14 @@ class WalkJob:
     plan_ms: float
     result: Any | None
     """The :class:`~costeer.humanoid.walking.WalkResult`, or None when not walked."""
-    walker: Any | None
+    walker: Any | None = None
     """The simulation after the walk (for pictures), or None."""
+    reach: Any | None = None
+    """The :class:`~costeer.humanoid.reach.ReachPlan` after the walk, if one was asked."""
+    reach_result: Any | None = None
+    """The :class:`~costeer.humanoid.walking.walker.PostureResult` of executing it."""
+    hand_error_m: float | None = None
+    """Distance of the palm point from the reach target in the simulation at the end [m]."""
 
     def to_dict(self) -> dict:
         steps = [{"foot": s.foot, "x_m": s.x_m, "y_m": s.y_m, "z_m": s.z_m,
@@ -44,15 +50,24 @@ class WalkJob:
                            "drift_m_per_step": r.drift_m_per_step,
                            "landing_errors_m": list(r.landing_errors_m),
                            "qp_failures": r.qp_failures}
+        if self.reach is not None:
+            out["reach"] = {"planned": self.reach.ok, "status": self.reach.status,
+                            "solve_ms": self.reach.solve_ms, "com_m": list(self.reach.com_m)}
+            if self.reach_result is not None:
+                out["reach"].update(fell=self.reach_result.fell,
+                                    reason=self.reach_result.reason,
+                                    hand_error_m=self.hand_error_m)
         return out
 
 
 def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
                   max_steps: int = 10, walk: bool = True, picture: Path | None = None,
-                  picture_at_s: float | None = None) -> WalkJob:
+                  picture_at_s: float | None = None,
+                  reach: tuple[str, float, float, float] | None = None) -> WalkJob:
     """Plan footsteps from the standing G1 to the feet centred on (x, y) facing ``yaw_rad``;
-    walk them when the plan reaches the goal and ``walk`` is set. With ``picture``, draw the
-    robot and the footsteps into that PNG at ``picture_at_s`` (default: the end)."""
+    walk them when the plan reaches the goal and ``walk`` is set; then, with ``reach`` =
+    (hand, x, y, z), plan a standing whole-body reach and execute it. With ``picture``, draw
+    the robot and the footsteps into that PNG at ``picture_at_s`` (default: the end)."""
     import time
 
     from costeer.humanoid.render import render_walk
@@ -78,6 +93,33 @@ def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
             taken.append(render_walk(walker.model, walker.data, picture, plan))
 
     result = walker.walk(plan, on_tick=snap)
+    job = WalkJob(terrain_name, plan, plan_ms, result, walker)
+    if reach is not None and not result.fell:
+        job = _reach(job, reach)
     if picture is not None and not taken:
         render_walk(walker.model, walker.data, picture, plan)
-    return WalkJob(terrain_name, plan, plan_ms, result, walker)
+    return job
+
+
+def _reach(job: WalkJob, reach: tuple[str, float, float, float]) -> WalkJob:
+    from dataclasses import replace
+
+    from costeer.humanoid.reach import HANDS, plan_reach
+    from costeer.humanoid.walking.walker import move_to_posture
+
+    walker = job.walker
+    hand, target = reach[0], np.asarray(reach[1:], dtype=float)
+    if hand not in HANDS:
+        from costeer.errors import InputError, format_choices
+
+        raise InputError(f"unknown hand {hand!r}; {format_choices(hand, HANDS, 'hands')}")
+    planned = plan_reach(walker.model, walker.data.qpos, hand, target)  # type: ignore[arg-type]
+    if not planned.ok:
+        return replace(job, reach=planned)
+    done = move_to_posture(walker, planned.joints, np.asarray(planned.com_m),
+                           np.asarray(planned.base_quat_wxyz))
+    link, point = HANDS[hand]
+    body = walker.data.body(link)
+    palm = body.xpos + body.xmat.reshape(3, 3) @ np.asarray(point)
+    return replace(job, reach=planned, reach_result=done,
+                   hand_error_m=float(np.linalg.norm(palm - target)))

@@ -57,6 +57,10 @@ def build_scene(terrain: Terrain, spec: HumanoidSpec = G1) -> Any:
                        pos=[centre[0], centre[1], patch.height_m / 2],
                        rgba=[shade, shade * 0.85, shade * 0.7, 1], contype=1, conaffinity=2,
                        condim=3, friction=[1.0, 0.01, 1e-4])
+    for ob in terrain.obstacles:
+        world.add_geom(name=f"obstacle_{ob.name}", type=mujoco.mjtGeom.mjGEOM_BOX,
+                       size=[s / 2 for s in ob.size_m], pos=list(ob.centre_m),
+                       rgba=[0.55, 0.38, 0.22, 1], contype=1, conaffinity=2, condim=3)
     world.add_light(name="sun", pos=[0, 0, 5], dir=[0.2, 0.3, -1], diffuse=[0.8, 0.8, 0.8],
                     type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
     world.add_light(name="fill", pos=[2, -3, 3], dir=[-0.3, 0.6, -0.5], diffuse=[0.3, 0.3, 0.3])

@@ -7,7 +7,8 @@ patches, the scene builder reads the boxes: one description, two consumers.
 
 The named terrains (:data:`TERRAINS`): ``flat``; ``step`` (a 10 cm step up, 1 m ahead of the
 start); ``blocks`` (a row of five 40 cm blocks rising 5 cm at a time to 15 cm and down again,
-like the cinder-block course of the DRC Trials' terrain task, but with level tops).
+like the cinder-block course of the DRC Trials' terrain task, but with level tops); ``table``
+(the floor up to a kitchen table, an :class:`Obstacle`: feet never stand under it).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 
 from costeer.errors import InputError, format_choices
 
-__all__ = ["TERRAINS", "Patch", "Terrain", "terrain"]
+__all__ = ["TERRAINS", "Obstacle", "Patch", "Terrain", "terrain"]
 
 
 @dataclass(frozen=True)
@@ -46,11 +47,22 @@ class Patch:
 
 
 @dataclass(frozen=True)
+class Obstacle:
+    """A box in the scene that no foot stands on (a table, a counter)."""
+
+    name: str
+    centre_m: tuple[float, float, float]
+    size_m: tuple[float, float, float]
+    """Full extents x, y, z [m]."""
+
+
+@dataclass(frozen=True)
 class Terrain:
     """A named set of patches; raised patches are boxes standing on the floor."""
 
     name: str
     patches: tuple[Patch, ...]
+    obstacles: tuple[Obstacle, ...] = ()
 
     def patch(self, name: str) -> Patch:
         for p in self.patches:
@@ -107,7 +119,18 @@ def _blocks() -> Terrain:
     return Terrain("blocks", tuple(patches))
 
 
-TERRAINS = {"flat": _flat, "step": _step, "blocks": _blocks}
+def _table() -> Terrain:
+    """The floor up to a 0.75 m kitchen table 0.8 m deep and 1.2 m wide, 1.9 m ahead."""
+    x0, depth, width, height, top = 1.9, 0.8, 1.2, 0.75, 0.04
+    legs = [Obstacle(f"table_leg{i + 1}", (x, y, (height - top) / 2), (0.05, 0.05, height - top))
+            for i, (x, y) in enumerate((x, y) for x in (x0 + 0.05, x0 + depth - 0.05)
+                                       for y in (width / 2 - 0.05, 0.05 - width / 2))]
+    table_top = Obstacle("table_top", (x0 + depth / 2, 0.0, height - top / 2), (depth, width, top))
+    return Terrain("table", (_box("floor", -2.0, x0 - 0.05, -2.5, 2.5, 0.0),),
+                   (table_top, *legs))
+
+
+TERRAINS = {"flat": _flat, "step": _step, "blocks": _blocks, "table": _table}
 
 
 def terrain(name: str) -> Terrain:

@@ -60,6 +60,10 @@ class Reference:
     """Where each foot is planned to be (stance feet: their footholds)."""
     swing: tuple[Foot, np.ndarray, np.ndarray, np.ndarray, float] | None
     """(foot, position, velocity, acceleration, yaw) of the swing sole, if any."""
+    posture_rad: np.ndarray | None = None
+    """Joint targets per actuator (a whole-body posture being moved to); None: standing."""
+    pelvis_R: np.ndarray | None = None
+    """Pelvis orientation target (3x3, world); None: upright at ``yaw_rad``."""
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from costeer.humanoid.terrain import Terrain
 from costeer.humanoid.walking.gait import GaitOptions, plan_gait
 from costeer.humanoid.walking.wbc import ControllerGains, WholeBodyController
 
-__all__ = ["WalkResult", "Walker", "start_stance", "walk"]
+__all__ = ["PostureResult", "WalkResult", "Walker", "move_to_posture", "start_stance", "walk"]
 
 FALL_DROP_M = 0.25
 FALL_TILT_RAD = 0.6
@@ -77,8 +77,9 @@ class Walker:
         mujoco.mj_forward(self.model, self.data)
         self.controller = WholeBodyController(self.model, spec, gains or ControllerGains())
         self.sole_geoms = {self.model.geom(f"{link}_sole").id for link in spec.feet}
-        self.terrain_geoms = {i for i in range(self.model.ngeom)
-                              if self.model.geom_bodyid[i] == 0}
+        self.terrain_geoms = {i for i in range(self.model.ngeom)  # floor and patches, not tables
+                              if self.model.geom_bodyid[i] == 0 and
+                              not (self.model.geom(i).name or "").startswith("obstacle_")}
         self.pelvis = self.model.body(spec.base_link).id
         self.z0 = float(self.data.xpos[self.pelvis][2])
 
@@ -159,6 +160,68 @@ class Walker:
         return WalkResult(bool(reason), reason, t, plan.n_steps, tuple(landing),
                           float(np.linalg.norm(mid_now - mid_plan)), failures,
                           trace if record else {})
+
+
+@dataclass(frozen=True)
+class PostureResult:
+    """How a move to a whole-body posture went."""
+
+    fell: bool
+    reason: str
+    duration_s: float
+    joint_error_rad: float
+    """Largest joint error at the end [rad]."""
+    com_error_m: float
+    """Distance of the CoM from the planned one at the end [m]."""
+
+
+def _smooth(s: float) -> float:
+    s = min(max(s, 0.0), 1.0)
+    return s * s * s * (10 - 15 * s + 6 * s * s)
+
+
+def move_to_posture(walker: Walker, joints: dict[str, float], com_m: np.ndarray,
+                    pelvis_quat_wxyz: np.ndarray, duration_s: float = 2.0,
+                    hold_s: float = 1.0) -> PostureResult:
+    """Move from the current state to a planned double-support posture (both feet stay)."""
+    from costeer.humanoid.walking.gait import Reference
+
+    mj, m, d = walker.mujoco, walker.model, walker.data
+    ctrl = walker.controller
+    mj.mj_forward(m, d)
+    q0 = d.qpos[ctrl.act_qpos].copy()
+    q1 = q0.copy()
+    for a in range(m.nu):
+        name = m.joint(m.actuator_trnid[a, 0]).name
+        q1[a] = joints.get(name, q0[a])
+    c0 = d.subtree_com[walker.pelvis].copy()
+    c1 = np.asarray(com_m, float)
+    quat0 = d.xquat[walker.pelvis].copy()
+    quat1 = np.asarray(pelvis_quat_wxyz, float)
+    if quat0 @ quat1 < 0:
+        quat1 = -quat1
+    R = np.zeros(9)
+    stance = walker.stance()
+    feet = {"left": stance.left, "right": stance.right}
+    dt = m.opt.timestep
+    t, reason = 0.0, ""
+    for _ in range(round((duration_s + hold_s) / dt)):
+        s = _smooth(t / duration_s)
+        ds = (_smooth(min(t / duration_s + 1e-3, 1.0)) - s) / (1e-3 * duration_s)
+        quat = (1 - s) * quat0 + s * quat1  # normalised lerp of the pelvis orientation
+        mj.mju_quat2Mat(R, quat / np.linalg.norm(quat))
+        ref = Reference(c0 + s * (c1 - c0), ds * (c1 - c0), np.zeros(3), 0.0,
+                        ("left", "right"), feet, None, q0 + s * (q1 - q0), R.reshape(3, 3))
+        d.ctrl[:] = ctrl.compute(d, ref)
+        mj.mj_step(m, d)
+        mj.mj_forward(m, d)
+        t += dt
+        reason = walker._fallen()
+        if reason:
+            break
+    return PostureResult(bool(reason), reason, t,
+                         float(np.max(np.abs(d.qpos[ctrl.act_qpos] - q1))),
+                         float(np.linalg.norm(d.subtree_com[walker.pelvis] - c1)))
 
 
 def walk(terrain: Terrain, plan: FootstepPlan, options: GaitOptions | None = None) -> WalkResult:

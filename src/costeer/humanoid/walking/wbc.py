@@ -130,8 +130,10 @@ class WholeBodyController:
                  + g.com_kd * (ref.com_vel_m_s - vcom))
         task(jcom, a_com, g.com_w)
         # pelvis and torso upright, facing the reference heading
-        R_des = _rz(ref.yaw_rad)
-        for body, w in ((self.pelvis, g.pelvis_w), (self.torso, g.torso_w)):
+        R_des = _rz(ref.yaw_rad) if ref.pelvis_R is None else ref.pelvis_R
+        trunk = ((self.pelvis, g.pelvis_w),) if ref.posture_rad is not None else \
+            ((self.pelvis, g.pelvis_w), (self.torso, g.torso_w))
+        for body, w in trunk:
             jr = np.zeros((3, nv))
             mj.mj_jacBody(m, data, None, jr, body)
             R = data.xmat[body].reshape(3, 3)
@@ -154,7 +156,10 @@ class WholeBodyController:
         qd = qvel[self.act_dof]
         S = np.zeros((len(self.act_dof), nv))
         S[np.arange(len(self.act_dof)), self.act_dof] = 1.0
-        task(S, g.posture_kp * (self.q_nominal - q) - g.posture_kd * qd, g.posture_w)
+        if ref.posture_rad is None:
+            task(S, g.posture_kp * (self.q_nominal - q) - g.posture_kd * qd, g.posture_w)
+        else:  # moving to a planned whole-body posture: the posture leads
+            task(S, g.posture_kp * (ref.posture_rad - q) - g.posture_kd * qd, 20 * g.posture_w)
         H[:nv, :nv] += 1e-6 * np.eye(nv)
         H[nv:, nv:] += 2 * g.force_w * np.eye(3 * nc)
 
