@@ -11,7 +11,9 @@ feet within 1 cm and 0.02 rad of that goal. Timed per goal:
   solved by Drake's chosen solver, no warm start (a plain formulation).
 
 ``search`` times the full DRC-style search over N = 1..10 (fewest steps that reach) on the
-same goals. The DRC paper reports about 10 ms per fixed-N search; the target here is 2 ms.
+same goals. ``drag`` replans while a goal is dragged 1 cm at a time (an operator moving the
+walking goal, or a joystick steering it), warm-started against cold daqp on the same goals.
+The DRC paper reports about 10 ms per fixed-N search; the target here is 2 ms.
 """
 
 from __future__ import annotations
@@ -50,6 +52,30 @@ def _goals(seed: int, name: str, n: int, count: int) -> list[FootstepProblem]:
             feet[step.foot] = step
         problems.append(FootstepProblem(ground, start, Stance(feet["left"], feet["right"])))
     return problems
+
+
+def _drag(seed: int, moves: int) -> dict:
+    """Replanning times as the goal slides 1 cm per replan along a curve, warm vs cold."""
+    ground = terrain("flat")
+    start = Stance.at(0.0, 0.0, 0.0, G1.stance_width_m)
+    rng = np.random.default_rng([seed, 99])
+    out = {}
+    for label, planner in (("warm", FootstepPlanner()),
+                           ("cold", FootstepPlanner(warm_start=False))):
+        ms, cpu = [], []
+        heading = rng.uniform(-0.5, 0.5)
+        x, y, yaw = 0.6, 0.0, 0.0
+        for _ in range(moves):
+            heading += rng.normal(0, 0.05)
+            x, y = x + 0.01 * np.cos(heading), y + 0.01 * np.sin(heading)
+            yaw = 0.5 * heading
+            goal = Stance.at(x, y, yaw, G1.stance_width_m)
+            t, _plan = _time(planner, FootstepProblem(ground, start, goal), None, cpu)
+            ms.append(t)
+        out[label] = {"median_ms": summary(ms)["median"], "median_cpu_ms": summary(cpu)["median"]}
+        rng = np.random.default_rng([seed, 99])  # the same path for both
+    out["ratio_cold_over_warm"] = out["cold"]["median_cpu_ms"] / out["warm"]["median_cpu_ms"]
+    return out
 
 
 def _time(planner: FootstepPlanner, problem: FootstepProblem, n: int | None, cpu: list):
@@ -114,6 +140,7 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
                            cpu_ratio=summary(b_cpu)["median"] / summary(cpu)["median"])
             results.append(row)
     search = summary(search_ms)
+    drag = _drag(seed, 100)
     report = {
         "benchmark": "footsteps",
         "seed": seed,
@@ -126,6 +153,7 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
                    "success_rate": search_ok / max(len(search_ms), 1),
                    "mean_steps": float(np.mean(search_steps)),
                    "mean_steps_of_goal_sequences": float(np.mean(search_n))},
+        "drag": drag,
         "baseline": "the same search with Drake MathematicalProgram + Solve per QP, no warm start",
     }
     rows = [[r["n"], r["median_ms"], r["p90_ms"], r["median_cpu_ms"], r["success_rate"],
@@ -138,4 +166,7 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
     print(f"search N=1..{n_max}: median {search['median']:.3g} ms, success "
           f"{report['search']['success_rate']:.3f}, mean steps {report['search']['mean_steps']:.2f}"
           f" (goals made with {report['search']['mean_steps_of_goal_sequences']:.2f})")
+    warm, cold = drag["warm"]["median_cpu_ms"], drag["cold"]["median_cpu_ms"]
+    print(f"dragged goal, full search per 1 cm move: warm {warm:.3g} ms CPU, cold {cold:.3g} ms "
+          f"(x{drag['ratio_cold_over_warm']:.2f})")
     write_json(json_out, report)
