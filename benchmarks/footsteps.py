@@ -8,7 +8,10 @@ feet within 1 cm and 0.02 rad of that goal. Timed per goal:
 - ``daqp``: costeer's planner (hand-built QPs, daqp, warm-started from the last solution of
   the same shape).
 - ``baseline``: the same search with each QP built as a Drake ``MathematicalProgram`` and
-  solved by Drake's chosen solver, no warm start (a plain formulation).
+  solved by Drake's chosen solver, no warm start (a plain formulation of the same QPs).
+- ``nlp``: the DRC's own formulation: per assignment one nonlinear program over every step's
+  x, y and yaw (rotating reachability and sole corners, sin/cos), Drake + SNOPT from a
+  straight-line guess.
 
 ``search`` times the full DRC-style search over N = 1..10 (fewest steps that reach) on the
 same goals. ``drag`` replans while a goal is dragged 1 cm at a time (an operator moving the
@@ -96,6 +99,7 @@ def _time(planner: FootstepPlanner, problem: FootstepProblem, n: int | None, cpu
 def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str | None) -> None:
     """Fixed-N footstep search times and success on reachable goals, against Drake."""
     ours, base = FootstepPlanner(), FootstepPlanner(solver="drake", warm_start=False)
+    nlp = FootstepPlanner(solver="nlp", warm_start=False)
     results, search_ms, search_steps, search_ok, search_n = [], [], [], 0, []
     search_cpu: list[float] = []
     total = n_max * len(TERRAIN_NAMES) * count
@@ -106,6 +110,8 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
             all_ms, all_ok, all_base_ms, all_base_ok = [], [], [], []
             cpu: list[float] = []
             b_cpu: list[float] = []
+            n_cpu: list[float] = []
+            n_ok: list[bool] = []
             for name in TERRAIN_NAMES:
                 ms, ok, b_ms, b_ok = [], [], [], []
                 for problem in _goals(seed, name, n, count):
@@ -116,6 +122,8 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
                         t, plan = _time(base, problem, n, b_cpu)
                         b_ms.append(t)
                         b_ok.append(bool(plan is not None and plan.reached))
+                        _t, plan = _time(nlp, problem, n, n_cpu)
+                        n_ok.append(bool(plan is not None and plan.reached))
                     t, plan = _time(ours, problem, None, search_cpu)
                     search_ms.append(t)
                     search_n.append(n)
@@ -137,7 +145,10 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
                            baseline_success_rate=float(np.mean(all_base_ok)),
                            baseline_median_cpu_ms=summary(b_cpu)["median"],
                            ratio=b["median"] / s["median"],
-                           cpu_ratio=summary(b_cpu)["median"] / summary(cpu)["median"])
+                           cpu_ratio=summary(b_cpu)["median"] / summary(cpu)["median"],
+                           nlp_median_cpu_ms=summary(n_cpu)["median"],
+                           nlp_success_rate=float(np.mean(n_ok)),
+                           nlp_cpu_ratio=summary(n_cpu)["median"] / summary(cpu)["median"])
             results.append(row)
     search = summary(search_ms)
     drag = _drag(seed, 100)
@@ -155,12 +166,14 @@ def command(count: int, seed: int, n_max: int, no_baseline: bool, json_out: str 
                    "mean_steps_of_goal_sequences": float(np.mean(search_n))},
         "drag": drag,
         "baseline": "the same search with Drake MathematicalProgram + Solve per QP, no warm start",
+        "baseline_nlp": "the DRC's single nonlinear program per assignment (Drake + SNOPT)",
     }
     rows = [[r["n"], r["median_ms"], r["p90_ms"], r["median_cpu_ms"], r["success_rate"],
-             *(r.get(k, float("nan")) for k in ("baseline_median_ms", "baseline_success_rate",
-                                                "ratio"))] for r in results]
-    print_table(["N", "median ms", "p90 ms", "cpu ms", "success", "drake ms", "drake success",
-                 "ratio"],
+             *(r.get(k, float("nan")) for k in (
+                 "baseline_median_cpu_ms", "baseline_success_rate", "cpu_ratio",
+                 "nlp_median_cpu_ms", "nlp_success_rate", "nlp_cpu_ratio"))] for r in results]
+    print_table(["N", "median ms", "p90 ms", "cpu ms", "success", "drake-QP cpu ms", "success",
+                 "ratio", "NLP cpu ms", "success", "ratio"],
                 rows, title=f"fixed-N footstep search ({count} goals x {len(TERRAIN_NAMES)} "
                             f"terrains per N; target {TARGET_MS} ms)")
     print(f"search N=1..{n_max}: median {search['median']:.3g} ms, success "

@@ -6,7 +6,10 @@ or beyond), each planned by the footstep planner (N up to 20) and walked from th
 keyframe in a fresh simulation. A run succeeds when the robot walks the whole plan without a
 fall. ``drift_m_per_step`` is the final feet midpoint's distance from the plan's, divided by
 the number of steps (the DRC reported about 2 cm per step on Atlas, with a real state
-estimator; here the controller reads the simulator's state).
+estimator; here the controller reads the simulator's state). With ``--push-n F``, each walk
+also gets one shove of F newtons on the pelvis for 0.1 s, horizontal in a random direction,
+at a random time between the first step and the last: a robustness check, since the gait
+itself does not replan its steps.
 """
 
 from __future__ import annotations
@@ -34,13 +37,31 @@ def _goal(rng: np.random.Generator, name: str) -> tuple[float, float, float]:
     return x, rng.uniform(-0.15, 0.15), rng.uniform(-0.2, 0.2)
 
 
+def _shove(rng: np.random.Generator, walker: Walker, plan, push_n: float):  # type: ignore[no-untyped-def]
+    """A tick callback applying one horizontal push to the pelvis (none when ``push_n`` is 0)."""
+    if push_n <= 0:
+        return None
+    t_push = rng.uniform(1.0, 1.0 + 1.05 * max(plan.n_steps - 1, 1))
+    angle = rng.uniform(0, 2 * np.pi)
+    force = push_n * np.array([np.cos(angle), np.sin(angle), 0.0])
+    pelvis = walker.pelvis
+
+    def tick(t: float) -> None:
+        walker.data.xfrc_applied[pelvis, :3] = force if t_push <= t < t_push + 0.1 else 0.0
+
+    return tick
+
+
 @click.command(name="walk")
 @click.option("--runs", default=5, show_default=True, help="Walks per terrain.")
 @click.option("--seed", default=0, show_default=True)
 @click.option("--terrain", "names", multiple=True, type=click.Choice(TERRAIN_NAMES),
               help="Terrains to walk (default: all).")
+@click.option("--push-n", default=0.0, show_default=True, type=click.FloatRange(0.0),
+              help="Shove the pelvis once per walk with this force for 0.1 s [N].")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write results here.")
-def command(runs: int, seed: int, names: tuple[str, ...], json_out: str | None) -> None:
+def command(runs: int, seed: int, names: tuple[str, ...], push_n: float,
+            json_out: str | None) -> None:
     """Walking success, falls and drift per terrain in MuJoCo."""
     planner = FootstepPlanner()
     rows, out = [], []
@@ -50,6 +71,7 @@ def command(runs: int, seed: int, names: tuple[str, ...], json_out: str | None) 
         for name in names:
             ground = terrain(name)
             rng = np.random.default_rng([seed, TERRAIN_NAMES.index(name)])
+            push_rng = np.random.default_rng([seed, TERRAIN_NAMES.index(name), 7])
             ok, falls, unplanned, drift, landing, wall, reasons = 0, 0, 0, [], [], [], []
             for _ in range(runs):
                 x, y, yaw = _goal(rng, name)
@@ -62,7 +84,7 @@ def command(runs: int, seed: int, names: tuple[str, ...], json_out: str | None) 
                     unplanned += 1
                     continue
                 t0 = time.perf_counter()
-                result = walker.walk(plan)
+                result = walker.walk(plan, on_tick=_shove(push_rng, walker, plan, push_n))
                 wall.append(time.perf_counter() - t0)
                 if result.fell:
                     falls += 1
@@ -81,6 +103,8 @@ def command(runs: int, seed: int, names: tuple[str, ...], json_out: str | None) 
                          entry["drift_m_per_step"], entry["landing_error_median_m"],
                          entry["wall_s_per_walk"]])
     print_table(["terrain", "runs", "success", "falls", "no plan", "drift m/step",
-                 "landing err m", "wall s/walk"], rows, title="G1 walking in MuJoCo")
-    write_json(json_out, {"benchmark": "walk", "seed": seed, "terrains": out,
+                 "landing err m", "wall s/walk"], rows,
+                title="G1 walking in MuJoCo" + (f" (one {push_n:g} N push per walk)"
+                                                if push_n else ""))
+    write_json(json_out, {"benchmark": "walk", "seed": seed, "terrains": out, "push_n": push_n,
                           "state": "simulator ground truth (no estimator)"})

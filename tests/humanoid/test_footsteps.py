@@ -107,7 +107,7 @@ def test_a_goal_off_the_terrain_is_an_input_error() -> None:
         FootstepPlanner().plan(FootstepProblem(terrain("table"), START, under_the_table))
 
 
-def test_the_drake_baseline_finds_the_same_plan() -> None:
+def test_the_drake_baselines_find_the_same_goal() -> None:
     pytest.importorskip("pydrake")
     ground = terrain("step")
     rng = np.random.default_rng(3)
@@ -118,6 +118,10 @@ def test_the_drake_baseline_finds_the_same_plan() -> None:
     assert ours.reached and theirs.reached
     for a, b in zip(ours.steps, theirs.steps, strict=True):
         assert np.allclose(a.xy, b.xy, atol=1e-3)
+    # the DRC's nonlinear formulation reaches the same goal, its plan feasible too
+    nlp = FootstepPlanner(solver="nlp", warm_start=False).plan_fixed(problem, 4)
+    assert nlp.reached
+    _check_plan(problem, nlp)
 
 
 def test_warm_start_gives_the_same_answer() -> None:
