@@ -37,19 +37,19 @@ def solve_nlp(problem: FootstepProblem, feet: list[Foot], stance0: FootPose,
         lo, hi = reach.yaw_range(feet[i])
         prog.AddLinearConstraint(th - prev[1], lo, hi)
         c, s = sym.cos(prev[1]), sym.sin(prev[1])
-        d = p - prev[0]
-        local = np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
+        d = [p[0] - prev[0][0], p[1] - prev[0][1]]  # plain lists: no numpy object arithmetic
+        local = [c * d[0] + s * d[1], -s * d[0] + c * d[1]]
         A_r, b_r = reach.halfplanes(feet[i])
         for a, b in zip(A_r, b_r, strict=True):
             prog.AddConstraint(a[0] * local[0] + a[1] * local[1] <= b)
         A_k, b_k = patches[i].halfplanes()
         ci, si = sym.cos(th), sym.sin(th)
         for cx, cy in corners:
-            corner = np.array([p[0] + ci * cx - si * cy, p[1] + si * cx + ci * cy])
+            corner = [p[0] + ci * cx - si * cy, p[1] + si * cx + ci * cy]
             for a, b in zip(A_k, b_k, strict=True):
                 prog.AddConstraint(a[0] * corner[0] + a[1] * corner[1] <= b - problem.margin_m)
-        offset = side_sign(feet[i]) * reach.nominal_width_m * np.array([-s, c])
-        e = d - offset
+        w = side_sign(feet[i]) * reach.nominal_width_m
+        e = [d[0] + w * s, d[1] - w * c]
         prog.AddCost(W_STEP * (e[0] * e[0] + e[1] * e[1]))
         if i in final:
             g = final[i]
