@@ -7,7 +7,8 @@ import importlib
 import pytest
 
 PACKAGES = ["costeer", "costeer.geometry", "costeer.world", "costeer.cat", "costeer.symbolic",
-            "costeer.sct", "costeer.errors", "costeer.pipeline"]
+            "costeer.sct", "costeer.errors", "costeer.pipeline", "costeer.humanoid",
+            "costeer.humanoid.footsteps", "costeer.humanoid.walking"]
 
 
 @pytest.mark.parametrize("name", PACKAGES)

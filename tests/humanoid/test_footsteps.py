@@ -133,3 +133,13 @@ def test_warm_start_gives_the_same_answer() -> None:
     cold = FootstepPlanner(warm_start=False).plan(FootstepProblem(ground, START, goal))
     assert np.allclose([s.xy for s in first.steps], [s.xy for s in second.steps], atol=1e-6)
     assert first.n_steps == cold.n_steps
+
+
+def test_footstep_planning_imports_no_simulator() -> None:
+    import subprocess
+    import sys
+
+    code = ("import sys, costeer.humanoid.footsteps\n"
+            "print(','.join(m for m in ('mujoco', 'pydrake') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
