@@ -37,6 +37,21 @@ def _goal(rng: np.random.Generator, name: str) -> tuple[float, float, float]:
     return x, rng.uniform(-0.15, 0.15), rng.uniform(-0.2, 0.2)
 
 
+def _replanned(walker: Walker, goal: Stance, steps_per_plan: int):  # type: ignore[no-untyped-def]
+    """Walk in short plans; a WalkResult-like summary with drift measured against the goal."""
+    from types import SimpleNamespace
+
+    from costeer.humanoid.walking import walk_replanning
+
+    done = walk_replanning(walker, goal, steps_per_plan=steps_per_plan, max_steps=20)
+    end = walker.stance()
+    error = float(np.linalg.norm(0.5 * (end.left.xy + end.right.xy)
+                                 - 0.5 * (goal.left.xy + goal.right.xy)))
+    landing = [e for _, r in done.chunks for e in r.landing_errors_m]
+    return SimpleNamespace(fell=done.fell, reached=done.reached, reason=done.reason,
+                           landing_errors_m=landing, drift_m_per_step=error / max(done.steps, 1))
+
+
 def _shove(rng: np.random.Generator, walker: Walker, plan, push_n: float):  # type: ignore[no-untyped-def]
     """A tick callback applying one horizontal push to the pelvis (none when ``push_n`` is 0)."""
     if push_n <= 0:
@@ -59,9 +74,12 @@ def _shove(rng: np.random.Generator, walker: Walker, plan, push_n: float):  # ty
               help="Terrains to walk (default: all).")
 @click.option("--push-n", default=0.0, show_default=True, type=click.FloatRange(0.0),
               help="Shove the pelvis once per walk with this force for 0.1 s [N].")
+@click.option("--steps-per-plan", type=click.IntRange(1, 30), default=None,
+              help="Walk plans of at most this many steps, replanning after each (drift is "
+                   "then the final feet midpoint's distance from the goal, per step).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write results here.")
 def command(runs: int, seed: int, names: tuple[str, ...], push_n: float,
-            json_out: str | None) -> None:
+            steps_per_plan: int | None, json_out: str | None) -> None:
     """Walking success, falls and drift per terrain in MuJoCo."""
     planner = FootstepPlanner()
     rows, out = [], []
@@ -84,10 +102,17 @@ def command(runs: int, seed: int, names: tuple[str, ...], push_n: float,
                     unplanned += 1
                     continue
                 t0 = time.perf_counter()
-                result = walker.walk(plan, on_tick=_shove(push_rng, walker, plan, push_n))
+                if steps_per_plan is not None:
+                    result = _replanned(walker, goal, steps_per_plan)
+                else:
+                    result = walker.walk(plan, on_tick=_shove(push_rng, walker, plan, push_n))
                 wall.append(time.perf_counter() - t0)
                 if result.fell:
                     falls += 1
+                    reasons.append(result.reason)
+                    continue
+                if not getattr(result, "reached", True):  # replanning gave up before the goal
+                    unplanned += 1
                     reasons.append(result.reason)
                     continue
                 ok += 1
@@ -107,4 +132,5 @@ def command(runs: int, seed: int, names: tuple[str, ...], push_n: float,
                 title="G1 walking in MuJoCo" + (f" (one {push_n:g} N push per walk)"
                                                 if push_n else ""))
     write_json(json_out, {"benchmark": "walk", "seed": seed, "terrains": out, "push_n": push_n,
+                          "steps_per_plan": steps_per_plan,
                           "state": "simulator ground truth (no estimator)"})

@@ -25,6 +25,9 @@ from costeer.humanoid.terrain import TERRAINS
 @click.option("--max-steps", default=10, show_default=True, type=click.IntRange(1, 30),
               help="Largest number of steps the planner tries (it tries 1..max).")
 @click.option("--plan-only", is_flag=True, help="Plan the footsteps, do not walk.")
+@click.option("--steps-per-plan", type=click.IntRange(1, 30), default=None,
+              help="Walk plans of at most this many steps, replanning from the measured feet "
+                   "after each (the DRC sent mostly two-step plans).")
 @click.option("--png", "png_path", type=click.Path(path_type=Path),
               help="Draw the robot and its footsteps into this PNG.")
 @click.option("--png-at", "png_at_s", type=click.FloatRange(0.0), default=None,
@@ -34,14 +37,16 @@ from costeer.humanoid.terrain import TERRAINS
               help="After the walk, reach with that hand to the point (x, y, z) [m].")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
-            plan_only: bool, png_path: Path | None, png_at_s: float | None,
-            reach: tuple[str, float, float, float] | None, as_json: bool) -> int:
+            plan_only: bool, steps_per_plan: int | None, png_path: Path | None,
+            png_at_s: float | None, reach: tuple[str, float, float, float] | None,
+            as_json: bool) -> int:
     """Plan footsteps to a goal and walk them in the simulator."""
     from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN
     from costeer.humanoid.job import plan_and_walk
 
     job = plan_and_walk(terrain_name, *goal, max_steps=max_steps, walk=not plan_only,
-                        picture=png_path, picture_at_s=png_at_s, reach=reach)
+                        picture=png_path, picture_at_s=png_at_s, reach=reach,
+                        steps_per_plan=steps_per_plan)
     if as_json:
         click.echo(json.dumps(job.to_dict()))
     else:
@@ -52,6 +57,9 @@ def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
         for s in plan.steps:
             click.echo(f"  {s.foot:5s} x={s.x_m:6.3f} y={s.y_m:6.3f} z={s.z_m:5.3f} "
                        f"yaw={s.yaw_rad:6.3f}  on {s.patch}")
+        for i, (chunk, done) in enumerate(job.chunks):
+            click.echo(f"  plan {i + 1}: {chunk.n_steps} steps, "
+                       f"{'FELL' if done.fell else 'walked'}")
         if job.result is not None:
             r = job.result
             state = f"FELL ({r.reason})" if r.fell else "walked"

@@ -36,6 +36,8 @@ class WalkJob:
     """The :class:`~costeer.humanoid.walking.walker.PostureResult` of executing it."""
     hand_error_m: float | None = None
     """Distance of the palm point from the reach target in the simulation at the end [m]."""
+    chunks: tuple = ()
+    """With replanning, each (plan, walk result) walked, in order."""
 
     def to_dict(self) -> dict:
         steps = [{"foot": s.foot, "x_m": s.x_m, "y_m": s.y_m, "z_m": s.z_m,
@@ -50,6 +52,9 @@ class WalkJob:
                            "drift_m_per_step": r.drift_m_per_step,
                            "landing_errors_m": list(r.landing_errors_m),
                            "qp_failures": r.qp_failures}
+        if self.chunks:
+            out["plans"] = [{"n_steps": p.n_steps, "fell": r.fell,
+                             "final_error_m": r.final_error_m} for p, r in self.chunks]
         if self.reach is not None:
             out["reach"] = {"planned": self.reach.ok, "status": self.reach.status,
                             "solve_ms": self.reach.solve_ms, "com_m": list(self.reach.com_m)}
@@ -63,11 +68,13 @@ class WalkJob:
 def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
                   max_steps: int = 10, walk: bool = True, picture: Path | None = None,
                   picture_at_s: float | None = None,
-                  reach: tuple[str, float, float, float] | None = None) -> WalkJob:
+                  reach: tuple[str, float, float, float] | None = None,
+                  steps_per_plan: int | None = None) -> WalkJob:
     """Plan footsteps from the standing G1 to the feet centred on (x, y) facing ``yaw_rad``;
     walk them when the plan reaches the goal and ``walk`` is set; then, with ``reach`` =
     (hand, x, y, z), plan a standing whole-body reach and execute it. With ``picture``, draw
-    the robot and the footsteps into that PNG at ``picture_at_s`` (default: the end)."""
+    the robot and the footsteps into that PNG at ``picture_at_s`` (default: the end). With
+    ``steps_per_plan``, walk in plans that short, replanning from the measured feet."""
     import time
 
     from costeer.humanoid.render import render_walk
@@ -92,8 +99,15 @@ def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
                 and t >= picture_at_s:
             taken.append(render_walk(walker.model, walker.data, picture, plan))
 
-    result = walker.walk(plan, on_tick=snap)
-    job = WalkJob(terrain_name, plan, plan_ms, result, walker)
+    if steps_per_plan is not None:
+        from costeer.humanoid.walking import walk_replanning
+
+        done = walk_replanning(walker, goal, steps_per_plan=steps_per_plan, max_steps=max_steps)
+        result = done.chunks[-1][1] if done.chunks else walker.walk(plan)
+        job = WalkJob(terrain_name, plan, plan_ms, result, walker, chunks=done.chunks)
+    else:
+        result = walker.walk(plan, on_tick=snap)
+        job = WalkJob(terrain_name, plan, plan_ms, result, walker)
     if reach is not None and not result.fell:
         job = _reach(job, reach)
     if picture is not None and not taken:
