@@ -76,6 +76,7 @@ def _walk(name: str, x: float, y: float = 0.0, yaw: float = 0.0):
     return plan, walker.walk(plan)
 
 
+@pytest.mark.slow  # about 5 s of simulation at 500 Hz with a QP per tick
 def test_a_short_flat_walk_does_not_fall() -> None:
     plan, result = _walk("flat", 0.35)
     assert plan.n_steps >= 2

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -84,7 +85,7 @@ def command(terrain_name: str, goal: tuple[float, float, float], max_steps: int,
     return 0
 
 
-def _reach_line(job) -> str:  # type: ignore[no-untyped-def]
+def _reach_line(job: Any) -> str:
     planned = job.reach
     if not planned.ok:
         return f"reach: not planned ({planned.status}) in {planned.solve_ms:.0f} ms"

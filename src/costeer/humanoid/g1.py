@@ -98,12 +98,13 @@ def _key(spec: HumanoidSpec) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
-def _write_urdf(spec: HumanoidSpec, out_dir: Path) -> ET.ElementTree:
+def _write_urdf(spec: HumanoidSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
     from costeer.robot.urdf import _DROPPED, _Converter, _rewrite_link, example_robot_data_dir
 
     share = example_robot_data_dir()
     tree = ET.parse(share / "robots" / spec.urdf)
     robot = tree.getroot()
+    assert robot is not None
     robot.set("name", spec.name)
     mesh_dir = out_dir / "meshes"
     mesh_dir.mkdir(parents=True, exist_ok=True)
@@ -123,10 +124,12 @@ def _write_urdf(spec: HumanoidSpec, out_dir: Path) -> ET.ElementTree:
     return tree
 
 
-def _write_mjcf(spec: HumanoidSpec, urdf: ET.ElementTree, out_dir: Path) -> None:
+def _write_mjcf(spec: HumanoidSpec, urdf: ET.ElementTree[ET.Element], out_dir: Path) -> None:
     import mujoco
 
-    root = ET.fromstring(ET.tostring(urdf.getroot()))
+    urdf_root = urdf.getroot()
+    assert urdf_root is not None
+    root = ET.fromstring(ET.tostring(urdf_root))
     extension = ET.SubElement(root, "mujoco")
     ET.SubElement(extension, "compiler", meshdir=".", strippath="false", discardvisual="false",
                   fusestatic="false", balanceinertia="true", angle="radian")
@@ -185,12 +188,15 @@ def _write_mjcf(spec: HumanoidSpec, urdf: ET.ElementTree, out_dir: Path) -> None
     (out_dir / "robot.xml").write_text(mj.to_xml())
 
 
-def _effort(urdf: ET.ElementTree, joint_name: str) -> float:
-    for joint in urdf.getroot().findall("joint"):
+def _effort(urdf: ET.ElementTree[ET.Element], joint_name: str) -> float:
+    root = urdf.getroot()
+    assert root is not None
+    for joint in root.findall("joint"):
         if joint.get("name") == joint_name:
             limit = joint.find("limit")
-            if limit is not None and float(limit.get("effort", 0)) > 0:
-                return float(limit.get("effort"))
+            effort = float(limit.get("effort", "0")) if limit is not None else 0.0
+            if effort > 0:
+                return effort
     raise RobotError(f"joint {joint_name!r} has no effort limit in the URDF")
 
 

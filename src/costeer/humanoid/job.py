@@ -92,7 +92,7 @@ def plan_and_walk(terrain_name: str, x_m: float, y_m: float, yaw_rad: float,
         if picture is not None:
             render_walk(walker.model, walker.data, picture, plan)
         return WalkJob(terrain_name, plan, plan_ms, None, walker)
-    taken = []
+    taken: list[Path] = []
 
     def snap(t: float) -> None:
         if picture is not None and picture_at_s is not None and not taken \
@@ -122,6 +122,7 @@ def _reach(job: WalkJob, reach: tuple[str, float, float, float]) -> WalkJob:
     from costeer.humanoid.walking.walker import move_to_posture
 
     walker = job.walker
+    assert walker is not None
     hand, target = reach[0], np.asarray(reach[1:], dtype=float)
     if hand not in HANDS:
         from costeer.errors import InputError, format_choices

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from costeer.humanoid.footsteps.types import FootPose, FootstepPlan, Stance
+from costeer.humanoid.footsteps.types import Foot, FootPose, FootstepPlan, Stance
 from costeer.humanoid.g1 import G1, HumanoidSpec
 from costeer.humanoid.terrain import Terrain
 from costeer.humanoid.walking.gait import GaitOptions, plan_gait
@@ -50,7 +50,8 @@ class WalkResult:
 def start_stance(model: Any, data: Any, spec: HumanoidSpec = G1) -> Stance:
     """The feet's poses (sole frames) in the simulator's current state."""
     poses = []
-    for foot, link in zip(("left", "right"), spec.feet, strict=True):
+    feet: tuple[Foot, Foot] = ("left", "right")
+    for foot, link in zip(feet, spec.feet, strict=True):
         site = model.site(f"{link}_sole").id
         p = data.site_xpos[site]
         R = data.site_xmat[site].reshape(3, 3)
@@ -133,8 +134,8 @@ class Walker:
             ref = gait.reference(t)
             i = gait.phase_index(t)
             if i != phase_seen:
-                if phase_seen >= 0 and gait.phases[phase_seen].swing is not None:
-                    sw = gait.phases[phase_seen].swing
+                sw = gait.phases[phase_seen].swing if phase_seen >= 0 else None
+                if sw is not None:
                     landed = self.stance().foot(sw.foot)
                     landing.append(float(np.linalg.norm(landed.xy - sw.end.xy)))
                 phase_seen = i
@@ -202,7 +203,7 @@ def move_to_posture(walker: Walker, joints: dict[str, float], com_m: np.ndarray,
         quat1 = -quat1
     R = np.zeros(9)
     stance = walker.stance()
-    feet = {"left": stance.left, "right": stance.right}
+    feet: dict[Foot, FootPose] = {"left": stance.left, "right": stance.right}
     dt = m.opt.timestep
     t, reason = 0.0, ""
     for _ in range(round((duration_s + hold_s) / dt)):

@@ -50,7 +50,8 @@ def _rz(yaw: float) -> np.ndarray:
 
 def _orientation_error(R: np.ndarray, R_des: np.ndarray) -> np.ndarray:
     """Small-angle rotation (world frame) that turns ``R`` towards ``R_des``."""
-    return 0.5 * sum(np.cross(R[:, i], R_des[:, i]) for i in range(3))
+    return 0.5 * (np.cross(R[:, 0], R_des[:, 0]) + np.cross(R[:, 1], R_des[:, 1])
+                  + np.cross(R[:, 2], R_des[:, 2]))
 
 
 class WholeBodyController:
