@@ -1,0 +1,38 @@
+"""``costeer bench footsteps`` and ``bench reach`` run and report what their docs promise."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from costeer.cli import main
+
+
+@pytest.mark.slow
+def test_bench_footsteps_reports_every_n_with_both_baselines(tmp_path, capsys) -> None:
+    pytest.importorskip("pydrake")
+    out = tmp_path / "footsteps.json"
+    code = main(["bench", "footsteps", "--goals", "1", "--n-max", "2", "--json", str(out)])
+    assert code == 0
+    report = json.loads(out.read_text())
+    assert [r["n"] for r in report["results"]] == [1, 2]
+    for row in report["results"]:
+        assert row["goals"] == 3 and set(row["terrains"]) == {"flat", "step", "blocks"}
+        assert row["success_rate"] == 1.0 and row["baseline_success_rate"] == 1.0
+        for key in ("median_ms", "p90_ms", "median_cpu_ms", "ratio", "cpu_ratio",
+                    "nlp_median_cpu_ms", "nlp_success_rate", "nlp_cpu_ratio"):
+            assert row[key] == row[key], key  # present and not NaN
+    assert report["search"]["success_rate"] == 1.0
+    assert {"warm", "cold", "ratio_cold_over_warm"} <= set(report["drag"])
+    assert "fixed-N footstep search" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_bench_reach_plans_its_targets(tmp_path) -> None:
+    pytest.importorskip("pydrake")
+    out = tmp_path / "reach.json"
+    assert main(["bench", "reach", "--targets", "2", "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert report["targets"] == 2 and report["plan_success_rate"] == 1.0
+    assert "execute_success_rate" not in report
