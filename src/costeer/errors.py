@@ -23,6 +23,7 @@ __all__ = [
     "PlannerError",
     "PlannerTimeout",
     "RobotError",
+    "RobotSpecError",
     "SourceLocation",
     "WorldError",
     "format_choices",
@@ -114,6 +115,10 @@ class RobotError(CosteerError):
     """A robot model or robot backend could not be prepared or used."""
 
     exit_code = 4
+
+
+class RobotSpecError(InputError):
+    """A robot spec file that breaks the robot format, or an unknown robot name: exit 2."""
 
 
 class ExecutionError(CosteerError):

@@ -60,12 +60,16 @@ class PlannedTask:
 
 def load_inputs(world_path: str | Path, cats_dir: str | Path) -> tuple[World, CatLibrary,
                                                                       list[str]]:
-    """Load and cross-check a world file and a CAT library; return warnings too.
+    """Load and cross-check a world file, its robots' specs and a CAT library; return
+    warnings too.
 
     The library is narrowed to the actions whose object class the world declares (a shared
     library serves worlds with and without bottles; see ``costeer.cat.for_world``).
     """
+    from costeer.robot.models import world_robot_specs
+
     world = load_world(world_path)
+    world_robot_specs(world)  # an unknown robot or a bad spec file is bad input (exit 2)
     library, _unused = for_world(load_library(cats_dir), world)
     warnings = validate(library, world, known_operations())
     return world, library, warnings

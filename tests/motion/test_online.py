@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from costeer.execution import SafetyLimits
+from costeer.robot import robot_spec
 from costeer.execution.active import anchor_frame
 from costeer.motion.online import MotionRequest, OnlinePlanner
 from costeer.motion.scene import live_shapes
@@ -108,7 +109,7 @@ def test_the_path_is_timed_within_the_speed_limits(demo2) -> None:
 def test_the_hand_stays_in_the_workspace_box(demo2) -> None:
     _world, sct, sim, planner = demo2
     _set_door(sim, 1.6)
-    box = SafetyLimits.wheelchair().workspace
+    box = SafetyLimits.for_robot(robot_spec("panda_wheelchair")).workspace
     path = planner.plan(_pre_grasp_request(sct, sim, workspace=box)).path
     assert path is not None
     assert max(box.distance(T) for T in path.T_w_link) == 0.0

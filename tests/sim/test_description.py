@@ -6,17 +6,17 @@ import mujoco
 import numpy as np
 import pytest
 
-from costeer.errors import RobotError
-from costeer.robot import ROBOTS, prepare
+from costeer.errors import RobotError, RobotSpecError
+from costeer.robot import prepare, robot_names
 from costeer.robot.meshes import check_same_extent
 
 
 def test_unknown_robot_lists_valid_names():
-    with pytest.raises(RobotError, match="valid robots: jaco_wheelchair, panda_wheelchair"):
+    with pytest.raises(RobotSpecError, match="valid robots: jaco_wheelchair, panda_wheelchair"):
         prepare("panda_wheelchar")
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", robot_names())
 def test_prepared_model_loads_and_rests_without_self_contact(name):
     d = prepare(name)
     assert d.urdf_path.is_file() and d.mjcf_path.is_file()

@@ -93,7 +93,8 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
     arbiter = Arbiter(user, Automaton(), initial="auto" if autonomy == "auto" else "user",
                       schedule=schedule)
-    limits = SafetyLimits.wheelchair()
+    limits = SafetyLimits.for_robot(robot.description.spec,
+                                    world.instance(robot.info.instance).pose)
     config = ExecutorConfig(rate_hz=rate_hz, limits=limits, max_time_s=max_time_s,
                             realtime=device == "keyboard")
 

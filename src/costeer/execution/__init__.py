@@ -10,8 +10,6 @@ from costeer.execution.executor import ExecutionResult, Executor, ExecutorConfig
 from costeer.execution.log import EventLog
 from costeer.execution.mappings import InputMapping, make_mapping
 from costeer.execution.monitors import (
-    WHEELCHAIR_WORKSPACE_LOWER_M,
-    WHEELCHAIR_WORKSPACE_UPPER_M,
     Fault,
     SafetyLimits,
 )
@@ -32,8 +30,6 @@ from costeer.execution.sources import (
 
 __all__ = [
     "BUTTONS",
-    "WHEELCHAIR_WORKSPACE_LOWER_M",
-    "WHEELCHAIR_WORKSPACE_UPPER_M",
     "Arbiter",
     "Automaton",
     "CallbackRecovery",

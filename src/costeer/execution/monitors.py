@@ -3,7 +3,8 @@
 - *stale commands*: a person's source that has produced nothing for ``stale_after_s``
   (200 ms) makes the executor hold still until commands are fresh again;
 - *force*: a wrist force above ``max_force_n`` stops the robot and reports a fault;
-- *workspace*: set-points are clamped into a box (the reachable, obstacle-free region);
+- *workspace*: set-points are clamped into a box (the reachable, obstacle-free region), the
+  robot spec's workspace box placed with the robot (:meth:`SafetyLimits.for_robot`);
 - *timeouts*: a state that is not left within its ``timeout_s`` fails;
 - *held objects*: an object the symbolic state says is grasped must stay rigidly in the
   hand; if it moves more than ``slip_m`` relative to the hand, the state fails (the mug
@@ -13,20 +14,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.world.facts import Atom
 
-__all__ = ["WHEELCHAIR_WORKSPACE_LOWER_M", "WHEELCHAIR_WORKSPACE_UPPER_M", "Fault",
-           "GraspWatch", "SafetyLimits"]
-
-WHEELCHAIR_WORKSPACE_LOWER_M = (0.30, -0.9, 0.45)
-WHEELCHAIR_WORKSPACE_UPPER_M = (1.3, 0.9, 1.6)
-"""Workspace box of the hand of a wheelchair-mounted arm, in the world frame of the kitchen
-worlds [m]: ahead of the wheelchair (closer in, the arm folds into itself), above the seat,
-within the arm's reach. ``costeer run`` and the operator station use it."""
+__all__ = ["Fault", "GraspWatch", "SafetyLimits"]
 
 
 @dataclass(frozen=True)
@@ -54,10 +49,11 @@ class SafetyLimits:
     """The predicate ``(P object robot)`` that says an object is held."""
 
     @classmethod
-    def wheelchair(cls) -> SafetyLimits:
-        """The defaults with the wheelchair arm's workspace box."""
-        return cls(workspace=Box.from_bounds(WHEELCHAIR_WORKSPACE_LOWER_M,
-                                             WHEELCHAIR_WORKSPACE_UPPER_M))
+    def for_robot(cls, spec: Any, T_world_robot: Pose | None = None) -> SafetyLimits:
+        """The defaults with a robot's workspace box: its spec's box (robot frame) placed at
+        the robot instance's pose ``T_world_robot``. ``spec``: a
+        :class:`~costeer.robot.RobotSpec`. ``costeer run`` and the operator station use it."""
+        return cls(workspace=spec.workspace_in_world(T_world_robot))
 
 
 @dataclass(frozen=True)

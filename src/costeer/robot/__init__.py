@@ -4,8 +4,9 @@
   frozen value types (:class:`RobotState`, :class:`Wrench`, :class:`RobotInfo`).
 - :mod:`costeer.robot.description`: :func:`prepare` builds a robot model once into the cache
   (URDF for Drake, MJCF for MuJoCo, .obj meshes) and returns a :class:`RobotDescription`.
-- :mod:`costeer.robot.models`: the known robot models (``panda_wheelchair``,
-  ``jaco_wheelchair``).
+- :mod:`costeer.robot.spec`: the robot spec (a file per robot installation, the format of
+  ``docs/robot-format.md``); :mod:`costeer.robot.models` finds specs by library name
+  (``library/robots/*.yaml``: ``panda_wheelchair``, ``jaco_wheelchair``) or path.
 - :mod:`costeer.robot.controllers`: the differential-IK Cartesian controller (mink).
 
 Importing this package is cheap: trimesh, MuJoCo and mink load only when used.
@@ -13,12 +14,13 @@ Importing this package is cheap: trimesh, MuJoCo and mink load only when used.
 
 from costeer.robot.description import JointLimit, RobotDescription, cache_dir, prepare
 from costeer.robot.interface import WORLD_FRAME, Robot, RobotInfo, RobotState, Wrench
-from costeer.robot.models import DEFAULT_ROBOT, ROBOTS, RobotSpec, robot_spec
+from costeer.robot.models import DEFAULT_ROBOT, robot_names, robot_spec
+from costeer.robot.spec import GripperSpec, RobotSpec, load_robot_spec
 
 __all__ = [
     "DEFAULT_ROBOT",
-    "ROBOTS",
     "WORLD_FRAME",
+    "GripperSpec",
     "JointLimit",
     "Robot",
     "RobotDescription",
@@ -27,6 +29,8 @@ __all__ = [
     "RobotState",
     "Wrench",
     "cache_dir",
+    "load_robot_spec",
     "prepare",
+    "robot_names",
     "robot_spec",
 ]

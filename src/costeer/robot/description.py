@@ -1,7 +1,7 @@
 """Prepared robot descriptions: the files and facts every backend builds a robot from.
 
-``prepare(name)`` turns a robot spec (:mod:`costeer.robot.models`) into a folder under the
-cache, once: ``robot.urdf`` (Drake-loadable: no ``package://`` paths, .obj meshes, the
+``prepare(ref)`` turns a robot spec (a library name or a spec file, see
+:mod:`costeer.robot.models` and ``docs/robot-format.md``) into a folder under the cache, once: ``robot.urdf`` (Drake-loadable: no ``package://`` paths, .obj meshes, the
 wheelchair as root link), ``robot.xml`` (MuJoCo: the same links plus servos, sensors and
 self-collision exclusions), ``meshes/*.obj`` and ``description.json``. MuJoCo and Drake load
 the same kinematics, so their forward kinematics agree.
@@ -20,16 +20,17 @@ import json
 import os
 import shutil
 import tempfile
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 from costeer.errors import RobotError
 from costeer.geometry import Pose
-from costeer.robot.models import RobotSpec, robot_spec
+from costeer.robot.models import robot_spec
+from costeer.robot.spec import RobotSpec
 
 __all__ = ["PREP_VERSION", "JointLimit", "RobotDescription", "cache_dir", "prepare"]
 
-PREP_VERSION = 4
+PREP_VERSION = 5
 """Bump when the prepared files change for the same inputs."""
 
 
@@ -67,6 +68,7 @@ class RobotDescription:
     finger_mimic: bool
     """True when the second finger joint mirrors the first (one finger motor)."""
     finger_open: tuple[float, ...]
+    finger_closed: tuple[float, ...]
     T_base_arm: Pose
     """Pose of ``arm_base_link`` in the robot instance's (wheelchair's) frame."""
     arm_limits: tuple[JointLimit, ...]
@@ -75,10 +77,16 @@ class RobotDescription:
     """A safe arm configuration [rad], used as the initial state of a simulation."""
     collision_exclusions: tuple[tuple[str, str], ...]
     """Link pairs never checked for contact (adjacent or always overlapping)."""
+    wrist_link: str = ""
+    """The link whose origin carries the wrist force/torque sensor."""
+    spec: RobotSpec | None = field(default=None, compare=False, repr=False)
+    """The spec the description was compiled from."""
 
     @property
-    def spec(self) -> RobotSpec:
-        return robot_spec(self.name)
+    def T_hand_tool(self) -> Pose:
+        """The tool frame (fingertip centre) in the hand link's frame."""
+        assert self.spec is not None
+        return self.spec.T_hand_tool
 
 
 def cache_dir() -> Path:
@@ -95,7 +103,8 @@ def _version(dist: str) -> str:
 
 
 def _key(spec: RobotSpec) -> str:
-    text = json.dumps([PREP_VERSION, repr(spec), _version("example-robot-data"),
+    text = json.dumps([PREP_VERSION, repr(replace(spec, source="")),
+                       _version("example-robot-data"),
                        _version("mujoco"), _version("trimesh")])
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
@@ -135,6 +144,8 @@ def _build(spec: RobotSpec, folder: Path) -> None:
         "finger_joints": list(spec.finger_joints),
         "finger_mimic": spec.finger_mimic,
         "finger_open": list(spec.finger_open),
+        "finger_closed": list(spec.finger_closed),
+        "wrist_link": spec.wrist_link,
         "arm_mount": {"xyz": list(spec.arm_mount_xyz), "rpy": list(spec.arm_mount_rpy)},
         "arm_limits": [asdict(j) for j in _limits(root, spec.arm_joints)],
         "finger_limits": [asdict(j) for j in _limits(root, spec.finger_joints)],
@@ -144,7 +155,7 @@ def _build(spec: RobotSpec, folder: Path) -> None:
     (folder / "description.json").write_text(json.dumps(record, indent=1))
 
 
-def _load(folder: Path) -> RobotDescription:
+def _load(folder: Path, spec: RobotSpec) -> RobotDescription:
     r = json.loads((folder / "description.json").read_text())
     mount = r["arm_mount"]
     return RobotDescription(
@@ -153,6 +164,7 @@ def _load(folder: Path) -> RobotDescription:
         arm_base_link=r["arm_base_link"], arm_joints=tuple(r["arm_joints"]),
         hand_link=r["hand_link"], finger_joints=tuple(r["finger_joints"]),
         finger_mimic=bool(r["finger_mimic"]), finger_open=tuple(r["finger_open"]),
+        finger_closed=tuple(r["finger_closed"]), wrist_link=r["wrist_link"], spec=spec,
         T_base_arm=Pose.from_xyz_rpy(mount["xyz"], mount["rpy"]),
         arm_limits=tuple(JointLimit(**j) for j in r["arm_limits"]),
         finger_limits=tuple(JointLimit(**j) for j in r["finger_limits"]),
@@ -164,13 +176,15 @@ def _load(folder: Path) -> RobotDescription:
 _MEMO: dict[str, RobotDescription] = {}
 
 
-def prepare(robot_name: str) -> RobotDescription:
-    """The prepared description of a robot model, building it into the cache on first use.
+def prepare(robot: str | RobotSpec) -> RobotDescription:
+    """The prepared description of a robot (a library name, a spec file or a loaded spec),
+    building it into the cache on first use.
 
-    Raises :class:`RobotError` for an unknown name (listing the valid ones) or a failed
-    preparation (missing wheel, a mesh that converts rotated).
+    Raises :class:`~costeer.errors.RobotSpecError` for an unknown name (listing the valid
+    ones) or a bad spec file, :class:`RobotError` for a failed preparation (missing wheel, a
+    URDF without the spec's links, a mesh that converts rotated).
     """
-    spec = robot_spec(robot_name)
+    spec = robot if isinstance(robot, RobotSpec) else robot_spec(robot)
     folder = cache_dir() / "robots" / f"{spec.name}-{_key(spec)}"
     memo = _MEMO.get(str(folder))
     if memo is not None:
@@ -191,6 +205,6 @@ def prepare(robot_name: str) -> RobotDescription:
             raise RobotError(f"preparing robot {spec.name!r} failed: {exc}") from exc
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
-    description = _load(folder)
+    description = _load(folder, spec)
     _MEMO[str(folder)] = description
     return description

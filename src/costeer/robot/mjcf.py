@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from costeer.robot.models import RobotSpec
+from costeer.robot.spec import RobotSpec
 from costeer.robot.self_collision import self_collision_exclusions
 from costeer.robot.wheelchair import WHEELCHAIR_LINK
 
@@ -33,7 +33,7 @@ __all__ = [
 VISUAL_GROUP = 2
 COLLISION_GROUP = 3
 WRIST_SITE = "wrist_ft"
-"""The site of the wrist F/T sensor, at the hand link's origin."""
+"""The site of the wrist F/T sensor, at the wrist link's origin (the spec's ``wrist_link``)."""
 FINGER_FRICTION = (1.5, 0.02, 0.0002)
 """Sliding, torsional, rolling friction of finger pads (rubber on ceramic or plastic)."""
 ARM_ARMATURE = 0.1
@@ -128,8 +128,8 @@ def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree, out_dir: Path) -> list[tup
         equality.solref = [0.004, 1.0]
         equality.solimp = [0.95, 0.99, 0.001, 0.5, 2.0]
 
-    hand = mj.body(spec.hand_link)
-    hand.add_site(name=WRIST_SITE, size=[0.01, 0.01, 0.01], group=4)
+    wrist = mj.body(spec.wrist_link)
+    wrist.add_site(name=WRIST_SITE, size=[0.01, 0.01, 0.01], group=4)
     mj.add_sensor(name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE,
                   objtype=mujoco.mjtObj.mjOBJ_SITE, objname=WRIST_SITE)
     mj.add_sensor(name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE,

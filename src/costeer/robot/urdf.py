@@ -1,8 +1,11 @@
-"""Rewrite an example-robot-data URDF into a self-contained, Drake- and MuJoCo-loadable one.
+"""Rewrite a robot's URDF into a self-contained, Drake- and MuJoCo-loadable one.
 
-``package://example-robot-data/...`` mesh paths are resolved against the installed wheel and
-every mesh is converted to .obj next to the new URDF (relative paths ``meshes/NAME.obj``).
-The wheelchair link becomes the root and the arm is bolted to it with a fixed joint.
+The URDF is an example-robot-data file or a user's (:class:`~costeer.robot.spec.RobotSpec`).
+``package://example-robot-data/...`` mesh paths are resolved against the installed wheel,
+other relative paths against the URDF's folder, and every mesh is converted to .obj next to
+the new URDF (relative paths ``meshes/NAME.obj``). The wheelchair link becomes the root and
+the arm is bolted to it with a fixed joint (links the URDF puts above the arm base, such as a
+``world`` link, are dropped); a spec's gripper is added as links (:mod:`.gripper`).
 """
 
 from __future__ import annotations
@@ -10,9 +13,9 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from costeer.errors import RobotError
+from costeer.errors import RobotError, format_choices
 from costeer.robot.meshes import MeshPart, check_same_extent, convert_mesh, mesh_bounds
-from costeer.robot.models import RobotSpec
+from costeer.robot.spec import RobotSpec
 from costeer.robot.wheelchair import WHEELCHAIR_LINK, wheelchair_link
 
 __all__ = ["MOUNT_JOINT", "example_robot_data_dir", "prepare_urdf"]
@@ -38,11 +41,13 @@ def example_robot_data_dir() -> Path:
     return share
 
 
-def _resolve(filename: str, share: Path) -> Path:
+def _resolve(filename: str, share: Path, urdf_dir: Path) -> Path:
     if filename.startswith(_PACKAGE):
         path = share / filename[len(_PACKAGE):]
+    elif filename.startswith("file://"):
+        path = Path(filename[len("file://"):])
     else:
-        path = Path(filename)
+        path = urdf_dir / filename
     if not path.is_file():
         raise RobotError(f"mesh {filename!r} not found (looked at {path})")
     return path
@@ -51,13 +56,14 @@ def _resolve(filename: str, share: Path) -> Path:
 class _Converter:
     """Converts each source mesh once, whatever number of links use it."""
 
-    def __init__(self, share: Path, mesh_dir: Path):
+    def __init__(self, share: Path, mesh_dir: Path, urdf_dir: Path):
         self.share = share
         self.mesh_dir = mesh_dir
+        self.urdf_dir = urdf_dir
         self.done: dict[tuple[Path, bool], list[MeshPart]] = {}
 
     def __call__(self, filename: str, split: bool) -> tuple[Path, list[MeshPart]]:
-        source = _resolve(filename, self.share)
+        source = _resolve(filename, self.share, self.urdf_dir)
         key = (source, split)
         if key not in self.done:
             kind = "visual" if split else "collision"
@@ -114,27 +120,49 @@ def _rewrite_link(link: ET.Element, convert: _Converter, mesh_dir: Path) -> None
 
 def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree:
     """Write ``out_dir/robot.urdf`` and ``out_dir/meshes/*.obj``; return the URDF tree."""
+    from costeer.robot.gripper import add_gripper
+
     share = example_robot_data_dir()
-    source = share / "robots" / spec.urdf
-    tree = ET.parse(source)
+    source = share / "robots" / spec.urdf if spec.urdf_from == "example-robot-data" \
+        else Path(spec.urdf)
+    try:
+        tree = ET.parse(source)
+    except (OSError, ET.ParseError) as exc:
+        raise RobotError(f"cannot read the URDF {str(source)!r} of robot {spec.name!r}: "
+                         f"{exc}") from None
     robot = tree.getroot()
     robot.set("name", spec.name)
     mesh_dir = out_dir / "meshes"
     mesh_dir.mkdir(parents=True, exist_ok=True)
-    convert = _Converter(share, mesh_dir)
+    convert = _Converter(share, mesh_dir, source.parent)
     for tag in _DROPPED:
         for element in robot.iter():
             for child in list(element.findall(tag)):
                 element.remove(child)
     links = {link.get("name"): link for link in robot.findall("link")}
     if spec.arm_base_link not in links:
-        raise RobotError(f"{spec.urdf} has no link {spec.arm_base_link!r}")
+        raise RobotError(f"{spec.urdf} has no link {spec.arm_base_link!r}; "
+                         f"{format_choices(spec.arm_base_link, links, 'links')}")
+    _drop_above(robot, spec.arm_base_link)
+    links = {link.get("name"): link for link in robot.findall("link")}
     for link in links.values():
         _rewrite_link(link, convert, mesh_dir)
+    if spec.gripper is not None:
+        if spec.gripper.attach_link not in links:
+            raise RobotError(f"gripper.attach_link: {spec.urdf} has no link "
+                             f"{spec.gripper.attach_link!r}; "
+                             f"{format_choices(spec.gripper.attach_link, links, 'links')}")
+        add_gripper(robot, spec.gripper, spec.finger_force)
+    links = {link.get("name"): link for link in robot.findall("link")}
+    for name in {spec.hand_link, spec.wrist_link}:
+        if name not in links:
+            raise RobotError(f"{spec.urdf} has no link {name!r} (hand); "
+                             f"{format_choices(name, links, 'links')}")
     joints = {j.get("name"): j for j in robot.findall("joint")}
     for name in (*spec.arm_joints, *spec.finger_joints):
         if name not in joints:
-            raise RobotError(f"{spec.urdf} has no joint {name!r}")
+            raise RobotError(f"{spec.urdf} has no joint {name!r}; "
+                             f"{format_choices(name, joints, 'joints')}")
     for name in spec.revolute_fingers:
         joint = joints[name]
         joint.set("type", "revolute")
@@ -153,3 +181,19 @@ def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree:
     ET.indent(tree)
     tree.write(out_dir / "robot.urdf", encoding="unicode", xml_declaration=True)
     return tree
+
+
+def _drop_above(robot: ET.Element, arm_base_link: str) -> None:
+    """Remove what the URDF puts above the arm base (a ``world`` link and its joint)."""
+    while True:
+        parents = {j.find("child").get("link"): j for j in robot.findall("joint")}
+        joint = parents.get(arm_base_link)
+        if joint is None:
+            return
+        parent = joint.find("parent").get("link")
+        robot.remove(joint)
+        used = {e.get("link") for j in robot.findall("joint") for e in j
+                if e.tag in ("parent", "child")}
+        for link in robot.findall("link"):
+            if link.get("name") == parent and parent not in used:
+                robot.remove(link)

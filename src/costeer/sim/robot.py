@@ -44,7 +44,7 @@ class SimRobot:
         self._force_adr = int(m.sensor(name("wrist_force")).adr[0])
         self._torque_adr = int(m.sensor(name("wrist_torque")).adr[0])
         self._site = m.site(name(WRIST_SITE)).id
-        self._hand = m.body(name(d.hand_link)).id
+        self._wrist = m.body(name(d.wrist_link or d.hand_link)).id
         self._arm_act = np.array([m.actuator(name(f"{j}_servo")).id for j in d.arm_joints])
         self._finger_act = np.array([m.actuator(name(a)).id
                                      for a in finger_actuator_names(d.spec)])
@@ -60,7 +60,7 @@ class SimRobot:
         self._info = RobotInfo(
             instance=instance, model=d.name, joint_names=d.arm_joints,
             finger_joints=d.finger_joints, hand_frame=name(d.hand_link),
-            wrist_frame=name(d.hand_link),
+            wrist_frame=name(d.wrist_link or d.hand_link),
             q_lower=[lim.lower for lim in d.arm_limits],
             q_upper=[lim.upper for lim in d.arm_limits],
             qd_max=[limits.joint_speed_fraction * lim.velocity for lim in d.arm_limits],
@@ -111,8 +111,8 @@ class SimRobot:
         p = data.site_xpos[self._site]
         f_parent = R @ data.sensordata[self._force_adr:self._force_adr + 3]
         t_parent = R @ data.sensordata[self._torque_adr:self._torque_adr + 3]
-        weight = m.body_subtreemass[self._hand] * m.opt.gravity
-        lever = data.subtree_com[self._hand] - p
+        weight = m.body_subtreemass[self._wrist] * m.opt.gravity
+        lever = data.subtree_com[self._wrist] - p
         f_env = -f_parent - weight
         t_env = -t_parent - np.cross(lever, weight)
         return Wrench(R.T @ f_env, R.T @ t_env, self._info.wrist_frame)

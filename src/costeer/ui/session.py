@@ -150,7 +150,10 @@ class Session:
 
     def _config(self) -> ExecutorConfig:
         """As ``costeer run``: the same workspace box, paced to the wall clock."""
-        return ExecutorConfig(limits=SafetyLimits.wheelchair(), realtime=self.realtime)
+        robot = self.sim.robot()
+        limits = SafetyLimits.for_robot(robot.description.spec,
+                                        self.world.instance(robot.info.instance).pose)
+        return ExecutorConfig(limits=limits, realtime=self.realtime)
 
     def _motion(self) -> Any:
         """As ``costeer run``: point-to-point motions planned from the scene as it is then.

@@ -223,9 +223,11 @@ def parse_world(text: str, source: str = "<string>") -> World:
         if im.pose is not None and im.pose.relative_to not in (None, WORLD):
             line, col = _mark(marks, (*base, "pose"))
             raise fail(f"instance {iname!r}: a pose is given in the world frame", line, col)
+        robot_at = SourceLocation.of(source, *_mark(marks, (*base, "robot"))) \
+            if im.robot is not None else None
         instances[iname] = Instance(
-            name=iname, class_name=im.class_, pose=pose, robot=im.robot,
-            properties=im.properties, frames=frames, sets=sets,
+            name=iname, class_name=im.class_, pose=pose, robot=_robot_ref(im.robot, source),
+            properties=im.properties, frames=frames, sets=sets, robot_at=robot_at,
         )
 
     init: set[Atom] = set()
@@ -248,6 +250,17 @@ def parse_world(text: str, source: str = "<string>") -> World:
         meta["description"] = model.description
     return World(classes=classes, instances=instances, init=frozenset(init), goal=goal,
                  source=source, meta=meta)
+
+
+def _robot_ref(ref: str | None, source: str) -> str | None:
+    """A library robot name as given; a spec file's path made absolute (relative to the world
+    file's folder). The robot layer checks that either exists."""
+    if ref is None or not (ref.endswith((".yaml", ".yml")) or "/" in ref or "\\" in ref):
+        return ref
+    path = Path(ref)
+    if not path.is_absolute() and not source.startswith("<"):
+        path = Path(source).resolve().parent / path
+    return str(path)
 
 
 def _check_relative(fm: _FrameModel, names: set[str], marks: Marks, path: tuple[Any, ...],

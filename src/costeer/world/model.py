@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from costeer.errors import WorldError, format_choices
+from costeer.errors import SourceLocation, WorldError, format_choices
 from costeer.geometry import Pose
 from costeer.world.facts import Atom, Formula
 
@@ -65,11 +65,14 @@ class Instance:
     pose: Pose | None = None
     """``T_world_instance`` at load time; None for an instance without a place (e.g. at origin)."""
     robot: str | None = None
-    """For a robot instance: the name of the robot model it drives (e.g. ``panda_wheelchair``)."""
+    """For a robot instance: the robot model it drives, a library name (``panda_wheelchair``)
+    or the absolute path of a robot spec file (``docs/robot-format.md``)."""
     properties: Mapping[str, Any] = field(default_factory=dict)
     frames: Mapping[str, FrameSpec] = field(default_factory=dict)
     sets: Mapping[str, Mapping[str, Mapping[str, SetEntry]]] = field(default_factory=dict)
     """``sets[set_name][robot_instance][entry_name]``."""
+    robot_at: SourceLocation | None = field(default=None, compare=False)
+    """Where the world file gives ``robot:`` (for errors about the robot model)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "properties", _frozen_map(self.properties))

@@ -1,0 +1,110 @@
+# Demo 1 of the CATs paper (Table II): the microwave is closed, the mug is on the table;
+# goal: the mug inside the microwave. Executed in shared control with supervised-autonomy
+# triggers.
+#
+# Here with the Kinova Jaco2 (library/robots/jaco_wheelchair.yaml).
+# The scene is ../demo1.yaml's: the same instances at the same poses and the same set frames;
+# only the robot, its hand frames and the finger values differ.
+#
+# Jaco hand frames (docs/robot-format.md): the Jaco's end-effector frame
+# (j2s6s200_end_effector) has +X along the approach (wrist -> fingertips), the fingers close
+# along Y, and its origin lies between the fingertips. The world's `hand` frame is fixed to
+# it in the kitchen library's hand convention (docs/conventions.md: +Z approaches, +X points
+# down in the side grasps, the grasp centre 0.105 m along +Z), so the set frames of the
+# Panda's demos hold for the Jaco as they are. Fingers: 0 rad open (12 cm between the pads),
+# 1.3 rad closed (the pads meet; a 7 cm mug stops them at about 1.1 rad).
+description: "Demo 1 (Jaco): closed microwave, mug on the table -> (on red_mug lab_microwave)"
+
+classes:
+  _object: null
+  _manipulator: _object
+  _surface: _object
+  _table: _surface
+  _microwave: _surface
+  _container: _object
+  _mug: _container
+
+instances:
+  edan_arm:
+    class: _manipulator
+    robot: jaco_wheelchair
+    pose: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+    frames:
+      hand: {link: j2s6s200_end_effector, xyz: [-0.095, 0, 0], rpy: [0, 1.5708, 0]}
+
+  lab_table:
+    class: _table
+    pose: {xyz: [0.80, 0.0, 0.0], rpy: [0, 0, 0]}
+    properties: {height: 0.72, depth: 0.60, width: 1.20}
+    sets:
+      place:
+        edan_arm:
+          # The mug straight in front of the microwave's opening (it slides out in a line).
+          pre_place: {xyz: [-0.375, 0.15, 0.87], rpy: [0, 1.5708, 0]}
+          place: {xyz: [-0.375, 0.15, 0.765], rpy: [0, 1.5708, 0]}
+          open_hand: {fingers: [0.0, 0.0]}
+          touch_force: 2.0
+
+  lab_microwave:
+    class: _microwave
+    pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}
+    properties:
+      open_button_force: 4.0
+      width: 0.50
+      depth: 0.36
+      height: 0.30
+      button_stroke: 0.006
+    frames:
+      # The button's face at rest (the model puts the button here), Z out of the panel.
+      button_approach: {xyz: [0.235, 0.19, 0.20], rpy: [0, 1.5708, 0]}
+      button_contact: {xyz: [0.19, 0.19, 0.20], rpy: [0, 1.5708, 0]}
+      cavity: {xyz: [0.0, -0.065, 0.015], rpy: [0, 0, 0]}
+    sets:
+      open:
+        edan_arm:
+          # Hand X horizontal here: the hand's 0.2 m width stays clear of the door's swing.
+          open_hand: {fingers: [0.0, 0.0]}
+          microwave_pinch: {fingers: [1.3, 1.3]}
+          start_button: {xyz: [0.36, 0.19, 0.20], rpy: [1.5708, 0, -1.5708], relative_to: lab_microwave}
+          fingertip: {link: j2s6s200_end_effector, xyz: [0.035, 0, 0], rpy: [0, 1.5708, 0]}
+      place:
+        edan_arm:
+          pre_place: {xyz: [0.37, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}
+          place: {xyz: [0.12, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}
+          open_hand: {fingers: [0.0, 0.0]}
+      close:
+        edan_arm:
+          # Hand pointing down, fingertips at mid-door height; the sweep stays in the
+          # horizontal plane through the targets (the plane's normal is hand Z).
+          closed_hand: {fingers: [1.3, 1.3]}
+          open_hand: {fingers: [0.0, 0.0]}
+          door_outside: {xyz: [0.48, -0.33, 0.255], rpy: [3.1416, 0, 0]}
+          door_swept: {xyz: [0.40, -0.05, 0.255], rpy: [3.1416, 0, 0]}
+          door_shut: {xyz: [0.21, 0.0, 0.255], rpy: [3.1416, 0, 0]}
+          retreat: {xyz: [0.40, -0.05, 0.35], rpy: [3.1416, 0, 0]}
+
+  red_mug:
+    class: _mug
+    # 0.40 m right of the table's centre line: at 0.37 m a mug perturbed 3 cm towards the
+    # microwave and turned 15-20 degrees to it put the hand's straight grasp motion through
+    # the microwave's panel (4 seeds in 100 of bench execute).
+    pose: {xyz: [0.72, -0.40, 0.72], rpy: [0, 0, 0]}
+    properties: {radius: 0.035, height: 0.10, mass: 0.25}
+    sets:
+      grasp:
+        edan_arm:
+          open_hand: {fingers: [0.0, 0.0]}
+          closed_hand: {fingers: [1.3, 1.3]}
+          pre_grasp: {xyz: [-0.20, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          # The mug's axis 0.099 m along hand Z, 6 mm inside the fingertip centre (0.105): the
+          # 18 mm pads (0.095-0.113) still hold it on the axis when a person stops 10 mm short
+          # (the grasp's tolerance); at 0.105 that put the axis past the pads' ends: it slipped.
+          grasp: {xyz: [-0.099, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+
+init:
+  - (free edan_arm)
+  - (enclosed lab_microwave)
+  - (on red_mug lab_table)
+
+goal: (on red_mug lab_microwave)
