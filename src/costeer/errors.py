@@ -117,8 +117,9 @@ class RobotError(CosteerError):
     exit_code = 4
 
 
-class RobotSpecError(InputError):
-    """A robot spec file that breaks the robot format, or an unknown robot name: exit 2."""
+class RobotSpecError(InputError, RobotError):
+    """A robot spec file that breaks the robot format, or an unknown robot name: exit 2
+    (bad input), though it is a :class:`RobotError` too."""
 
 
 class ExecutionError(CosteerError):

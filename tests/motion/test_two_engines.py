@@ -8,10 +8,21 @@ import pytest
 
 from costeer.geometry import Pose, angle_between_rotations
 from costeer.motion import KinematicModel
+from costeer.robot import robot_names
 
 
-@pytest.mark.parametrize("robot", ["panda_wheelchair", "jaco_wheelchair"])
-def test_drake_and_mujoco_fk_agree(robot):
+@pytest.fixture(scope="module")
+def ur5_spec(tmp_path_factory) -> str:
+    """A third arm that the library does not ship (tests/sim/third_arm.py)."""
+    from tests.sim.third_arm import write_ur5
+
+    return str(write_ur5(tmp_path_factory.mktemp("ur5"))["spec"])
+
+
+@pytest.mark.parametrize("robot", [*robot_names(), "ur5 spec file"])
+def test_drake_and_mujoco_fk_agree(robot, request):
+    if robot == "ur5 spec file":
+        robot = request.getfixturevalue("ur5_spec")
     drake = KinematicModel.for_robot(robot)  # the robot instance at the world origin
     d = drake.description
     mj = mujoco.MjModel.from_xml_path(str(d.mjcf_path))

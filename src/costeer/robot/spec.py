@@ -275,7 +275,8 @@ def load_robot_spec(path: str | Path) -> RobotSpec:
     try:
         model = _SpecFile.model_validate(data)
     except ValidationError as exc:
-        err = exc.errors()[0]
+        # A misspelt key shows as an unknown key and a missing one: name the misspelling.
+        err = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")[0]
         loc = tuple(x for x in err["loc"] if not (isinstance(x, str) and "[" in x))
         key = ".".join(str(x) for x in loc) or "(top level)"
         line, col = mark_of(marks, loc)

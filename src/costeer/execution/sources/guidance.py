@@ -4,7 +4,8 @@ Both the Automaton (exactly) and the simulated user (through noisy, delayed perc
 steer with :func:`goal_of` and :func:`steer`. A goal is where the actuated frame must go
 for the state's transition to fire: the target position or pose; for a force transition a
 point a little beyond the target along the push direction (contact must build force); for a
-1-D motion the point ``threshold`` along the axis from where the frame was measured at entry.
+1-D motion the point ``threshold`` along the axis from where the frame was measured at entry,
+plus the lag of the measured frame behind its set-point.
 """
 
 from __future__ import annotations
@@ -50,6 +51,10 @@ def goal_of(obs: Observation) -> Goal:
             # frame really was: a hand that sat 4 mm above its set-point when a lift began
             # stopped 4 mm short of the threshold, for the 60 s timeout
             d += max(0.0, float((obs.T_w_entry_measured.translation_m - start) @ a))
+        # ... and to where it is now: a Jaco wrist sagging 2 mm under a lifted mug (servos
+        # softer than the Panda's) left the measured lift 1 mm short, for the timeout.
+        d += max(0.0, float((obs.T_w_actuated.translation_m
+                             - obs.T_w_measured.translation_m) @ a))
         return Goal(start + a * d)
     if tr.force is not None:
         push_w = -target.axis(tr.force.axis)  # the reaction is along +axis: push along -axis
