@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 from costeer.execution import SafetyLimits
-from costeer.robot import robot_spec
 from costeer.execution.active import anchor_frame
 from costeer.motion.online import MotionRequest, OnlinePlanner
 from costeer.motion.scene import live_shapes
 from costeer.pipeline import load_inputs, plan_task
 from costeer.resources import default_cats, library_dir
+from costeer.robot import robot_spec
 from costeer.sim import Simulation, build_scene
 
 HINGE = "lab_microwave/door_hinge"

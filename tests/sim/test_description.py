@@ -38,16 +38,25 @@ def test_prepared_model_loads_and_rests_without_self_contact(name):
 
 
 def test_exclusions_are_needed_for_the_jaco():
-    """Without the exclusions the Jaco's overlapping shells touch at rest."""
+    """The Jaco's overlapping shells touch when it is folded (its transport posture): with
+    the exclusions nothing is in contact there, without them something is."""
     d = prepare("jaco_wheelchair")
-    spec = mujoco.MjSpec.from_file(str(d.mjcf_path))
-    for exclude in list(spec.excludes):
-        spec.delete(exclude)
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    mujoco.mj_forward(model, data)
-    assert data.ncon > 0
+    folded = dict(zip(d.arm_joints, (0.0, 2.9, 1.3, -2.07, 1.4, 0.0), strict=True))
+
+    def contacts(keep_exclusions: bool) -> int:
+        spec = mujoco.MjSpec.from_file(str(d.mjcf_path))
+        if not keep_exclusions:
+            for exclude in list(spec.excludes):
+                spec.delete(exclude)
+        model = spec.compile()
+        data = mujoco.MjData(model)
+        for joint, value in folded.items():
+            data.qpos[model.joint(joint).qposadr[0]] = value
+        mujoco.mj_forward(model, data)
+        return data.ncon
+
+    assert contacts(keep_exclusions=True) == 0
+    assert contacts(keep_exclusions=False) > 0
 
 
 def test_prepare_is_cached_and_stable():

@@ -1,8 +1,9 @@
 """Prepared robot descriptions: the files and facts every backend builds a robot from.
 
 ``prepare(ref)`` turns a robot spec (a library name or a spec file, see
-:mod:`costeer.robot.models` and ``docs/robot-format.md``) into a folder under the cache, once: ``robot.urdf`` (Drake-loadable: no ``package://`` paths, .obj meshes, the
-wheelchair as root link), ``robot.xml`` (MuJoCo: the same links plus servos, sensors and
+:mod:`costeer.robot.models` and ``docs/robot-format.md``) into a folder under the cache,
+once: ``robot.urdf`` (Drake-loadable: no ``package://`` paths, .obj meshes, the wheelchair
+as root link), ``robot.xml`` (MuJoCo: the same links plus servos, sensors and
 self-collision exclusions), ``meshes/*.obj`` and ``description.json``. MuJoCo and Drake load
 the same kinematics, so their forward kinematics agree.
 

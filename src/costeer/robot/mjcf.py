@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from costeer.robot.spec import RobotSpec
 from costeer.robot.self_collision import self_collision_exclusions
+from costeer.robot.spec import RobotSpec
 from costeer.robot.wheelchair import WHEELCHAIR_LINK
 
 __all__ = [
