@@ -44,6 +44,9 @@ def test_a_good_spec_loads_with_its_values(tmp_path):
     assert spec.name == "test_arm" and spec.hand_link == spec.wrist_link == "panda_hand"
     assert spec.finger_closed == (0.0, 0.0) and spec.finger_mimic
     np.testing.assert_allclose(spec.T_hand_tool.translation_m, [0, 0, 0.105])
+    assert (spec.approach_axis, spec.closing_axis) == ("z", "y")
+    jaco = robot_spec("jaco_wheelchair")
+    assert (jaco.approach_axis, jaco.wrist_link) == ("x", "j2s6s200_link_6")
 
 
 @pytest.mark.parametrize(("edit", "where", "message"), [

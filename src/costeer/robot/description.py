@@ -104,7 +104,7 @@ def _version(dist: str) -> str:
 
 
 def _key(spec: RobotSpec) -> str:
-    text = json.dumps([PREP_VERSION, repr(replace(spec, source="")),
+    text = json.dumps([PREP_VERSION, repr(replace(spec, source="", description="")),
                        _version("example-robot-data"),
                        _version("mujoco"), _version("trimesh")])
     return hashlib.sha256(text.encode()).hexdigest()[:12]

@@ -114,6 +114,11 @@ class RobotSpec:
     """Upper limit for ``revolute_fingers`` [rad]."""
     gripper: GripperSpec | None = None
     """The gripper built from the spec, when the URDF has no hand."""
+    approach_axis: str = "z"
+    """The hand link's axis that approaches what the hand grasps (``x``, ``-y`` ...)."""
+    closing_axis: str = "y"
+    """The hand link's axis the fingers close along."""
+    description: str = ""
     source: str = ""
     """The spec file (for messages; not part of the robot)."""
     urdf_sha256: str = ""
@@ -345,4 +350,6 @@ def _compile(m: _SpecFile, path: Path, marks: Any) -> RobotSpec:
         arm_mount_rpy=m.mount.rpy, home=tuple(m.arm.home_rad), kp=tuple(m.arm.kp),
         kv=tuple(m.arm.kv), workspace_lower_m=m.workspace.lower_m,
         workspace_upper_m=m.workspace.upper_m, gripper=gripper, source=str(path),
-        urdf_sha256=sha, **fingers)
+        urdf_sha256=sha, approach_axis=m.hand.approach_axis if m.hand else "z",
+        closing_axis=m.hand.closing_axis if m.hand else "y", description=m.description or "",
+        **fingers)
