@@ -15,7 +15,8 @@ Importing this package is cheap: trimesh, MuJoCo and mink load only when used.
 from costeer.robot.description import JointLimit, RobotDescription, cache_dir, prepare
 from costeer.robot.interface import WORLD_FRAME, Robot, RobotInfo, RobotState, Wrench
 from costeer.robot.models import DEFAULT_ROBOT, robot_names, robot_spec
-from costeer.robot.spec import GripperSpec, RobotSpec, load_robot_spec
+from costeer.robot.spec import GripperSpec, RobotSpec
+from costeer.robot.spec_load import load_robot_spec
 
 __all__ = [
     "DEFAULT_ROBOT",

@@ -11,7 +11,8 @@ from pathlib import Path
 from typing import Any
 
 from costeer.errors import RobotSpecError, format_choices
-from costeer.robot.spec import RobotSpec, load_robot_spec
+from costeer.robot.spec import RobotSpec
+from costeer.robot.spec_load import load_robot_spec
 
 __all__ = ["DEFAULT_ROBOT", "is_spec_path", "robot_names", "robot_spec", "robots_dir",
            "world_robot_specs"]

@@ -1,0 +1,238 @@
+"""Read a robot spec file (``docs/robot-format.md``) into a :class:`RobotSpec`.
+
+pydantic models check the shape; every error names the file, line and column, says what was
+expected and, for an unknown key, lists the valid ones.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from costeer.errors import RobotSpecError, SourceLocation
+from costeer.robot.spec import GripperSpec, RobotSpec, Vec3
+from costeer.robot.spec_yaml import located_yaml, mark_of
+
+__all__ = ["load_robot_spec"]
+
+
+# -- the file format -------------------------------------------------------------------------
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class _Pose(_Strict):
+    xyz: Vec3 = (0.0, 0.0, 0.0)
+    rpy: Vec3 = (0.0, 0.0, 0.0)
+
+
+class _Urdf(_Strict):
+    example_robot_data: str | None = None
+    file: str | None = None
+
+    @model_validator(mode="after")
+    def _one(self) -> _Urdf:
+        if (self.example_robot_data is None) == (self.file is None):
+            raise ValueError("give exactly one of example_robot_data or file")
+        return self
+
+
+class _Arm(_Strict):
+    base_link: str
+    joints: list[str] = Field(min_length=1)
+    home_rad: list[float]
+    kp: list[float]
+    kv: list[float]
+
+    @model_validator(mode="after")
+    def _lengths(self) -> _Arm:
+        n = len(self.joints)
+        for key in ("home_rad", "kp", "kv"):
+            if len(getattr(self, key)) != n:
+                raise ValueError(f"{key} has {len(getattr(self, key))} values for {n} joints")
+        return self
+
+
+class _Hand(_Strict):
+    link: str
+    wrist_link: str | None = None
+    tool_frame: _Pose = _Pose()
+    approach_axis: Literal["x", "y", "z", "-x", "-y", "-z"] = "z"
+    closing_axis: Literal["x", "y", "z", "-x", "-y", "-z"] = "y"
+
+
+class _Fingers(_Strict):
+    joints: list[str] = Field(min_length=1)
+    coupled: bool = False
+    open: list[float]
+    closed: list[float]
+    kp: float = Field(gt=0)
+    force: float = Field(gt=0)
+    make_revolute: list[str] = Field(default_factory=list)
+    revolute_upper_rad: float = 0.0
+
+    @model_validator(mode="after")
+    def _lengths(self) -> _Fingers:
+        for key in ("open", "closed"):
+            if len(getattr(self, key)) != len(self.joints):
+                raise ValueError(f"{key} has {len(getattr(self, key))} values for "
+                                 f"{len(self.joints)} finger joints")
+        unknown = set(self.make_revolute) - set(self.joints)
+        if unknown:
+            raise ValueError(f"make_revolute names {sorted(unknown)}, not finger joints")
+        return self
+
+
+class _Box(_Strict):
+    size: Vec3
+    mass: float = Field(gt=0)
+
+
+class _FingerBox(_Box):
+    z: float
+
+
+class _Gripper(_Strict):
+    kind: Literal["parallel"]
+    prefix: str = "gripper_"
+    attach_link: str
+    attach: _Pose = _Pose()
+    palm: _Box
+    finger: _FingerBox
+    stroke_m: float = Field(gt=0)
+    force_n: float = Field(gt=0)
+    speed_m_s: float = Field(default=0.1, gt=0)
+    kp: float = Field(default=2000.0, gt=0)
+
+
+class _Mount(_Strict):
+    base: Literal["wheelchair"] = "wheelchair"
+    xyz: Vec3
+    rpy: Vec3 = (0.0, 0.0, 0.0)
+
+
+class _Workspace(_Strict):
+    lower_m: Vec3
+    upper_m: Vec3
+
+    @model_validator(mode="after")
+    def _ordered(self) -> _Workspace:
+        if any(h <= lo for lo, h in zip(self.lower_m, self.upper_m, strict=True)):
+            raise ValueError("upper_m must exceed lower_m on every axis")
+        return self
+
+
+class _SpecFile(_Strict):
+    name: str
+    description: str | None = None
+    urdf: _Urdf
+    arm: _Arm
+    hand: _Hand | None = None
+    fingers: _Fingers | None = None
+    gripper: _Gripper | None = None
+    mount: _Mount
+    workspace: _Workspace
+
+    @model_validator(mode="after")
+    def _hand_or_gripper(self) -> _SpecFile:
+        if self.gripper is None and (self.hand is None or self.fingers is None):
+            raise ValueError("give hand and fingers (the URDF's hand), or a gripper")
+        if self.gripper is not None and self.fingers is not None:
+            raise ValueError("a gripper brings its own fingers: drop fingers")
+        return self
+
+
+# -- loading ---------------------------------------------------------------------------------
+
+def load_robot_spec(path: str | Path) -> RobotSpec:
+    """Read and validate a robot spec file; errors name the file, line and column."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise RobotSpecError(f"cannot read robot spec: {exc.strerror or exc}",
+                             SourceLocation.of(path)) from None
+    data, marks = located_yaml(text, str(path), RobotSpecError)
+    if not isinstance(data, dict):
+        raise RobotSpecError("a robot spec is a YAML mapping (name, urdf, arm, ...)",
+                             SourceLocation.of(path, 1, 1))
+    try:
+        model = _SpecFile.model_validate(data)
+    except ValidationError as exc:
+        # A misspelt key shows as an unknown key and a missing one: name the misspelling.
+        err = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")[0]
+        loc = tuple(x for x in err["loc"] if not (isinstance(x, str) and "[" in x))
+        key = ".".join(str(x) for x in loc) or "(top level)"
+        line, col = mark_of(marks, loc)
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            line, col = mark_of(marks, (*loc, "__key__"))
+            msg = f"unknown key {loc[-1]!r}; valid keys: {', '.join(_keys(loc[:-1]))}"
+        elif err["type"] == "missing":
+            msg = "missing required key"
+        raise RobotSpecError(f"{key}: {msg}", SourceLocation.of(path, line, col)) from None
+    return _compile(model, path, marks)
+
+
+def _keys(loc: tuple[Any, ...]) -> list[str]:
+    """The valid keys of the mapping at ``loc`` in the spec format."""
+    cls: Any = _SpecFile
+    for part in loc:
+        field = cls.model_fields.get(part) if isinstance(part, str) else None
+        if field is None:
+            return []
+        annotation = field.annotation
+        args = getattr(annotation, "__args__", ())
+        cls = next((a for a in (annotation, *args) if isinstance(a, type)
+                    and issubclass(a, BaseModel)), None)
+        if cls is None:
+            return []
+    return sorted(cls.model_fields)
+
+
+def _compile(m: _SpecFile, path: Path, marks: Any) -> RobotSpec:
+    if m.urdf.file is not None:
+        urdf_path = (path.parent / m.urdf.file).resolve()
+        if not urdf_path.is_file():
+            raise RobotSpecError(f"urdf.file: no such file {str(urdf_path)!r}",
+                                 SourceLocation.of(path, *mark_of(marks, ("urdf", "file"))))
+        urdf, urdf_from = str(urdf_path), "file"
+        sha = hashlib.sha256(urdf_path.read_bytes()).hexdigest()[:16]
+    else:
+        urdf, urdf_from, sha = m.urdf.example_robot_data or "", "example-robot-data", ""
+    gripper = None
+    if m.gripper is not None:
+        g = m.gripper
+        gripper = GripperSpec(g.prefix, g.attach_link, g.attach.xyz, g.attach.rpy, g.palm.size,
+                              g.palm.mass, g.finger.size, g.finger.z, g.finger.mass,
+                              g.stroke_m, g.speed_m_s)
+        tool = m.hand.tool_frame if m.hand else _Pose(xyz=(0.0, 0.0, g.finger.z))
+        hand_link = m.hand.link if m.hand else gripper.palm_link
+        wrist = (m.hand.wrist_link if m.hand else None) or hand_link
+        fingers: dict[str, Any] = dict(
+            finger_joints=gripper.finger_joints, finger_mimic=True,
+            finger_open=(g.stroke_m, g.stroke_m), finger_closed=(0.0, 0.0), finger_kp=g.kp,
+            finger_force=g.force_n)
+    else:
+        assert m.hand is not None and m.fingers is not None
+        f = m.fingers
+        tool, hand_link = m.hand.tool_frame, m.hand.link
+        wrist = m.hand.wrist_link or hand_link
+        fingers = dict(finger_joints=tuple(f.joints), finger_mimic=f.coupled,
+                       finger_open=tuple(f.open), finger_closed=tuple(f.closed),
+                       finger_kp=f.kp, finger_force=f.force,
+                       revolute_fingers=tuple(f.make_revolute), finger_limit=f.revolute_upper_rad)
+    return RobotSpec(
+        name=m.name, urdf=urdf, urdf_from=urdf_from, arm_base_link=m.arm.base_link,
+        arm_joints=tuple(m.arm.joints), hand_link=hand_link, wrist_link=wrist,
+        tool_xyz=tool.xyz, tool_rpy=tool.rpy, arm_mount_xyz=m.mount.xyz,
+        arm_mount_rpy=m.mount.rpy, home=tuple(m.arm.home_rad), kp=tuple(m.arm.kp),
+        kv=tuple(m.arm.kv), workspace_lower_m=m.workspace.lower_m,
+        workspace_upper_m=m.workspace.upper_m, gripper=gripper, source=str(path),
+        urdf_sha256=sha, approach_axis=m.hand.approach_axis if m.hand else "z",
+        closing_axis=m.hand.closing_axis if m.hand else "y", description=m.description or "",
+        **fingers)
