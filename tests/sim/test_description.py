@@ -71,3 +71,18 @@ def test_rotated_mesh_is_refused():
     check_same_extent(bounds, bounds, "same")
     with pytest.raises(RobotError, match="up-axis"):
         check_same_extent(rotated, bounds, "rotated")
+
+
+def test_a_y_up_collada_mesh_converts_like_its_stl_twin(tmp_path):
+    """TIAGo's head_2_collision.dae declares Y_UP; its .stl visual twin shows the intended
+    shape. Converted to .obj (what both engines read), the two must line up, not be turned
+    by 90 degrees."""
+    from costeer.robot.meshes import convert_mesh, mesh_bounds
+    from costeer.robot.urdf import example_robot_data_dir
+
+    head = example_robot_data_dir() / "robots" / "tiago_description" / "meshes" / "head"
+    source = head / "head_2_collision.dae"
+    assert "<up_axis>Y_UP</up_axis>" in source.read_text(errors="ignore")
+    parts = convert_mesh(source, tmp_path, "head_2", split_colours=False)
+    converted = mesh_bounds([tmp_path / p.filename for p in parts])
+    check_same_extent(converted, mesh_bounds([head / "head_2.stl"]), "head_2", tol_m=0.01)
