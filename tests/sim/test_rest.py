@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from costeer.sim import Simulation, build_scene
+from costeer.world import load_world
 
 
 def test_a_mug_left_on_the_table_drifts_less_than_a_millimetre_in_ten_seconds(demo1):
@@ -18,8 +20,11 @@ def test_a_mug_left_on_the_table_drifts_less_than_a_millimetre_in_ten_seconds(de
     assert sim.truth.is_on("red_mug", "lab_table")
 
 
-def test_the_robot_holds_still_and_senses_no_wrench_at_rest(demo1):
-    sim = Simulation(build_scene(demo1))
+@pytest.mark.parametrize("world", ["demo1.yaml", "jaco/demo1.yaml"])
+def test_the_robot_holds_still_and_senses_no_wrench_at_rest(kitchen, world):
+    """Each robot at its home posture: still, and its wrist sensor (for the Jaco on link 6,
+    which carries the fingers) reads no wrench once the hand's weight is compensated."""
+    sim = Simulation(build_scene(load_world(kitchen / world)))
     robot = sim.robot()
     q0 = robot.state().q
     sim.step(2.0)

@@ -78,15 +78,14 @@ class RobotDescription:
     """A safe arm configuration [rad], used as the initial state of a simulation."""
     collision_exclusions: tuple[tuple[str, str], ...]
     """Link pairs never checked for contact (adjacent or always overlapping)."""
-    wrist_link: str = ""
+    wrist_link: str
     """The link whose origin carries the wrist force/torque sensor."""
-    spec: RobotSpec | None = field(default=None, compare=False, repr=False)
+    spec: RobotSpec = field(compare=False, repr=False)
     """The spec the description was compiled from."""
 
     @property
     def T_hand_tool(self) -> Pose:
         """The tool frame (fingertip centre) in the hand link's frame."""
-        assert self.spec is not None
         return self.spec.T_hand_tool
 
 

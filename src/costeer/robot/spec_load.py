@@ -195,6 +195,7 @@ def _keys(loc: tuple[Any, ...]) -> list[str]:
 
 
 def _compile(m: _SpecFile, path: Path, marks: Any) -> RobotSpec:
+    urdf_from: Literal["example-robot-data", "file"]
     if m.urdf.file is not None:
         urdf_path = (path.parent / m.urdf.file).resolve()
         if not urdf_path.is_file():

@@ -139,12 +139,12 @@ def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
         for element in robot.iter():
             for child in list(element.findall(tag)):
                 element.remove(child)
-    links = {link.get("name"): link for link in robot.findall("link")}
+    links = {link.get("name", ""): link for link in robot.findall("link")}
     if spec.arm_base_link not in links:
         raise RobotError(f"{spec.urdf} has no link {spec.arm_base_link!r}; "
                          f"{format_choices(spec.arm_base_link, links, 'links')}")
     _drop_above(robot, spec.arm_base_link)
-    links = {link.get("name"): link for link in robot.findall("link")}
+    links = {link.get("name", ""): link for link in robot.findall("link")}
     for link in links.values():
         _rewrite_link(link, convert, mesh_dir)
     if spec.gripper is not None:
@@ -153,12 +153,12 @@ def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
                              f"{spec.gripper.attach_link!r}; "
                              f"{format_choices(spec.gripper.attach_link, links, 'links')}")
         add_gripper(robot, spec.gripper, spec.finger_force)
-    links = {link.get("name"): link for link in robot.findall("link")}
+    links = {link.get("name", ""): link for link in robot.findall("link")}
     for name in {spec.hand_link, spec.wrist_link}:
         if name not in links:
             raise RobotError(f"{spec.urdf} has no link {name!r} (hand); "
                              f"{format_choices(name, links, 'links')}")
-    joints = {j.get("name"): j for j in robot.findall("joint")}
+    joints = {j.get("name", ""): j for j in robot.findall("joint")}
     for name in (*spec.arm_joints, *spec.finger_joints):
         if name not in joints:
             raise RobotError(f"{spec.urdf} has no joint {name!r}; "
@@ -186,14 +186,22 @@ def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
 def _drop_above(robot: ET.Element, arm_base_link: str) -> None:
     """Remove what the URDF puts above the arm base (a ``world`` link and its joint)."""
     while True:
-        parents = {j.find("child").get("link"): j for j in robot.findall("joint")}
+        parents = {_end(j, "child"): j for j in robot.findall("joint")}
         joint = parents.get(arm_base_link)
         if joint is None:
             return
-        parent = joint.find("parent").get("link")
+        parent = _end(joint, "parent")
         robot.remove(joint)
         used = {e.get("link") for j in robot.findall("joint") for e in j
                 if e.tag in ("parent", "child")}
         for link in robot.findall("link"):
             if link.get("name") == parent and parent not in used:
                 robot.remove(link)
+
+
+def _end(joint: ET.Element, tag: str) -> str:
+    """The link a joint's ``parent`` or ``child`` element names."""
+    element = joint.find(tag)
+    if element is None:
+        raise RobotError(f"URDF joint {joint.get('name')!r} has no <{tag}> element")
+    return element.get("link", "")

@@ -44,7 +44,7 @@ class SimRobot:
         self._force_adr = int(m.sensor(name("wrist_force")).adr[0])
         self._torque_adr = int(m.sensor(name("wrist_torque")).adr[0])
         self._site = m.site(name(WRIST_SITE)).id
-        self._wrist = m.body(name(d.wrist_link or d.hand_link)).id
+        self._wrist = m.body(name(d.wrist_link)).id
         self._arm_act = np.array([m.actuator(name(f"{j}_servo")).id for j in d.arm_joints])
         self._finger_act = np.array([m.actuator(name(a)).id
                                      for a in finger_actuator_names(d.spec)])
@@ -60,7 +60,7 @@ class SimRobot:
         self._info = RobotInfo(
             instance=instance, model=d.name, joint_names=d.arm_joints,
             finger_joints=d.finger_joints, hand_frame=name(d.hand_link),
-            wrist_frame=name(d.wrist_link or d.hand_link),
+            wrist_frame=name(d.wrist_link),
             q_lower=np.array([lim.lower for lim in d.arm_limits]),
             q_upper=np.array([lim.upper for lim in d.arm_limits]),
             qd_max=np.array([limits.joint_speed_fraction * lim.velocity
