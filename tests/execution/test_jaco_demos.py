@@ -13,7 +13,9 @@ from costeer.resources import library_dir
 JACO = library_dir() / "kitchen" / "jaco"
 
 
-@pytest.mark.parametrize("demo", ["demo1.yaml", "demo2.yaml", "demo3.yaml"])
+@pytest.mark.parametrize("demo", [pytest.param("demo1.yaml", marks=pytest.mark.slow),
+                                  pytest.param("demo2.yaml", marks=pytest.mark.slow),
+                                  "demo3.yaml"])
 def test_check_accepts_the_jaco_demos(capsys, demo):
     code = main(["plan", "--world", str(JACO / demo), "--check", "--json"])
     data = json.loads(capsys.readouterr().out)
