@@ -64,11 +64,14 @@ def load_inputs(world_path: str | Path, cats_dir: str | Path) -> tuple[World, Ca
     warnings too.
 
     The library is narrowed to the actions whose object class the world declares (a shared
-    library serves worlds with and without bottles; see ``costeer.cat.for_world``).
+    library serves worlds with and without bottles; see ``costeer.cat.for_world``). Every
+    physical object gets its template's frames and parameter defaults
+    (``costeer.objects.with_templates``); one without a template is an :class:`InputError`.
     """
+    from costeer.objects import with_templates
     from costeer.robot.models import world_robot_specs
 
-    world = load_world(world_path)
+    world = with_templates(load_world(world_path))
     world_robot_specs(world)  # an unknown robot or a bad spec file is bad input (exit 2)
     library, _unused = for_world(load_library(cats_dir), world)
     warnings = validate(library, world, known_operations())
