@@ -25,6 +25,7 @@ __all__ = [
     "PlannerError",
     "PlannerTimeout",
     "RobotError",
+    "RobotSpecError",
     "SourceLocation",
     "WorldError",
     "format_choices",
@@ -116,6 +117,11 @@ class RobotError(CosteerError):
     """A robot model or robot backend could not be prepared or used."""
 
     exit_code = 4
+
+
+class RobotSpecError(InputError, RobotError):
+    """A robot spec file that breaks the robot format, or an unknown robot name: exit 2
+    (bad input), though it is a :class:`RobotError` too."""
 
 
 class ExecutionError(CosteerError):

@@ -18,6 +18,7 @@ from costeer.motion.online import MotionRequest, OnlinePlanner
 from costeer.motion.scene import live_shapes
 from costeer.pipeline import load_inputs, plan_task
 from costeer.resources import default_cats, library_dir
+from costeer.robot import robot_spec
 from costeer.sim import Simulation, build_scene
 
 HINGE = "lab_microwave/door_hinge"
@@ -108,7 +109,7 @@ def test_the_path_is_timed_within_the_speed_limits(demo2) -> None:
 def test_the_hand_stays_in_the_workspace_box(demo2) -> None:
     _world, sct, sim, planner = demo2
     _set_door(sim, 1.6)
-    box = SafetyLimits.wheelchair().workspace
+    box = SafetyLimits.for_robot(robot_spec("panda_wheelchair")).workspace
     path = planner.plan(_pre_grasp_request(sct, sim, workspace=box)).path
     assert path is not None
     assert max(box.distance(T) for T in path.T_w_link) == 0.0

@@ -6,17 +6,17 @@ import mujoco
 import numpy as np
 import pytest
 
-from costeer.errors import RobotError
-from costeer.robot import ROBOTS, prepare
+from costeer.errors import RobotError, RobotSpecError
+from costeer.robot import prepare, robot_names
 from costeer.robot.meshes import check_same_extent
 
 
 def test_unknown_robot_lists_valid_names():
-    with pytest.raises(RobotError, match="valid robots: jaco_wheelchair, panda_wheelchair"):
+    with pytest.raises(RobotSpecError, match="valid robots: jaco_wheelchair, panda_wheelchair"):
         prepare("panda_wheelchar")
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", robot_names())
 def test_prepared_model_loads_and_rests_without_self_contact(name):
     d = prepare(name)
     assert d.urdf_path.is_file() and d.mjcf_path.is_file()
@@ -38,16 +38,25 @@ def test_prepared_model_loads_and_rests_without_self_contact(name):
 
 
 def test_exclusions_are_needed_for_the_jaco():
-    """Without the exclusions the Jaco's overlapping shells touch at rest."""
+    """The Jaco's overlapping shells touch when it is folded (its transport posture): with
+    the exclusions nothing is in contact there, without them something is."""
     d = prepare("jaco_wheelchair")
-    spec = mujoco.MjSpec.from_file(str(d.mjcf_path))
-    for exclude in list(spec.excludes):
-        spec.delete(exclude)
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    mujoco.mj_forward(model, data)
-    assert data.ncon > 0
+    folded = dict(zip(d.arm_joints, (0.0, 2.9, 1.3, -2.07, 1.4, 0.0), strict=True))
+
+    def contacts(keep_exclusions: bool) -> int:
+        spec = mujoco.MjSpec.from_file(str(d.mjcf_path))
+        if not keep_exclusions:
+            for exclude in list(spec.excludes):
+                spec.delete(exclude)
+        model = spec.compile()
+        data = mujoco.MjData(model)
+        for joint, value in folded.items():
+            data.qpos[model.joint(joint).qposadr[0]] = value
+        mujoco.mj_forward(model, data)
+        return data.ncon
+
+    assert contacts(keep_exclusions=True) == 0
+    assert contacts(keep_exclusions=False) > 0
 
 
 def test_prepare_is_cached_and_stable():
@@ -62,3 +71,18 @@ def test_rotated_mesh_is_refused():
     check_same_extent(bounds, bounds, "same")
     with pytest.raises(RobotError, match="up-axis"):
         check_same_extent(rotated, bounds, "rotated")
+
+
+def test_a_y_up_collada_mesh_converts_like_its_stl_twin(tmp_path):
+    """TIAGo's head_2_collision.dae declares Y_UP; its .stl visual twin shows the intended
+    shape. Converted to .obj (what both engines read), the two must line up, not be turned
+    by 90 degrees."""
+    from costeer.robot.meshes import convert_mesh, mesh_bounds
+    from costeer.robot.urdf import example_robot_data_dir
+
+    head = example_robot_data_dir() / "robots" / "tiago_description" / "meshes" / "head"
+    source = head / "head_2_collision.dae"
+    assert "<up_axis>Y_UP</up_axis>" in source.read_text(errors="ignore")
+    parts = convert_mesh(source, tmp_path, "head_2", split_colours=False)
+    converted = mesh_bounds([tmp_path / p.filename for p in parts])
+    check_same_extent(converted, mesh_bounds([head / "head_2.stl"]), "head_2", tol_m=0.01)
