@@ -112,7 +112,7 @@ def _write_urdf(spec: HumanoidSpec, out_dir: Path) -> ET.ElementTree[ET.Element]
         for element in robot.iter():
             for child in list(element.findall(tag)):
                 element.remove(child)
-    convert = _Converter(share, mesh_dir)
+    convert = _Converter(share, mesh_dir, (share / "robots" / spec.urdf).parent)
     links = {link.get("name"): link for link in robot.findall("link")}
     for needed in (spec.base_link, *spec.feet):
         if needed not in links:
