@@ -6,10 +6,17 @@ the table (only ``red_mug`` is involved). For each size and run we time costeer'
 does what the paper did: write ``domain.pddl`` and ``problem.pddl`` and call the Fast
 Downward driver script as a subprocess, then build the same SCT from its plan. An ablation
 column plans the full task in-process without object pruning.
+
+A second table times goals that have no plan, in a scene with ``--no-plan-mugs`` mugs: a
+contradictory goal (the mug held while the hand is free) and one whose pruned task proves it
+unreachable (the mug nowhere), against the paper's method on the full task (the CATs'
+effects rendered as they tally, the driver script, ``--no-plan-timeout``), run once.
 """
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -31,6 +38,12 @@ KITCHEN = ROOT / "library" / "kitchen"
 SIZES = (1, 10, 40, 100, 1000)
 TARGETS_MS = {40: 15.0, 1000: 150.0}
 TARGET_SPEEDUP = 8.0
+NO_PLAN_TARGET_S = 2.0
+NO_PLAN_GOALS = {
+    "held while the hand is free": "(and (grasped red_mug edan_arm) (free edan_arm))",
+    "the mug nowhere": "(and (not (on red_mug lab_table)) (not (on red_mug lab_microwave)) "
+                       "(not (grasped red_mug edan_arm)))",
+}
 
 
 def scene(base: World, mugs: int) -> World:
@@ -59,9 +72,7 @@ def baseline(world: World, library, goal) -> tuple[float, list[str]]:  # type: i
     task = render(library, world, goal)
     with tempfile.TemporaryDirectory(prefix="costeer-bench-") as tmp:
         domain, problem = task.save(tmp)
-        proc = subprocess.run([sys.executable, str(driver_script()), domain, problem,
-                               "--search", DEFAULT_SEARCH], cwd=tmp, capture_output=True,
-                              text=True)
+        proc = _driver(tmp, domain, problem, timeout_s=None)
         if proc.returncode != 0:
             raise RuntimeError(f"driver failed: {proc.stdout[-500:]}")
         lines = [ln.strip("()\n").split() for ln in (Path(tmp) / "sas_plan").read_text()
@@ -72,12 +83,73 @@ def baseline(world: World, library, goal) -> tuple[float, list[str]]:  # type: i
     return time.perf_counter() - t0, [str(s) for s in steps]
 
 
+def _driver(tmp: str, domain: str, problem: str,
+            timeout_s: float | None) -> subprocess.CompletedProcess[str]:
+    """The Fast Downward driver script on files; its process group is killed on timeout."""
+    proc = subprocess.Popen([sys.executable, str(driver_script()), domain, problem,
+                             "--search", DEFAULT_SEARCH], cwd=tmp, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        raise
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+
+
+def baseline_no_plan(world: World, library, goal, timeout_s: float) -> float | None:  # type: ignore[no-untyped-def]
+    """Seconds the paper's way takes to report no plan; None when it timed out."""
+    t0 = time.perf_counter()
+    task = render(library, world, goal, simplify=False)
+    with tempfile.TemporaryDirectory(prefix="costeer-bench-") as tmp:
+        domain, problem = task.save(tmp)
+        try:
+            proc = _driver(tmp, domain, problem, timeout_s)
+        except subprocess.TimeoutExpired:
+            return None
+        if proc.returncode not in (11, 12):  # the driver's "unsolvable" exit codes
+            raise RuntimeError(f"expected no plan, driver exit {proc.returncode}: "
+                               f"{proc.stdout[-300:]}")
+    return time.perf_counter() - t0
+
+
+def no_plan_rows(base: World, library, mugs: int, runs: int,  # type: ignore[no-untyped-def]
+                 timeout_s: float) -> list[dict[str, object]]:
+    """Time each no-plan goal with costeer (``runs`` times) and the baseline (once)."""
+    from costeer.world import parse_formula
+
+    world = scene(base, mugs)
+    rows: list[dict[str, object]] = []
+    for label, text in NO_PLAN_GOALS.items():
+        goal = parse_formula(text)
+        times, reason = [], ""
+        for _ in range(runs):
+            t0 = time.perf_counter()
+            result = plan(library, world, goal, timeout_s=timeout_s)
+            times.append(time.perf_counter() - t0)
+            if result.found:
+                raise click.ClickException(f"{label}: found a plan {result.steps}")
+            reason = result.reason
+        base_s = baseline_no_plan(world, library, goal, timeout_s)
+        rows.append({"goal": label, "formula": text, "instances": len(world.instances),
+                     "runs": runs, "no_plan_s": summary(times), "reason": reason,
+                     "baseline_s": base_s, "baseline_timed_out": base_s is None,
+                     "baseline_timeout_s": timeout_s})
+    return rows
+
+
 @click.command(name="plan")
 @click.option("--runs", default=10, show_default=True, help="Runs per scene size.")
 @click.option("--sizes", default=",".join(map(str, SIZES)), show_default=True,
               help="Comma-separated numbers of mugs.")
+@click.option("--no-plan-mugs", default=16, show_default=True,
+              help="Mugs in the scene of the no-plan goals (one is involved).")
+@click.option("--no-plan-timeout", default=30.0, show_default=True,
+              help="Planner timeout (s) of the no-plan goals, for costeer and the baseline.")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write JSON here.")
-def command(runs: int, sizes: str, json_out: str | None) -> int:
+def command(runs: int, sizes: str, no_plan_mugs: int, no_plan_timeout: float,
+            json_out: str | None) -> int:
     """Planning time vs scene size (Table III) and speed-up over the paper's method."""
     base, library, _ = load_inputs(KITCHEN / "demo1.yaml", KITCHEN / "cats")
     goal = base.goal
@@ -124,7 +196,22 @@ def command(runs: int, sizes: str, json_out: str | None) -> int:
                      f"{r['speedup']:.1f}x", " ".join(ok) or "-"])
     print_table(headers, rows, title=f"costeer bench plan: (on red_mug lab_microwave), "
                 f"{runs} runs per size (speed-up target >= {TARGET_SPEEDUP:g}x)")
-    write_json(json_out, {"task": str(goal), "results": results,
+    no_plan = no_plan_rows(base, library, no_plan_mugs, runs, no_plan_timeout)
+    np_rows = []
+    for r in no_plan:
+        med = r["no_plan_s"]["median"]  # type: ignore[index]
+        b = r["baseline_s"]
+        met = "ok" if med <= NO_PLAN_TARGET_S else "MISSED"
+        np_rows.append([r["goal"], r["instances"], f"{med * 1e3:.1f}",
+                        f"> {no_plan_timeout:g} s (timed out)" if b is None else f"{b:.2f} s",
+                        f"<= {NO_PLAN_TARGET_S:g} s: {met}"])
+    print()
+    print_table(["no-plan goal", "objects", "costeer ms median", "baseline (full task)",
+                 "target"], np_rows,
+                title=f"no plan, {no_plan_mugs} mugs ({no_plan_mugs - 1} distractors): "
+                "exit 3 time")
+    write_json(json_out, {"task": str(goal), "results": results, "no_plan": no_plan,
                           "targets": {"total_median_ms": TARGETS_MS,
-                                      "speedup": TARGET_SPEEDUP}})
+                                      "speedup": TARGET_SPEEDUP,
+                                      "no_plan_s": NO_PLAN_TARGET_S}})
     return 0

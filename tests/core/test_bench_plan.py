@@ -9,7 +9,8 @@ from costeer.cli import main
 
 def test_bench_plan_writes_its_json(tmp_path, capsys) -> None:
     out = tmp_path / "plan.json"
-    assert main(["bench", "plan", "--runs", "2", "--sizes", "1,12", "--json", str(out)]) == 0
+    assert main(["bench", "plan", "--runs", "2", "--sizes", "1,12", "--no-plan-mugs", "3",
+                 "--json", str(out)]) == 0
     data = json.loads(out.read_text())
     rows = data["results"]
     assert [r["objects"] for r in rows] == [1, 12]

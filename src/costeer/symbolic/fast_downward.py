@@ -22,8 +22,8 @@ from pathlib import Path
 
 from costeer.errors import PlannerError, PlannerTimeout
 
-__all__ = ["AXIOM_SEARCH", "DEFAULT_SEARCH", "SearchOutcome", "search", "search_binary",
-           "translate"]
+__all__ = ["AXIOM_SEARCH", "DEFAULT_SEARCH", "GOAL_MUTEX", "SearchOutcome", "search",
+           "search_binary", "translate"]
 
 DEFAULT_SEARCH = "astar(lmcut())"
 """Optimal A* with the LM-cut heuristic: the shortest plan, found the same way every time."""
@@ -31,6 +31,10 @@ DEFAULT_SEARCH = "astar(lmcut())"
 AXIOM_SEARCH = "astar(blind())"
 """Optimal A* for tasks with axioms (disjunctive goals and preconditions compile to axioms),
 which LM-cut does not support."""
+
+GOAL_MUTEX = "Goal violates a mutex"
+"""The translator's reason when goal facts fall in one mutex group (an invariant of the task
+says at most one of them holds in any reachable state)."""
 
 _LOCK = threading.Lock()
 
@@ -84,7 +88,7 @@ def translate(domain: str, problem: str) -> tuple[str | None, str]:
         text = io.StringIO()
         sas.output(text)
     log = out.getvalue()
-    for marker in ("No relaxed solution", "Trivially false goal",
+    for marker in (GOAL_MUTEX, "No relaxed solution", "Trivially false goal",
                    "Simplified to trivially false goal"):
         if marker in log:
             return None, marker

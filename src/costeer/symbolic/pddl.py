@@ -16,7 +16,8 @@ from costeer.symbolic.names import NameTable
 from costeer.world.facts import And, Atom, Formula, Imply, Literal, Not, Or, atoms_of
 from costeer.world.model import World
 
-__all__ = ["PddlTask", "render"]
+__all__ = ["PddlTask", "effective_effect", "predicate_declarations", "render", "requirements",
+           "task_predicates", "type_declarations"]
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,28 @@ def _literals(lits: Iterable[Literal], names: NameTable, term: object) -> str:
     return "(and " + " ".join(parts) + ")" if parts else "(and)"
 
 
+def effective_effect(precondition: Formula, effect: Iterable[Literal]) -> list[Literal]:
+    """The effect without literals the precondition already makes true (no-ops).
+
+    A CAT that lets go of the hand and takes it back (``free`` deleted, then added) tallies to
+    an add of ``free`` that its precondition requires. Such an add changes no state, but Fast
+    Downward's invariant synthesis counts it as unbalanced and then misses the mutex groups
+    (``free ?r`` vs ``grasped ?c ?r``) that prove a contradictory goal unreachable at once.
+    """
+    required = _conjuncts(precondition)
+    return [lit for lit in effect if Literal(lit.atom, lit.positive) not in required]
+
+
+def _conjuncts(f: Formula) -> set[Literal]:
+    if isinstance(f, Atom):
+        return {Literal(f, True)}
+    if isinstance(f, Not) and isinstance(f.operand, Atom):
+        return {Literal(f.operand, False)}
+    if isinstance(f, And):
+        return set().union(*(_conjuncts(x) for x in f.operands)) if f.operands else set()
+    return set()
+
+
 def _uses_disjunction(f: Formula) -> bool:
     if isinstance(f, Or | Imply):
         return True
@@ -70,20 +93,35 @@ def _uses_disjunction(f: Formula) -> bool:
     return False
 
 
-def render(library: CatLibrary, world: World, goal: Formula,
-           init: Iterable[Atom] | None = None, exclude: Iterable[object] = (),
-           objects: set[str] | None = None) -> PddlTask:
-    """Render domain and problem; ``init`` defaults to the world's initial facts.
+def requirements(library: CatLibrary, goal: Formula) -> str:
+    """The ``:requirements`` of the task: disjunctions only when a CAT or the goal has one."""
+    disjunctive = _uses_disjunction(goal) or any(
+        _uses_disjunction(a.precondition) for a in library.actions.values())
+    return ":strips :typing :negative-preconditions" + (
+        " :disjunctive-preconditions" if disjunctive else "")
 
-    ``objects`` restricts the problem to those instances (and the facts over them only).
 
-    ``exclude`` lists grounded actions (with ``action`` and ``args``) the plan may not use;
-    each such action gets a static ``forbid`` predicate in its precondition.
-    """
-    names = NameTable()
-    facts = sorted(set(world.init if init is None else init))
-    if objects is not None:
-        facts = [a for a in facts if objects.issuperset(a.args)]
+def type_declarations(world: World, names: NameTable) -> list[str]:
+    """The ``(:types ...)`` lines: the world's class hierarchy."""
+    lines = []
+    for cls, parent in world.classes.items():
+        parent_token = names.encode("t", parent) if parent else "object"
+        lines.append(f"    {names.encode('t', cls)} - {parent_token}")
+    return lines
+
+
+def predicate_declarations(predicates: dict[str, int], names: NameTable) -> list[str]:
+    """The ``(:predicates ...)`` lines, untyped arguments."""
+    lines = []
+    for pred, arity in predicates.items():
+        args = " ".join(f"?x{i} - object" for i in range(arity))
+        lines.append(f"    ({names.encode('p', pred)}{' ' + args if args else ''})")
+    return lines
+
+
+def task_predicates(library: CatLibrary, world: World, goal: Formula,
+                    facts: Iterable[Atom]) -> dict[str, int]:
+    """Predicates and arities of the CATs and facts; checks the goal's atoms against them."""
     predicates = dict(library.predicates())
     for atom in facts:
         predicates.setdefault(atom.predicate, len(atom.args))
@@ -98,20 +136,29 @@ def render(library: CatLibrary, world: World, goal: Formula,
         if len(atom.args) != predicates[atom.predicate]:
             raise GoalError(f"goal atom {atom} has {len(atom.args)} arguments; "
                             f"{atom.predicate!r} takes {predicates[atom.predicate]}")
+    return predicates
 
-    disjunctive = _uses_disjunction(goal) or any(
-        _uses_disjunction(a.precondition) for a in library.actions.values())
-    req = ":strips :typing :negative-preconditions" + (
-        " :disjunctive-preconditions" if disjunctive else "")
 
-    type_lines = []
-    for cls, parent in world.classes.items():
-        parent_token = names.encode("t", parent) if parent else "object"
-        type_lines.append(f"    {names.encode('t', cls)} - {parent_token}")
-    pred_lines = []
-    for pred, arity in predicates.items():
-        args = " ".join(f"?x{i} - object" for i in range(arity))
-        pred_lines.append(f"    ({names.encode('p', pred)}{' ' + args if args else ''})")
+def render(library: CatLibrary, world: World, goal: Formula,
+           init: Iterable[Atom] | None = None, exclude: Iterable[object] = (),
+           objects: set[str] | None = None, simplify: bool = True) -> PddlTask:
+    """Render domain and problem; ``init`` defaults to the world's initial facts.
+
+    ``objects`` restricts the problem to those instances (and the facts over them only).
+    ``simplify`` drops effects the precondition already makes true (:func:`effective_effect`);
+    without it each CAT's tallied effect is rendered as it is (the CATs paper's way).
+
+    ``exclude`` lists grounded actions (with ``action`` and ``args``) the plan may not use;
+    each such action gets a static ``forbid`` predicate in its precondition.
+    """
+    names = NameTable()
+    facts = sorted(set(world.init if init is None else init))
+    if objects is not None:
+        facts = [a for a in facts if objects.issuperset(a.args)]
+    predicates = task_predicates(library, world, goal, facts)
+    req = requirements(library, goal)
+    type_lines = type_declarations(world, names)
+    pred_lines = predicate_declarations(predicates, names)
 
     forbidden: dict[str, list[tuple[str, ...]]] = {}
     for g in exclude:
@@ -135,7 +182,9 @@ def render(library: CatLibrary, world: World, goal: Formula,
             for args in forbidden[action.name]:
                 forbid_init.append(f"    ({token} " + " ".join(names.encode("o", a)
                                                               for a in args) + ")")
-        eff = _literals(action.effect, names, names.variable)
+        effect = (effective_effect(action.precondition, action.effect) if simplify
+                  else action.effect)
+        eff = _literals(effect, names, names.variable)
         action_texts.append(
             f"  (:action {names.encode('a', action.name)}\n"
             f"    :parameters ({params})\n"

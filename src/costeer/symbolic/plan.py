@@ -7,16 +7,26 @@ timeouts raise :class:`~costeer.errors.PlannerError`.
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
 from costeer.cat.library import CatLibrary
-from costeer.errors import GoalError, PlannerError
+from costeer.errors import GoalError, PlannerError, PlannerTimeout
 from costeer.symbolic import fast_downward
 from costeer.symbolic.pddl import PddlTask, render
+from costeer.symbolic.projection import render_projection
 from costeer.symbolic.relevance import relevant_objects, validate_plan
-from costeer.world.facts import Atom, Formula, Literal, evaluate, literals_of_effect
+from costeer.world.facts import (
+    And,
+    Atom,
+    Formula,
+    Literal,
+    Not,
+    evaluate,
+    literals_of_effect,
+)
 from costeer.world.model import World
 
 __all__ = ["GroundedAction", "PlanResult", "PlanTimings", "explain_unreachable", "plan"]
@@ -133,28 +143,125 @@ def plan(library: CatLibrary, world: World, goal: Formula | None = None,
                           objects=len(world.instances))
     total = PlanTimings()
     object_sets: list[set[str] | None] = []
+    proof_sets: list[set[str]] = []
     if prune:
-        for hops in (1, 2):
+        for hops in (0, 1, 2):
             keep = relevant_objects(world, goal, facts, hops)
-            if len(keep) < len(world.instances) and keep not in object_sets:
-                object_sets.append(keep)
+            # a restriction to more than half the objects costs, when it fails, about what
+            # the full task costs, and its projection more: it is not tried
+            if 2 * len(keep) <= len(world.instances) and keep not in proof_sets:
+                proof_sets.append(keep)
+                if hops:
+                    object_sets.append(keep)
     object_sets.append(None)
     result: PlanResult | None = None
     attempts = 0
     for objects in object_sets:
+        if objects is None and attempts == 0 and proof_sets:
+            # pruning had nothing to try (the goal's objects touch everything): before the
+            # full search, which grows exponentially with the objects, try the proof
+            proved, timings = _prove_unreachable(library, world, goal, facts, timeout_s,
+                                                 exclude, search_config, proof_sets, None)
+            total = _add(total, timings)
+            if proved is not None:
+                result = _plan_once(library, world, goal, facts, timeout_s, exclude,
+                                    search_config, proved)
+                total = _add(total, result.timings)
+                if not result.found:
+                    attempts += 1
+                    result = _proved(result, world, proved)
+                    break
         attempts += 1
         result = _plan_once(library, world, goal, facts, timeout_s, exclude, search_config,
                             objects)
-        total = PlanTimings(total.render_s + result.timings.render_s,
-                            total.translate_s + result.timings.translate_s,
-                            total.search_s + result.timings.search_s)
+        total = _add(total, result.timings)
         if result.found and objects is not None and validate_plan(
                 library, world, facts, result.steps, goal) is not None:
             continue  # cannot happen without quantifiers; kept as a guard for the full task
         if result.found or objects is None:
             break
+        proved, timings = _prove_unreachable(library, world, goal, facts, timeout_s, exclude,
+                                             search_config, proof_sets, objects)
+        total = _add(total, timings)
+        if proved is not None:
+            result = _proved(result, world, proved)
+            break
     assert result is not None
     return replace(result, timings=total, attempts=attempts)
+
+
+def _mutex_reason(library: CatLibrary, world: World, goal: Formula, facts: frozenset[Atom],
+                  objects: set[str] | None) -> str:
+    """Name two goal literals that can never hold together, found by translating each pair
+    on the goal's own objects (an explanation only: the caller's translation was the proof)."""
+    generic = ("the goal's facts can never hold together (an invariant of the task, one of "
+               "Fast Downward's mutex groups, allows at most one of them)")
+    try:
+        lits = literals_of_effect(goal)
+    except ValueError:
+        return generic
+    if len(lits) > 8:
+        return generic
+    small = relevant_objects(world, goal, facts, 1)
+    if objects is not None:
+        small &= objects
+    for a, b in itertools.combinations(lits, 2):
+        pair = And((a.atom if a.positive else Not(a.atom), b.atom if b.positive else Not(b.atom)))
+        task = render(library, world, pair, facts, objects=small)
+        if fast_downward.translate(task.domain, task.problem)[1] == fast_downward.GOAL_MUTEX:
+            return (f"the goal's {a} and {b} can never hold together (an invariant of the task, "
+                    "one of Fast Downward's mutex groups, allows at most one of them)")
+    return generic
+
+
+def _add(a: PlanTimings, b: PlanTimings) -> PlanTimings:
+    return PlanTimings(a.render_s + b.render_s, a.translate_s + b.translate_s,
+                       a.search_s + b.search_s)
+
+
+def _prove_unreachable(library: CatLibrary, world: World, goal: Formula,
+                       facts: frozenset[Atom], timeout_s: float,
+                       exclude: tuple[GroundedAction, ...], search_config: str,
+                       proof_sets: list[set[str]], upto: set[str] | None,
+                       ) -> tuple[set[str] | None, PlanTimings]:
+    """The first object set (not larger than ``upto``) whose projection has no plan, which
+    proves the full task has none (:mod:`costeer.symbolic.projection`). Each set is tried
+    once: it is removed from ``proof_sets``. A projection search that runs out of time
+    proves nothing and planning widens the task as before."""
+    total = PlanTimings()
+    for keep in [s for s in proof_sets if upto is None or len(s) <= len(upto)]:
+        proof_sets.remove(keep)
+        t0 = time.perf_counter()
+        task = render_projection(library, world, goal, facts, keep, exclude)
+        t1 = time.perf_counter()
+        sas, _ = fast_downward.translate(task.domain, task.problem)
+        t2 = time.perf_counter()
+        if sas is None:
+            return keep, _add(total, PlanTimings(t1 - t0, t2 - t1))
+        try:
+            outcome = fast_downward.search(sas, timeout_s=timeout_s / 3, config=search_config)
+        except PlannerTimeout:
+            total = _add(total, PlanTimings(t1 - t0, t2 - t1, time.perf_counter() - t2))
+            continue
+        total = _add(total, PlanTimings(t1 - t0, t2 - t1, outcome.seconds))
+        if outcome.unsolvable:
+            return keep, total
+    return None, total
+
+
+def _proved(result: PlanResult, world: World, keep: set[str]) -> PlanResult:
+    """The no-plan result of the task over ``keep``, said of the whole world."""
+    others = len(world.instances) - len(keep)
+    return replace(result, reason=(
+        f"{result.reason}; the other {others} objects cannot help: the task projected onto "
+        f"these {len(keep)} ({_names(keep)}; every fact of the others forgotten) has no "
+        "plan either"))
+
+
+def _names(objects: set[str], most: int = 6) -> str:
+    names = sorted(objects)
+    return ", ".join(names[:most]) + (f" and {len(names) - most} more" if len(names) > most
+                                      else "")
 
 
 def _plan_once(library: CatLibrary, world: World, goal: Formula, facts: frozenset[Atom],
@@ -168,7 +275,8 @@ def _plan_once(library: CatLibrary, world: World, goal: Formula, facts: frozense
     t2 = time.perf_counter()
     if sas is None:
         reason = explain_unreachable(library, world, goal, facts) or (
-            f"the goal is unreachable even ignoring delete effects ({why})")
+            _mutex_reason(library, world, goal, facts, objects) if why == fast_downward.GOAL_MUTEX
+            else f"the goal is unreachable even ignoring delete effects ({why})")
         return PlanResult((), False, reason, goal, task, PlanTimings(t1 - t0, t2 - t1),
                           objects=n_objects)
     outcome = fast_downward.search(sas, timeout_s=timeout_s, config=search_config)
