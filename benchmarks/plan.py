@@ -11,6 +11,10 @@ A second table times goals that have no plan, in a scene with ``--no-plan-mugs``
 contradictory goal (the mug held while the hand is free) and one whose pruned task proves it
 unreachable (the mug nowhere), against the paper's method on the full task (the CATs'
 effects rendered as they tally, the driver script, ``--no-plan-timeout``), run once.
+
+A third row loads a world file of ``--load-instances`` instances (demo 1 plus mugs, each with
+a pose, properties and an init fact) with ``load_world``, against PyYAML's pure-Python
+``yaml.safe_load`` of the same file alone (the parser the loader used before; no checks).
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ SIZES = (1, 10, 40, 100, 1000)
 TARGETS_MS = {40: 15.0, 1000: 150.0}
 TARGET_SPEEDUP = 8.0
 NO_PLAN_TARGET_S = 2.0
+LOAD_TARGET_S = 1.0
 NO_PLAN_GOALS = {
     "held while the hand is free": "(and (grasped red_mug edan_arm) (free edan_arm))",
     "the mug nowhere": "(and (not (on red_mug lab_table)) (not (on red_mug lab_microwave)) "
@@ -139,6 +144,45 @@ def no_plan_rows(base: World, library, mugs: int, runs: int,  # type: ignore[no-
     return rows
 
 
+def big_world_text(instances: int) -> str:
+    """Demo 1's file with mugs added until it has ``instances`` instances."""
+    text = (KITCHEN / "demo1.yaml").read_text()
+    mugs, init = [], []
+    for i in range(max(0, instances - 4)):
+        x, y = 0.3 + 0.01 * (i % 100), -0.5 + 0.01 * (i // 100)
+        mugs.append(f"  mug_{i:05d}:\n    class: _mug\n"
+                    f"    pose: {{xyz: [{x:.3f}, {y:.3f}, 0.72], rpy: [0, 0, {0.001 * i:.4f}]}}\n"
+                    "    properties: {radius: 0.035, height: 0.10, mass: 0.25}\n")
+        init.append(f"  - (on mug_{i:05d} lab_table)\n")
+    return text.replace("\ninit:\n", "\n" + "".join(mugs) + "\ninit:\n" + "".join(init))
+
+
+def load_row(instances: int, runs: int) -> dict[str, object]:
+    """Seconds to load a world of ``instances`` instances, and the pure-Python parse alone."""
+    import yaml
+
+    from costeer.world import load_world
+
+    with tempfile.TemporaryDirectory(prefix="costeer-bench-") as tmp:
+        path = Path(tmp) / "big.yaml"
+        path.write_text(big_world_text(instances))
+        load_s, load_cpu_s, parse_s = [], [], []
+        for _ in range(runs):
+            t0, c0 = time.perf_counter(), time.process_time()
+            world = load_world(path)
+            load_s.append(time.perf_counter() - t0)
+            load_cpu_s.append(time.process_time() - c0)
+            t0 = time.perf_counter()
+            yaml.load(path.read_text(), Loader=yaml.SafeLoader)
+            parse_s.append(time.perf_counter() - t0)
+        size = path.stat().st_size
+    if len(world.instances) != instances:
+        raise click.ClickException(f"loaded {len(world.instances)} of {instances} instances")
+    return {"instances": instances, "bytes": size, "runs": runs, "load_s": summary(load_s),
+            "load_cpu_s": summary(load_cpu_s), "baseline_parse_s": summary(parse_s),
+            "speedup": summary(parse_s)["median"] / summary(load_s)["median"]}
+
+
 @click.command(name="plan")
 @click.option("--runs", default=10, show_default=True, help="Runs per scene size.")
 @click.option("--sizes", default=",".join(map(str, SIZES)), show_default=True,
@@ -147,9 +191,11 @@ def no_plan_rows(base: World, library, mugs: int, runs: int,  # type: ignore[no-
               help="Mugs in the scene of the no-plan goals (one is involved).")
 @click.option("--no-plan-timeout", default=30.0, show_default=True,
               help="Planner timeout (s) of the no-plan goals, for costeer and the baseline.")
+@click.option("--load-instances", default=5000, show_default=True,
+              help="Instances of the world file whose loading is timed.")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write JSON here.")
 def command(runs: int, sizes: str, no_plan_mugs: int, no_plan_timeout: float,
-            json_out: str | None) -> int:
+            load_instances: int, json_out: str | None) -> int:
     """Planning time vs scene size (Table III) and speed-up over the paper's method."""
     base, library, _ = load_inputs(KITCHEN / "demo1.yaml", KITCHEN / "cats")
     goal = base.goal
@@ -210,8 +256,21 @@ def command(runs: int, sizes: str, no_plan_mugs: int, no_plan_timeout: float,
                  "target"], np_rows,
                 title=f"no plan, {no_plan_mugs} mugs ({no_plan_mugs - 1} distractors): "
                 "exit 3 time")
+    load = load_row(load_instances, max(1, min(runs, 3)))
+    med = load["load_s"]["median"]  # type: ignore[index]
+    print()
+    print_table(["instances", "KB", "load_world s median", "(CPU s)", "yaml.safe_load alone s",
+                 "speedup", "target"],
+                [[load["instances"], f"{load['bytes'] / 1e3:.0f}",  # type: ignore[operator]
+                  f"{med:.3f}", f"{load['load_cpu_s']['median']:.3f}",  # type: ignore[index]
+                  f"{load['baseline_parse_s']['median']:.3f}",  # type: ignore[index]
+                  f"{load['speedup']:.1f}x",
+                  f"< {LOAD_TARGET_S:g} s: {'ok' if med < LOAD_TARGET_S else 'MISSED'}"]],
+                title="loading a large world file (parse, validation, facts)")
     write_json(json_out, {"task": str(goal), "results": results, "no_plan": no_plan,
+                          "load": load,
                           "targets": {"total_median_ms": TARGETS_MS,
                                       "speedup": TARGET_SPEEDUP,
-                                      "no_plan_s": NO_PLAN_TARGET_S}})
+                                      "no_plan_s": NO_PLAN_TARGET_S,
+                                      "load_s": LOAD_TARGET_S}})
     return 0

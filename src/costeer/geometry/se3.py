@@ -8,6 +8,7 @@ coordinates in frame ``b`` to frame ``a`` ("a from b"); ``T_wa @ T_ab == T_wb``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -34,7 +35,8 @@ def _frozen(array: np.ndarray) -> np.ndarray:
 def matrix_from_rpy(rpy: Sequence[float]) -> np.ndarray:
     """Rotation matrix of fixed-axis XYZ roll, pitch, yaw [rad]."""
     r, p, y = (float(v) for v in rpy)
-    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    cr, sr, cp, sp = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
+    cy, sy = math.cos(y), math.sin(y)
     return np.array(
         [
             [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],

@@ -7,8 +7,10 @@ and every object named in ``init`` and ``goal``.
 
 from __future__ import annotations
 
+import gc
+import re
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
@@ -20,12 +22,16 @@ from costeer.world.model import WORLD, Fingers, FrameSpec, Instance, World
 
 __all__ = ["load_world", "parse_world"]
 
+# What YAML's reader refuses (the C reader reports it without a usable position).
+_CONTROL = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x84\x86-\x9f\ud800-\udfff\ufffe\uffff]")
+
 Vec3 = tuple[float, float, float]
 Vec4 = tuple[float, float, float, float]
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True,
+                              allow_inf_nan=False)
 
 
 class _FrameModel(_Strict):
@@ -79,32 +85,126 @@ class _Fingers(_Strict):
 
 # -- YAML with positions --------------------------------------------------------------------
 
-Marks = dict[tuple[Any, ...], tuple[int, int]]
+Path_ = tuple[Any, ...]
 
 
-def _to_python(node: yaml.Node, path: tuple[Any, ...], marks: Marks) -> Any:
-    marks[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
-    if isinstance(node, yaml.MappingNode):
-        out: dict[Any, Any] = {}
-        for key_node, value_node in node.value:
-            key = yaml.safe_load(yaml.serialize(key_node)) if not isinstance(
-                key_node, yaml.ScalarNode) else _scalar(key_node)
-            marks[(*path, key, "__key__")] = (
-                key_node.start_mark.line + 1, key_node.start_mark.column + 1)
-            if key in out:
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
+    """The safe loader on libyaml's C parser, about ten times faster than PyYAML's own.
+
+    Implicit tags are resolved once per distinct plain scalar: the safe loader has no path
+    resolvers, so a scalar's tag depends on its text alone, and a world repeats its numbers.
+    """
+
+    _resolved: ClassVar[dict[tuple[Any, ...], str]] = {}
+
+    def resolve(self, kind: type, value: Any, implicit: Any) -> str:
+        if kind is not yaml.ScalarNode:
+            return super().resolve(kind, value, implicit)  # type: ignore[no-any-return]
+        key = (value, *implicit) if isinstance(implicit, tuple) else (value, implicit)
+        tag = self._resolved.get(key)
+        if tag is None:
+            if len(self._resolved) > 100_000:
+                self._resolved.clear()
+            tag = self._resolved[key] = super().resolve(kind, value, implicit)
+        return tag
+
+
+_TAG = "tag:yaml.org,2002:"
+MAX_DEPTH = 100
+"""Deepest nesting of mappings and lists a world file may have (it needs fewer than 10)."""
+_DECIMAL = re.compile(r"[-+]?(0|[1-9][0-9]*)")
+
+
+class _Builder:
+    """Python values from a composed YAML node tree, faster than PyYAML's generic constructor.
+
+    Plain strings and decimal numbers are built directly; every other scalar (octal, ``.inf``,
+    timestamps, ...) goes to the safe constructor, so values are exactly what
+    ``yaml.safe_load`` gives. Duplicate keys and recursive aliases are errors with a position.
+    """
+
+    def __init__(self) -> None:
+        self._constructor = _Loader("")
+        self._open: set[int] = set()
+
+    def build(self, node: yaml.Node, depth: int = 0) -> Any:
+        if isinstance(node, yaml.ScalarNode):
+            return self._scalar(node)
+        where = node.start_mark.line + 1, node.start_mark.column + 1
+        if id(node) in self._open:
+            raise _Located("a YAML alias refers to a value that contains it", *where)
+        if depth >= MAX_DEPTH:
+            raise _Located(f"nested deeper than {MAX_DEPTH} levels (the limit of a world "
+                           "file)", *where)
+        self._open.add(id(node))
+        try:
+            if isinstance(node, yaml.SequenceNode):
+                return [self.build(v, depth + 1) for v in node.value]
+            out: dict[Any, Any] = {}
+            for key_node, value_node in node.value:
+                key = self.build(key_node, depth + 1)
                 line, col = key_node.start_mark.line + 1, key_node.start_mark.column + 1
-                raise _Located(f"duplicate key {key!r}", line, col)
-            out[key] = _to_python(value_node, (*path, key), marks)
-        return out
-    if isinstance(node, yaml.SequenceNode):
-        return [_to_python(v, (*path, i), marks) for i, v in enumerate(node.value)]
-    return _scalar(node)
+                try:
+                    duplicate = key in out
+                except TypeError:
+                    raise _Located("a mapping key must be a plain value", line, col) from None
+                if duplicate:
+                    raise _Located(f"duplicate key {key!r}", line, col)
+                out[key] = self.build(value_node, depth + 1)
+            return out
+        finally:
+            self._open.discard(id(node))
+
+    def _scalar(self, node: yaml.ScalarNode) -> Any:
+        tag, value = node.tag, node.value
+        if tag == _TAG + "str":
+            return value
+        if tag == _TAG + "float" and "_" not in value and ":" not in value:
+            try:
+                return float(value)
+            except ValueError:
+                pass  # .inf, .nan: the constructor's spelling
+        elif tag == _TAG + "int" and _DECIMAL.fullmatch(value):
+            return int(value)
+        return self._constructor.construct_object(node, deep=True)
 
 
-def _scalar(node: yaml.ScalarNode) -> Any:
-    constructor = yaml.SafeLoader.__new__(yaml.SafeLoader)
-    yaml.SafeLoader.__init__(constructor, "")
-    return constructor.construct_object(node)
+class Marks:
+    """Line and column (1-based) of each value and key of a YAML document, by path.
+
+    Collected from the composed tree only when an error needs a position: the common case,
+    a valid file, never pays for them."""
+
+    def __init__(self, root: yaml.Node | None = None):
+        self._root = root
+        self._marks: dict[Path_, tuple[int, int]] | None = None
+
+    def get(self, path: Path_) -> tuple[int, int]:
+        """The position of ``path``, or of its closest ancestor that has one; (0, 0) if none."""
+        if self._marks is None:
+            self._marks = {}
+            if self._root is not None:
+                self._walk(self._root, (), _Builder(), set())
+        while path and path not in self._marks:
+            path = path[:-1]
+        return self._marks.get(path, (0, 0))
+
+    def _walk(self, node: yaml.Node, path: Path_, builder: _Builder, seen: set[int]) -> None:
+        assert self._marks is not None
+        self._marks.setdefault(path, (node.start_mark.line + 1, node.start_mark.column + 1))
+        if id(node) in seen:
+            return
+        if isinstance(node, yaml.MappingNode):
+            for key_node, value_node in node.value:
+                if not isinstance(key_node, yaml.ScalarNode):
+                    continue
+                key = builder.build(key_node)
+                self._marks[(*path, key, "__key__")] = (key_node.start_mark.line + 1,
+                                                        key_node.start_mark.column + 1)
+                self._walk(value_node, (*path, key), builder, seen | {id(node)})
+        elif isinstance(node, yaml.SequenceNode):
+            for i, v in enumerate(node.value):
+                self._walk(v, (*path, i), builder, seen | {id(node)})
 
 
 class _Located(Exception):
@@ -113,10 +213,14 @@ class _Located(Exception):
         self.line, self.column = line, column
 
 
-def _mark(marks: Marks, path: tuple[Any, ...]) -> tuple[int, int]:
-    while path and path not in marks:
-        path = path[:-1]
-    return marks.get(path, (0, 0))
+def _mark(marks: Marks, path: Path_) -> tuple[int, int]:
+    return marks.get(path)
+
+
+def _position(text: str, offset: int) -> tuple[int, int]:
+    """1-based line and column of a character offset."""
+    line = text.count("\n", 0, offset) + 1
+    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
 
 
 # -- loading -----------------------------------------------------------------------------------
@@ -125,27 +229,60 @@ def load_world(path: str | Path) -> World:
     """Read and validate a world file; every error names the file, line and column."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except OSError as exc:
         raise WorldError(f"cannot read world file: {exc.strerror or exc}",
                          SourceLocation.of(path)) from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = len(data[data.rfind(b"\n", 0, exc.start) + 1:exc.start].decode(
+            "utf-8", "replace")) + 1
+        raise WorldError(f"not a text file: byte 0x{data[exc.start]:02x} is not UTF-8 "
+                         "(a world file is YAML text in UTF-8)",
+                         SourceLocation.of(path, line, col)) from None
     return parse_world(text, str(path))
 
 
 def parse_world(text: str, source: str = "<string>") -> World:
-    """Validate world-file text; ``source`` is the name used in error messages."""
+    """Validate world-file text; ``source`` is the name used in error messages.
+
+    The cyclic garbage collector is paused meanwhile: a large world allocates hundreds of
+    thousands of small objects, none of them garbage, and the collector's passes over them
+    took two thirds of the time.
+    """
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return _parse_world(text, source)
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _parse_world(text: str, source: str) -> World:
 
     def fail(message: str, line: int = 0, column: int = 0) -> WorldError:
         return WorldError(message, SourceLocation.of(source, line, column))
 
-    marks: Marks = {}
+    bad = _CONTROL.search(text)
+    if bad is not None:
+        raise fail(f"control character {bad.group()!r} (U+{ord(bad.group()):04X}) is not "
+                   "allowed in a world file (YAML text: printable characters, tabs and "
+                   "newlines)", *_position(text, bad.start()))
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = _to_python(node, (), marks) if node is not None else None
+        node = yaml.compose(text, Loader=_Loader)
+        marks = Marks(node)
+        data = _Builder().build(node) if node is not None else None
     except yaml.MarkedYAMLError as exc:
         m = exc.problem_mark or exc.context_mark
         line, col = (m.line + 1, m.column + 1) if m else (0, 0)
         raise fail(f"invalid YAML: {exc.problem or exc.context}", line, col) from None
+    except yaml.YAMLError as exc:  # the reader's errors carry an offset, not a mark
+        offset = getattr(exc, "position", None)
+        line, col = _position(text, offset) if isinstance(offset, int) else (0, 0)
+        raise fail(f"invalid YAML: {getattr(exc, 'reason', None) or exc}", line, col) from None
     except _Located as exc:
         raise fail(str(exc), exc.line, exc.column) from None
     if not isinstance(data, dict):
@@ -171,13 +308,15 @@ def parse_world(text: str, source: str = "<string>") -> World:
                                                 if valid else "")
         elif err["type"] == "missing":
             msg = "missing required key"
+        elif err["type"] == "finite_number":
+            msg = _not_finite(err["input"])
         raise fail(f"{key}: {msg}", line, col) from None
 
     classes = dict(model.classes)
     for name, parent in classes.items():
-        line, col = _mark(marks, ("classes", name, "__key__"))
         if not name.startswith("_"):
-            raise fail(f"class name {name!r} must start with '_'", line, col)
+            raise fail(f"class name {name!r} must start with '_'",
+                       *_mark(marks, ("classes", name, "__key__")))
         if parent is not None and parent not in classes:
             line, col = _mark(marks, ("classes", name))
             raise fail(f"class {name!r} has unknown parent {parent!r}; "
@@ -259,6 +398,10 @@ def _check_relative(fm: _FrameModel, names: set[str], marks: Marks, path: tuple[
                    line, col)
 
 
+def _not_finite(value: Any) -> str:
+    return f"expected a finite number, got {value!r} (NaN and infinity are not positions)"
+
+
 def _set_entry(name: str, value: Any, names: set[str], marks: Marks, path: tuple[Any, ...],
                fail: Any) -> Any:
     """A set entry is a frame (has xyz or link), fingers, or any other value."""
@@ -266,9 +409,14 @@ def _set_entry(name: str, value: Any, names: set[str], marks: Marks, path: tuple
         try:
             fm = _FrameModel.model_validate(value)
         except ValidationError as exc:
+            err = exc.errors()[0]
+            if err["type"] == "finite_number":
+                where = (*path, *err["loc"])
+                raise fail(f"{'.'.join(map(str, where))}: {_not_finite(err['input'])}",
+                           *_mark(marks, where)) from None
             line, col = _mark(marks, path)
             raise fail(f"{'.'.join(map(str, path))}: not a valid frame: "
-                       f"{exc.errors()[0]['msg']}", line, col) from None
+                       f"{err['msg']}", line, col) from None
         _check_relative(fm, names, marks, path, fail)
         return FrameSpec(name, fm.pose(), fm.relative_to, fm.link)
     if isinstance(value, dict) and "fingers" in value:
@@ -276,16 +424,23 @@ def _set_entry(name: str, value: Any, names: set[str], marks: Marks, path: tuple
             return Fingers(_Fingers.model_validate(value).fingers)
         except ValidationError:
             line, col = _mark(marks, path)
-            raise fail(f"{'.'.join(map(str, path))}: fingers must be a list of numbers, "
+            raise fail(f"{'.'.join(map(str, path))}: fingers must be a list of finite numbers, "
                        "e.g. {fingers: [0.04, 0.04]}", line, col) from None
     return value
 
 
+_ATOM = re.compile(r"\(\s*([^\s();]+)((?:\s+[^\s();]+)*)\s*\)")
+_NOT_A_PREDICATE = {"and", "or", "not", "imply", "exists", "forall", "when", "="}
+
+
 def _parse_pddl(text: str, marks: Marks, path: tuple[Any, ...], fail: Any) -> Formula:
-    line, col = _mark(marks, path)
+    simple = _ATOM.fullmatch(text.strip()) if isinstance(text, str) else None
+    if simple is not None and simple.group(1).lower() not in _NOT_A_PREDICATE:
+        return Atom(simple.group(1), tuple(simple.group(2).split()))  # what parse_formula gives
     try:
         return parse_formula(text)
     except ParseError as exc:
+        line, col = _mark(marks, path)
         raise fail(f"{'.'.join(map(str, path))}: {exc}", line, col + _scalar_shift(text, exc.offset)
                    if col else col) from None
 
