@@ -11,6 +11,16 @@ executor's own compute time per tick (everything but the physics step), pooled o
 and the time of each motion planned at a state's entry. ``--motion both`` runs the baseline
 (point-to-point states on the Cartesian controller alone) on the same seeds in the same run
 and prints the ratio of the success rates.
+
+``--spread wide`` draws each scene with :func:`costeer.sim.sample_wide_scene` instead: the
+microwave anywhere within +-10 cm / +-25 deg, the mug anywhere free within +-10 cm at any yaw,
+door springs and button force +-25% in the simulated truth only. The sampler never consults
+the feasibility check; the check (``plan --check``) then runs on each scene, and a scene it
+proves infeasible counts as rejected, with its reason: ``success_rate`` is over the scenes
+it accepted, ``rejected_rate`` over all. ``--robot panda,jaco`` picks the arms (the Jaco's
+worlds are ``library/kitchen/jaco/demoN.yaml``). ``--cluster local`` runs the sweep on a
+local Ray cluster, ``--cluster ADDRESS`` on an existing one (``pip install costeer[cluster]``):
+the same seeds give the same JSON.
 """
 
 from __future__ import annotations
@@ -28,48 +38,102 @@ from _common import print_table, summary, write_json
 
 DEMOS = {1: "demo1.yaml", 2: "demo2.yaml", 3: "demo3.yaml"}
 SOURCES = {"auto": "auto", "user": "shared"}
-_PER_SEED = ("seed", "success", "goal_satisfied", "physics_agrees", "time_s", "recoveries",
-             "violations", "fault", "error", "wall_s")
+ROBOTS = {"panda": "", "jaco": "jaco"}
+"""Arm -> folder of its demo worlds under ``library/kitchen``."""
+SPREADS = ("narrow", "wide")
+_PER_SEED = ("seed", "success", "rejected", "cause", "goal_satisfied", "physics_agrees",
+             "time_s", "recoveries", "violations", "fault", "error", "wall_s", "draws",
+             "model_error")
 """The fields of each run kept in the JSON (``per_seed``), for triaging failures."""
 
+Job = tuple[int, str, int, bool, str, str]
+"""(demo, source, seed, planned motions, spread, robot): one run, also the sort key."""
 
-def _one(args: tuple[int, str, int, bool]) -> dict[str, Any]:
-    """One seeded run (in a worker process): the numbers the tables need."""
+_CHECKS: dict[tuple[int, str, int], str | None] = {}
+"""Per process: the check's verdict on a wide scene (shared by the sources of one seed)."""
+
+
+def world_path(demo: int, robot: str) -> Path:
+    from costeer.resources import library_dir
+
+    folder = library_dir() / "kitchen"
+    return (folder / ROBOTS[robot] if ROBOTS[robot] else folder) / DEMOS[demo]
+
+
+def _rejected(job: Job, world: Any, library: Any) -> str | None:
+    """Why the check proves the scene infeasible, or None when it accepts it."""
+    from costeer.motion.feasibility import check_and_repair
+
+    demo, _, seed, _, _, robot = job
+    key = (demo, robot, seed)
+    if key not in _CHECKS:
+        try:
+            repair = check_and_repair(world, library)
+            checked = [a.reason for a in repair.attempts if a.report is not None]
+            _CHECKS[key] = None if repair.ok else "; then ".join(
+                checked + [a.reason for a in repair.attempts if a.report is None])
+        except Exception as exc:  # the check itself failed: say so, do not run blind
+            _CHECKS[key] = f"the check failed: {type(exc).__name__}: {exc}"
+    return _CHECKS[key]
+
+
+def run_one(job: Job) -> dict[str, Any]:
+    """One seeded run (in a worker process or a Ray task): the numbers the tables need."""
     import numpy as np
 
     from costeer.cli.run import execute_task
     from costeer.pipeline import load_inputs
-    from costeer.resources import default_cats, library_dir
-    from costeer.sim import randomize_world
+    from costeer.resources import default_cats
+    from costeer.sim import randomize_world, sample_wide_scene
 
-    demo, source, seed, planned = args
-    world, library, _ = load_inputs(library_dir() / "kitchen" / DEMOS[demo], default_cats())
-    world = randomize_world(world, seed)
+    demo, source, seed, planned, spread, robot = job
+    head = {"demo": demo, "source": source, "seed": seed, "planned": planned,
+            "spread": spread, "robot": robot, "rejected": False, "success": False,
+            "ticks_ms": [], "plans_ms": []}
     t0 = time.perf_counter()
+    world, library, _ = load_inputs(world_path(demo, robot), default_cats())
+    truth = None
+    if spread == "wide":
+        scene = sample_wide_scene(world, seed)
+        world, truth = scene.world, scene.truth
+        head |= {"draws": scene.draws, "model_error": scene.scales}
+        why = _rejected(job, world, library)
+        if why is not None:
+            return head | {"rejected": True, "cause": f"rejected: {why}",
+                           "wall_s": time.perf_counter() - t0}
+    else:
+        world = randomize_world(world, seed)
     try:
         report = execute_task(world, library, autonomy=SOURCES[source], seed=seed,
-                              plan_motions=planned)
+                              plan_motions=planned, sim_world=truth)
     except Exception as exc:  # a planner or model error is a failed run, with its reason
-        return {"demo": demo, "source": source, "seed": seed, "planned": planned,
-                "success": False,
-                "error": f"{type(exc).__name__}: {exc}", "ticks_ms": [], "plans_ms": []}
+        error = f"{type(exc).__name__}: {exc}"
+        return head | {"error": error, "cause": error, "wall_s": time.perf_counter() - t0}
     r = report.result
     ok = bool(r.success and r.goal_satisfied and report.physics_agrees)
-    return {"demo": demo, "source": source, "seed": seed, "planned": planned, "success": ok,
-            "time_s": r.sim_time_s, "violations": r.violation_ticks,
-            "recoveries": r.recoveries, "fault": str(r.fault) if r.fault else None,
-            "goal_satisfied": r.goal_satisfied, "physics_agrees": report.physics_agrees,
-            "wall_s": time.perf_counter() - t0,
-            "ticks_ms": (np.asarray(r.tick_s) * 1e3).round(5).tolist(),
-            "plans_ms": (np.asarray(r.plan_s) * 1e3).round(3).tolist()}
+    cause = None if ok else (str(r.fault) if r.fault else "the goal does not hold"
+                             if not r.goal_satisfied else "the final facts disagree with "
+                             "the physics")
+    return head | {
+        "success": ok, "cause": cause,
+        "time_s": r.sim_time_s, "violations": r.violation_ticks,
+        "recoveries": r.recoveries, "fault": str(r.fault) if r.fault else None,
+        "goal_satisfied": r.goal_satisfied, "physics_agrees": report.physics_agrees,
+        "wall_s": time.perf_counter() - t0,
+        "ticks_ms": (np.asarray(r.tick_s) * 1e3).round(5).tolist(),
+        "plans_ms": (np.asarray(r.plan_s) * 1e3).round(3).tolist()}
 
 
-def _worker(chunk: list[tuple[int, str, int, bool]], queue: Any) -> None:
+def _key(o: dict[str, Any]) -> Job:
+    return (o["demo"], o["source"], o["seed"], o["planned"], o["spread"], o["robot"])
+
+
+def _worker(chunk: list[Job], queue: Any) -> None:
     for job in chunk:
-        queue.put(_one(job))
+        queue.put(run_one(job))
 
 
-def _parallel(jobs_list: list[tuple[int, str, int, bool]], jobs: int) -> list[dict[str, Any]]:
+def _parallel(jobs_list: list[Job], jobs: int, done: Any) -> list[dict[str, Any]]:
     """Run the jobs in ``jobs`` forked processes (the target is not pickled under fork)."""
     import multiprocessing
 
@@ -79,12 +143,42 @@ def _parallel(jobs_list: list[tuple[int, str, int, bool]], jobs: int) -> list[di
              for i in range(jobs)]
     for p in procs:
         p.start()
-    outcomes = [queue.get() for _ in jobs_list]
+    outcomes = []
+    for _ in jobs_list:
+        outcomes.append(queue.get())
+        done(outcomes[-1])
     for p in procs:
         p.join()
+    return outcomes
+
+
+def run_jobs(jobs_list: list[Job], jobs: int = 1, cluster: str | None = None,
+             done: Any = None) -> list[dict[str, Any]]:
+    """Every job's outcome in the order of ``jobs_list``: in this process, in ``jobs``
+    forked processes, or on a Ray cluster (``cluster``: ``local`` or an address)."""
+    done = done or (lambda outcome: None)
+    if cluster:
+        from _cluster import run_on_ray
+
+        outcomes = run_on_ray(run_one, jobs_list, cluster, jobs, done)
+    elif jobs > 1:
+        outcomes = _parallel(jobs_list, jobs, done)
+    else:
+        outcomes = []
+        for j in jobs_list:
+            outcomes.append(run_one(j))
+            done(outcomes[-1])
     order = {job: i for i, job in enumerate(jobs_list)}
-    return sorted(outcomes,
-                  key=lambda o: order[(o["demo"], o["source"], o["seed"], o["planned"])])
+    return sorted(outcomes, key=lambda o: order[_key(o)])
+
+
+def _progress(total: int) -> Any:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                    TimeElapsedColumn(), TextColumn("{task.fields[last]}"),
+                    console=Console(stderr=True), transient=False)
 
 
 @click.command(name="execute")
@@ -100,67 +194,99 @@ def _parallel(jobs_list: list[tuple[int, str, int, bool]], jobs: int) -> list[di
               help="Point-to-point states: planned at their entry, the Cartesian controller "
                    "alone (the behaviour before planned motions), or both in one run (the "
                    "baseline next to the feature, with the ratio).")
+@click.option("--spread", type=click.Choice(SPREADS), default="narrow", show_default=True,
+              help="Scene sampling: narrow (a few cm around the tuned poses) or wide "
+                   "(anywhere free in a reachable region, model error; the check rejects "
+                   "what it proves infeasible).")
+@click.option("--robot", "robots", default="panda", show_default=True,
+              help="Comma-separated arms: panda, jaco.")
+@click.option("--cluster", default=None,
+              help="Run the sweep on Ray: 'local' starts a local cluster (--jobs CPUs), an "
+                   "address joins one (needs pip install costeer[cluster]).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write JSON here.")
-def command(runs: int, demos: str, sources: str, jobs: int, motion: str,
-            json_out: str | None) -> None:
+def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread: str,
+            robots: str, cluster: str | None, json_out: str | None) -> None:
     """Success rate, completion time and tick time of SCT execution (Table II demos)."""
     demo_ids = [int(d) for d in demos.split(",") if d.strip()]
     source_ids = [s.strip() for s in sources.split(",") if s.strip()]
+    robot_ids = [r.strip() for r in robots.split(",") if r.strip()]
     for s in source_ids:
         if s not in SOURCES:
             raise click.UsageError(f"unknown source {s!r}; valid: {', '.join(SOURCES)}")
     for d in demo_ids:
         if d not in DEMOS:
             raise click.UsageError(f"unknown demo {d}; valid: 1, 2, 3")
+    for r in robot_ids:
+        if r not in ROBOTS:
+            raise click.UsageError(f"unknown robot {r!r}; valid: {', '.join(ROBOTS)}")
+        missing = [str(world_path(d, r)) for d in demo_ids if not world_path(d, r).exists()]
+        if missing:
+            raise click.UsageError(f"no {r} world for demo(s) {', '.join(missing)}")
     modes = {"planned": [True], "cartesian": [False], "both": [True, False]}[motion]
-    jobs_list = [(d, s, k, m) for m in modes for d in demo_ids for s in source_ids
-                 for k in range(runs)]
-    if jobs > 1:
-        outcomes = _parallel(jobs_list, jobs)
-    else:
-        outcomes = [_one(j) for j in jobs_list]
+    jobs_list: list[Job] = [(d, s, k, m, spread, r) for m in modes for r in robot_ids
+                            for d in demo_ids for s in source_ids for k in range(runs)]
+    with _progress(len(jobs_list)) as bar:
+        task = bar.add_task(f"bench execute ({spread})", total=len(jobs_list), last="")
+
+        def done(o: dict[str, Any]) -> None:
+            verdict = "ok" if o["success"] else "rejected" if o["rejected"] else "failed"
+            bar.update(task, advance=1, last=f"demo {o['demo']} {o['robot']} {o['source']} "
+                       f"seed {o['seed']}: {verdict}")
+
+        outcomes = run_jobs(jobs_list, jobs, cluster, done)
 
     results, rows = [], []
     ticks: dict[bool, list[float]] = {m: [] for m in modes}
     plans: list[float] = []
-    for m in modes:
-        for d in demo_ids:
-            for s in source_ids:
-                mine = [o for o in outcomes
-                        if o["demo"] == d and o["source"] == s and o["planned"] == m]
-                ok = [o for o in mine if o["success"]]
-                ticks[m].extend(t for o in mine for t in o["ticks_ms"])
-                plans.extend(t for o in mine for t in o["plans_ms"])
-                times = summary([o["time_s"] for o in ok]) if ok else {"median": float("nan")}
-                entry = {
-                    "demo": d, "source": s, "runs": len(mine),
-                    "motion": "planned" if m else "cartesian",
-                    "success_rate": len(ok) / len(mine) if mine else float("nan"),
-                    "time_s": times,
-                    "constraint_violations": {
-                        "runs_with_any": sum(1 for o in mine if o.get("violations", 0) > 0),
-                        "ticks_total": sum(o.get("violations", 0) for o in mine)},
-                    "recoveries": sum(o.get("recoveries", 0) for o in mine),
-                    "failures": [{"seed": o["seed"], "why": o.get("fault") or o.get("error")}
-                                 for o in mine if not o["success"]][:20],
-                    "per_seed": [{k: o.get(k) for k in _PER_SEED} for o in mine],
-                }
-                results.append(entry)
-                rows.append((d, s, entry["motion"], len(mine), f"{entry['success_rate']:.0%}",
-                             times["median"], entry["constraint_violations"]["runs_with_any"],
-                             entry["recoveries"]))
-    print_table(("demo", "source", "motion", "runs", "success", "time_s median",
-                 "runs w/ violations", "recoveries"), rows,
-                title="SCT execution on randomised scenes")
+    for m, r, d, s in ((m, r, d, s) for m in modes for r in robot_ids for d in demo_ids
+                       for s in source_ids):
+        mine = [o for o in outcomes if o["demo"] == d and o["source"] == s
+                and o["planned"] == m and o["robot"] == r]
+        ok = [o for o in mine if o["success"]]
+        accepted = [o for o in mine if not o["rejected"]]
+        ticks[m].extend(t for o in mine for t in o["ticks_ms"])
+        plans.extend(t for o in mine for t in o["plans_ms"])
+        times = summary([o["time_s"] for o in ok]) if ok else {"median": float("nan")}
+        entry = {
+            "demo": d, "robot": r, "source": s, "spread": spread, "runs": len(mine),
+            "motion": "planned" if m else "cartesian",
+            "success_rate": len(ok) / len(accepted) if accepted else float("nan"),
+            "rejected_rate": (len(mine) - len(accepted)) / len(mine) if mine
+            else float("nan"),
+            "time_s": times,
+            "constraint_violations": {
+                "runs_with_any": sum(1 for o in mine if o.get("violations", 0) > 0),
+                "ticks_total": sum(o.get("violations", 0) for o in mine)},
+            "recoveries": sum(o.get("recoveries", 0) for o in mine),
+            "failures": [{"seed": o["seed"], "why": o.get("cause")}
+                         for o in mine if not o["success"]][:20],
+            "per_seed": [{k: o.get(k) for k in _PER_SEED} for o in mine],
+        }
+        results.append(entry)
+        rows.append((d, r, s, entry["motion"], len(mine),
+                     f"{entry['rejected_rate']:.0%}", f"{entry['success_rate']:.0%}",
+                     times["median"], entry["constraint_violations"]["runs_with_any"],
+                     entry["recoveries"]))
+    print_table(("demo", "robot", "source", "motion", "runs", "rejected", "success",
+                 "time_s median", "runs w/ violations", "recoveries"), rows,
+                title=f"SCT execution on randomised scenes ({spread} spread; success of "
+                "the scenes the check accepted)")
+    causes: dict[str, int] = {}
+    for o in outcomes:
+        if not o["success"]:
+            c = str(o.get("cause"))
+            causes[c[:110]] = causes.get(c[:110], 0) + 1
+    for c, n in sorted(causes.items(), key=lambda kv: -kv[1])[:12]:
+        print(f"  {n:3d} x {c}")
     if len(modes) == 2:
-        for d in demo_ids:
-            for s in source_ids:
-                a, b = (next(r for r in results if r["demo"] == d and r["source"] == s
-                             and r["motion"] == name) for name in ("planned", "cartesian"))
-                ratio = a["success_rate"] / b["success_rate"] if b["success_rate"] else None
-                print(f"demo {d} {s}: success planned / cartesian = "
-                      f"{a['success_rate']:.0%} / {b['success_rate']:.0%}"
-                      + (f" (x{ratio:.2f})" if ratio is not None else ""))
+        for d, s in ((d, s) for d in demo_ids for s in source_ids):
+            a, b = (next(e for e in results if e["demo"] == d and e["source"] == s
+                         and e["robot"] == robot_ids[0] and e["motion"] == name)
+                    for name in ("planned", "cartesian"))
+            ratio = a["success_rate"] / b["success_rate"] if b["success_rate"] else None
+            print(f"demo {d} {s}: success planned / cartesian = "
+                  f"{a['success_rate']:.0%} / {b['success_rate']:.0%}"
+                  + (f" (x{ratio:.2f})" if ratio is not None else ""))
     tick = _summary_or_nan(ticks[modes[0]])
     print(f"executor tick (without physics): median {tick['median']:.3f} ms, "
           f"p99 {tick.get('p99', float('nan')):.3f} ms over {len(ticks[modes[0]])} ticks")

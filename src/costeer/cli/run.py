@@ -59,8 +59,12 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
                  auto_states: str | None = None, recover: bool = True,
                  rate_hz: float = 100.0, max_time_s: float = 600.0,
                  settle_s: float = 1.5, user_model: Any = None,
-                 plan_motions: bool = True) -> RunReport:
-    """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics."""
+                 plan_motions: bool = True, sim_world: Any = None) -> RunReport:
+    """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics.
+
+    ``sim_world`` is the world the simulator builds when it differs from the one the robot
+    believes (model error: the same poses, other spring forces); default ``world``.
+    """
     from costeer.execution import (
         Arbiter,
         Automaton,
@@ -83,7 +87,8 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     if not task.found or task.sct is None:
         raise _NoPlan(f"no plan for {task.result.goal}: {task.result.reason}")
     sct = task.sct
-    sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
+    sim = Simulation(build_scene(world if sim_world is None else sim_world),
+                     control_rate_hz=min(rate_hz, 100.0))
     robot = sim.robot(sct.states[0].robot if sct.states else None)
     user = None
     if autonomy in ("shared", "mixed"):

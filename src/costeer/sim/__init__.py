@@ -5,7 +5,8 @@
 - :class:`Simulation` runs it; :meth:`Simulation.robot` gives the :class:`SimRobot` that
   implements the robot interface (:class:`costeer.robot.Robot`).
 - :class:`GroundTruth` (``sim.truth``) answers door angle, latch, poses, containment, contacts.
-- :func:`randomize_world` perturbs object poses with a seed; :func:`render_png` draws a view.
+- :func:`randomize_world` perturbs object poses with a seed; :func:`sample_wide_scene` draws
+  objects anywhere free in a wide region, with model error; :func:`render_png` draws a view.
 - :func:`open_world` does load + build + simulate in one call.
 
 MuJoCo is imported when a scene is built, not on ``import costeer.sim``.
@@ -20,6 +21,7 @@ from costeer.sim.render import render_png
 from costeer.sim.robot import SimRobot
 from costeer.sim.scene import TIMESTEP_S, Scene, SceneRobot, build_scene
 from costeer.sim.simulation import CONTROL_RATE_HZ, Simulation
+from costeer.sim.spread import WideScene, sample_wide_scene
 from costeer.sim.truth import Contact, GroundTruth
 from costeer.world import World, load_world
 
@@ -35,9 +37,11 @@ __all__ = [
     "SceneRobot",
     "SimRobot",
     "Simulation",
+    "WideScene",
     "build_scene",
     "open_world",
     "randomize_world",
+    "sample_wide_scene",
     "render_png",
 ]
 
