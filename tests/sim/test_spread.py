@@ -9,7 +9,9 @@ import math
 import numpy as np
 import pytest
 
+from costeer.geometry import Pose
 from costeer.sim import sample_wide_scene
+from costeer.sim.spread import touching_in_simulation
 from costeer.world import load_world
 
 
@@ -30,8 +32,8 @@ def test_wide_scenes_stay_in_their_regions_free_and_on_the_table(kitchen, demo) 
     half = np.array([table.properties["depth"], table.properties["width"]]) / 2
     mug_yaws, micro_dx = [], []
     for seed in range(40):
-        scene = sample_wide_scene(world, seed)
-        again = sample_wide_scene(world, seed)
+        scene = sample_wide_scene(world, seed, touching=None)
+        again = sample_wide_scene(world, seed, touching=None)
         micro, mug = scene.world.instances["lab_microwave"].pose, \
             scene.world.instances["red_mug"].pose
         assert np.allclose(micro.translation_m, again.world.instances["lab_microwave"]
@@ -66,7 +68,7 @@ def test_model_error_is_in_the_truth_only(kitchen) -> None:
     world = load_world(kitchen / "demo1.yaml")
     factors = []
     for seed in range(30):
-        scene = sample_wide_scene(world, seed)
+        scene = sample_wide_scene(world, seed, touching=None)
         nominal = scene.world.instances["lab_microwave"].properties
         truth = scene.truth.instances["lab_microwave"].properties
         assert nominal["open_button_force"] == world.instances["lab_microwave"].properties[
@@ -78,6 +80,18 @@ def test_model_error_is_in_the_truth_only(kitchen) -> None:
             scene.world.instances["red_mug"].pose.as_matrix())
         factors.append(k)
     assert min(factors) < 0.85 and max(factors) > 1.15
+
+
+def test_nothing_stands_where_the_arm_rests(kitchen) -> None:
+    world = load_world(kitchen / "demo1.yaml")
+    micro = world.instances["lab_microwave"].pose
+    pushed = world.with_instance_pose("lab_microwave", Pose.from_xyz_rpy(
+        micro.translation_m - np.array([0.10, 0.0, 0.0]), micro.rpy))
+    assert touching_in_simulation(world) == []
+    assert ("edan_arm", "lab_microwave") in touching_in_simulation(pushed)
+    for seed in (1, 4):  # seeds whose first draws put the microwave on the resting hand
+        scene = sample_wide_scene(world, seed)
+        assert scene.draws > 1 and touching_in_simulation(scene.world) == []
 
 
 @pytest.mark.slow

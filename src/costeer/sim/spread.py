@@ -3,12 +3,14 @@ error in the simulated truth (``costeer bench execute --spread wide``).
 
 Each object class has a documented region (:data:`WIDE_RANGES`): the microwave within
 +-10 cm and +-25 degrees of its pose, a mug or bottle within +-10 cm at any yaw. A sample
-is kept only if every moved object's footprint stands on its table and no two footprints
+is kept only if every moved object's footprint stands on its table, no two footprints
 overlap (the microwave's footprint includes the area its door sweeps in front of it, so
-"free" means the door can open); otherwise it is drawn again (the same seed gives the same
-scene). An object resting on a moved object (a mug in the microwave) moves with it, by the
-small inside range of :mod:`costeer.sim.randomize`. The sampler knows nothing of the robot
-or the feasibility check: what is out of reach stays in the scene, for the check to reject.
+"free" means the door can open), and in the simulator's geometry nothing touches what it does
+not rest on, the robot at its home posture included (a microwave cannot stand where the arm's
+hand is); otherwise the scene is drawn again (the same seed gives the same scene). An object
+resting on a moved object (a mug in the microwave) moves with it, by the small inside range
+of :mod:`costeer.sim.randomize`. The sampler knows nothing of the robot's reach or of the
+feasibility check: what is out of reach stays in the scene, for the check to reject.
 
 Model error: door spring torques and the button force are scaled by factors within
 +-:data:`MODEL_ERROR` in the world the simulator builds (``truth``), while the world the
@@ -27,7 +29,8 @@ from costeer.geometry import Pose
 from costeer.sim.randomize import INSIDE_RANGES, PoseRange
 from costeer.world import World
 
-__all__ = ["MODEL_ERROR", "SCALED", "WIDE_RANGES", "WideScene", "sample_wide_scene"]
+__all__ = ["MODEL_ERROR", "SCALED", "WIDE_RANGES", "WideScene", "sample_wide_scene",
+           "touching_in_simulation"]
 
 WIDE_RANGES: dict[str, PoseRange] = {
     "_microwave": PoseRange(xy_m=0.10, yaw_rad=math.radians(25.0)),
@@ -183,8 +186,38 @@ def _table_under(world: World, name: str) -> _Footprint | None:
     return None
 
 
-def sample_wide_scene(world: World, seed: int) -> WideScene:
-    """A wide scene of ``world`` drawn with ``seed`` (same seed, same scene)."""
+def touching_in_simulation(world: World) -> list[tuple[str, str]]:
+    """Pairs of instances that touch in the simulated scene at rest, other than an object
+    resting on a table or on what the initial facts put it ``on`` (the robot at its home
+    posture counts: a microwave cannot stand where the arm's hand is)."""
+    from costeer.sim.scene import build_scene
+    from costeer.sim.simulation import Simulation
+
+    sim = Simulation(build_scene(world))
+    tables = {n for n in world.instances if _table_footprint(world, n) is not None}
+    resting = {frozenset(a.args) for a in world.init if a.predicate == "on" and
+               len(a.args) == 2}
+    pairs = set()
+    for c in sim.truth.contacts():
+        a, b = c.body1.split("/")[0], c.body2.split("/")[0]
+        if a == b or a not in world.instances or b not in world.instances:
+            continue  # one body, or the floor
+        if (a in tables or b in tables) and not (world.instances[a].is_robot
+                                                 or world.instances[b].is_robot):
+            continue
+        if frozenset((a, b)) in resting:
+            continue
+        pairs.add((min(a, b), max(a, b)))
+    return sorted(pairs)
+
+
+def sample_wide_scene(world: World, seed: int, *,
+                      touching: Any = touching_in_simulation) -> WideScene:
+    """A wide scene of ``world`` drawn with ``seed`` (same seed, same scene).
+
+    ``touching(world)`` lists the instances a drawn scene puts in contact (by default the
+    simulator's geometry, with the robot at home); a scene with any is drawn again. None
+    skips that test (the footprints alone)."""
     rng = np.random.default_rng(seed)
     movers = [n for n, i in world.instances.items()
               if not i.is_robot and i.pose is not None and _kind(world, n, WIDE_RANGES)
@@ -198,14 +231,20 @@ def sample_wide_scene(world: World, seed: int) -> WideScene:
     fixed = [n for n, i in world.instances.items()
              if not i.is_robot and i.pose is not None and n not in movers and n not in riders
              and _table_footprint(world, n) is None]
-    draws = 0
-    poses: dict[str, Pose] = {}
-    for draws in range(1, _TRIES + 1):  # noqa: B007 (the count is reported)
+    for draws in range(1, _TRIES + 1):
         poses = _draw(world, rng, movers, fixed)
-        if poses or not movers:
-            break
-    else:
-        raise ValueError(f"no overlap-free scene in {_TRIES} draws (seed {seed})")
+        if not poses and movers:
+            continue
+        out = _place(world, rng, poses, riders)
+        if touching is None or not touching(out):
+            truth, scales = _model_error(out, rng)
+            return WideScene(out, truth, scales, draws)
+    raise ValueError(f"no overlap-free scene in {_TRIES} draws (seed {seed})")
+
+
+def _place(world: World, rng: np.random.Generator, poses: dict[str, Pose],
+           riders: list[str]) -> World:
+    """The world with the drawn poses, and the objects resting on them carried along."""
     out = world
     for name, pose in poses.items():
         out = out.with_instance_pose(name, pose)
@@ -221,8 +260,7 @@ def sample_wide_scene(world: World, seed: int) -> WideScene:
         dx, dy = rng.uniform(-r.xy_m, r.xy_m, size=2)
         out = out.with_instance_pose(name, _turned(carried, dx, dy,
                                                    rng.uniform(-r.yaw_rad, r.yaw_rad)))
-    truth, scales = _model_error(out, rng)
-    return WideScene(out, truth, scales, draws)
+    return out
 
 
 def _turned(pose: Pose, dx: float, dy: float, yaw: float) -> Pose:
