@@ -112,8 +112,7 @@ def run_one(job: Job) -> dict[str, Any]:
     r = report.result
     ok = bool(r.success and r.goal_satisfied and report.physics_agrees)
     cause = None if ok else (str(r.fault) if r.fault else "the goal does not hold"
-                             if not r.goal_satisfied else "the final facts disagree with "
-                             "the physics")
+                             if not r.goal_satisfied else _disagreement(r, report))
     return head | {
         "success": ok, "cause": cause,
         "time_s": r.sim_time_s, "violations": r.violation_ticks,
@@ -122,6 +121,21 @@ def run_one(job: Job) -> dict[str, Any]:
         "wall_s": time.perf_counter() - t0,
         "ticks_ms": (np.asarray(r.tick_s) * 1e3).round(5).tolist(),
         "plans_ms": (np.asarray(r.plan_s) * 1e3).round(3).tolist()}
+
+
+def _disagreement(result: Any, report: Any) -> str:
+    """Which checked facts the executor believes and the physics does not, and back."""
+    from costeer.sim.facts import CHECKED_PREDICATES
+
+    def checked(facts: Any) -> set[str]:
+        return {str(a) for a in facts if str(a).strip("()").split()[0] in CHECKED_PREDICATES}
+
+    believed, physics = checked(result.final_facts), checked(report.physics_facts)
+    parts = [f"believed, not physical: {' '.join(sorted(believed - physics))}"
+             if believed - physics else "",
+             f"physical, not believed: {' '.join(sorted(physics - believed))}"
+             if physics - believed else ""]
+    return "the final facts disagree with the physics: " + "; ".join(p for p in parts if p)
 
 
 def _key(o: dict[str, Any]) -> Job:
