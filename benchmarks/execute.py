@@ -186,7 +186,7 @@ def run_jobs(jobs_list: list[Job], jobs: int = 1, cluster: str | None = None,
     return sorted(outcomes, key=lambda o: order[_key(o)])
 
 
-def _progress(total: int) -> Any:
+def _progress() -> Any:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -239,7 +239,7 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread:
     modes = {"planned": [True], "cartesian": [False], "both": [True, False]}[motion]
     jobs_list: list[Job] = [(d, s, k, m, spread, r) for m in modes for r in robot_ids
                             for d in demo_ids for s in source_ids for k in range(runs)]
-    with _progress(len(jobs_list)) as bar:
+    with _progress() as bar:
         task = bar.add_task(f"bench execute ({spread})", total=len(jobs_list), last="")
 
         def done(o: dict[str, Any]) -> None:

@@ -41,8 +41,8 @@ __all__ = [
     "build_scene",
     "open_world",
     "randomize_world",
-    "sample_wide_scene",
     "render_png",
+    "sample_wide_scene",
 ]
 
 
