@@ -124,13 +124,10 @@ def run_one(job: Job) -> dict[str, Any]:
 
 
 def _disagreement(result: Any, report: Any) -> str:
-    """Which checked facts the executor believes and the physics does not, and back."""
-    from costeer.sim.facts import CHECKED_PREDICATES
-
-    def checked(facts: Any) -> set[str]:
-        return {str(a) for a in facts if str(a).strip("()").split()[0] in CHECKED_PREDICATES}
-
-    believed, physics = checked(result.final_facts), checked(report.physics_facts)
+    """Which facts the executor believes and the physics does not, and back (the physics
+    carries the facts it does not decide over from the belief, so only decided ones differ)."""
+    believed = {str(a) for a in result.final_facts}
+    physics = {str(a) for a in report.physics_facts}
     parts = [f"believed, not physical: {' '.join(sorted(believed - physics))}"
              if believed - physics else "",
              f"physical, not believed: {' '.join(sorted(physics - believed))}"

@@ -77,7 +77,9 @@ def baseline(world: World, library, goal) -> tuple[float, list[str]]:  # type: i
     task = render(library, world, goal)
     with tempfile.TemporaryDirectory(prefix="costeer-bench-") as tmp:
         domain, problem = task.save(tmp)
-        proc = _driver(tmp, domain, problem, timeout_s=None)
+        proc = subprocess.run([sys.executable, str(driver_script()), domain, problem,
+                               "--search", DEFAULT_SEARCH], cwd=tmp, capture_output=True,
+                              text=True)
         if proc.returncode != 0:
             raise RuntimeError(f"driver failed: {proc.stdout[-500:]}")
         lines = [ln.strip("()\n").split() for ln in (Path(tmp) / "sas_plan").read_text()
@@ -90,7 +92,8 @@ def baseline(world: World, library, goal) -> tuple[float, list[str]]:  # type: i
 
 def _driver(tmp: str, domain: str, problem: str,
             timeout_s: float | None) -> subprocess.CompletedProcess[str]:
-    """The Fast Downward driver script on files; its process group is killed on timeout."""
+    """The Fast Downward driver script on files; its whole process group (the driver, the
+    translator and the search it starts) is killed on timeout."""
     proc = subprocess.Popen([sys.executable, str(driver_script()), domain, problem,
                              "--search", DEFAULT_SEARCH], cwd=tmp, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)

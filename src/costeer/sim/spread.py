@@ -115,16 +115,16 @@ def _inside(fp: _Footprint, table: _Footprint) -> bool:
 
 
 def _nominal(world: World, name: str, key: str, default: float) -> float:
-    """An instance's numeric property, else its simulation model's default, else ``default``."""
+    """An instance's numeric property, else its object template's default, else ``default``."""
+    from costeer.objects import library_for
+
     inst = world.instances[name]
     if key in inst.properties:
         return float(inst.properties[key])
-    try:
-        from costeer.sim.objects import model_for
-
-        return float(model_for(world, inst.class_name)[1].defaults.get(key, default))
-    except Exception:  # no model for the class: the documented fallback
-        return default
+    template = library_for(world).template_for(world, inst.class_name)
+    if template is not None and key in template.parameters:
+        return float(template.parameters[key].default)
+    return default
 
 
 def _kind(world: World, name: str, table: dict[str, Any]) -> str | None:
@@ -253,10 +253,9 @@ def _place(world: World, rng: np.random.Generator, poses: dict[str, Pose],
         assert support is not None
         r = INSIDE_RANGES.get((_kind(world, name, WIDE_RANGES) or "",
                                _kind(world, support, WIDE_RANGES) or ""), PoseRange(0.0, 0.0))
-        T_old, T_new, pose = world.instances[support].pose, poses[support], \
-            world.instances[name].pose
-        assert T_old is not None and pose is not None
-        carried = T_new @ T_old.inverse() @ pose
+        T_old, T_rider = world.instances[support].pose, world.instances[name].pose
+        assert T_old is not None and T_rider is not None
+        carried = poses[support] @ T_old.inverse() @ T_rider
         dx, dy = rng.uniform(-r.xy_m, r.xy_m, size=2)
         out = out.with_instance_pose(name, _turned(carried, dx, dy,
                                                    rng.uniform(-r.yaw_rad, r.yaw_rad)))

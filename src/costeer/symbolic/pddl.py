@@ -9,12 +9,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from costeer.cat.library import CatLibrary
 from costeer.errors import GoalError, format_choices
 from costeer.symbolic.names import NameTable
 from costeer.world.facts import And, Atom, Formula, Imply, Literal, Not, Or, atoms_of
 from costeer.world.model import World
+
+if TYPE_CHECKING:
+    from costeer.symbolic.plan import GroundedAction
 
 __all__ = ["PddlTask", "effective_effect", "predicate_declarations", "render", "requirements",
            "task_predicates", "type_declarations"]
@@ -61,6 +65,16 @@ def _literals(lits: Iterable[Literal], names: NameTable, term: object) -> str:
     return "(and " + " ".join(parts) + ")" if parts else "(and)"
 
 
+def _uses_disjunction(f: Formula) -> bool:
+    if isinstance(f, Or | Imply):
+        return True
+    if isinstance(f, Not):
+        return _uses_disjunction(f.operand)
+    if isinstance(f, And):
+        return any(_uses_disjunction(x) for x in f.operands)
+    return False
+
+
 def effective_effect(precondition: Formula, effect: Iterable[Literal]) -> list[Literal]:
     """The effect without literals the precondition already makes true (no-ops).
 
@@ -79,18 +93,11 @@ def _conjuncts(f: Formula) -> set[Literal]:
     if isinstance(f, Not) and isinstance(f.operand, Atom):
         return {Literal(f.operand, False)}
     if isinstance(f, And):
-        return set().union(*(_conjuncts(x) for x in f.operands)) if f.operands else set()
+        out: set[Literal] = set()
+        for x in f.operands:
+            out |= _conjuncts(x)
+        return out
     return set()
-
-
-def _uses_disjunction(f: Formula) -> bool:
-    if isinstance(f, Or | Imply):
-        return True
-    if isinstance(f, Not):
-        return _uses_disjunction(f.operand)
-    if isinstance(f, And):
-        return any(_uses_disjunction(x) for x in f.operands)
-    return False
 
 
 def requirements(library: CatLibrary, goal: Formula) -> str:
@@ -140,7 +147,7 @@ def task_predicates(library: CatLibrary, world: World, goal: Formula,
 
 
 def render(library: CatLibrary, world: World, goal: Formula,
-           init: Iterable[Atom] | None = None, exclude: Iterable[object] = (),
+           init: Iterable[Atom] | None = None, exclude: Iterable[GroundedAction] = (),
            objects: set[str] | None = None, simplify: bool = True) -> PddlTask:
     """Render domain and problem; ``init`` defaults to the world's initial facts.
 
@@ -162,10 +169,10 @@ def render(library: CatLibrary, world: World, goal: Formula,
 
     forbidden: dict[str, list[tuple[str, ...]]] = {}
     for g in exclude:
-        library.action(g.action)  # type: ignore[attr-defined]
-        if objects is not None and not objects.issuperset(g.args):  # type: ignore[attr-defined]
+        library.action(g.action)
+        if objects is not None and not objects.issuperset(g.args):
             continue  # a grounding over pruned objects cannot occur in this task anyway
-        forbidden.setdefault(g.action, []).append(tuple(g.args))  # type: ignore[attr-defined]
+        forbidden.setdefault(g.action, []).append(tuple(g.args))
     forbid_init: list[str] = []
     action_texts = []
     for action in library.actions.values():
@@ -177,11 +184,11 @@ def render(library: CatLibrary, world: World, goal: Formula,
             pred_lines.append(f"    ({token} "
                               + " ".join(f"?x{i} - object" for i in range(len(action.parameters)))
                               + ")")
-            variables = " ".join(names.variable(p.variable) for p in action.parameters)
-            pre = f"(and {pre} (not ({token} {variables})))"
-            for args in forbidden[action.name]:
+            arg_vars = " ".join(names.variable(p.variable) for p in action.parameters)
+            pre = f"(and {pre} (not ({token} {arg_vars})))"
+            for ground_args in forbidden[action.name]:
                 forbid_init.append(f"    ({token} " + " ".join(names.encode("o", a)
-                                                              for a in args) + ")")
+                                                              for a in ground_args) + ")")
         effect = (effective_effect(action.precondition, action.effect) if simplify
                   else action.effect)
         eff = _literals(effect, names, names.variable)
@@ -202,13 +209,13 @@ def render(library: CatLibrary, world: World, goal: Formula,
     def obj(name: str) -> str:
         return names.encode("o", name)
 
-    objects = "\n".join(f"    {obj(i.name)} - {names.encode('t', i.class_name)}"
-                        for i in world.instances.values()
-                        if objects is None or i.name in objects)
+    object_lines = "\n".join(f"    {obj(i.name)} - {names.encode('t', i.class_name)}"
+                             for i in world.instances.values()
+                             if objects is None or i.name in objects)
     init_text = "\n".join([f"    {_formula(a, names, obj)}" for a in facts] + forbid_init)
     problem = (
         "(define (problem costeer-task) (:domain costeer)\n"
-        "  (:objects\n" + objects + ")\n"
+        "  (:objects\n" + object_lines + ")\n"
         "  (:init\n" + init_text + ")\n"
         f"  (:goal {_formula(goal, names, obj)}))\n"
     )

@@ -172,39 +172,51 @@ class _Builder:
 class Marks:
     """Line and column (1-based) of each value and key of a YAML document, by path.
 
-    Collected from the composed tree only when an error needs a position: the common case,
-    a valid file, never pays for them."""
+    Looked up in the composed node tree along the path, each mapping indexed on first use:
+    a valid file pays only for the positions it records (its facts'), not for all of them."""
 
     def __init__(self, root: yaml.Node | None = None):
         self._root = root
-        self._marks: dict[Path_, tuple[int, int]] | None = None
+        self._builder = _Builder()
+        self._index: dict[int, dict[Any, tuple[yaml.Node, yaml.Node]]] = {}
 
     def get(self, path: Path_) -> tuple[int, int]:
-        """The position of ``path``, or of its closest ancestor that has one; (0, 0) if none."""
-        if self._marks is None:
-            self._marks = {}
-            if self._root is not None:
-                self._walk(self._root, (), _Builder(), set())
-        while path and path not in self._marks:
-            path = path[:-1]
-        return self._marks.get(path, (0, 0))
+        """The position of ``path``, or of its closest ancestor that has one; (0, 0) if none.
 
-    def _walk(self, node: yaml.Node, path: Path_, builder: _Builder, seen: set[int]) -> None:
-        assert self._marks is not None
-        self._marks.setdefault(path, (node.start_mark.line + 1, node.start_mark.column + 1))
-        if id(node) in seen:
-            return
-        if isinstance(node, yaml.MappingNode):
+        A path ending in ``"__key__"`` asks for the position of the last key itself."""
+        node = self._root
+        if node is None:
+            return (0, 0)
+        best = key_mark = _start(node)
+        for step in path:
+            if step == "__key__":
+                return key_mark
+            if isinstance(node, yaml.MappingNode):
+                pair = self._pairs(node).get(step)
+                if pair is None:
+                    break
+                key_mark, node = _start(pair[0]), pair[1]
+            elif isinstance(node, yaml.SequenceNode) and isinstance(step, int) and \
+                    0 <= step < len(node.value):
+                node = node.value[step]
+            else:
+                break
+            best = _start(node)
+        return best
+
+    def _pairs(self, node: yaml.MappingNode) -> dict[Any, tuple[yaml.Node, yaml.Node]]:
+        pairs = self._index.get(id(node))
+        if pairs is None:
+            pairs = {}
             for key_node, value_node in node.value:
-                if not isinstance(key_node, yaml.ScalarNode):
-                    continue
-                key = builder.build(key_node)
-                self._marks[(*path, key, "__key__")] = (key_node.start_mark.line + 1,
-                                                        key_node.start_mark.column + 1)
-                self._walk(value_node, (*path, key), builder, seen | {id(node)})
-        elif isinstance(node, yaml.SequenceNode):
-            for i, v in enumerate(node.value):
-                self._walk(v, (*path, i), builder, seen | {id(node)})
+                if isinstance(key_node, yaml.ScalarNode):
+                    pairs.setdefault(self._builder.build(key_node), (key_node, value_node))
+            self._index[id(node)] = pairs
+        return pairs
+
+
+def _start(node: yaml.Node) -> tuple[int, int]:
+    return node.start_mark.line + 1, node.start_mark.column + 1
 
 
 class _Located(Exception):
@@ -298,10 +310,10 @@ def _parse_world(text: str, source: str) -> World:
         key = ".".join(str(x) for x in loc) or "(top level)"
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
-            parent = _WorldModel if len(loc) == 1 else None
+            parent_model = _WorldModel if len(loc) == 1 else None
             valid = (
-                sorted(k.alias or n for n, k in parent.model_fields.items())
-                if parent else None
+                sorted(k.alias or n for n, k in parent_model.model_fields.items())
+                if parent_model else None
             )
             line, col = _mark(marks, (*loc, "__key__"))
             msg = f"unknown key {loc[-1]!r}" + (f"; valid keys: {', '.join(valid)}"
@@ -322,7 +334,8 @@ def _parse_world(text: str, source: str) -> World:
             raise fail(f"class {name!r} has unknown parent {parent!r}; "
                        f"{format_choices(parent, classes, 'classes')}", line, col)
     for name in classes:
-        seen, cur = set(), name
+        seen: set[str] = set()
+        cur: str | None = name
         while cur is not None:
             if cur in seen:
                 line, col = _mark(marks, ("classes", name))
@@ -368,6 +381,7 @@ def _parse_world(text: str, source: str) -> World:
         )
 
     init: set[Atom] = set()
+    locations: dict[Atom, SourceLocation] = {}
     for i, text_fact in enumerate(model.init):
         formula = _parse_pddl(text_fact, marks, ("init", i), fail)
         if not isinstance(formula, Atom):
@@ -376,17 +390,20 @@ def _parse_world(text: str, source: str) -> World:
                        f"got {text_fact!r} (closed world: list only true facts)", line, col)
         _check_objects(formula, text_fact, names, marks, ("init", i), fail)
         init.add(formula)
+        locations.setdefault(formula, SourceLocation.of(source, *_mark(marks, ("init", i))))
 
     goal = None
     if model.goal is not None:
         goal = _parse_pddl(model.goal, marks, ("goal",), fail)
         _check_objects(goal, model.goal, names, marks, ("goal",), fail)
+        for atom in atoms_of(goal):
+            locations.setdefault(atom, SourceLocation.of(source, *_mark(marks, ("goal",))))
 
     meta = dict(model.meta)
     if model.description:
         meta["description"] = model.description
     return World(classes=classes, instances=instances, init=frozenset(init), goal=goal,
-                 source=source, meta=meta)
+                 source=source, meta=meta, fact_locations=locations)
 
 
 def _check_relative(fm: _FrameModel, names: set[str], marks: Marks, path: tuple[Any, ...],
