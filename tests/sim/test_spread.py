@@ -82,6 +82,20 @@ def test_model_error_is_in_the_truth_only(kitchen) -> None:
     assert min(factors) < 0.85 and max(factors) > 1.15
 
 
+def test_footprints_overlap_by_geometry() -> None:
+    from costeer.sim.footprint import Footprint, inside, overlap
+
+    box = Footprint(np.zeros(2), 0.0, (0.2, 0.1))
+    turned = Footprint(np.array([0.33, 0.0]), math.radians(45), (0.1, 0.1))
+    assert overlap(box, turned, 0.0)  # its corner reaches x = 0.33 - 0.141 < 0.2
+    assert not overlap(box, Footprint(np.array([0.36, 0.0]), math.radians(45), (0.1, 0.1)), 0.0)
+    disc = Footprint(np.array([0.0, 0.14]), radius_m=0.05)
+    assert overlap(box, disc, 0.0) and not overlap(box, disc, -0.02)
+    table = Footprint(np.zeros(2), 0.0, (0.5, 0.5))
+    assert inside(box, table, 0.01) and not inside(Footprint(np.array([0.45, 0.0]),
+                                                             radius_m=0.06), table, 0.0)
+
+
 def test_nothing_stands_where_the_arm_rests(kitchen) -> None:
     world = load_world(kitchen / "demo1.yaml")
     micro = world.instances["lab_microwave"].pose

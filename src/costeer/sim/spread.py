@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Pose
+from costeer.sim.footprint import Footprint, inside, overlap
 from costeer.sim.randomize import INSIDE_RANGES, PoseRange
 from costeer.world import World
 
@@ -70,50 +71,6 @@ class WideScene:
     """Scenes drawn until one had no overlap."""
 
 
-@dataclass(frozen=True)
-class _Footprint:
-    """A rectangle (centre, yaw, half sizes) or a disc (``radius_m`` > 0) in the floor plane."""
-
-    xy: np.ndarray
-    yaw: float = 0.0
-    half: tuple[float, float] = (0.0, 0.0)
-    radius_m: float = 0.0
-
-    def corners(self) -> np.ndarray:
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        R = np.array([[c, -s], [s, c]])
-        hx, hy = self.half
-        return self.xy + np.array([[hx, hy], [hx, -hy], [-hx, -hy], [-hx, hy]]) @ R.T
-
-    def to_local(self, p: np.ndarray) -> np.ndarray:
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        d = p - self.xy
-        return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1]])
-
-
-def _overlap(a: _Footprint, b: _Footprint, margin: float) -> bool:
-    if a.radius_m and b.radius_m:
-        return float(np.linalg.norm(a.xy - b.xy)) < a.radius_m + b.radius_m + margin
-    if a.radius_m or b.radius_m:
-        disc, box = (a, b) if a.radius_m else (b, a)
-        q = box.to_local(disc.xy)
-        d = np.maximum(np.abs(q) - np.array(box.half), 0.0)
-        return float(np.linalg.norm(d)) < disc.radius_m + margin
-    for box, other in ((a, b), (b, a)):  # separating axes of two rectangles
-        for axis in range(2):
-            q = np.array([box.to_local(p)[axis] for p in other.corners()])
-            h = box.half[axis] + margin
-            if q.max() < -h or q.min() > h:
-                return False
-    return True
-
-
-def _inside(fp: _Footprint, table: _Footprint) -> bool:
-    pts = [fp.xy] if fp.radius_m else list(fp.corners())
-    limit = np.array(table.half) - _MARGIN_M - fp.radius_m
-    return all(bool(np.all(np.abs(table.to_local(p)) <= limit)) for p in pts)
-
-
 def _nominal(world: World, name: str, key: str, default: float) -> float:
     """An instance's numeric property, else its object template's default, else ``default``."""
     from costeer.objects import library_for
@@ -144,32 +101,32 @@ def _yaw_of(pose: Pose) -> float:
     return math.atan2(R[1, 0], R[0, 0])
 
 
-def _footprints(world: World, name: str, pose: Pose) -> tuple[_Footprint, list[_Footprint]]:
+def _footprints(world: World, name: str, pose: Pose) -> tuple[Footprint, list[Footprint]]:
     """The footprint that must stand on the table, and all that must stay free."""
     xy, yaw = np.asarray(pose.translation_m[:2], dtype=float), _yaw_of(pose)
     if _kind(world, name, {"_microwave": 0}) is not None:
         D = _nominal(world, name, "depth", 0.36)
         W = _nominal(world, name, "width", 0.50)
-        body = _Footprint(xy, yaw, (D / 2, W / 2))
+        body = Footprint(xy, yaw, (D / 2, W / 2))
         # the door sweeps a quarter disc of radius W in front (+X of the microwave frame)
         c, s = math.cos(yaw), math.sin(yaw)
         front = xy + (D / 2 + W / 2) * np.array([c, s])
-        return body, [body, _Footprint(front, yaw, (W / 2, W / 2))]
+        return body, [body, Footprint(front, yaw, (W / 2, W / 2))]
     radius = _nominal(world, name, "radius", 0.04) + _HANDLE_M
-    disc = _Footprint(xy, radius_m=radius)
+    disc = Footprint(xy, radius_m=radius)
     return disc, [disc]
 
 
-def _table_footprint(world: World, name: str) -> _Footprint | None:
+def _table_footprint(world: World, name: str) -> Footprint | None:
     inst = world.instances[name]
     if inst.pose is None or _kind(world, name, {"_table": 0}) is None:
         return None
-    return _Footprint(np.asarray(inst.pose.translation_m[:2], dtype=float),
+    return Footprint(np.asarray(inst.pose.translation_m[:2], dtype=float),
                       _yaw_of(inst.pose), (_nominal(world, name, "depth", 0.6) / 2,
                                            _nominal(world, name, "width", 1.2) / 2))
 
 
-def _table_under(world: World, name: str) -> _Footprint | None:
+def _table_under(world: World, name: str) -> Footprint | None:
     """The table the object is ``on``, or else the one under its nominal position."""
     support = _support_of(world, name)
     if support in world.instances:
@@ -271,7 +228,7 @@ def _turned(pose: Pose, dx: float, dy: float, yaw: float) -> Pose:
 def _draw(world: World, rng: np.random.Generator, movers: list[str],
           fixed: list[str]) -> dict[str, Pose]:
     """One draw of every mover's pose; empty when some mover found no free place."""
-    taken: list[_Footprint] = []
+    taken: list[Footprint] = []
     for name in fixed:
         pose = world.instances[name].pose
         assert pose is not None
@@ -286,9 +243,9 @@ def _draw(world: World, rng: np.random.Generator, movers: list[str],
             dx, dy = rng.uniform(-r.xy_m, r.xy_m, size=2)
             pose = _turned(pose0, dx, dy, rng.uniform(-r.yaw_rad, r.yaw_rad))
             base, keep_free = _footprints(world, name, pose)
-            if table is not None and not _inside(base, table):
+            if table is not None and not inside(base, table, _MARGIN_M):
                 continue
-            if any(_overlap(a, b, _MARGIN_M) for a in keep_free for b in taken):
+            if any(overlap(a, b, _MARGIN_M) for a in keep_free for b in taken):
                 continue
             poses[name] = pose
             taken.extend(keep_free)
