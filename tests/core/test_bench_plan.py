@@ -42,7 +42,8 @@ def test_bench_plan_writes_a_row_per_size_with_the_plan_it_timed(tmp_path, capsy
                                                                   inputs) -> None:
     world, library = inputs
     out = tmp_path / "plan.json"
-    assert main(["bench", "plan", "--runs", "2", "--sizes", "1,12", "--json", str(out)]) == 0
+    assert main(["bench", "plan", "--runs", "2", "--sizes", "1,12", "--no-plan-mugs", "3",
+                 "--load-instances", "50", "--json", str(out)]) == 0
     rows = json.loads(out.read_text())["results"]
     assert [r["objects"] for r in rows] == [1, 12]
     assert [r["instances"] for r in rows] == [len(world.instances), len(world.instances) + 11]

@@ -65,11 +65,14 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
                  auto_states: str | None = None, recover: bool = True,
                  rate_hz: float = 100.0, max_time_s: float = 600.0,
                  settle_s: float = 1.5, user_model: Any = None,
-                 plan_motions: bool = True, perceive: bool = False) -> RunReport:
+                 plan_motions: bool = True, perceive: bool = False,
+                 sim_world: Any = None) -> RunReport:
     """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics.
 
     With ``perceive`` the simulation stands where ``world`` says, costeer gets perturbed
     priors and plans and executes on what it fits (:mod:`costeer.perception.perceive`).
+    ``sim_world`` is the world the simulator builds when it differs from the one the robot
+    believes (model error: the same poses, other spring forces); default ``world``.
     """
     from costeer.execution import (
         Arbiter,
@@ -96,7 +99,8 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         from costeer.perception.belief import PerceivedRobot
         from costeer.perception.perceive import Perception, perturb_priors
 
-        sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
+        sim = Simulation(build_scene(world if sim_world is None else sim_world),
+                         control_rate_hz=min(rate_hz, 100.0))
         prior = perturb_priors(world, seed)
         first = plan_task(prior, library, goal)
         if not first.found or first.sct is None:
@@ -116,7 +120,8 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
         schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
         _check_schedule(schedule, len(sct.states))
     if sim is None:
-        sim = Simulation(build_scene(world), control_rate_hz=min(rate_hz, 100.0))
+        sim = Simulation(build_scene(world if sim_world is None else sim_world),
+                         control_rate_hz=min(rate_hz, 100.0))
     if perception is None:
         robot = sim.robot(sct.states[0].robot if sct.states else None)
     user = None
