@@ -38,8 +38,6 @@ OUT = Path(tempfile.mkdtemp(prefix="costeer-fuzz-"))
 """Where the fuzzed output options may write (removed at the end of the module)."""
 
 BENCHMARKS = {"plan", "sim", "ik", "execute"}
-PLANNING_BRANCH = ("world/load.py is rewritten on the 'planning' branch (binary bytes, "
-                   "control characters, non-finite poses); passes once merged")
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -87,7 +85,6 @@ def test_cat_loader(case) -> None:
 NAN_POSE = WORLD_TEXT.replace("xyz: [0.72, -0.40, 0.72]", "xyz: [.nan, -0.40, 0.72]", 1)
 
 
-@pytest.mark.xfail(strict=False, reason=PLANNING_BRANCH)
 @FUZZ
 @given(text=mutated(WORLD_TEXT))
 @example(text=NAN_POSE)

@@ -16,8 +16,6 @@ from costeer.errors import InputError
 from .contract import CATS, KITCHEN, assert_contract, invoke
 
 DEMO3 = str(KITCHEN / "demo3.yaml")
-PLANNING_BRANCH = "world/load.py is rewritten on the 'planning' branch; passes once merged"
-ROBOTS_BRANCH = "robot specs are validated on the 'robots' branch; passes once merged"
 
 
 def _nested(depth: int, inner: str = "(enclosed lab_microwave)") -> str:
@@ -31,14 +29,12 @@ def _world(tmp_path, text: str | bytes):  # type: ignore[no-untyped-def]
 
 
 # -- world files (the planning branch's rows) --------------------------------------------------
-@pytest.mark.xfail(strict=False, reason=PLANNING_BRANCH)
 @pytest.mark.parametrize("content", [bytes(range(256)) * 4, b"classes:\n  _a\x07: null\n",
                                      "instances:\n  x\x00y: {}\n"])
 def test_binary_and_control_characters_in_a_world_file(tmp_path, content) -> None:
     assert_contract(invoke("plan", "--world", _world(tmp_path, content)), 2, "world.yaml")
 
 
-@pytest.mark.xfail(strict=False, reason=PLANNING_BRANCH)
 @pytest.mark.parametrize("value", [".nan", ".inf", "-.inf", "1e999"])
 def test_a_pose_with_nan_or_inf(tmp_path, value) -> None:
     text = (KITCHEN / "demo3.yaml").read_text().replace(
@@ -46,7 +42,6 @@ def test_a_pose_with_nan_or_inf(tmp_path, value) -> None:
     assert_contract(invoke("plan", "--world", _world(tmp_path, text)), 2, "world.yaml")
 
 
-@pytest.mark.xfail(strict=False, reason=ROBOTS_BRANCH)
 def test_an_unknown_robot_name_is_bad_input_in_plan_too(tmp_path) -> None:
     text = (KITCHEN / "demo3.yaml").read_text().replace("robot: panda_wheelchair",
                                                           "robot: panda_wheelchiar", 1)
