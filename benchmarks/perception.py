@@ -16,6 +16,10 @@ import os
 import time
 from pathlib import Path
 
+# One BLAS thread, set before numpy loads: the fits are timed in CPU time (the machine is
+# shared), and idle BLAS worker threads spinning would count in it.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import click
 import numpy as np
 
@@ -160,6 +164,8 @@ def _fitting(sim, runs: int) -> list[dict]:
         truth = world.instance(name).pose
         errs, rots, times, npts, base_errs, base_times = [], [], [], [], [], []
         failures: list[str] = []
+        cpus: list[float] = []
+        base_cpus: list[float] = []
         for seed in range(runs):
             rng = np.random.default_rng(seed)
             cam = DepthCamera(DEFAULT_SENSORS.camera("head"), seed=seed)
@@ -168,8 +174,10 @@ def _fitting(sim, runs: int) -> list[dict]:
             uv = frame.project(np.array([truth.translation_m + np.array([0, 0, lift])]))[0]
             angle = rng.uniform(0, 2 * np.pi)
             uv = uv + rng.uniform(10, 20) * np.array([np.cos(angle), np.sin(angle)])
+            c0 = time.process_time()
             try:
                 fit = fit_instance(world, name, frame, tuple(uv), seed=seed)
+                cpus.append((time.process_time() - c0) * 1e3)
             except FitError as exc:
                 failures.append(f"seed {seed}: {exc}")
                 continue
@@ -177,14 +185,15 @@ def _fitting(sim, runs: int) -> list[dict]:
                                              - truth.translation_m)))
             rots.append(angle_between_rotations(fit.T_world_object.rotation, truth.rotation))
             times.append(fit.time_ms)
-            h = fitter_for(world, name).window_px // 2
-            pts = frame.points_world_m(window=(uv[0] - h, uv[1] - h, uv[0] + h, uv[1] + h))
-            npts.append(len(pts))
+            npts.append(fit.points)
             if name == "red_mug":
+                h = fitter_for(world, name).window_px // 2
+                pts = frame.points_world_m(window=(uv[0] - h, uv[1] - h, uv[0] + h, uv[1] + h))
                 origin, direction = frame.ray(*uv)
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 pose = _loop_mug(pts, Hint(origin, direction), np.random.default_rng(seed))
                 base_times.append((time.perf_counter() - t0) * 1e3)
+                base_cpus.append((time.process_time() - c0) * 1e3)
                 base_errs.append(float(np.linalg.norm(pose.translation_m[:2]
                                                       - truth.translation_m[:2])))
         row = {"template": world.instance(name).class_name, "instance": name, "runs": runs,
@@ -194,12 +203,14 @@ def _fitting(sim, runs: int) -> list[dict]:
                "pos_err_m_max": summary(errs)["max"],
                "rot_err_rad_median": summary(rots)["median"],
                "rot_err_rad_max": summary(rots)["max"],
-               "time_ms_median": summary(times)["median"]}
+               "time_ms_median": summary(times)["median"],
+               "cpu_ms_median": summary(cpus)["median"]}
         if base_times:
             row["baseline"] = {"method": "plain RANSAC (one hypothesis at a time)",
                                "pos_err_m_median": summary(base_errs)["median"],
-                               "time_ms_median": summary(base_times)["median"]}
-            row["speedup"] = row["baseline"]["time_ms_median"] / row["time_ms_median"]
+                               "time_ms_median": summary(base_times)["median"],
+                               "cpu_ms_median": summary(base_cpus)["median"]}
+            row["speedup"] = row["baseline"]["cpu_ms_median"] / row["cpu_ms_median"]
         out.append(row)
     return out
 
@@ -241,7 +252,6 @@ def _perceive(runs: int, progress, task) -> list[dict]:
               help="Write the results as JSON here.")
 def command(runs: int, seed: int, perceive_runs: int, json_out: str | None) -> None:
     """Table I view sizes and codec times; affordance fitting error and time vs plain RANSAC."""
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from rich.progress import Progress
 
     from costeer.sim import open_world
@@ -259,12 +269,13 @@ def command(runs: int, seed: int, perceive_runs: int, json_out: str | None) -> N
                   r["table1_bytes"] or "-", r["encode_ms"], r["decode_ms"]] for r in views],
                 title="Views (demo 1, sensor noise as stated in benchmarks/perception.py)")
     print()
-    print_table(["template", "runs", "points", "pos err mm", "rot err deg", "ms",
-                 "baseline ms", "speed-up"],
+    print_table(["template", "runs", "points", "pos err mm", "rot err deg", "wall ms", "CPU ms",
+                 "baseline CPU ms", "speed-up"],
                 [[f["template"], f["runs"], f["points_median"], 1e3 * f["pos_err_m_median"],
-                  np.degrees(f["rot_err_rad_median"]), f["time_ms_median"],
-                  f.get("baseline", {}).get("time_ms_median", "-"), f.get("speedup", "-")]
-                 for f in fitting], title="Affordance fitting from a click (medians)")
+                  np.degrees(f["rot_err_rad_median"]), f["time_ms_median"], f["cpu_ms_median"],
+                  f.get("baseline", {}).get("cpu_ms_median", "-"), f.get("speedup", "-")]
+                 for f in fitting],
+                title="Affordance fitting from a click (medians; CPU time: the machine is shared)")
     if perceive:
         print()
         print_table(["demo", "runs", "success"],

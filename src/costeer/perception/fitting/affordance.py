@@ -44,6 +44,8 @@ __all__ = [
 
 WINDOW_PX = 224
 """Side of the pixel window around a click whose points are fitted (about 50k points)."""
+MAX_POINTS = 50_000
+"""A larger window (a large object) is thinned to this many points, evenly at random."""
 
 FitFn = Callable[[np.ndarray, Hint, "Known", float, int], Fit]
 
@@ -152,6 +154,9 @@ def fit_instance(world: World, instance: str, frame: Any, click_uv: tuple[float,
     u, v = click_uv
     half = fitter.window_px // 2
     points = frame.points_world_m(window=(u - half, v - half, u + half, v + half))
+    if len(points) > MAX_POINTS:
+        keep = np.random.default_rng(seed).choice(len(points), MAX_POINTS, replace=False)
+        points = points[np.sort(keep)]
     origin, direction = frame.ray(u, v)
     return fit_instance_on(world, instance, points, Hint(origin, direction), seed=seed)
 
