@@ -6,7 +6,10 @@ starts from the robot's nominal (home) posture, never from the answer, and must 
 hand within 1 mm (per axis, target frame) and 0.01 rad of the target; success is checked by
 forward kinematics with the same rule for all methods.
 
-- ``ik``: costeer's single-shot IK (SNOPT, warm-started from home, random restarts).
+- ``ik``: costeer's single-shot IK: the first attempt starts from home or, when nearer the
+  target, from the posture library's nearest configurations (a fixed seeded set of 4096,
+  sampled independently of the targets, built at the first solve: ``library_build_s``),
+  refined by a damped Newton pre-solve; then SNOPT; restarts on failure.
 - ``trajectory5``: costeer's 5-knot trajectory from home to the target (includes its IK).
 - ``baseline_drake_ik``: plain pydrake ``InverseKinematics`` with the same constraints and
   posture cost, default SNOPT settings, no restarts. ``solver_success_rate`` is what SNOPT
@@ -179,17 +182,21 @@ def command(count: int, seed: int, robots: tuple[str, ...], json_out: str | None
         model = KinematicModel.for_robot(ROBOTS[key])
         hand = LinkFrame(model.description.hand_link)
         targets = _targets(model, hand, count, seed)
-        solve_ik(model, [PoseConstraint(hand, targets[0])])  # warm up Drake and SNOPT
+        t0 = time.perf_counter()
+        solve_ik(model, [PoseConstraint(hand, targets[0])])  # warm up; builds the library
+        build_s = time.perf_counter() - t0
         ik, trajectory = run_costeer(model, hand, targets)
         result = {"ik": ik, "trajectory5": trajectory,
                   "baseline_drake_ik": run_drake_baseline(model, hand, targets),
                   "mink": run_mink(model, hand, targets)}
         base = result["baseline_drake_ik"]["median_ms"]
         result["ik"]["speedup_vs_baseline"] = base / ik["median_ms"]
+        result["ik"]["library_build_s"] = build_s
         out["robots"][key] = result
         for method, r in result.items():
             rows.append([key, method, r["success_rate"], r["median_ms"], r["p90_ms"],
-                         r["cpu_median_ms"]])
-    print_table(["robot", "method", "success", "median ms", "p90 ms", "cpu median ms"], rows,
+                         r["cpu_median_ms"], base / r["median_ms"]])
+    print_table(["robot", "method", "success", "median ms", "p90 ms", "cpu median ms",
+                 "baseline/this"], rows,
                 title=f"costeer bench ik: {count} reachable targets per robot (seed {seed})")
     write_json(json_out, out)

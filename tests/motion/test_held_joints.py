@@ -40,12 +40,29 @@ def test_three_free_joints_reach_from_home_in_one_attempt(panda):
 
 
 def test_without_the_continuation_the_stall_is_reported(panda):
-    # documents why the continuation exists: SNOPT at the loose tolerance alone gives up
+    # documents why the continuation exists: SNOPT at the loose tolerance alone (no Newton
+    # pre-solve, which would hand it a feasible start) gives up
     cs, _q, _h = _held_problem(panda, ("panda_joint2", "panda_joint4", "panda_joint6"),
                                (0.06, -0.08, 0.05))
     r = solve_ik(panda, cs, seed_q=panda.nominal_q,
-                 options=SolverOptions(restarts=0, polish_optimality_tol=0.0))
+                 options=SolverOptions(restarts=0, polish_optimality_tol=0.0,
+                                       presolve_iterations=0))
     assert not r.ok and r.status == "kInfeasibleConstraints"
+
+
+def test_the_newton_presolve_keeps_held_joints(panda):
+    # the pre-solve moves only the free joints and brings them onto the target
+    from costeer.motion.newton import pose_targets, refine
+
+    cs, _q, held = _held_problem(panda, ("panda_joint2", "panda_joint4", "panda_joint6"),
+                                 (0.06, -0.08, 0.05))
+    lo, hi = np.array(panda.lower), np.array(panda.upper)
+    for name, value in held.items():
+        lo[panda.index(name)] = hi[panda.index(name)] = value
+    q, converged = refine(panda, pose_targets(cs), panda.nominal_q, (lo, hi), 12)
+    assert converged
+    for name, value in held.items():
+        assert q[panda.index(name)] == value
 
 
 @settings(max_examples=25, deadline=None, derandomize=True)

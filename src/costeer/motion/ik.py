@@ -33,7 +33,8 @@ from costeer.motion.program import (
     run_snopt,
     total,
 )
-from costeer.motion.seeds import ranked_seeds
+from costeer.motion.newton import pose_targets, refine
+from costeer.motion.seeds import nearest, ranked_seeds, target_score
 
 __all__ = ["IkProblem", "IkResult", "build_ik", "solve_ik"]
 
@@ -74,6 +75,40 @@ class IkResult:
         return [self.q]
 
 
+def _tightened(model: Any, bounds: tuple[np.ndarray, np.ndarray]) -> bool:
+    lo, hi = bounds
+    return bool(np.any(lo > model.lower) or np.any(hi < model.upper))
+
+
+def _first(model: Any, constraints: Sequence[Constraint], nominal: np.ndarray,
+           bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions) -> list[np.ndarray]:
+    """Candidate starts of the first attempt without a warm start, nearest the pose targets
+    first (position + 0.2 m per radian): the nominal posture and the posture library's
+    nearest ``presolve_candidates``."""
+    count = max(1, options.presolve_candidates)
+    if _tightened(model, bounds) or options.seed_library_size <= 0:
+        return [nominal]
+    library, s = nearest(model, constraints, options.seed_library_size, count)
+    if not library:
+        return [nominal]
+    ahead = int(np.sum(s < target_score(model, constraints, nominal)))
+    return [*library[:ahead], nominal, *library[ahead:]][:count]
+
+
+def _presolve(model: Any, targets: Sequence[Any], starts: Sequence[np.ndarray],
+              bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions) -> np.ndarray:
+    """The first start the Newton pre-solve brings onto the targets (else the first one,
+    refined as far as it went)."""
+    first = None
+    for start in starts:
+        q, converged = refine(model, targets, start, bounds, options.presolve_iterations)
+        if converged:
+            return q
+        first = q if first is None else first
+    assert first is not None
+    return first
+
+
 def _restarts(model: Any, constraints: Sequence[Constraint], seed: np.ndarray,
               bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions
               ) -> Iterator[np.ndarray]:
@@ -90,9 +125,9 @@ def _restarts(model: Any, constraints: Sequence[Constraint], seed: np.ndarray,
         q = np.array(seed)
         q[model.active] += rng.normal(0.0, options.local_spread_rad, int(model.active.sum()))
         yield np.clip(q, lo, hi)
-    tightened = bool(np.any(lo > model.lower) or np.any(hi < model.upper))
-    library = [] if tightened else ranked_seeds(model, constraints, options.seed_library_size,
-                                                 options.restarts - local)
+    library = [] if _tightened(model, bounds) else ranked_seeds(
+        model, constraints, options.seed_library_size, options.restarts - local + 1)
+    library = [q for q in library if not np.array_equal(q, seed)][:options.restarts - local]
     yield from library
     for _ in range(options.restarts - local - len(library)):
         yield np.clip(model.random_q(rng), lo, hi)
@@ -137,16 +172,24 @@ def solve_ik(model: Any, constraints: Sequence[Constraint], *, nominal_q: Any = 
     problem = build_ik(model, constraints, nominal_q, weights)
     names = labels(problem.constraints)
     bounds = _bounds(model, problem.constraints)
-    seed = problem.nominal_q if seed_q is None else model.clip(seed_q)
+    targets = pose_targets(problem.constraints) if options.presolve_iterations > 0 else []
+    starts = ([model.clip(seed_q)] if seed_q is not None
+              else _first(model, problem.constraints, problem.nominal_q, bounds, options))
+    seed = starts[0]
     best: tuple[float, np.ndarray, dict, str] | None = None
     attempts = 0
 
     def verify(x: np.ndarray) -> tuple[bool, dict[str, dict[str, float]]]:
         return check(model, problem.constraints, model.clip(x), names)
 
-    for guess in itertools.chain([seed], _restarts(model, problem.constraints, seed, bounds,
-                                                    options)):
+    restarts = _restarts(model, problem.constraints, seed, bounds, options)
+    for guess in itertools.chain([None], restarts):
         attempts += 1
+        if guess is None:  # the first attempt: the warm start, or the nearest candidates
+            guess = _presolve(model, targets, starts, bounds, options) if targets else seed
+        elif targets:
+            guess, _converged = refine(model, targets, guess, bounds,
+                                       options.presolve_iterations)
         result, x, ok, violations = run_snopt(problem.prog, problem.q, guess, options, verify)
         q = model.clip(x)
         if ok:

@@ -40,10 +40,19 @@ class SolverOptions:
     """Of the restarts, how many first sample near the seed (keeps answers near it)."""
     local_spread_rad: float = 0.4
     """Standard deviation of those local samples [rad or m]."""
-    seed_library_size: int = 48
-    """Restarts after the local ones start from a fixed, seeded library of this many random
-    configurations, nearest the pose targets first (:mod:`costeer.motion.seeds`), before
-    uniform samples; 0: uniform samples only."""
+    seed_library_size: int = 4096
+    """A fixed, seeded posture library of this many random configurations, their frame
+    poses computed once per model (:mod:`costeer.motion.seeds`). Without a warm start, the
+    first attempt starts from its posture nearest the pose targets when that is nearer than
+    the nominal one; restarts after the local ones take the next nearest, before uniform
+    samples. 0: nominal start and uniform samples only."""
+    presolve_iterations: int = 12
+    """Damped Newton steps on the pose targets from each attempt's start before SNOPT
+    (:mod:`costeer.motion.newton`): SNOPT from a feasible point needs about one major
+    iteration. 0: SNOPT from the raw start."""
+    presolve_candidates: int = 3
+    """Without a warm start, the first attempt's pre-solve tries this many starts (the
+    nominal posture and the library's nearest, nearest first) until one converges."""
     major_feasibility_tol: float = 1e-6
     major_optimality_tol: float = 1e-1
     """Loose on purpose: a feasible point near the nominal posture is enough, and SNOPT stops

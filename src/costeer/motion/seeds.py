@@ -23,7 +23,7 @@ from costeer.motion.constraints.pose import (
     PositionConstraint,
 )
 
-__all__ = ["SeedLibrary", "ranked_seeds"]
+__all__ = ["SeedLibrary", "nearest", "ranked_seeds", "scores", "target_score"]
 
 _METRES_PER_RAD = 0.2
 _LIBRARY_SEED = 12345
@@ -36,17 +36,28 @@ class SeedLibrary:
         rng = np.random.default_rng(_LIBRARY_SEED)
         self.model = model
         self.q = np.array([model.random_q(rng) for _ in range(size)])
-        self._poses: dict[tuple[Any, ...], tuple[np.ndarray, np.ndarray]] = {}
+        self._links: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {}
+        self._frames: dict[tuple[Any, ...], tuple[np.ndarray, np.ndarray]] = {}
 
     def poses(self, frame: Any, reference: str) -> tuple[np.ndarray, np.ndarray]:
-        """(positions ``N x 3``, rotations ``N x 3 x 3``) of ``frame`` in ``reference``."""
-        key = (frame.link, frame.offset.translation_m.tobytes(),
-               frame.offset.rotation.tobytes(), reference)
-        if key not in self._poses:
-            X = [self.model.fk(q, frame, reference) for q in self.q]
-            self._poses[key] = (np.array([x.translation_m for x in X]),
-                                np.array([x.rotation for x in X]))
-        return self._poses[key]
+        """(positions ``N x 3``, rotations ``N x 9`` row-major) of ``frame`` in ``reference``.
+
+        The link's poses are computed once per (link, reference); a frame's offset is applied
+        to all of them at once (a fingertip and the hand share one pass of FK).
+        """
+        offset = frame.offset
+        key = (frame.link, reference, offset.translation_m.tobytes(), offset.rotation.tobytes())
+        if key not in self._frames:
+            link = (frame.link, reference)
+            if link not in self._links:
+                X = [self.model.fk(q, frame.link, reference) for q in self.q]
+                self._links[link] = (np.array([x.translation_m for x in X]),
+                                     np.array([x.rotation for x in X]))
+            p, R = self._links[link]
+            p = p + R @ np.asarray(offset.translation_m, float)
+            R = R @ np.asarray(offset.rotation, float)
+            self._frames[key] = (p, R.reshape(len(R), 9))
+        return self._frames[key]
 
 
 _LIBRARIES: WeakKeyDictionary[Any, dict[int, SeedLibrary]] = WeakKeyDictionary()
@@ -59,21 +70,52 @@ def _library(model: Any, size: int) -> SeedLibrary:
     return per_model[size]
 
 
-def _angles(R: np.ndarray, R_target: np.ndarray) -> np.ndarray:
-    cos = (np.einsum("nij,ij->n", R, R_target) - 1.0) / 2.0
-    return np.arccos(np.clip(cos, -1.0, 1.0))
+def _pose_like(c: Constraint) -> bool:
+    return isinstance(c, PoseConstraint | PositionConstraint | OrientationConstraint)
 
 
-def _score(library: SeedLibrary, c: Constraint) -> np.ndarray | None:
-    if not isinstance(c, PoseConstraint | PositionConstraint | OrientationConstraint):
-        return None
-    p, R = library.poses(c.frame, c.reference)
+def _score(p: np.ndarray, R9: np.ndarray, c: Constraint) -> np.ndarray:
+    """Position distance plus 0.2 m per radian of rotation to ``c``'s target, per row."""
     score = np.zeros(len(p))
     if not isinstance(c, OrientationConstraint):
-        score += np.linalg.norm(p - c.target.translation_m, axis=1)
+        d = p - np.asarray(c.target.translation_m)
+        score += np.sqrt(np.einsum("ni,ni->n", d, d))
     if not isinstance(c, PositionConstraint):
-        score += _METRES_PER_RAD * _angles(R, np.asarray(c.target.rotation))
+        cos = (R9 @ np.asarray(c.target.rotation).ravel() - 1.0) / 2.0
+        score += _METRES_PER_RAD * np.arccos(np.clip(cos, -1.0, 1.0))
     return score
+
+
+def scores(model: Any, constraints: Sequence[Constraint], size: int) -> np.ndarray | None:
+    """Each library configuration's distance to the pose targets (None: nothing to rank)."""
+    if size <= 0:
+        return None
+    library = _library(model, size)
+    per = [_score(*library.poses(c.frame, c.reference), c) for c in constraints if _pose_like(c)]
+    return np.sum(per, axis=0) if per else None
+
+
+def target_score(model: Any, constraints: Sequence[Constraint], q: np.ndarray) -> float:
+    """The same distance for one configuration (to compare a start with the library)."""
+    total = 0.0
+    for c in constraints:
+        if _pose_like(c):
+            X = model.fk(q, c.frame, c.reference)
+            total += float(_score(X.translation_m[None], X.rotation.reshape(1, 9), c)[0])
+    return total
+
+
+def nearest(model: Any, constraints: Sequence[Constraint], size: int, count: int
+            ) -> tuple[list[np.ndarray], np.ndarray]:
+    """(up to ``count`` library configurations nearest the pose targets, their scores)."""
+    s = scores(model, constraints, size) if count > 0 else None
+    if s is None:
+        return [], np.zeros(0)
+    library = _library(model, size)
+    count = min(count, len(s))
+    head = np.argpartition(s, count - 1)[:count] if count < len(s) else np.arange(len(s))
+    order = head[np.lexsort((head, s[head]))]
+    return [np.array(library.q[i]) for i in order], s[order]
 
 
 def ranked_seeds(model: Any, constraints: Sequence[Constraint], size: int, count: int
@@ -84,9 +126,4 @@ def ranked_seeds(model: Any, constraints: Sequence[Constraint], size: int, count
     """
     if size <= 0 or count <= 0:
         return []
-    library = _library(model, size)
-    scores = [s for s in (_score(library, c) for c in constraints) if s is not None]
-    if not scores:
-        return []
-    order = np.argsort(np.sum(scores, axis=0), kind="stable")[:count]
-    return [np.array(library.q[i]) for i in order]
+    return nearest(model, constraints, size, count)[0]
