@@ -79,13 +79,18 @@ def test_the_reach_state_follows_the_planned_path_and_its_transition_fires() -> 
     assert len(result.plan_s) == 1 and result.plan_s[0] == 0.01
 
 
-def test_without_a_path_the_state_goes_straight_and_says_why() -> None:
+def test_without_a_path_the_state_fails_at_once_and_says_why() -> None:
     result, _robot, ex, planner, heights = _run(planner_ok=False)
-    assert result.success, result.fault
+    assert not result.success
+    assert result.fault.kind == "motion_not_planned" and result.fault.recoverable
+    assert result.fault.state_index == 1
+    assert "no way through (fake)" in result.fault.message
     assert len(planner.requests) == 1
     refused = ex.log.of("motion_not_planned")
     assert refused and refused[0]["reason"] == "no way through (fake)"
-    assert max(heights) < 0.5 + 0.11  # the Cartesian path, no detour
+    entered = next(e for e in ex.log.of("state_entered") if e["state"] == 1)
+    assert result.sim_time_s - entered["t"] < 0.05  # not after the state's timeout
+    assert max(heights) < 0.5 + 0.01  # the arm did not move into the state
 
 
 def test_hand_over_mid_path_in_both_directions_keeps_the_progress() -> None:

@@ -166,7 +166,7 @@ def test_slip_fails_the_state_and_recovery_replans_from_the_estimated_state() ->
         calls.append(believed.sorted_facts())
         return frozenset({atom("(free bot)")})  # the cup is on the floor, the hand is free
 
-    def replan(state: WorldState):  # type: ignore[no-untyped-def]
+    def replan(state: WorldState, exclude=()):  # type: ignore[no-untyped-def]
         assert state.sorted_facts() == ["(free bot)"]
         return press_sct()
 
@@ -192,7 +192,7 @@ def test_slip_without_recovery_stops_and_reports() -> None:
 def test_recovery_without_a_plan_reports_the_original_fault() -> None:
     robot = DroppingRobot(0.5)
     ex = Executor(_carry_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
-                  recovery=CallbackRecovery(lambda b: frozenset(), lambda s: None))
+                  recovery=CallbackRecovery(lambda b: frozenset(), lambda s, e: None))
     result = ex.run()
     assert result.fault is not None and result.fault.kind == "slipped"
     assert ex.log.of("replan_failed")

@@ -100,8 +100,8 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     def estimate(believed: WorldState) -> frozenset[Any]:
         return facts_from_truth(sim, believed.facts)
 
-    def replan(state: WorldState) -> Any:
-        return plan_task(world, library, task.result.goal, state).sct
+    def replan(state: WorldState, exclude: Any = ()) -> Any:
+        return plan_task(world, library, task.result.goal, state, exclude=exclude).sct
 
     recovery = CallbackRecovery(estimate, replan) if recover else None
     motion = OnlinePlanner.for_simulation(world, sim) if plan_motions else None

@@ -6,7 +6,7 @@ mix, switching at any tick (:class:`Arbiter`). It never imports the simulator.
 """
 
 from costeer.execution.command import BUTTONS, Command, Shaping
-from costeer.execution.executor import ExecutionResult, Executor, ExecutorConfig
+from costeer.execution.executor import ExecutionResult, Executor, ExecutorConfig, Failure
 from costeer.execution.log import EventLog
 from costeer.execution.mappings import InputMapping, make_mapping
 from costeer.execution.monitors import (
@@ -16,7 +16,7 @@ from costeer.execution.monitors import (
     SafetyLimits,
 )
 from costeer.execution.observation import Observation
-from costeer.execution.recovery import CallbackRecovery, Recovery
+from costeer.execution.recovery import MOTION_FAULTS, CallbackRecovery, Recovery
 from costeer.execution.sources import (
     Arbiter,
     Automaton,
@@ -32,6 +32,7 @@ from costeer.execution.sources import (
 
 __all__ = [
     "BUTTONS",
+    "MOTION_FAULTS",
     "WHEELCHAIR_WORKSPACE_LOWER_M",
     "WHEELCHAIR_WORKSPACE_UPPER_M",
     "Arbiter",
@@ -43,6 +44,7 @@ __all__ = [
     "ExecutionResult",
     "Executor",
     "ExecutorConfig",
+    "Failure",
     "Fault",
     "InputMapping",
     "KeyboardSource",

@@ -25,7 +25,7 @@ from costeer.execution.command import Command, Shaping
 from costeer.execution.log import EventLog
 from costeer.execution.monitors import Fault, GraspWatch, SafetyLimits
 from costeer.execution.observation import Observation
-from costeer.execution.recovery import Recovery
+from costeer.execution.recovery import MOTION_FAULTS, Recovery
 from costeer.execution.sources.arbiter import Arbiter
 from costeer.execution.ticks import Tick, TickOutcome
 from costeer.motion.online import MotionPlanner
@@ -33,7 +33,7 @@ from costeer.robot.interface import Robot
 from costeer.sct.model import SCT
 from costeer.world.state import WorldState
 
-__all__ = ["ExecutionResult", "Executor", "ExecutorConfig"]
+__all__ = ["ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
 
 
 @dataclass(frozen=True)
@@ -86,13 +86,40 @@ class ExecutionResult:
     plan_s: tuple[float, ...] = ()
     """Wall time of each motion planned at a state's entry [s]."""
     world_state: WorldState | None = None
+    failures: tuple[Failure, ...] = ()
+    """Every failed state of the run, first first (with recovery, one per attempt)."""
 
     def to_dict(self) -> dict[str, object]:
         return {"success": self.success, "goal_satisfied": self.goal_satisfied,
                 "final_facts": list(self.final_facts), "sim_time_s": round(self.sim_time_s, 4),
                 "states": self.states, "switches": self.switches,
                 "recoveries": self.recoveries,
-                "fault": str(self.fault) if self.fault else None}
+                "fault": str(self.fault) if self.fault else None,
+                "failures": [f.to_dict() for f in self.failures]}
+
+
+@dataclass(frozen=True)
+class Failure:
+    """One failed state: which SCT (0: the first, n: the n-th replan), state, CAT, why."""
+
+    attempt: int
+    state_index: int | None
+    action: str
+    """The grounded CAT of the state (empty when the fault is not a state's)."""
+    plan: tuple[str, ...]
+    fault: Fault
+    excluded: bool = False
+    """Whether replanning avoided this grounding afterwards."""
+
+    def __str__(self) -> str:
+        where = (f"state {self.state_index} ({self.action})" if self.state_index is not None
+                 else "the run")
+        return f"{where}: {self.fault.kind}: {self.fault.message}"
+
+    def to_dict(self) -> dict[str, object]:
+        return {"attempt": self.attempt, "state": self.state_index, "action": self.action,
+                "plan": list(self.plan), "kind": self.fault.kind, "message": self.fault.message,
+                "excluded": self.excluded}
 
 
 class Executor:
@@ -124,6 +151,9 @@ class Executor:
         self.violation_ticks = 0
         self._force_w = np.zeros(3)
         self._force_t: float | None = None
+        self.failures: list[Failure] = []
+        self.excluded: list[object] = []
+        """Grounded CATs replanning avoids (their motion failed, or they failed twice)."""
 
     # -- the loop ---------------------------------------------------------------------------
     def run(self) -> ExecutionResult:
@@ -154,7 +184,7 @@ class Executor:
             switches=self.arbiter.switches, fault=fault, recoveries=self.recoveries,
             violation_ticks=self.violation_ticks, tick_s=tuple(self.tick_s),
             plan_s=tuple(self.plan_s),
-            world_state=self.world_state)
+            world_state=self.world_state, failures=tuple(self.failures))
         self.log.write("finished", self.robot.time_s, self.tick, **result.to_dict())
         return result
 
@@ -169,16 +199,45 @@ class Executor:
             fault, T_w_hand_set = self._run_sct(sct, T_w_hand_set, t_start)
             if fault is None:
                 return None
+            self._record(sct, fault)
             if not (fault.recoverable and self.recovery is not None
                     and self.recoveries < self.config.max_recoveries):
-                return fault
+                return self._final(fault, "" if not fault.recoverable or self.recovery is None
+                                   else f"{self.config.max_recoveries} recoveries used")
             self.robot.hold()
             self.robot.step(self.config.recovery_settle_s)  # let a dropped object come to rest
             new = self._recover(fault)
             if new is None:
-                return fault
+                avoid = ", ".join(str(g) for g in self.excluded)
+                return self._final(fault, f"no plan avoiding {avoid}" if avoid else "no plan")
             sct = new
             T_w_hand_set = self.robot.frame_pose(self.hand_frame)
+
+    def _record(self, sct: SCT, fault: Fault) -> None:
+        """Remember the failure; exclude its grounding from replanning when its motion failed
+        or when it has failed before."""
+        i = fault.state_index
+        state = sct.states[i] if i is not None and 0 <= i < len(sct.states) else None
+        action = state.grounded_action if state is not None else ""
+        grounding = (sct.plan[state.action_index]
+                     if state is not None and 0 <= state.action_index < len(sct.plan) else None)
+        again = any(f.action == action for f in self.failures) and bool(action)
+        exclude = grounding is not None and (fault.kind in MOTION_FAULTS or again)
+        if exclude and all(str(g) != str(grounding) for g in self.excluded):
+            self.excluded.append(grounding)
+        self.failures.append(Failure(self.recoveries, i, action,
+                                     tuple(str(s) for s in sct.plan), fault, exclude))
+
+    def _final(self, fault: Fault, ending: str) -> Fault:
+        """The fault that stops the run: after recoveries, it names the state that failed
+        first and the reason of every attempt."""
+        if len(self.failures) <= 1:
+            return fault
+        first, rest = self.failures[0], self.failures[1:]
+        then = "; ".join(f"attempt {f.attempt + 1}: {f}" for f in rest)
+        message = (f"{first} (failed first); then {then}"
+                   + (f"; stopped: {ending}" if ending else ""))
+        return Fault(fault.kind, message, first.state_index, fault.time_s, False)
 
     def _run_sct(self, sct: SCT, T_w_hand_set, t_start: float):  # type: ignore[no-untyped-def]
         block_ends = {b.last: b for b in sct.blocks}
@@ -235,13 +294,15 @@ class Executor:
                        estimated=sorted(str(a) for a in facts))
         self.world_state = WorldState(frozenset(facts), self.world_state.poses)
         self.grasps.grips.clear()  # holds are re-measured from where the objects are now
-        new = self.recovery.replan(self.world_state)
+        new = self.recovery.replan(self.world_state, tuple(self.excluded))
+        excluded = [str(g) for g in self.excluded]
         if new is None:
             self.log.write("replan_failed", self.robot.time_s, self.tick,
-                           facts=self.world_state.sorted_facts())
+                           facts=self.world_state.sorted_facts(), excluded=excluded)
             return None
         self.log.write("replanned", self.robot.time_s, self.tick,
-                       plan=[str(s) for s in new.plan], states=len(new.states))
+                       plan=[str(s) for s in new.plan], states=len(new.states),
+                       excluded=excluded)
         self.sct = new
         return new
 

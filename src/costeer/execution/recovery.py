@@ -3,8 +3,12 @@
 A failed state (a timeout, a slipped mug, an unreachable target) leaves the symbolic state
 uncertain: the block effects applied so far say what *should* hold. A :class:`Recovery`
 estimates what *does* hold from the robot's perception (for the simulator: its ground truth;
-on a robot: perception), and asks the planner for a new SCT from there to the same goal.
-The executor logs why, what it believed, what it found and the new plan, then continues.
+on a robot: perception), and asks the planner for a new SCT from there to the same goal,
+avoiding the grounded CATs that failed (as ``plan --check`` does): a motion that could not
+be planned, a blocked target or an arm that stopped tracking excludes its grounding at once,
+any other failure when the same grounding fails a second time. The next plan therefore uses
+another object-robot set, another instance or another order. The executor logs why, what it
+believed, what it found and the new plan, then continues.
 
 The executor only sees this interface; the application (``costeer run``) provides the
 estimator and the planner, so execution stays free of planner and simulator imports.
@@ -12,15 +16,18 @@ estimator and the planner, so execution stays free of planner and simulator impo
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 from costeer.sct.model import SCT
 from costeer.world.facts import Atom
 from costeer.world.state import WorldState
 
-__all__ = ["CallbackRecovery", "Recovery"]
+__all__ = ["MOTION_FAULTS", "CallbackRecovery", "Recovery"]
+
+MOTION_FAULTS = frozenset({"motion_not_planned", "target_blocked", "not_tracking"})
+"""Faults that say the grounding's motion cannot be done from here: replanning excludes it."""
 
 
 @runtime_checkable
@@ -31,20 +38,21 @@ class Recovery(Protocol):
         """The facts that hold now (``believed`` is what the block effects say)."""
         ...
 
-    def replan(self, state: WorldState) -> SCT | None:
-        """A new SCT from ``state`` to the goal, or None when there is no plan."""
+    def replan(self, state: WorldState, exclude: Sequence[Any] = ()) -> SCT | None:
+        """A new SCT from ``state`` to the goal that uses none of the grounded CATs in
+        ``exclude`` (entries of an SCT's ``plan``), or None when there is no such plan."""
         ...
 
 
 @dataclass(frozen=True)
 class CallbackRecovery:
-    """A :class:`Recovery` made of two functions."""
+    """A :class:`Recovery` made of two functions (``replan_fn(state, exclude)``)."""
 
     estimate_fn: Callable[[WorldState], frozenset[Atom]]
-    replan_fn: Callable[[WorldState], SCT | None]
+    replan_fn: Callable[[WorldState, Sequence[Any]], SCT | None]
 
     def estimate(self, believed: WorldState) -> frozenset[Atom]:
         return self.estimate_fn(believed)
 
-    def replan(self, state: WorldState) -> SCT | None:
-        return self.replan_fn(state)
+    def replan(self, state: WorldState, exclude: Sequence[Any] = ()) -> SCT | None:
+        return self.replan_fn(state, tuple(exclude))

@@ -23,6 +23,7 @@ from costeer.execution.observation import Observation
 from costeer.execution.transitions import TransitionInputs, check_transition
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlan, MotionRequest
+from costeer.motion.targets import planning_tolerances
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
 
@@ -190,36 +191,41 @@ class Tick:
         if not a.command_frame.startswith(robot_prefix):
             return None
         assert ex.motion is not None
-        tol = state.transition
+        tol = planning_tolerances(state.transition)  # the same rule as the check's
         goal = a.link_for(a.target_pose(snap.frames, self.T_w_set))
         info = ex.robot.info
         request = MotionRequest(
             info.instance, a.command_frame[len(robot_prefix):], info.joint_names, snap.q, goal,
-            position_tol_m=tol.tolerance_m / (2 * np.sqrt(3)),
-            angle_tol_rad=tol.angle_tolerance_rad / 2, finger_names=info.finger_joints,
+            position_tol_m=tol.position_tol_m, angle_tol_rad=tol.angle_tol_rad,
+            relax_position_m=tol.relax_position_m, relax_angle_rad=tol.relax_angle_rad,
+            finger_names=info.finger_joints,
             fingers=snap.fingers, held=tuple(self.held), workspace=ex.config.limits.workspace,
             max_speed_m_s=a.mapping.shaping.max_speed_m_s,
             max_rate_rad_s=a.mapping.shaping.max_rate_rad_s,
             seed=state.index)
         try:
             plan = ex.motion.plan(request)
-        except CosteerError as exc:  # a model error: go on with the Cartesian controller
-            plan = MotionPlan(False, f"{type(exc).__name__}: {exc}")
+        except CosteerError as exc:  # no model of this arm: go on with the Cartesian controller
+            plan = MotionPlan(False, f"{type(exc).__name__}: {exc}", unsupported=True)
         ex.plan_s.append(plan.plan_time_s)
         path = plan.path
         if path is None:
+            # The check plans this motion the same way; a motion that cannot be planned from
+            # where the arm is fails the state now (recovery starts), not at its timeout.
             self._log("motion_not_planned", snap.time_s, reason=plan.reason,
                       plan_ms=round(plan.plan_time_s * 1e3, 1), blocked=plan.blocked)
-            if plan.blocked:  # a straight motion would end in the obstacle: do not start it
-                self._entry_fault = Fault(
-                    "target_blocked", f"{state.operation} cannot start: {plan.reason} "
-                    f"({state.grounded_action}, block {state.block})",
-                    state.index, snap.time_s, recoverable=True)
+            if plan.unsupported:
+                return None
+            kind = "target_blocked" if plan.blocked else "motion_not_planned"
+            self._entry_fault = Fault(
+                kind, f"{state.operation} cannot start: {plan.reason} "
+                f"({state.grounded_action}, block {state.block})",
+                state.index, snap.time_s, recoverable=True)
             return None
         self._log("motion_planned", snap.time_s, method=path.method,
                   plan_ms=round(plan.plan_time_s * 1e3, 1), duration_s=round(path.duration_s, 3),
                   samples=len(path.time_s), min_distance_m=path.min_distance_m,
-                  clearance_m=path.clearance_m)
+                  clearance_m=path.clearance_m, relaxed=plan.relaxed)
         return PathFollower(path, a.mapping.ramp_s)
 
     def _follow(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:

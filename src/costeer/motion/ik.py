@@ -22,6 +22,7 @@ import numpy as np
 
 from costeer.motion.constraints.base import Constraint
 from costeer.motion.constraints.joints import JointLimits
+from costeer.motion.newton import pose_targets, refine
 from costeer.motion.program import (
     DEFAULT_SOLVER,
     SolverOptions,
@@ -33,7 +34,6 @@ from costeer.motion.program import (
     run_snopt,
     total,
 )
-from costeer.motion.newton import pose_targets, refine
 from costeer.motion.seeds import nearest, ranked_seeds, target_score
 
 __all__ = ["IkProblem", "IkResult", "build_ik", "solve_ik"]

@@ -27,6 +27,9 @@ from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult, solve
 __all__ = ["MotionVerdict", "check_motion"]
 
 _LOCAL_FIRST = SolverOptions(restarts=24, local_restarts=6)
+_MORE = SolverOptions(restarts=64, local_restarts=16, random_seed=1)
+"""A target the first restarts miss (a fraction of a degree beyond, in the cases seen) gets
+more restarts before its tolerance is relaxed."""
 _CLEAR_GOAL = SolverOptions(restarts=12, local_restarts=8, local_spread_rad=0.3)
 _SAMPLE_RAD = 0.02  # joint-space spacing of the collision samples along a motion [rad]
 _GOAL_CLEARANCE_M = 0.005
@@ -51,6 +54,16 @@ class MotionVerdict:
     q: np.ndarray | None = None
     blocked: bool = False
     """The target itself is taken: every configuration found there touches the scene."""
+    relaxed: tuple[float, float] | None = None
+    """(position [m], angle [rad]) the answer lies beyond the aimed tolerance, when the
+    target was relaxed (by at most the ``relax`` given); None when it was met."""
+
+    def relaxation_text(self) -> str:
+        """``relaxed by 0.4 mm, 0.6 deg`` or empty."""
+        if self.relaxed is None:
+            return ""
+        return (f"relaxed by {self.relaxed[0] * 1e3:.1f} mm, "
+                f"{math.degrees(self.relaxed[1]):.1f} deg")
 
 
 def samples_along(trajectory: TrajectoryResult, minimum: int = 20) -> np.ndarray:
@@ -77,7 +90,36 @@ def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
     if not ik.ok:  # the home posture is a natural second seed, then restarts around it
         ik = solve_ik(model, [c, *extra], nominal_q=model.nominal_q, seed_q=model.nominal_q,
                       options=_LOCAL_FIRST)
+    if not ik.ok:  # then the posture library's nearest and more restarts
+        ik = solve_ik(model, [c, *extra], nominal_q=q_prev, options=_MORE)
     return ik
+
+
+def _reach(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
+           extra: Sequence[Constraint], relax: tuple[float, float]
+           ) -> tuple[IkResult, PoseConstraint, tuple[float, float] | None]:
+    """IK of ``c``, else of ``c`` relaxed by at most ``relax``: (answer, constraint, excess)."""
+    ik = _ik(model, q_prev, c, extra)
+    if ik.ok or not any(r > 0 for r in relax):
+        return ik, c, None
+    wide = c.relaxed(*relax)
+    relaxed = solve_ik(model, [wide, *extra], nominal_q=q_prev, seed_q=ik.q, options=_MORE)
+    if not relaxed.ok:
+        return ik, c, None
+    v = c.violations(model, np.array(relaxed.q))
+    return relaxed, wide, (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
+
+
+def miss_text(model: KinematicModel, c: PoseConstraint, ik: IkResult) -> str:
+    """Why ``c`` is out of reach: the closest configuration found and how far it misses."""
+    v = c.violations(model, np.array(ik.q))
+    d_m, d_rad = c.errors(model, np.array(ik.q))
+    q = ", ".join(f"{x:.2f}" for x, a in zip(ik.q, model.active, strict=True) if a)
+    return (f"target out of reach: the closest configuration found (q = [{q}], after "
+            f"{ik.attempts} attempts) puts {c.frame.link} {d_m * 100:.1f} cm and "
+            f"{math.degrees(d_rad):.1f} deg from the target, "
+            f"{v.get('position_m', 0) * 100:.1f} cm and "
+            f"{math.degrees(v.get('angle_rad', 0)):.1f} deg beyond the tolerance")
 
 
 def _smooth(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: PoseConstraint,
@@ -122,20 +164,29 @@ def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
 
 def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *,
                  options: TrajectoryOptions, collisions: bool, min_distance_m: float = 0.0,
-                 seed: int = 0, goal_constraints: Sequence[Constraint] = ()) -> MotionVerdict:
+                 seed: int = 0, goal_constraints: Sequence[Constraint] = (),
+                 relax: tuple[float, float] = (0.0, 0.0)) -> MotionVerdict:
     """Reach ``c`` from ``q_prev`` (contact filters already applied by the caller).
 
     ``goal_constraints`` hold at the goal configuration only (a margin from the joint
-    limits, so that the motions after this one have room).
+    limits, so that the motions after this one have room). ``relax``: by how much
+    (position [m], angle [rad]) ``c`` may widen when it is out of reach (reported in
+    :attr:`MotionVerdict.relaxed`).
     """
-    ik = _ik(model, q_prev, c, goal_constraints)
+    ik, c_goal, relaxed = _reach(model, q_prev, c, goal_constraints, relax)
     residual = max(ik.violations["target"].values())
     if not ik.ok:
-        v = ik.violations["target"]
-        return MotionVerdict(False, f"target out of reach: closest "
-                             f"{v.get('position_m', 0) * 100:.1f} cm, "
-                             f"{math.degrees(v.get('angle_rad', 0)):.1f} deg beyond tolerance",
-                             residual, None, None, "-", np.array(ik.q))
+        return MotionVerdict(False, miss_text(model, c, ik), residual, None, None, "-",
+                             np.array(ik.q))
+    verdict = _move(model, q_prev, ik, c_goal, options, collisions, min_distance_m, seed,
+                    goal_constraints, residual)
+    return replace(verdict, relaxed=relaxed) if relaxed is not None else verdict
+
+
+def _move(model: KinematicModel, q_prev: np.ndarray, ik: IkResult, c: PoseConstraint,
+          options: TrajectoryOptions, collisions: bool, min_distance_m: float, seed: int,
+          goal_constraints: Sequence[Constraint], residual: float) -> MotionVerdict:
+    """The motion from ``q_prev`` into the goal ``ik.q``: smooth, else around the scene."""
     traj = _smooth(model, q_prev, np.array(ik.q), c, options, goal_constraints)
     if not traj.ok:
         return MotionVerdict(False, f"no smooth motion to the target ({traj.status})", residual,

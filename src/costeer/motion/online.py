@@ -28,12 +28,13 @@ from costeer.motion.attached import allow_start_contact, attach, detach, rest
 from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
-from costeer.motion.motion_check import check_motion, samples_along
+from costeer.motion.motion_check import MotionVerdict, check_motion, samples_along
 from costeer.motion.program import readonly
 from costeer.motion.scene import SceneShapes
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 
-__all__ = ["JointPath", "MotionPlan", "MotionPlanner", "MotionRequest", "OnlinePlanner"]
+__all__ = ["JointPath", "MotionPlan", "MotionPlanner", "MotionRequest", "OnlinePlanner",
+           "limit_margin", "plan_to_pose"]
 
 _OPTIONS = TrajectoryOptions(knots=5)
 
@@ -66,6 +67,10 @@ class MotionRequest:
     max_rate_rad_s: float = 0.5
     """Top angular speed of the link [rad/s]."""
     seed: int = 0
+    relax_position_m: float = 0.0
+    """How much the position tolerance may widen when the goal is out of reach [m]
+    (:func:`~costeer.motion.targets.planning_tolerances`: up to the state's own)."""
+    relax_angle_rad: float = 0.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -117,6 +122,12 @@ class MotionPlan:
     plan_time_s: float = 0.0
     blocked: bool = False
     """The target itself touches the scene (with no clearance): no motion can end there."""
+    relaxed: str = ""
+    """``relaxed by 0.4 mm, 0.6 deg`` when the goal was relaxed (within the state's own
+    tolerance), else empty."""
+    unsupported: bool = False
+    """The planner has no model of this robot: the executor drives the state with its
+    Cartesian controller instead (any other failure fails the state)."""
 
 
 @runtime_checkable
@@ -168,7 +179,8 @@ class OnlinePlanner:
         model = self.models.get(request.robot)
         if model is None:
             return MotionPlan(False, f"no motion model for robot {request.robot!r} "
-                              f"(have: {', '.join(sorted(self.models)) or 'none'})")
+                              f"(have: {', '.join(sorted(self.models)) or 'none'})",
+                              unsupported=True)
         q0 = _full_q(model, request)
         scene = self.shapes()
         registered = []
@@ -183,44 +195,28 @@ class OnlinePlanner:
             c = PoseConstraint(LinkFrame(request.link), request.T_w_link_goal,
                                position_tol_m=request.position_tol_m,
                                angle_tol_rad=request.angle_tol_rad, name="target")
+            with model.allow_contact(request.allowed):
+                verdict, clearance = plan_to_pose(
+                    model, q0, c, workspace=request.workspace,
+                    clearances_m=self.clearances_m,
+                    limit_margin=self._limit_margin(model, request), options=self.options,
+                    seed=request.seed, relax=(request.relax_position_m, request.relax_angle_rad))
             path = None
-            margin = self._limit_margin(model, request)
-            tries = [(clearance, margin) for clearance in self.clearances_m]
-            if margin:  # last resort: a goal at a joint limit is better than none
-                tries.append((self.clearances_m[-1], []))
-            for clearance, goal_constraints in tries:  # widest first: targets may sit closer
-                keep = (model.keep_inside(request.link, request.workspace)
-                        if request.workspace is not None else nullcontext())
-                with keep, allow_start_contact(model, q0, clearance + 0.002), \
-                        model.allow_contact(request.allowed):
-                    verdict = check_motion(model, q0, c, options=self.options, collisions=True,
-                                           min_distance_m=clearance, seed=request.seed,
-                                           goal_constraints=goal_constraints)
-                    if verdict.ok and verdict.trajectory is not None:
-                        path = self._timed(model, verdict.trajectory, request, verdict.method,
-                                           verdict.min_distance_m, clearance)
-                        break
+            if verdict.ok and verdict.trajectory is not None:
+                path = self._timed(model, verdict.trajectory, request, verdict.method,
+                                   verdict.min_distance_m, clearance)
         finally:
             for a in registered:
                 detach(model, a)
         elapsed = time.perf_counter() - t0
         if path is None:
             return MotionPlan(False, verdict.reason, None, elapsed, blocked=verdict.blocked)
-        return MotionPlan(True, "ok", path, elapsed)
+        return MotionPlan(True, "ok", path, elapsed, relaxed=verdict.relaxation_text())
 
     def _limit_margin(self, model: KinematicModel, request: MotionRequest) -> list[JointLimits]:
         """The arm's joint limits narrowed by ``limit_margin_rad`` at the goal (not the start:
         the arm may be nearer its limits than that already)."""
-        m = self.limit_margin_rad
-        if m <= 0:
-            return []
-        lower, upper = {}, {}
-        for name in request.joint_names:
-            i = model.index(name)
-            lo, hi = float(model.lower[i]), float(model.upper[i])
-            if np.isfinite(lo) and np.isfinite(hi) and hi - lo > 4 * m:
-                lower[name], upper[name] = lo + m, hi - m
-        return [JointLimits(lower, upper, name="limit_margin")] if lower else []
+        return limit_margin(model, request.joint_names, self.limit_margin_rad)
 
     def _timed(self, model: KinematicModel, trajectory: TrajectoryResult,
                request: MotionRequest, method: str, min_distance_m: float | None,
@@ -238,6 +234,54 @@ class OnlinePlanner:
                                          d_rad / request.max_rate_rad_s, 1e-6))
         return JointPath(request.joint_names, readonly(arm), tuple(poses),
                          readonly(np.asarray(times)), method, min_distance_m, clearance_m)
+
+
+def plan_to_pose(model: KinematicModel, q0: np.ndarray, c: PoseConstraint, *,
+                 workspace: Box | None, clearances_m: Sequence[float],
+                 limit_margin: Sequence[JointLimits], options: TrajectoryOptions = _OPTIONS,
+                 seed: int = 0, relax: tuple[float, float] = (0.0, 0.0)
+                 ) -> tuple[MotionVerdict, float]:
+    """The point-to-point motion execution plans, as the check plans it: (verdict, clearance).
+
+    The link of ``c`` stays inside ``workspace``; pairs closer than the clearance at ``q0``
+    are ignored for this motion; the motion keeps the first of ``clearances_m`` it can; its
+    goal keeps ``limit_margin`` where it can (last resort: a goal at a joint limit). Loose
+    and held objects must already be in the model.
+    """
+    tries = [(clearance, list(limit_margin)) for clearance in clearances_m]
+    if limit_margin:
+        tries.append((clearances_m[-1], []))
+    verdict: MotionVerdict | None = None
+    unreachable: set[bool] = set()  # with / without the margin (IK has no collision terms)
+    for clearance, goal_constraints in tries:  # widest first: targets may sit closer
+        if bool(goal_constraints) in unreachable:
+            continue
+        keep = (model.keep_inside(c.frame.link, workspace) if workspace is not None
+                else nullcontext())
+        with keep, allow_start_contact(model, q0, clearance + 0.002):
+            verdict = check_motion(model, q0, c, options=options, collisions=True,
+                                   min_distance_m=clearance, seed=seed,
+                                   goal_constraints=goal_constraints, relax=relax)
+        if verdict.ok and verdict.trajectory is not None:
+            return verdict, clearance
+        if verdict.reason.startswith("target out of reach"):
+            unreachable.add(bool(goal_constraints))
+    assert verdict is not None
+    return verdict, clearances_m[-1]
+
+
+def limit_margin(model: KinematicModel, joint_names: Sequence[str], margin_rad: float
+                 ) -> list[JointLimits]:
+    """The joints' limits narrowed by ``margin_rad`` (joints with room for it)."""
+    if margin_rad <= 0:
+        return []
+    lower, upper = {}, {}
+    for name in joint_names:
+        i = model.index(name)
+        lo, hi = float(model.lower[i]), float(model.upper[i])
+        if np.isfinite(lo) and np.isfinite(hi) and hi - lo > 4 * margin_rad:
+            lower[name], upper[name] = lo + margin_rad, hi - margin_rad
+    return [JointLimits(lower, upper, name="limit_margin")] if lower else []
 
 
 def _full_q(model: KinematicModel, request: MotionRequest) -> np.ndarray:

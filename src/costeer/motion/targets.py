@@ -5,11 +5,18 @@
 state was entered (its input mapping translates only). ``local_axis_motion`` moves the
 actuated frame by ``threshold`` along an axis of the target frame, keeping its orientation;
 ``rotate_about`` turns it by ``threshold`` about an axis through the target's origin. Other
-states (fingers) move no frame.
+states (fingers) move no frame. An actuated frame on a held object (a bottle's tip) rides on
+the link that holds it, at the object's pose relative to that link.
+
+:func:`planning_tolerances` is the one rule, for the check and for execution, of how close a
+planned point-to-point motion aims and how far it may be relaxed.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -17,7 +24,36 @@ import numpy as np
 from costeer.geometry import Pose, rotation_exp
 from costeer.motion.frames import LinkFrame
 
-__all__ = ["state_target"]
+__all__ = ["PlanningTolerance", "actuated_frame", "is_planned", "planning_tolerances",
+           "state_target"]
+
+
+@dataclass(frozen=True)
+class PlanningTolerance:
+    """How close a planned motion aims at a state's target, and how far it may give way."""
+
+    position_tol_m: float
+    """Half-size of the position box the plan aims for [m]."""
+    angle_tol_rad: float
+    relax_position_m: float
+    """How much the box may widen when the aim is out of reach [m]: up to the largest box
+    inside the state's own position tolerance (a sphere), never beyond it."""
+    relax_angle_rad: float
+    """How much the angle may widen [rad]: up to the state's own angle tolerance."""
+
+
+def planning_tolerances(transition: Any) -> PlanningTolerance:
+    """The plan aims at half the state's tolerances (a person or the tracking error may use
+    the other half) and may relax up to the state's own tolerances, never beyond."""
+    box_m = transition.tolerance_m / math.sqrt(3.0)  # the cube inside the tolerance sphere
+    angle = transition.angle_tolerance_rad
+    return PlanningTolerance(box_m / 2.0, angle / 2.0, box_m / 2.0, angle / 2.0)
+
+
+def is_planned(state: Any) -> bool:
+    """Whether execution plans a joint path into this state (a point-to-point motion)."""
+    return (state.mapping.kind == "path_start_stop" and state.target.kind == "frame"
+            and state.constraint.kind == "none" and state.motion_ref is not None)
 
 
 def _target_frame_pose(state: Any, model: Any, q: np.ndarray) -> Pose | None:
@@ -31,11 +67,33 @@ def _target_frame_pose(state: Any, model: Any, q: np.ndarray) -> Pose | None:
     return None
 
 
-def state_target(state: Any, model: Any, q: np.ndarray) -> tuple[LinkFrame, Pose] | None:
-    """(actuated frame, its goal pose in the world) of a motion state; None otherwise."""
-    if state.motion_ref is None or state.motion_ref.link is None or state.target.kind != "frame":
+def actuated_frame(state: Any, held: Mapping[str, LinkFrame] | None = None
+                   ) -> LinkFrame | None:
+    """The state's actuated frame on a robot link: a link frame, or a frame of a held
+    object (``held``: instance -> the holding link at ``T_link_object``); None otherwise."""
+    ref = state.motion_ref
+    if ref is None:
         return None
-    frame = LinkFrame(state.motion_ref.link, state.motion_ref.offset)
+    if ref.link is not None:
+        return LinkFrame(ref.link, ref.offset)
+    holder = (held or {}).get(ref.anchor)
+    if holder is None:
+        return None
+    return LinkFrame(holder.link, holder.offset @ ref.offset)
+
+
+def state_target(state: Any, model: Any, q: np.ndarray,
+                 held: Mapping[str, LinkFrame] | None = None) -> tuple[LinkFrame, Pose] | None:
+    """(actuated frame, its goal pose in the world) of a motion state; None otherwise.
+
+    ``held``: the objects the robot holds (instance -> holding link at ``T_link_object``),
+    for states that move a frame of a held object (pouring moves the bottle's tip).
+    """
+    if state.target.kind != "frame":
+        return None
+    frame = actuated_frame(state, held)
+    if frame is None:
+        return None
     T_target = _target_frame_pose(state, model, q)
     if T_target is None:
         return None

@@ -173,8 +173,8 @@ class Session:
             with self.sim_lock:
                 return facts_from_truth(self.sim, believed.facts)
 
-        def replan(state: WorldState) -> Any:
-            return plan_task(self.world, self.library, goal, state).sct
+        def replan(state: WorldState, exclude: Any = ()) -> Any:
+            return plan_task(self.world, self.library, goal, state, exclude=exclude).sct
 
         return CallbackRecovery(estimate, replan)
 

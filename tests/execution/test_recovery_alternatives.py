@@ -1,0 +1,88 @@
+"""Recovery tries something else: a grounding whose motion failed is not planned again.
+
+Point robot, fake motion planner (no simulator): the planner refuses the motions of the
+groundings it is told to refuse; the recovery's planner offers the press task under two
+groundings and honours the exclusions it is given, like ``plan_task(..., exclude=...)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from costeer.execution import Arbiter, Automaton, CallbackRecovery, EventLog, Executor
+from costeer.symbolic.plan import GroundedAction
+
+from .scenario import press_robot, press_sct
+from .test_planned_motion import DetourPlanner
+
+GROUNDINGS = (GroundedAction("_box.press", ("box", "bot")),
+              GroundedAction("_box.press", ("box2", "bot")))
+
+
+def _sct(grounding: GroundedAction):  # type: ignore[no-untyped-def]
+    sct = press_sct()
+    states = tuple(replace(s, action=grounding.action, args=grounding.args, action_index=0)
+                   for s in sct.states)
+    return replace(sct, states=states, plan=(grounding,))
+
+
+class RefusingPlanner(DetourPlanner):
+    """Refuses every motion of the groundings in ``refuse`` (by their box argument)."""
+
+    def __init__(self, robot, refuse):  # type: ignore[no-untyped-def]
+        super().__init__(robot)
+        self.refuse = refuse
+        self.current = GROUNDINGS[0]
+
+    def plan(self, request):  # type: ignore[no-untyped-def]
+        self.ok = self.current not in self.refuse
+        return super().plan(request)
+
+
+def _run(refuse):  # type: ignore[no-untyped-def]
+    robot = press_robot()
+    planner = RefusingPlanner(robot, refuse)
+    asked = []
+
+    def replan(state, exclude):  # type: ignore[no-untyped-def]
+        asked.append(tuple(str(g) for g in exclude))
+        left = [g for g in GROUNDINGS if all(str(g) != str(e) for e in exclude)]
+        if not left:
+            return None
+        planner.current = left[0]
+        return _sct(left[0])
+
+    recovery = CallbackRecovery(lambda believed: believed.facts, replan)
+    ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner, recovery=recovery)
+    return ex.run(), ex, asked
+
+
+def test_the_failed_grounding_is_excluded_and_the_next_plan_uses_another() -> None:
+    result, ex, asked = _run(refuse={GROUNDINGS[0]})
+    assert result.success and result.recoveries == 1, result.fault
+    assert asked == [("_box.press(box, bot)",)]
+    (failure,) = result.failures
+    assert failure.state_index == 1 and failure.action == "_box.press(box, bot)"
+    assert failure.fault.kind == "motion_not_planned" and failure.excluded
+    assert ex.log.of("replanned")[0]["excluded"] == ["_box.press(box, bot)"]
+
+
+def test_when_the_alternatives_run_out_the_error_names_the_first_failure_and_each_reason(
+) -> None:
+    result, ex, asked = _run(refuse=set(GROUNDINGS))
+    assert not result.success and result.recoveries == 2
+    assert asked == [("_box.press(box, bot)",),
+                     ("_box.press(box, bot)", "_box.press(box2, bot)")]
+    fault = result.fault
+    assert fault is not None and fault.state_index == 1 and not fault.recoverable
+    text = str(fault)
+    assert text.startswith("motion_not_planned in state 1")
+    assert "state 1 (_box.press(box, bot)): motion_not_planned" in text
+    assert "failed first" in text
+    assert "attempt 2: state 1 (_box.press(box2, bot)): motion_not_planned" in text
+    assert "no plan avoiding _box.press(box, bot), _box.press(box2, bot)" in text
+    assert [f.action for f in result.failures] == ["_box.press(box, bot)",
+                                                   "_box.press(box2, bot)"]
+    assert ex.log.of("replan_failed")[0]["excluded"] == ["_box.press(box, bot)",
+                                                         "_box.press(box2, bot)"]
