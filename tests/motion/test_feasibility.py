@@ -33,7 +33,15 @@ def test_demo3_is_feasible_state_by_state(demo3):
     assert len(report.states) == len(task.sct.states)
     motions = [s for s in report.states if s.reason == "ok"]
     assert motions and all(s.residual <= 2e-5 for s in motions)
-    assert set(report.trajectories) == {s.index for s in motions}
+    # planned states keep their joint trajectory; Cartesian ones are followed waypoint by
+    # waypoint, as the executor's Cartesian controller moves
+    assert set(report.trajectories) == {s.index for s in motions if s.motion != "cartesian"}
+    by_index = {s.index: s for s in report.states}
+    for state in task.sct.states:
+        if by_index[state.index].reason == "ok":
+            expected = ("trajectory", "path") if state.mapping.kind == "path_start_stop" \
+                else ("cartesian",)
+            assert by_index[state.index].motion in expected, state.index
     json.dumps(report.to_dict())
 
 
@@ -50,15 +58,17 @@ def test_demos_one_and_two_are_feasible_carrying_the_mug(demo):
         check = by_index[state.index]
         if check.reason == "ok":  # every motion is collision free (no penetration)
             assert check.min_distance_m is None or check.min_distance_m >= 0.0
-            assert check.motion in ("trajectory", "path")
+            assert check.motion in ("trajectory", "path", "cartesian")
     grasp = next(s.index for s in task.sct.states
                  if any(e.atom.predicate == "grasped" and e.positive for e in s.block_effect))
     release = next(s.index for s in task.sct.states
                    if any(e.atom.predicate == "grasped" and not e.positive for e in s.block_effect))
     for s in report.states:  # the mug is carried exactly between the grasp and the release
         assert s.held == (("red_mug",) if grasp < s.index <= release else ()), s.index
-    # the straight motion to the mug's pre-grasp hits the microwave: a path goes around it
-    assert any(s.motion == "path" for s in report.states)
+    # demo 1: the straight motion to the mug's pre-grasp hits the microwave: a path goes
+    # around it (demo 2's pre-grasp inside the microwave is reached by the trajectory)
+    if demo == "demo1.yaml":
+        assert any(s.motion == "path" for s in report.states)
     json.dumps(report.to_dict())
 
 

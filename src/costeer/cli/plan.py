@@ -51,12 +51,15 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         click.echo(f"costeer: warning: {w}", err=True)
     repair = None
     if check:
+        from costeer.execution import SafetyLimits
         from costeer.motion.feasibility import check_and_repair
         from costeer.pipeline import parse_goal
 
         goal_formula = parse_goal(goal, world, library) if goal else None
+        # the workspace box `costeer run` gives the executor: the check moves as it will
         repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
-                                  collisions=not no_collisions)
+                                  collisions=not no_collisions,
+                                  workspace=SafetyLimits.wheelchair().workspace)
         if not repair.ok:
             return _report_infeasible(repair, as_json)
         task = repair.task
@@ -121,9 +124,10 @@ def _print_check(repair, verbose: bool) -> None:  # type: ignore[no-untyped-def]
                 dist = "" if s.min_distance_m is None else f", clearance {s.min_distance_m:.3f} m"
                 how = "" if s.motion == "-" else f", by {s.motion}"
                 held = f", carrying {', '.join(s.held)}" if s.held else ""
+                relaxed = f", {s.relaxed}" if s.relaxed else ""
                 click.echo(f"  state {s.index} {s.operation}: {'ok' if s.ok else 'FAIL'} "
                            f"({s.solve_time_s * 1e3:.1f} ms, residual {s.residual:.2g}"
-                           f"{dist}{how}{held}) {'' if s.ok else s.reason}".rstrip())
+                           f"{dist}{how}{held}{relaxed}) {'' if s.ok else s.reason}".rstrip())
     last = repair.attempts[-1]
     if repair.ok and last.report is not None:
         click.echo(f"check: feasible ({len(last.report.states)} states, "

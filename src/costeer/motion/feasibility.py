@@ -2,17 +2,19 @@
 
 The CATs paper names this as future work (section V): "simulations with feasibility checks and
 backtracking mechanisms as in the Action Templates approach". :func:`check_sct` walks the
-states in order with one configuration per robot: each target becomes a pose constraint
-solved by IK seeded with the previous answer, the motion into it is a 5-knot trajectory, and
-the spline is sampled for collisions with the static scene (contact with the target's own
-object is allowed where the state is meant to touch it). :func:`check_and_repair` replans
+states in order with one configuration per robot, each state starting where the previous one
+ends, and checks each motion the way execution will do it: a point-to-point state by the
+planner execution calls at its entry (:func:`~costeer.motion.online.plan_to_pose`: the same
+IK, tolerances, clearances, joint-limit margin and workspace box), a Cartesian state by
+following its straight path or arc (:mod:`costeer.motion.cartesian`), including states that
+move a frame of a held object (a bottle's tip while pouring). Contact with the target's own
+object is allowed where the state is meant to touch it. :func:`check_and_repair` replans
 without a failing grounded CAT, so the planner picks another grounding (another instance of
 the class, another object-robot set), until a plan checks out or none is left.
 """
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -21,14 +23,22 @@ from typing import Any
 
 import numpy as np
 
-from costeer.geometry import Pose
+from costeer.geometry import Box, Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact
+from costeer.motion.cartesian import check_cartesian, waypoints
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
-from costeer.motion.motion_check import check_motion
+from costeer.motion.motion_check import MotionVerdict, check_motion, closest
+from costeer.motion.online import CLEARANCES_M, LIMIT_MARGIN_RAD, limit_margin, plan_to_pose
 from costeer.motion.scene import obstacles_from_world, scene_shapes
-from costeer.motion.targets import state_target
+from costeer.motion.targets import (
+    actuated_frame,
+    is_planned,
+    planning_tolerances,
+    state_target,
+    target_frame_pose,
+)
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 
 __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "check_and_repair",
@@ -36,7 +46,6 @@ __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "
 
 _CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
 _OPTIONS = TrajectoryOptions(knots=5)
-_HELD_ANGLE_RAD = 0.05
 _GRASPED = "grasped"
 """The predicate whose block effects attach (positive) and release (negative) an object."""
 
@@ -63,6 +72,9 @@ class StateCheck:
     collision-free joint-space path around the scene, RRT-Connect), ``-`` (none)."""
     held: tuple[str, ...] = ()
     """Objects attached to the robot (carried) during the state."""
+    relaxed: str = ""
+    """``relaxed by 0.4 mm, 0.6 deg`` when the target was relaxed (within the state's own
+    tolerance, as execution would), else empty."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,7 +100,8 @@ class FeasibilityReport:
                             "ok": s.ok, "solve_time_ms": 1e3 * s.solve_time_s,
                             "residual": s.residual, "reason": s.reason,
                             "min_distance_m": s.min_distance_m, "motion": s.motion,
-                            "held": list(s.held)} for s in self.states]}
+                            "held": list(s.held), "relaxed": s.relaxed}
+                           for s in self.states]}
 
 
 @dataclass(frozen=True)
@@ -137,25 +150,53 @@ def _fail(state: Any, t0: float, residual: float, reason: str) -> StateCheck:
                       residual, reason)
 
 
-def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, target: Pose,
-                 frame: LinkFrame, loose: LooseObjects, options: TrajectoryOptions,
-                 min_distance_m: float, collisions: bool
-                 ) -> tuple[StateCheck, TrajectoryResult | None]:
-    t0 = time.perf_counter()
-    tol = state.transition
-    angle = tol.angle_tolerance_rad if tol.kind == "pose_reached" else _HELD_ANGLE_RAD
-    c = PoseConstraint(frame, target, position_tol_m=tol.tolerance_m / math.sqrt(3),
-                       angle_tol_rad=angle, name="target")
+@dataclass(frozen=True)
+class _Settings:
+    """How the check moves, as execution will (see :func:`check_sct`)."""
+
+    options: TrajectoryOptions
+    min_distance_m: float
+    collisions: bool
+    workspace: Box | None
+    clearances_m: tuple[float, ...]
+    limit_margin_rad: float
+
+
+def _verdict(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkFrame,
+             goal: Any, T_target: Any, loose: LooseObjects, how: _Settings) -> MotionVerdict:
+    tol = planning_tolerances(state.transition)
+    relax = (tol.relax_position_m, tol.relax_angle_rad)
+    c = PoseConstraint(frame, goal, position_tol_m=tol.position_tol_m,
+                       angle_tol_rad=tol.angle_tol_rad, name="target")
+    if is_planned(state):  # execution plans a joint path at the state's entry
+        if not how.collisions:
+            return check_motion(model, q_prev, c, options=how.options, collisions=False,
+                                seed=state.index, relax=relax)
+        arm = [n for n, a in zip(model.position_names, model.active, strict=True) if a]
+        verdict, _clearance = plan_to_pose(
+            model, q_prev, c, workspace=how.workspace, clearances_m=how.clearances_m,
+            limit_margin=limit_margin(model, arm, how.limit_margin_rad),
+            options=how.options, seed=state.index, relax=relax)
+        return verdict
     anchor = state.target.frame.anchor if state.target.frame else None
     touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
     allowed = [anchor] if touching and anchor else []
+    path = waypoints(state, model.fk(q_prev, frame), goal, T_target)
     with model.allow_contact(allowed), allow_support_contact(model, loose.fresh):
-        v = check_motion(model, q_prev, c, options=options, collisions=collisions,
-                         min_distance_m=min_distance_m, seed=state.index)
+        return check_cartesian(model, q_prev, c, path, collisions=how.collisions,
+                               min_distance_m=how.min_distance_m, workspace=how.workspace,
+                               relax=relax)
+
+
+def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkFrame,
+                 goal: Any, T_target: Any, loose: LooseObjects, how: _Settings
+                 ) -> tuple[StateCheck, TrajectoryResult | None]:
+    t0 = time.perf_counter()
+    v = _verdict(model, state, q_prev, frame, goal, T_target, loose, how)
     q = None if v.q is None else tuple(float(x) for x in v.q)
     return StateCheck(state.index, state.operation, state.robot, v.ok, time.perf_counter() - t0,
                       v.residual, v.reason, v.min_distance_m, q, v.method,
-                      loose.held_names), v.trajectory
+                      loose.held_names, v.relaxation_text()), v.trajectory
 
 
 def _grasp_effects(state: Any) -> list[tuple[str, str, bool]]:
@@ -171,14 +212,21 @@ def _grasp_effects(state: Any) -> list[tuple[str, str, bool]]:
 def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | None = None,
               q_start: Mapping[str, Any] | None = None, collisions: bool = True,
               min_distance_m: float = 0.0, options: TrajectoryOptions = _OPTIONS,
-              shapes: Mapping[str, Any] | None = None) -> FeasibilityReport:
-    """Check every state of ``sct`` in sequence (each IK seeded by the previous answer).
+              shapes: Mapping[str, Any] | None = None, workspace: Box | None = None,
+              clearances_m: tuple[float, ...] = CLEARANCES_M,
+              limit_margin_rad: float = LIMIT_MARGIN_RAD) -> FeasibilityReport:
+    """Check every state of ``sct`` in sequence, each from where the previous one ends.
 
     ``shapes``: collision shapes of the loose objects by instance (default: from the world's
     scene). They are obstacles where they rest, and ride on the hand while a
     ``(grasped ?object ?robot)`` effect holds (:class:`~costeer.motion.attached.LooseObjects`).
+    ``workspace``, ``clearances_m`` and ``limit_margin_rad`` are execution's: the box the
+    commanded link stays in, the clearances a planned motion tries, its goal's margin from
+    the joint limits. ``min_distance_m``: clearance of the Cartesian states.
     """
     t0 = time.perf_counter()
+    how = _Settings(options, min_distance_m, collisions, workspace, tuple(clearances_m),
+                    limit_margin_rad)
     models = dict(models) if models is not None else robot_models(world, collisions)
     if shapes is None:
         shapes = scene_shapes(world)[1] if collisions else {}
@@ -188,43 +236,97 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
     checks: list[StateCheck] = []
     trajectories: dict[int, TrajectoryResult] = {}
     loose = {r: LooseObjects(m, shapes) for r, m in models.items()}
+    objects = _ObjectPoses(world)
     link: dict[str, str] = {}
+    started: set[str] = set()
     try:
         for state in sct.states:
             model = models.get(state.robot)
+            if model is not None and state.robot not in started and collisions:
+                started.add(state.robot)
+                start = _start_in_collision(model, q[state.robot])
+                if start:
+                    checks.append(StateCheck(state.index, state.operation, state.robot, False,
+                                             0.0, 0.0, start, tuple(q[state.robot])))
+                    break
             if model is None:
                 checks.append(StateCheck(state.index, state.operation, state.robot, False, 0.0,
                                          0.0, f"no robot model for {state.robot!r}"))
                 break
-            target = state_target(state, model, q[state.robot])
+            held = objects.held_frames(state.robot)
+            target = state_target(state, model, q[state.robot], held)
             if target is None:
-                checks.append(StateCheck(state.index, state.operation, state.robot, True, 0.0,
-                                         0.0, "not a motion", held=loose[state.robot].held_names))
+                unresolved = (state.target.kind == "frame" and state.motion_ref is not None
+                              and actuated_frame(state, held) is None)
+                reason = (f"the actuated frame {state.motion_ref.name} is on "
+                          f"{state.motion_ref.anchor}, which {state.robot} does not hold"
+                          if unresolved else "not a motion")
+                checks.append(StateCheck(state.index, state.operation, state.robot,
+                                         not unresolved, 0.0, 0.0, reason,
+                                         held=loose[state.robot].held_names))
+                if unresolved:
+                    break
             else:
                 frame, pose = target
                 link[state.robot] = frame.link
-                check, traj = _check_state(model, state, q[state.robot], pose, frame,
-                                           loose[state.robot], options, min_distance_m,
-                                           collisions)
+                T_target = target_frame_pose(state, model, q[state.robot]) or pose
+                check, traj = _check_state(model, state, q[state.robot], frame, pose, T_target,
+                                           loose[state.robot], how)
                 loose[state.robot].fresh = []
                 checks.append(check)
-                if traj is not None and check.ok:
-                    trajectories[state.index] = traj
-                    q[state.robot] = np.array(traj.q_final)
                 if not check.ok:
                     break
+                if traj is not None:
+                    trajectories[state.index] = traj
+                if check.q is not None:
+                    q[state.robot] = np.array(check.q)
             for obj, robot, grasped in _grasp_effects(state):
                 if robot not in loose:
                     continue
                 if not grasped:
+                    objects.release(obj, models[robot], q[robot])
                     loose[robot].release(obj, q[robot])
                 elif robot in link:
+                    objects.grasp(obj, robot, link[robot], models[robot], q[robot])
                     loose[robot].grasp(obj, link[robot], q[robot])
     finally:
-        for objects in loose.values():
-            objects.clear()
+        for attached in loose.values():
+            attached.clear()
     ok = len(checks) == len(sct.states) and all(c.ok for c in checks)
     return FeasibilityReport(ok, tuple(checks), trajectories, time.perf_counter() - t0)
+
+
+def _start_in_collision(model: KinematicModel, q: np.ndarray) -> str:
+    """Why the robot cannot start at ``q`` (it penetrates the scene), or empty."""
+    distance, pair = closest(model, [q])
+    if distance >= 0.0:
+        return ""
+    return (f"the robot starts in collision: {pair} ({distance * 100:.1f} cm) at its start "
+            "configuration (home, or the measured one)")
+
+
+class _ObjectPoses:
+    """Where each instance is during the check, and which robot link holds it."""
+
+    def __init__(self, world: Any):
+        self.T_world = {name: inst.pose for name, inst in world.instances.items()
+                        if inst.pose is not None}
+        self.held: dict[str, tuple[str, LinkFrame]] = {}
+        """instance -> (robot, holding link at ``T_link_object``)."""
+
+    def held_frames(self, robot: str) -> dict[str, LinkFrame]:
+        return {inst: frame for inst, (r, frame) in self.held.items() if r == robot}
+
+    def grasp(self, instance: str, robot: str, link: str, model: KinematicModel,
+              q: np.ndarray) -> None:
+        T = self.T_world.get(instance)
+        if T is not None:
+            self.held[instance] = (robot, LinkFrame(link, model.fk(q, link).inverse() @ T))
+
+    def release(self, instance: str, model: KinematicModel, q: np.ndarray) -> None:
+        held = self.held.pop(instance, None)
+        if held is not None:
+            self.T_world[instance] = model.fk(q, held[1])
 
 
 def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts: int = 4,

@@ -33,10 +33,15 @@ from costeer.motion.program import readonly
 from costeer.motion.scene import SceneShapes
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 
-__all__ = ["JointPath", "MotionPlan", "MotionPlanner", "MotionRequest", "OnlinePlanner",
+__all__ = ["CLEARANCES_M", "LIMIT_MARGIN_RAD", "JointPath", "MotionPlan", "MotionPlanner",
+           "MotionRequest", "OnlinePlanner",
            "limit_margin", "plan_to_pose"]
 
 _OPTIONS = TrajectoryOptions(knots=5)
+CLEARANCES_M = (0.01, 0.004, 0.0)
+"""Clearances a planned motion tries to keep from the scene, widest first [m]."""
+LIMIT_MARGIN_RAD = 0.15
+"""How far inside its joint limits a planned goal keeps the arm where it can [rad]."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,8 +156,8 @@ class OnlinePlanner:
     """
 
     def __init__(self, models: Mapping[str, KinematicModel], shapes: Callable[[], SceneShapes],
-                 *, clearances_m: Sequence[float] = (0.01, 0.004, 0.0),
-                 joint_speed_rad_s: float = 0.6, limit_margin_rad: float = 0.15,
+                 *, clearances_m: Sequence[float] = CLEARANCES_M,
+                 joint_speed_rad_s: float = 0.6, limit_margin_rad: float = LIMIT_MARGIN_RAD,
                  options: TrajectoryOptions = _OPTIONS):
         self.models = dict(models)
         self.shapes = shapes

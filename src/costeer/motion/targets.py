@@ -25,7 +25,7 @@ from costeer.geometry import Pose, rotation_exp
 from costeer.motion.frames import LinkFrame
 
 __all__ = ["PlanningTolerance", "actuated_frame", "is_planned", "planning_tolerances",
-           "state_target"]
+           "state_target", "target_frame_pose"]
 
 
 @dataclass(frozen=True)
@@ -56,7 +56,8 @@ def is_planned(state: Any) -> bool:
             and state.constraint.kind == "none" and state.motion_ref is not None)
 
 
-def _target_frame_pose(state: Any, model: Any, q: np.ndarray) -> Pose | None:
+def target_frame_pose(state: Any, model: Any, q: np.ndarray) -> Pose | None:
+    """The world pose of the state's target frame (a link frame by FK at ``q``)."""
     ref = state.target.frame
     if ref is None:
         return None
@@ -94,7 +95,7 @@ def state_target(state: Any, model: Any, q: np.ndarray,
     frame = actuated_frame(state, held)
     if frame is None:
         return None
-    T_target = _target_frame_pose(state, model, q)
+    T_target = target_frame_pose(state, model, q)
     if T_target is None:
         return None
     op, tr = state.operation, state.transition

@@ -1,0 +1,116 @@
+"""Check a Cartesian state as the executor drives it: the actuated frame along its path.
+
+States that are not planned in joint space (``reach_position`` along a line, axis motions,
+``rotate_about`` for pouring) move the actuated frame's set-point along a straight line (or
+an arc about the target's axis), and the robot's Cartesian controller follows it from the
+configuration it is in. The check does the same: waypoints every 1 cm / 0.05 rad along the
+path, each solved by IK seeded with (and staying near) the previous answer, as a
+differential controller would move. A joint that would have to jump (a joint limit or a
+branch change on the way), a waypoint out of reach, a target outside the workspace box (the
+set-point is clamped into it) or a waypoint in collision fails the state; the final
+waypoint is the state's target, which may be relaxed up to the state's own tolerance
+(reported).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from costeer.geometry import Box, Pose, rotation_exp
+from costeer.motion.constraints import PoseConstraint
+from costeer.motion.ik import solve_ik
+from costeer.motion.model import KinematicModel
+from costeer.motion.motion_check import MotionVerdict, closest, miss_text
+from costeer.motion.program import SolverOptions
+
+__all__ = ["check_cartesian", "waypoints"]
+
+_STEP_M = 0.01
+_STEP_RAD = 0.05
+_MAX_JUMP_RAD = 0.35
+"""Largest joint change between neighbouring waypoints a controller would follow [rad]."""
+_TRACK_M = 0.002
+_TRACK_RAD = 0.03
+"""Tolerance of the intermediate waypoints (the controller's tracking, not the target)."""
+_NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
+
+
+def waypoints(state: Any, T_start: Pose, T_goal: Pose, T_target: Pose) -> list[Pose]:
+    """Poses of the actuated frame along the state's Cartesian path, ``T_goal`` last."""
+    op, tr = state.operation, state.transition
+    if op == "rotate_about" and tr.threshold is not None:
+        axis = T_target.axis(tr.axis or state.mapping.axis or "z")
+        n = max(2, math.ceil(abs(tr.threshold) / _STEP_RAD) + 1)
+        p_t = T_target.translation_m
+        out = []
+        for s in np.linspace(0.0, 1.0, n)[1:]:
+            R = rotation_exp(s * tr.threshold * axis)
+            out.append(Pose(R @ T_start.rotation,
+                            p_t + R @ (T_start.translation_m - p_t)))
+        return [*out[:-1], T_goal]
+    d_m, d_rad = T_start.distance_to(T_goal)
+    n = max(2, math.ceil(max(d_m / _STEP_M, d_rad / _STEP_RAD)) + 1)
+    return [T_start.interpolate(T_goal, float(s)) for s in np.linspace(0.0, 1.0, n)[1:-1]] + [
+        T_goal]
+
+
+def _jump(model: KinematicModel, a: np.ndarray, b: np.ndarray) -> tuple[float, str]:
+    d = np.abs(np.asarray(b) - np.asarray(a)) * model.active
+    i = int(np.argmax(d))
+    return float(d[i]), model.position_names[i]
+
+
+def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
+                    path: Sequence[Pose], *, collisions: bool, min_distance_m: float = 0.0,
+                    workspace: Box | None = None, relax: tuple[float, float] = (0.0, 0.0)
+                    ) -> MotionVerdict:
+    """Follow ``path`` (poses of ``c_goal.frame``, the goal last) from ``q_prev``."""
+    q = np.array(q_prev, dtype=float)
+    qs = [q]
+    relaxed = None
+    for k, T in enumerate(path):
+        last = k == len(path) - 1
+        c = c_goal if last else replace(c_goal, target=T, position_tol_m=_TRACK_M,
+                                         angle_tol_rad=_TRACK_RAD)
+        ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
+        if not ik.ok and last and any(r > 0 for r in relax):
+            wide = c.relaxed(*relax)
+            ik_wide = solve_ik(model, [wide], nominal_q=q, seed_q=ik.q, options=_NEAR)
+            if ik_wide.ok:
+                v = c.violations(model, np.array(ik_wide.q))
+                ik, relaxed = ik_wide, (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
+        if not ik.ok:
+            where = "the target" if last else f"waypoint {k + 1} of {len(path)}"
+            text = miss_text(model, c, ik).replace("the target", where, 1)
+            return MotionVerdict(False, f"on the straight path: {text}",
+                                 max(ik.violations["target"].values()), None, None, "-",
+                                 np.array(ik.q))
+        jump, joint = _jump(model, q, np.array(ik.q))
+        if jump > _MAX_JUMP_RAD:
+            return MotionVerdict(False, f"on the straight path: {joint} would jump "
+                                 f"{jump:.2f} rad at waypoint {k + 1} of {len(path)} (a joint "
+                                 "limit or a change of arm posture on the way)", 0.0, None,
+                                 None, "-", q)
+        q = np.array(ik.q)
+        qs.append(q)
+    if workspace is not None:  # the set-point is clamped into the box: the goal must be in it
+        outside = workspace.distance(model.fk(q, c_goal.frame.link))
+        if outside > 1e-6:
+            return MotionVerdict(False, f"the target puts {c_goal.frame.link} "
+                                 f"{outside * 100:.1f} cm outside the workspace box", 0.0,
+                                 None, None, "-", q)
+    distance = math.inf
+    if collisions:
+        distance, pair = closest(model, qs[1:])
+        if distance < min_distance_m:
+            return MotionVerdict(False, f"collision on the straight path: {pair} "
+                                 f"({distance * 100:.1f} cm)", 0.0, None, distance, "-", q)
+    residual = max(c_goal.violations(model, q).values())
+    return MotionVerdict(True, "ok", residual, None,
+                         None if math.isinf(distance) else distance, "cartesian", q,
+                         relaxed=relaxed)
