@@ -39,7 +39,8 @@ class RunReport:
                 "final_facts": list(r.final_facts), "sim_time_s": round(r.sim_time_s, 3),
                 "states": r.states, "switches": r.switches, "recoveries": r.recoveries,
                 "physics_agrees": self.physics_agrees, "physics_facts": self.physics_facts,
-                "plan": self.plan, "fault": str(r.fault) if r.fault else None}
+                "plan": self.plan, "fault": str(r.fault) if r.fault else None,
+                "failures": [f.to_dict() for f in r.failures]}
 
 
 def default_schedule(sct: Any) -> tuple[Any, ...]:
