@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import pytest
+
 from costeer.execution import Arbiter, Automaton, CallbackRecovery, EventLog, Executor
 from costeer.symbolic.plan import GroundedAction
 
@@ -86,3 +88,55 @@ def test_when_the_alternatives_run_out_the_error_names_the_first_failure_and_eac
                                                    "_box.press(box2, bot)"]
     assert ex.log.of("replan_failed")[0]["excluded"] == ["_box.press(box, bot)",
                                                          "_box.press(box2, bot)"]
+
+
+def _two_mugs(folder):  # type: ignore[no-untyped-def]
+    """Demo 1 with a second mug, and a grasp CAT that also makes ``(taken_from ?surface)``
+    true: a goal either mug satisfies (written to ``folder``; the library is not edited)."""
+    import re
+    import shutil
+    from pathlib import Path
+
+    from costeer.pipeline import load_inputs, parse_goal
+
+    kitchen = Path(__file__).resolve().parents[2] / "library" / "kitchen"
+    text = (kitchen / "demo1.yaml").read_text()
+    red = text[text.index("  red_mug:"):text.index("init:")]
+    blue, n = re.subn(r"pose: \{xyz: \[[^\]]*\]", "pose: {xyz: [0.72, -0.27, 0.72]",
+                      red.replace("red_mug", "blue_mug"), count=1)
+    assert n == 1
+    text = text.replace("init:", blue + "init:", 1).replace(
+        "  - (on red_mug lab_table)", "  - (on red_mug lab_table)\n  - (on blue_mug lab_table)")
+    (folder / "world.yaml").write_text(text)
+    cats = folder / "cats"
+    shutil.copytree(kitchen / "cats", cats)
+    grasp = cats / "_container.grasp.cat"
+    lift = "effect = (and (not (on ?cont ?sur)))"
+    grasp.write_text(grasp.read_text().replace(
+        lift, "effect = (and (not (on ?cont ?sur)) (taken_from ?sur))"))
+    world, library, _ = load_inputs(folder / "world.yaml", cats)
+    return world, library, parse_goal("(taken_from lab_table)", world, library)
+
+
+@pytest.mark.slow
+def test_a_run_whose_mug_is_out_of_reach_takes_the_other_one(tmp_path) -> None:
+    # real planner, Drake and MuJoCo: the mug the planner picks stands 1.3 m from the arm's
+    # base; its pre-grasp cannot be planned, the state fails at once, and the replan
+    # (excluding that grasp) takes the other mug
+    from costeer.cli.run import execute_task
+    from costeer.geometry import Pose
+    from costeer.pipeline import plan_task
+
+    world, library, goal = _two_mugs(tmp_path)
+    (step,) = plan_task(world, library, goal).result.steps
+    chosen = step.args[1]
+    other = ({"red_mug", "blue_mug"} - {chosen}).pop()
+    far = world.with_instance_pose(chosen, Pose.from_xyz_rpy([1.05, 0.5, 0.72]))
+    report = execute_task(far, library, goal, autonomy="auto", log_path=str(tmp_path / "l"))
+    r = report.result
+    assert r.success and r.recoveries == 1, r.fault
+    (failure,) = r.failures
+    assert failure.action == f"_container.grasp(lab_table, {chosen}, edan_arm)"
+    assert failure.fault.kind == "motion_not_planned" and failure.excluded
+    assert "out of reach" in failure.fault.message
+    assert f"(grasped {other} edan_arm)" in r.final_facts
