@@ -140,3 +140,14 @@ def test_a_run_whose_mug_is_out_of_reach_takes_the_other_one(tmp_path) -> None:
     assert failure.fault.kind == "motion_not_planned" and failure.excluded
     assert "out of reach" in failure.fault.message
     assert f"(grasped {other} edan_arm)" in r.final_facts
+
+
+def test_with_no_alternative_at_all_the_error_says_what_was_avoided() -> None:
+    robot = press_robot()
+    planner = RefusingPlanner(robot, set(GROUNDINGS))
+    recovery = CallbackRecovery(lambda believed: believed.facts, lambda state, exclude: None)
+    ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner, recovery=recovery)
+    result = ex.run()
+    assert result.fault is not None and result.fault.state_index == 1
+    assert str(result.fault).endswith("stopped: no plan avoiding _box.press(box, bot)")

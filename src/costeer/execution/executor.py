@@ -232,7 +232,10 @@ class Executor:
         """The fault that stops the run: after recoveries, it names the state that failed
         first and the reason of every attempt."""
         if len(self.failures) <= 1:
-            return fault
+            if not ending:
+                return fault
+            return Fault(fault.kind, f"{fault.message}; stopped: {ending}", fault.state_index,
+                         fault.time_s, False)
         first, rest = self.failures[0], self.failures[1:]
         then = "; ".join(f"attempt {f.attempt + 1}: {f}" for f in rest)
         message = (f"{first} (failed first); then {then}"
