@@ -200,9 +200,14 @@ def _move(model: KinematicModel, q_prev: np.ndarray, ik: IkResult, c: PoseConstr
                               goal_constraints)
         if detour is None:
             blocked = why == _BLOCKED
-            reason = (f"the target is taken: {why} (closest on the way: {pair}, "
-                      f"{distance * 100:.1f} cm)" if blocked else
-                      f"collision on the way: {pair} ({distance * 100:.1f} cm); {why}")
+            if blocked:  # name what the target itself touches, not only the way there
+                at_goal, goal_pair = closest(model, [traj.q_final])
+                there = (f"{goal_pair}, {at_goal * 100:.1f} cm" if goal_pair
+                         else "nothing within 5 cm")
+                reason = (f"the target is taken: {why} (at the target: {there}; closest on "
+                          f"the way: {pair}, {distance * 100:.1f} cm)")
+            else:
+                reason = f"collision on the way: {pair} ({distance * 100:.1f} cm); {why}"
             return MotionVerdict(False, reason, residual, traj, distance, "-", traj.q_final,
                                  blocked=blocked)
         traj, method = detour, "path"
