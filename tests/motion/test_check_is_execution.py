@@ -63,7 +63,6 @@ def test_a_target_a_fraction_of_a_degree_out_gets_relaxed_within_its_own_toleran
     assert d_m <= state.transition.tolerance_m and d_rad <= state.transition.angle_tolerance_rad
 
 
-@pytest.mark.slow
 def test_a_home_posture_in_the_microwave_panel_is_reported_at_the_start(tmp_path):
     # moved 4 cm towards the arm and turned 0.15 rad: the fingers at home are in the panel
     # (the run stops at t = 0 with a 4.6 kN wrist force)
@@ -83,7 +82,6 @@ def test_out_of_reach_shows_the_closest_configuration_and_the_miss(tmp_path):
     assert failure.q is not None
 
 
-@pytest.mark.slow
 def test_pour_states_moved_by_the_held_bottle_are_checked():
     world, library, _ = load_inputs(KITCHEN / "pour.yaml", KITCHEN / "cats")
     task = plan_task(world, library)

@@ -247,7 +247,8 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
                 start = _start_in_collision(model, q[state.robot])
                 if start:
                     checks.append(StateCheck(state.index, state.operation, state.robot, False,
-                                             0.0, 0.0, start, tuple(q[state.robot])))
+                                             0.0, 0.0, start,
+                                             q=tuple(float(x) for x in q[state.robot])))
                     break
             if model is None:
                 checks.append(StateCheck(state.index, state.operation, state.robot, False, 0.0,

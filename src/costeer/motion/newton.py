@@ -64,7 +64,7 @@ def pose_targets(constraints: Sequence[Constraint]) -> list[PoseTarget]:
     """The pose-like constraints without a time window (others are left to SNOPT)."""
     out = []
     for c in constraints:
-        if c.window is not None or not isinstance(
+        if c.window_ is not None or not isinstance(
                 c, PoseConstraint | PositionConstraint | OrientationConstraint):
             continue
         p = None if isinstance(c, OrientationConstraint) else _position(c)

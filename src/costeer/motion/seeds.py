@@ -70,11 +70,15 @@ def _library(model: Any, size: int) -> SeedLibrary:
     return per_model[size]
 
 
-def _pose_like(c: Constraint) -> bool:
-    return isinstance(c, PoseConstraint | PositionConstraint | OrientationConstraint)
+PoseLike = PoseConstraint | PositionConstraint | OrientationConstraint
 
 
-def _score(p: np.ndarray, R9: np.ndarray, c: Constraint) -> np.ndarray:
+def _pose_like(constraints: Sequence[Constraint]) -> list[PoseLike]:
+    return [c for c in constraints
+            if isinstance(c, PoseConstraint | PositionConstraint | OrientationConstraint)]
+
+
+def _score(p: np.ndarray, R9: np.ndarray, c: PoseLike) -> np.ndarray:
     """Position distance plus 0.2 m per radian of rotation to ``c``'s target, per row."""
     score = np.zeros(len(p))
     if not isinstance(c, OrientationConstraint):
@@ -91,17 +95,16 @@ def scores(model: Any, constraints: Sequence[Constraint], size: int) -> np.ndarr
     if size <= 0:
         return None
     library = _library(model, size)
-    per = [_score(*library.poses(c.frame, c.reference), c) for c in constraints if _pose_like(c)]
+    per = [_score(*library.poses(c.frame, c.reference), c) for c in _pose_like(constraints)]
     return np.sum(per, axis=0) if per else None
 
 
 def target_score(model: Any, constraints: Sequence[Constraint], q: np.ndarray) -> float:
     """The same distance for one configuration (to compare a start with the library)."""
     total = 0.0
-    for c in constraints:
-        if _pose_like(c):
-            X = model.fk(q, c.frame, c.reference)
-            total += float(_score(X.translation_m[None], X.rotation.reshape(1, 9), c)[0])
+    for c in _pose_like(constraints):
+        X = model.fk(q, c.frame, c.reference)
+        total += float(_score(X.translation_m[None], X.rotation.reshape(1, 9), c)[0])
     return total
 
 
