@@ -2,9 +2,11 @@
 
 ``argmin_q (q_nom - q)^T W (q_nom - q)`` subject to the joint limits and a set of kinematic
 constraints, solved locally by SNOPT's SQP. The first attempt starts from ``seed_q`` (a warm
-start: the previous solution) or the nominal posture; when it fails, restarts follow: near
-the seed, then from a seeded library of configurations nearest the pose targets
-(:mod:`.seeds`), then uniform within the joint limits (and any held joints). An attempt that
+start: the previous solution) or, without one, from the nearest of the nominal posture and
+the posture library (:mod:`.seeds`); a damped Newton pre-solve (:mod:`.newton`) brings each
+start onto the pose targets so that SNOPT starts feasible. When it fails, restarts follow:
+near the seed, then the library's next nearest, then uniform within the joint limits (and
+any held joints). An attempt that
 stalls at its start is resumed with a tight optimality tolerance before it counts as failed
 (:func:`~costeer.motion.program.run_snopt`). The program is built first (:func:`build_ik`)
 and can be inspected.

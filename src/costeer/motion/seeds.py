@@ -1,11 +1,13 @@
-"""A library of restart seeds: random configurations ranked by how near they put the hand.
+"""The posture library: seeded random configurations ranked by how near they put the hand.
 
-Uniform random restarts ignore the target; from the Panda's home on the wheelchair mount
-about half of the random reachable targets need one. A fixed, seeded set of configurations
-with their frame poses computed once per model lets a restart start from the configuration
-whose frame is nearest the target instead (position distance plus 0.2 m per radian of
-rotation, for every pose-like constraint of the program); the order is deterministic, so
-equal inputs still give equal answers.
+From the Panda's home on the wheelchair mount about half of the random reachable targets
+fail the first (local) attempt, and uniform random restarts ignore the target. A fixed,
+seeded set of configurations (4096 by default, drawn with its own seed, independent of any
+caller's targets) with their link poses computed once per model at first use covers every
+region of the workspace: the first attempt without a warm start, and the restarts, start
+from the configurations whose frame is nearest the target (position distance plus 0.2 m
+per radian of rotation, for every pose-like constraint of the program). The order is
+deterministic, so equal inputs still give equal answers.
 """
 
 from __future__ import annotations
