@@ -151,3 +151,28 @@ def test_with_no_alternative_at_all_the_error_says_what_was_avoided() -> None:
     result = ex.run()
     assert result.fault is not None and result.fault.state_index == 1
     assert str(result.fault).endswith("stopped: no plan avoiding _box.press(box, bot)")
+
+
+def test_a_world_that_differs_from_the_plan_is_replanned_as_it_is_before_excluding() -> None:
+    # the estimate disagrees with the belief (a door that stayed shut): the same grounding
+    # may be tried again from the world as it is; failing a second time excludes it
+    from costeer.world.facts import Atom
+
+    robot = press_robot()
+    planner = RefusingPlanner(robot, {GROUNDINGS[0]})
+    asked = []
+
+    def replan(state, exclude):  # type: ignore[no-untyped-def]
+        asked.append(tuple(str(g) for g in exclude))
+        left = [g for g in GROUNDINGS if all(str(g) != str(e) for e in exclude)]
+        planner.current = left[0]
+        return _sct(left[0])
+
+    surprise = Atom("enclosed", ("box",))
+    recovery = CallbackRecovery(lambda believed: believed.facts | {surprise}, replan)
+    ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner, recovery=recovery)
+    result = ex.run()
+    assert result.success and result.recoveries == 2, result.fault
+    assert asked == [(), ("_box.press(box, bot)",)]
+    assert [f.excluded for f in result.failures] == [False, True]

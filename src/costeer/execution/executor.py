@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import gc
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -155,6 +155,7 @@ class Executor:
         self.failures: list[Failure] = []
         self.excluded: list[object] = []
         """Grounded CATs replanning avoids (their motion failed, or they failed twice)."""
+        self._grounding: object | None = None
 
     # -- the loop ---------------------------------------------------------------------------
     def run(self) -> ExecutionResult:
@@ -215,19 +216,28 @@ class Executor:
             T_w_hand_set = self.robot.frame_pose(self.hand_frame)
 
     def _record(self, sct: SCT, fault: Fault) -> None:
-        """Remember the failure; exclude its grounding from replanning when its motion failed
-        or when it has failed before."""
+        """Remember the failure and its grounding (excluded or not at the recovery)."""
         i = fault.state_index
         state = sct.states[i] if i is not None and 0 <= i < len(sct.states) else None
         action = state.grounded_action if state is not None else ""
-        grounding = (sct.plan[state.action_index]
-                     if state is not None and 0 <= state.action_index < len(sct.plan) else None)
-        again = any(f.action == action for f in self.failures) and bool(action)
-        exclude = grounding is not None and (fault.kind in MOTION_FAULTS or again)
-        if exclude and all(str(g) != str(grounding) for g in self.excluded):
-            self.excluded.append(grounding)
+        self._grounding = (sct.plan[state.action_index] if state is not None
+                           and 0 <= state.action_index < len(sct.plan) else None)
         self.failures.append(Failure(self.recoveries, i, action,
-                                     tuple(str(s) for s in sct.plan), fault, exclude))
+                                     tuple(str(s) for s in sct.plan), fault, False))
+
+    def _exclude(self, estimated_as_believed: bool) -> None:
+        """Exclude the last failure's grounding from replanning when its motion failed in the
+        world the plan expected (a world that differs, a door that stayed shut, is replanned
+        from as it is), or when the same grounding has failed before."""
+        last = self.failures[-1]
+        again = bool(last.action) and any(f.action == last.action for f in self.failures[:-1])
+        motion = last.fault.kind in MOTION_FAULTS and estimated_as_believed
+        grounding = self._grounding
+        if grounding is None or not (motion or again):
+            return
+        self.failures[-1] = replace(last, excluded=True)
+        if all(str(g) != str(grounding) for g in self.excluded):
+            self.excluded.append(grounding)
 
     def _final(self, fault: Fault, ending: str) -> Fault:
         """The fault that stops the run: after recoveries, it names the state that failed
@@ -297,6 +307,7 @@ class Executor:
                        kind=fault.kind, state=fault.state_index,
                        believed=self.world_state.sorted_facts(),
                        estimated=sorted(str(a) for a in facts))
+        self._exclude(frozenset(facts) == frozenset(self.world_state.facts))
         self.world_state = WorldState(frozenset(facts), self.world_state.poses)
         self.grasps.grips.clear()  # holds are re-measured from where the objects are now
         new = self.recovery.replan(self.world_state, tuple(self.excluded))

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Box, Pose
-from costeer.motion.attached import LooseObjects, allow_support_contact
+from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
 from costeer.motion.cartesian import check_cartesian, waypoints
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
@@ -237,6 +237,7 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
     trajectories: dict[int, TrajectoryResult] = {}
     loose = {r: LooseObjects(m, shapes) for r, m in models.items()}
     objects = _ObjectPoses(world)
+    moving = _MovingParts(world, collisions)
     link: dict[str, str] = {}
     started: set[str] = set()
     try:
@@ -271,8 +272,13 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
                 frame, pose = target
                 link[state.robot] = frame.link
                 T_target = target_frame_pose(state, model, q[state.robot]) or pose
-                check, traj = _check_state(model, state, q[state.robot], frame, pose, T_target,
-                                           loose[state.robot], how)
+                parts = [rest(model, inst, shapes) for inst, shapes in moving.shapes().items()]
+                try:
+                    check, traj = _check_state(model, state, q[state.robot], frame, pose,
+                                               T_target, loose[state.robot], how)
+                finally:
+                    for part in parts:
+                        detach(model, part)
                 loose[state.robot].fresh = []
                 checks.append(check)
                 if not check.ok:
@@ -281,6 +287,7 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
                     trajectories[state.index] = traj
                 if check.q is not None:
                     q[state.robot] = np.array(check.q)
+            moving.apply(state.block_effect)
             for obj, robot, grasped in _grasp_effects(state):
                 if robot not in loose:
                     continue
@@ -304,6 +311,44 @@ def _start_in_collision(model: KinematicModel, q: np.ndarray) -> str:
         return ""
     return (f"the robot starts in collision: {pair} ({distance * 100:.1f} cm) at its start "
             "configuration (home, or the measured one)")
+
+
+class _MovingParts:
+    """Doors and other jointed parts where the symbolic state puts them (a shut door while
+    ``(enclosed m)`` holds, open at the template's open angle once it does not), as
+    obstacles for the states checked under those facts; updated by each block's effect."""
+
+    def __init__(self, world: Any, collisions: bool):
+        from costeer.objects import object_models
+        from costeer.objects.shapes import moving_links
+
+        self.world = world
+        self.facts = set(world.init)
+        self.models = ({n: m for n, m in object_models(world).items()
+                        if not m.is_free and moving_links(m)} if collisions else {})
+        self._shapes: dict[str, list[Any]] | None = None
+
+    def apply(self, effect: Any) -> None:
+        if not effect:
+            return
+        for lit in effect:
+            (self.facts.add if lit.positive else self.facts.discard)(lit.atom)
+        self._shapes = None
+
+    def shapes(self) -> dict[str, list[Any]]:
+        from costeer.motion.scene import shapes_from_states
+        from costeer.objects.state import ObjectState, initial_state
+
+        if self._shapes is None:
+            states = {}
+            for name, m in self.models.items():
+                joints, latched = initial_state(m, self.facts)
+                pose = self.world.instances[name].pose
+                states[name] = ObjectState(pose if pose is not None else Pose.identity(),
+                                           joints, {}, latched)
+            self._shapes = {k: list(v) for k, v in shapes_from_states(
+                self.models, states, sweep=False).moving.items()}
+        return self._shapes
 
 
 class _ObjectPoses:

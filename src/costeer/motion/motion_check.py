@@ -34,6 +34,8 @@ _CLEAR_GOAL = SolverOptions(restarts=12, local_restarts=8, local_spread_rad=0.3)
 _SAMPLE_RAD = 0.02  # joint-space spacing of the collision samples along a motion [rad]
 _GOAL_CLEARANCE_M = 0.005
 _BLOCKED = "every target configuration found touches the scene"
+_SLACK_M = 2e-5
+_SLACK_RAD = 2e-4  # the verification slack of every solution
 
 
 @dataclass(frozen=True, eq=False)
@@ -144,11 +146,17 @@ def _clear_goal(model: KinematicModel, q_goal: np.ndarray, c: PoseConstraint,
 
 def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: PoseConstraint,
             trajectory: TrajectoryResult, clearance_m: float, seed: int,
-            extra: Sequence[Constraint] = ()) -> tuple[TrajectoryResult | None, str]:
-    """A joint-space path around the scene to a clear goal: (trajectory, why not)."""
+            extra: Sequence[Constraint] = (), wide: PoseConstraint | None = None
+            ) -> tuple[TrajectoryResult | None, str]:
+    """A joint-space path around the scene to a clear goal: (trajectory, why not).
+
+    ``wide``: the target relaxed within the state's own tolerance, tried for a clear goal
+    when ``c`` has none (a carried mug's handle a few millimetres into an open door)."""
     if model.in_collision(q_prev, clearance_m):
         return None, "the motion starts in collision"
     goal = _clear_goal(model, q_goal, c, clearance_m, extra)
+    if goal is None and wide is not None:
+        goal = _clear_goal(model, q_goal, wide, clearance_m, extra)
     if goal is None:
         return None, _BLOCKED
     options = PathOptions(clearance_m=clearance_m, random_seed=seed,
@@ -178,14 +186,21 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
     if not ik.ok:
         return MotionVerdict(False, miss_text(model, c, ik), residual, None, None, "-",
                              np.array(ik.q))
+    wide = c.relaxed(*relax) if any(r > 0 for r in relax) else None
     verdict = _move(model, q_prev, ik, c_goal, options, collisions, min_distance_m, seed,
-                    goal_constraints, residual)
+                    goal_constraints, residual, wide)
+    if verdict.ok and verdict.q is not None:  # report any answer beyond the aimed tolerance
+        v = c.violations(model, np.array(verdict.q))
+        beyond = (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
+        if beyond[0] > _SLACK_M or beyond[1] > _SLACK_RAD:
+            relaxed = beyond
     return replace(verdict, relaxed=relaxed) if relaxed is not None else verdict
 
 
 def _move(model: KinematicModel, q_prev: np.ndarray, ik: IkResult, c: PoseConstraint,
           options: TrajectoryOptions, collisions: bool, min_distance_m: float, seed: int,
-          goal_constraints: Sequence[Constraint], residual: float) -> MotionVerdict:
+          goal_constraints: Sequence[Constraint], residual: float,
+          wide: PoseConstraint | None = None) -> MotionVerdict:
     """The motion from ``q_prev`` into the goal ``ik.q``: smooth, else around the scene."""
     traj = _smooth(model, q_prev, np.array(ik.q), c, options, goal_constraints)
     if not traj.ok:
@@ -197,7 +212,7 @@ def _move(model: KinematicModel, q_prev: np.ndarray, ik: IkResult, c: PoseConstr
     method = "trajectory"
     if distance < min_distance_m:
         detour, why = _detour(model, q_prev, traj.q_final, c, traj, min_distance_m, seed,
-                              goal_constraints)
+                              goal_constraints, wide)
         if detour is None:
             blocked = why == _BLOCKED
             if blocked:  # name what the target itself touches, not only the way there
