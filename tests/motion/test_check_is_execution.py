@@ -104,3 +104,20 @@ def test_pour_states_moved_by_the_held_bottle_are_checked():
     R1 = model.fk(np.array(after), "panda_hand").rotation
     turned = math.acos(max(-1.0, min(1.0, (np.trace(R0.T @ R1) - 1) / 2)))
     assert abs(turned - abs(pour.transition.threshold)) < 0.06
+
+
+@pytest.mark.slow
+def test_an_open_door_is_where_the_facts_put_it(tmp_path):
+    # the door starts open (no (enclosed lab_microwave) in init) and swings over the spot
+    # where the mug stands: the mug's pre-grasp is taken by the door's panel
+    text = (KITCHEN / "demo1.yaml").read_text()
+    mug = "pose: {xyz: [0.72, -0.40, 0.72], rpy: [0, 0, 0]}"
+    assert mug in text and "  - (enclosed lab_microwave)\n" in text
+    text = text.replace(mug, "pose: {xyz: [0.50, 0.33, 0.72], rpy: [0, 0, 0]}")
+    path = tmp_path / "door_open.yaml"
+    path.write_text(text.replace("  - (enclosed lab_microwave)\n", ""))
+    world, library, _ = load_inputs(path, KITCHEN / "cats")
+    task = plan_task(world, library)
+    report = check_sct(task.sct, world, workspace=WORKSPACE)
+    assert not report.ok
+    assert "door_panel" in report.failure.reason and "target is taken" in report.failure.reason
