@@ -78,12 +78,14 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
         c = c_goal if last else replace(c_goal, target=T, position_tol_m=_TRACK_M,
                                          angle_tol_rad=_TRACK_RAD)
         ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
-        if not ik.ok and last and any(r > 0 for r in relax):
-            wide = c.relaxed(*relax)
+        if not ik.ok and any(r > 0 for r in relax):  # a fraction beyond: relax, at most
+            wide = c.relaxed(*relax)                  # by the state's own tolerance
             ik_wide = solve_ik(model, [wide], nominal_q=q, seed_q=ik.q, options=_NEAR)
             if ik_wide.ok:
-                v = c.violations(model, np.array(ik_wide.q))
-                ik, relaxed = ik_wide, (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
+                if last:
+                    v = c.violations(model, np.array(ik_wide.q))
+                    relaxed = (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
+                ik = ik_wide
         if not ik.ok:
             where = "the target" if last else f"waypoint {k + 1} of {len(path)}"
             text = miss_text(model, c, ik).replace("the target", where, 1)
