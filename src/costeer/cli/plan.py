@@ -64,12 +64,21 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         click.echo(f"costeer: warning: {w}", err=True)
     repair = None
     if check:
+        from costeer.execution import SafetyLimits
         from costeer.motion.feasibility import check_and_repair
         from costeer.pipeline import parse_goal
+        from costeer.robot.models import world_robot_specs
 
         goal_formula = parse_goal(goal, world, library) if goal else None
+        # the workspace box `costeer run` gives the executor (the robot spec's, placed with
+        # the robot): the check moves as execution will
+        specs = world_robot_specs(world)
+        workspace = None
+        if specs:
+            name, spec = next(iter(specs.items()))
+            workspace = SafetyLimits.for_robot(spec, world.instance(name).pose).workspace
         repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
-                                  collisions=not no_collisions)
+                                  collisions=not no_collisions, workspace=workspace)
         if not repair.ok:
             return _report_infeasible(repair, as_json)
         task = repair.task
@@ -134,9 +143,10 @@ def _print_check(repair: RepairReport, verbose: bool) -> None:
                 dist = "" if s.min_distance_m is None else f", clearance {s.min_distance_m:.3f} m"
                 how = "" if s.motion == "-" else f", by {s.motion}"
                 held = f", carrying {', '.join(s.held)}" if s.held else ""
+                relaxed = f", {s.relaxed}" if s.relaxed else ""
                 click.echo(f"  state {s.index} {s.operation}: {'ok' if s.ok else 'FAIL'} "
                            f"({s.solve_time_s * 1e3:.1f} ms, residual {s.residual:.2g}"
-                           f"{dist}{how}{held}) {'' if s.ok else s.reason}".rstrip())
+                           f"{dist}{how}{held}{relaxed}) {'' if s.ok else s.reason}".rstrip())
     last = repair.attempts[-1]
     if repair.ok and last.report is not None:
         click.echo(f"check: feasible ({len(last.report.states)} states, "

@@ -45,6 +45,7 @@ class RunReport:
                 "states": r.states, "switches": r.switches, "recoveries": r.recoveries,
                 "physics_agrees": self.physics_agrees, "physics_facts": self.physics_facts,
                 "plan": self.plan, "fault": str(r.fault) if r.fault else None,
+                "failures": [f.to_dict() for f in r.failures],
                 **({"perception": self.perception} if self.perception is not None else {})}
 
 
@@ -137,9 +138,9 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     def estimate(believed: WorldState) -> frozenset[Any]:
         return facts_from_truth(sim, believed.facts)
 
-    def replan(state: WorldState) -> Any:
+    def replan(state: WorldState, exclude: Any = ()) -> Any:
         belief = perception.world if perception is not None else world
-        return plan_task(belief, library, task.result.goal, state).sct
+        return plan_task(belief, library, task.result.goal, state, exclude=exclude).sct
 
     recovery = CallbackRecovery(estimate, replan) if recover else None
     motion = OnlinePlanner.for_simulation(world, sim) if plan_motions else None

@@ -6,7 +6,7 @@ mix, switching at any tick (:class:`Arbiter`). It never imports the simulator.
 """
 
 from costeer.execution.command import BUTTONS, Command, Shaping
-from costeer.execution.executor import ExecutionResult, Executor, ExecutorConfig
+from costeer.execution.executor import ExecutionResult, Executor, ExecutorConfig, Failure
 from costeer.execution.log import EventLog
 from costeer.execution.mappings import InputMapping, make_mapping
 from costeer.execution.monitors import (
@@ -14,7 +14,7 @@ from costeer.execution.monitors import (
     SafetyLimits,
 )
 from costeer.execution.observation import Observation
-from costeer.execution.recovery import CallbackRecovery, Recovery
+from costeer.execution.recovery import MOTION_FAULTS, CallbackRecovery, Recovery
 from costeer.execution.sources import (
     Arbiter,
     Automaton,
@@ -30,6 +30,7 @@ from costeer.execution.sources import (
 
 __all__ = [
     "BUTTONS",
+    "MOTION_FAULTS",
     "Arbiter",
     "Automaton",
     "CallbackRecovery",
@@ -39,6 +40,7 @@ __all__ = [
     "ExecutionResult",
     "Executor",
     "ExecutorConfig",
+    "Failure",
     "Fault",
     "InputMapping",
     "KeyboardSource",
