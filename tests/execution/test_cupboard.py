@@ -1,0 +1,78 @@
+"""The cupboard demo (issue 10): open the door by its handle, put the mug on the shelf.
+
+Real planner (Fast Downward), real motion check (Drake), real physics (MuJoCo). The door
+swings with ``rotate_about`` about the hinge: the actuated frame is a frame of the hand that
+lies on the hinge axis while the hand holds the handle. The door's angle and the mug's pose
+are read from the simulation after every physics step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from costeer.cli.run import execute_task
+from costeer.motion.feasibility import check_and_repair
+from costeer.objects import object_models
+from costeer.pipeline import plan_task
+
+from .furniture import inputs, record_objects
+
+PLAN = ["_cupboard.open(cupboard, edan_arm)",
+        "_container.grasp(lab_table, red_mug, edan_arm)",
+        "_cupboard.place(cupboard, red_mug, edan_arm)"]
+SWING_RAD = 1.2
+"""The ``threshold`` of ``_cupboard.open``'s swing."""
+
+
+def test_the_cupboard_world_plans_open_take_place_with_a_swing_about_the_hinge():
+    world, library = inputs("cupboard")
+    task = plan_task(world, library)
+    assert task.found
+    assert [str(a) for a in task.sct.plan] == PLAN
+    swing = [s for s in task.sct.states if s.operation == "rotate_about"]
+    assert len(swing) == 1
+    s = swing[0]
+    assert s.mapping.kind == "coupled_rotation" and s.mapping.axis == "z"
+    assert s.transition.kind == "angle_reached"
+    assert s.transition.threshold == pytest.approx(SWING_RAD)
+    assert s.motion_ref.link == "panda_hand"  # the hand's frame on the hinge axis
+    hinge = s.target.frame.pose_world
+    door = object_models(world)["cupboard"]
+    T_cupboard = world.instances["cupboard"].pose
+    # the target is the template's hinge frame: on the door's hinge line, Z along the opening
+    expected = T_cupboard @ door.frames["hinge"]
+    assert np.allclose(hinge.translation_m, expected.translation_m, atol=1e-6)
+
+
+@pytest.mark.slow
+def test_the_check_accepts_the_plan_that_runs():
+    world, library = inputs("cupboard")
+    report = check_and_repair(world, library)
+    assert report.ok, report.attempts[-1].reason
+    assert list(report.attempts[-1].plan) == PLAN
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("autonomy", ["auto", "shared", "mixed"])
+def test_the_mug_ends_on_the_shelf_behind_the_open_door(monkeypatch, autonomy):
+    rows = record_objects(monkeypatch)
+    world, library = inputs("cupboard")
+    report = execute_task(world, library, autonomy=autonomy, seed=0, recover=False)
+    r = report.result
+    assert r.success and r.goal_satisfied and report.physics_agrees, r.fault
+    assert report.plan == PLAN
+    door = np.array([row["cupboard"].joints_q["door_hinge"] for row in rows])
+    assert abs(door[0]) < 0.01  # the magnetic catch held it shut at the start
+    assert door.max() >= SWING_RAD - 0.1  # swung open by the hand
+    assert door[-1] >= np.radians(60)  # and it stays open
+    model = object_models(world)["cupboard"]
+    end = rows[-1]
+    T_cupboard = end["cupboard"].T_world_object
+    p = T_cupboard.inverse().transform_point(end["red_mug"].T_world_object.translation_m)
+    shelf = next(s for s in model.supports if s.name == "shelf")
+    assert float(shelf.x_m[0]) <= p[0] <= float(shelf.x_m[1])
+    assert float(shelf.y_m[0]) <= p[1] <= float(shelf.y_m[1])
+    assert p[2] == pytest.approx(float(shelf.z_m), abs=0.005)  # standing on the shelf
+    print(f"{autonomy}: {r.sim_time_s:.1f} s simulated, door max {np.degrees(door.max()):.1f}"
+          f" deg, end {np.degrees(door[-1]):.1f} deg")
