@@ -84,4 +84,4 @@ def test_a_placed_object_without_template_stops_plan_and_run_with_exit_2(tmp_pat
         err = proc.stderr.strip()
         assert len(err.splitlines()) == 1 and "Traceback" not in err
         assert f"{world}:{line}: instance 'toaster' of class '_toaster'" in err
-        assert "valid templates: _bottle, _microwave, _mug, _table" in err
+        assert "valid templates: _bottle, _cupboard, _drawer_unit, _microwave, _mug, _table" in err

@@ -38,8 +38,9 @@ links:
 """
 
 
-def test_the_shipped_templates_are_the_four_kitchen_classes() -> None:
-    assert sorted(SHIPPED.templates) == ["_bottle", "_microwave", "_mug", "_table"]
+def test_the_shipped_templates_are_the_kitchen_classes_and_the_furniture() -> None:
+    assert sorted(SHIPPED.templates) == ["_bottle", "_cupboard", "_drawer_unit", "_microwave",
+                                         "_mug", "_table"]
 
 
 def test_expressions_are_arithmetic_over_names_only() -> None:
@@ -148,7 +149,7 @@ def test_a_placed_instance_without_template_is_an_error_a_symbolic_one_is_not(tm
     message = str(info.value)
     line = text.splitlines().index("  toaster:") + 1
     assert message.startswith(f"{path}:{line}: instance 'toaster' of class '_toaster'")
-    assert "valid templates: _bottle, _microwave, _mug, _table" in message
+    assert "valid templates: _bottle, _cupboard, _drawer_unit, _microwave, _mug, _table" in message
     assert "coin" not in object_models(_without(world, "toaster"))
 
 
