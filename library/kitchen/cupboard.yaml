@@ -34,7 +34,7 @@ instances:
 
   cupboard:
     class: _cupboard
-    pose: {xyz: [0.85, -0.05, 0.72], rpy: [0, 0, 3.1416]}
+    pose: {xyz: [0.88, -0.05, 0.72], rpy: [0, 0, 3.1416]}
     properties: {width: 0.36, depth: 0.32, height: 0.45, shelf_height: 0.17,
                  handle_height: 0.25, catch_torque: 0.5}
     sets:

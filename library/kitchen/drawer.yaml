@@ -45,10 +45,10 @@ instances:
           grasp: {xyz: [0.335, 0.0, 0.16], rpy: [1.5708, 0, -1.5708]}
       place:
         edan_arm:
-          # Hand pointing down over the pulled-out drawer (0.20 m out): the mug's centre
-          # 0.29 m in front of the carcass centre, its handle towards the carcass.
-          pre_place: {xyz: [0.29, 0.0, 0.41], rpy: [3.1416, 0, 3.1416]}
-          place: {xyz: [0.29, 0.0, 0.294], rpy: [3.1416, 0, 3.1416]}
+          # Hand pointing down over the pulled-out drawer (0.17 m out): the mug's centre
+          # 0.26 m in front of the carcass centre, its handle towards the carcass.
+          pre_place: {xyz: [0.26, 0.0, 0.41], rpy: [3.1416, 0, 3.1416]}
+          place: {xyz: [0.26, 0.0, 0.294], rpy: [3.1416, 0, 3.1416]}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
       close:
@@ -58,7 +58,7 @@ instances:
           # that rides in with the drawer); pushed along the slide to 3 mm short of shut,
           # where the catch pulls the drawer home.
           closed_hand: {fingers: [0.0, 0.0]}
-          pre_push: {xyz: [0.545, -0.12, 0.16], rpy: [1.5708, 0, -1.5708]}
+          pre_push: {xyz: [0.515, -0.12, 0.16], rpy: [1.5708, 0, -1.5708]}
           shut: {xyz: [0.314, -0.12, 0.16], rpy: [1.5708, 0, -1.5708]}
 
   red_mug:

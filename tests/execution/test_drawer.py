@@ -28,7 +28,7 @@ def test_the_drawer_world_plans_open_take_place_close():
     assert task.found
     assert [str(a) for a in task.sct.plan] == PLAN
     pull = [s for s in task.sct.states if s.operation == "local_axis_motion"
-            and s.action_index == 0 and s.transition.threshold == pytest.approx(0.20)]
+            and s.action_index == 0 and s.transition.threshold == pytest.approx(0.17)]
     assert len(pull) == 1 and pull[0].mapping.kind == "axis_1d"
 
 
@@ -51,7 +51,7 @@ def test_the_mug_ends_in_the_shut_drawer(monkeypatch, autonomy):
     assert report.plan == PLAN
     slide = np.array([row["drawers"].joints_q["drawer_slide"] for row in rows])
     assert rows[0]["drawers"].joints_q["drawer_slide"] == pytest.approx(0.0, abs=1e-3)
-    assert slide.max() >= 0.19  # pulled out by the handle (threshold 0.20, stroke 0.22)
+    assert slide.max() >= 0.16  # pulled out by the handle (threshold 0.17, stroke 0.22)
     assert slide[-1] < 0.01  # pushed shut (the catch holds it)
     end = rows[-1]
     model = object_models(world)["drawers"]
