@@ -52,7 +52,7 @@ def test_a_class_without_a_template_is_an_error_naming_the_known_templates(demo1
     classes = {**demo1.classes, "_toaster": "_object"}
     mug = replace(demo1.instances["red_mug"], class_name="_toaster")
     world = replace(demo1, classes=classes, instances={**demo1.instances, "red_mug": mug})
-    known = "_bottle, _microwave, _mug, _table"
+    known = "_bottle, _cupboard, _drawer_unit, _microwave, _mug, _table"
     with pytest.raises(WorldError, match=rf"'_toaster'.*valid templates: {known}"):
         build_scene(world)
 
