@@ -184,7 +184,10 @@ def test_a_world_without_the_action_class_does_not_use_the_action(kitchen) -> No
     world = load_world(kitchen / "demo1.yaml")
     narrowed, notes = for_world(lib, world)
     assert "_bottle.pour" not in narrowed.actions and "_microwave.open" in narrowed.actions
-    assert len(notes) == 1 and "no class '_bottle'" in notes[0]
+    unused = sorted(a for a in lib.actions if a.split(".")[0] not in world.classes)
+    assert "_bottle.pour" in unused and "_drawer_unit.close" in unused
+    assert len(notes) == len(unused)  # one note per action the world has no class for
+    assert any("'_bottle.pour' is not used" in n and "no class '_bottle'" in n for n in notes)
     _w, loaded, warnings = load_inputs(kitchen / "demo1.yaml", kitchen / "cats")
     assert set(loaded.actions) == set(narrowed.actions) and warnings == []
     _pour_world, pour_lib, _ = load_inputs(kitchen / "pour.yaml", kitchen / "cats")
