@@ -96,7 +96,10 @@ mechanisms:
 facts:
   open:
     holds: door_hinge > radians(60)
-    if_true: {joints: {door_hinge: radians(90)}}
+    # Where the shipped _cupboard.open leaves the door (its swing's threshold, 1.2 rad): the
+    # plan check places an opened door here (it does not carry a state's motion into the
+    # joint yet).
+    if_true: {joints: {door_hinge: 1.2}}
     if_false: {joints: {door_hinge: 0}}
 
 supports:

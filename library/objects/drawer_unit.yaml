@@ -109,7 +109,10 @@ mechanisms:
 facts:
   open:
     holds: drawer_slide > 0.05
-    if_true: {joints: {drawer_slide: travel}}
+    # Where the shipped _drawer_unit.open leaves the drawer (its pull's threshold, 0.17 m):
+    # the plan check places an opened drawer here (it does not carry a state's motion into the
+    # joint yet).
+    if_true: {joints: {drawer_slide: "min(travel, 0.17)"}}
     if_false: {joints: {drawer_slide: 0}}
 
 supports:
