@@ -7,7 +7,8 @@ import importlib
 import pytest
 
 PACKAGES = ["costeer", "costeer.geometry", "costeer.world", "costeer.cat", "costeer.symbolic",
-            "costeer.sct", "costeer.errors", "costeer.pipeline"]
+            "costeer.sct", "costeer.errors", "costeer.pipeline", "costeer.comms",
+            "costeer.comms.link"]
 
 
 @pytest.mark.parametrize("name", PACKAGES)
