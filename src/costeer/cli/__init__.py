@@ -38,7 +38,8 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "bench": ("costeer.cli.bench", "Run a benchmark from benchmarks/ and write JSON."),
     "render": ("costeer.cli.render", "Render a world's simulated scene to a PNG."),
     "ui": ("costeer.cli.ui", "Serve the operator station in the browser."),
-    "link": ("costeer.cli.link", "Emulate a restricted link (rate, delay, loss) between UDP sides."),
+    "link": ("costeer.cli.link", "Emulate a restricted link (rate, delay, loss) for UDP."),
+    "shaper": ("costeer.cli.shaper", "Bridge one side's LCM network over the link, shaped."),
 }
 
 

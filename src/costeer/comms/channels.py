@@ -7,7 +7,14 @@ from typing import Any
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 
-__all__ = ["CHANNELS", "Channel", "decode", "message_type"]
+__all__ = ["CHANNELS", "DEFAULT_LCM_URLS", "Channel", "decode", "message_type"]
+
+DEFAULT_LCM_URLS = {
+    "robot": "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304",
+    "station": "udpm://239.255.76.68:7668?ttl=0&recv_buf_size=4194304",
+}
+"""Each side's own LCM network: its own multicast group and port, never leaving the host
+(``ttl=0``); a 4 MiB receive buffer so that 100 kB messages are not lost."""
 
 
 @dataclass(frozen=True)
