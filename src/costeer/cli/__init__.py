@@ -40,6 +40,8 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "ui": ("costeer.cli.ui", "Serve the operator station in the browser."),
     "link": ("costeer.cli.link", "Emulate a restricted link (rate, delay, loss) for UDP."),
     "shaper": ("costeer.cli.shaper", "Bridge one side's LCM network over the link, shaped."),
+    "robot": ("costeer.cli.robot", "Serve the robot side: execute approved plans over LCM."),
+    "station": ("costeer.cli.station", "A minimal operator side over LCM: plan, send, watch."),
 }
 
 

@@ -1,0 +1,56 @@
+"""The robot side's event log: the JSON-lines file as before, and each record on LCM too."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from costeer.comms.lcmtypes import costeer_lcm as t
+from costeer.execution import EventLog
+from costeer.remote.bus import Bus, now_us
+
+__all__ = ["PublishingEventLog", "SctStatus"]
+
+
+class SctStatus:
+    """The executing SCT as the robot side knows it, published on ``SCT_STATUS``."""
+
+    def __init__(self, bus: Bus):
+        self.bus = bus
+        self.msg = t.sct_status_t()
+        self.msg.state_index, self.msg.phase, self.msg.level = -1, "idle", "supervised"
+
+    def set(self, **fields: Any) -> None:
+        for k, v in fields.items():
+            setattr(self.msg, k, v)
+        self.publish()
+
+    def publish(self) -> None:
+        self.msg.utime = now_us()
+        self.bus.publish("SCT_STATUS", self.msg)
+
+
+class PublishingEventLog(EventLog):
+    """Writes every event to the file and publishes it on ``SCT_EVENT``; keeps the status."""
+
+    def __init__(self, bus: Bus, status: SctStatus, path: str | None = None,
+                 state_names: dict[int, str] | None = None):
+        super().__init__(path)
+        self.bus, self.status = bus, status
+        self.state_names = state_names or {}
+        self._seq = 0
+
+    def write(self, event: str, t_s: float, tick: int = 0, **fields: Any) -> dict[str, Any]:
+        record = super().write(event, t_s, tick, **fields)
+        msg = t.sct_event_t()
+        msg.utime, msg.seq, msg.kind = now_us(), self._seq, event
+        self._seq += 1
+        index = record.get("state")
+        msg.state_name = self.state_names.get(index, "") if isinstance(index, int) else ""
+        msg.detail_json = json.dumps(record)
+        self.bus.publish("SCT_EVENT", msg)
+        if event == "state_entered" and isinstance(index, int):
+            self.status.set(state_index=index, state_name=msg.state_name, phase="running")
+        elif event == "fault":
+            self.status.set(phase="failed")
+        return record

@@ -1,0 +1,154 @@
+"""A minimal operator side without a UI: plan, send for execution, watch, press Stop.
+
+It plans the goal with Fast Downward here (task planning is the operator's), sends the SCT as
+an approved plan (``approve``: the operator's approval, given up front), keeps the heartbeat
+going at 4 Hz, and follows the robot's state and SCT status. With ``stop_at_s`` it presses
+Stop that long after the robot started, repeats it every 0.2 s until acknowledged, and says
+``resume`` ``resume_after_s`` later. The viser station (``costeer ui``) is not wired to LCM yet.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from costeer.comms.lcmtypes import costeer_lcm as t
+from costeer.remote.bus import Bus, now_us
+
+__all__ = ["StationReport", "StationRun", "run_station"]
+
+
+@dataclass(frozen=True)
+class StationRun:
+    """What the station does in one run."""
+
+    lcm_url: str
+    stop_at_s: float | None = None
+    resume_after_s: float = 2.0
+    timeout_s: float = 300.0
+    connect_timeout_s: float = 60.0
+
+
+@dataclass
+class StationReport:
+    """What the station saw."""
+
+    plan: list[str]
+    success: bool = False
+    phase: str = "idle"
+    task_time_s: float | None = None
+    states_hz: float = 0.0
+    state_latency_s: list[float] = field(default_factory=list)
+    stop_latency_s: list[float] = field(default_factory=list)
+    """From the press (station clock) to the arm holding (robot clock) [s]."""
+    stop_ack_s: list[float] = field(default_factory=list)
+    """From the press to the acknowledgement arriving here [s]."""
+    events: int = 0
+    shaper_stats: list[Any] = field(default_factory=list)
+    reason: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        lat = sorted(self.state_latency_s)
+        return {"plan": self.plan, "success": self.success, "phase": self.phase,
+                "task_time_s": self.task_time_s, "state_rate_hz": self.states_hz,
+                "state_latency_p99_s": lat[int(0.99 * (len(lat) - 1))] if lat else None,
+                "stop_latency_s": self.stop_latency_s, "stop_ack_s": self.stop_ack_s,
+                "events": self.events, "reason": self.reason}
+
+
+def run_station(world: Any, library: Any, goal: Any, run: StationRun,
+                on_tick: Any = None) -> StationReport:
+    """Plan, send, watch until the robot reports done or failed (or ``timeout_s``)."""
+    from costeer.pipeline import plan_task
+    from costeer.sct.export import to_json
+
+    task = plan_task(world, library, goal)
+    report = StationReport([str(s) for s in task.sct.plan] if task.sct else [])
+    if not task.found or task.sct is None:
+        report.reason = f"no plan: {task.result.reason}"
+        return report
+    bus = Bus(run.lcm_url)
+    seen: dict[str, Any] = {"status": None, "robot": False, "acks": {}, "holding": False}
+    states: list[float] = []
+
+    def on_state(msg: t.robot_state_t) -> None:
+        seen["robot"], seen["holding"] = True, msg.holding
+        states.append(time.time())
+        report.state_latency_s.append(time.time() - msg.utime / 1e6)
+
+    bus.on("ROBOT_STATE", on_state)
+    bus.on("ROBOT_HEARTBEAT", lambda msg: seen.__setitem__("robot", True))
+    bus.on("SCT_STATUS", lambda msg: seen.__setitem__("status", msg))
+    bus.on("SCT_EVENT", lambda msg: setattr(report, "events", report.events + 1))
+    bus.on("STOP_ACK", lambda msg: seen["acks"].setdefault(msg.stop_id, (msg, time.time())))
+    bus.on("SHAPER_STATS_ROBOT", report.shaper_stats.append)
+
+    plan = t.plan_t()
+    plan.plan_id = f"plan-{now_us()}"
+    plan.goal = str(task.result.goal)
+    plan.steps = report.plan
+    plan.num_steps = len(plan.steps)
+    plan.sct_json = to_json(task.sct, indent=None)
+    plan.approved = True
+    hb = t.heartbeat_t()
+    hb.sender = "station"
+    t0 = time.monotonic()
+    t_beat = t_plan = 0.0
+    t_running: float | None = None
+    stop: t.stop_t | None = None
+    t_stop_sent = t_resume_sent = 0.0
+    resumed = False
+    while time.monotonic() - t0 < run.timeout_s:
+        wall = time.monotonic()
+        bus.poll(0.01)
+        if wall - t_beat >= 0.25:
+            hb.utime, hb.seq = now_us(), hb.seq + 1
+            bus.publish("STATION_HEARTBEAT", hb)
+            t_beat = wall
+        status = seen["status"]
+        running = status is not None and status.sct_id == plan.plan_id
+        if not running and seen["robot"] and wall - t_plan > 3.0:
+            plan.utime = now_us()
+            bus.publish("PLAN", plan)  # again until the robot reports it running
+            t_plan = wall
+        if not seen["robot"] and wall - t0 > run.connect_timeout_s:
+            report.reason = "robot disconnected: no state or heartbeat"
+            return report
+        if running and t_running is None:
+            t_running = wall
+        if running and status.phase in ("done", "failed"):
+            report.phase = status.phase
+            report.success = status.phase == "done"
+            report.task_time_s = wall - (t_running or wall)
+            break
+        if t_running is not None and run.stop_at_s is not None:
+            if stop is None and wall - t_running >= run.stop_at_s:
+                stop = t.stop_t()
+                stop.utime, stop.stop_id, stop.reason = now_us(), now_us(), "operator"
+            if stop is not None and stop.stop_id not in seen["acks"] and \
+                    wall - t_stop_sent >= 0.2:
+                bus.publish("STOP", stop)  # repeated (same id and press time) until acked
+                t_stop_sent = wall
+            if stop is not None and stop.stop_id in seen["acks"] and not resumed:
+                ack, t_ack = seen["acks"][stop.stop_id]
+                if not report.stop_latency_s:
+                    report.stop_latency_s.append((ack.utime_holding - stop.utime) / 1e6)
+                    report.stop_ack_s.append(t_ack - stop.utime / 1e6)
+                if t_resume_sent and not seen["holding"]:
+                    resumed = True  # the robot moves again
+                elif time.time() - stop.utime / 1e6 >= run.resume_after_s and \
+                        wall - t_resume_sent >= 1.0:
+                    cmd = t.operator_command_t()
+                    cmd.utime, cmd.kind = now_us(), "resume"
+                    bus.publish("OPERATOR_COMMAND", cmd)  # again until the robot moves
+                    t_resume_sent = wall
+                    seen["holding"] = True
+        if on_tick is not None:
+            on_tick(report, seen["status"])
+    else:
+        report.reason = f"timed out after {run.timeout_s:g} s"
+    if t_running is not None and len(states) > 1:
+        window = [s for s in states if s >= states[0]]
+        report.states_hz = (len(window) - 1) / max(1e-9, window[-1] - window[0])
+    return report
