@@ -2,8 +2,8 @@
 
 In the same run, per band (``1mbps-50ms``, ``100kbps-500ms``):
 
-- ``shaped``: the shipped shaper configuration (plus a 16 kB camera image channel, lowest
-  priority, latest only) paced to the detected band;
+- ``shaped``: the shipped shaper configuration (its ``CAMERA`` channel: lowest priority, latest
+  only) paced to the detected band;
 - ``unshaped``: the same LCM traffic bridged by the same endpoints with every channel sent as
   it comes (no decimation, no coding, no FEC, no pacing) -- the baseline.
 
@@ -16,7 +16,6 @@ accuracy, and the FEC overhead and delivery under loss. All of it runs in real t
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import socket
 import threading
@@ -60,21 +59,17 @@ class _Listener:
 
 
 def _configs() -> tuple[Any, Any]:
-    from costeer.comms.shaper import ChannelConfig, default_shaper_config, load_shaper_config
+    from costeer.comms.shaper import default_shaper_config, load_shaper_config
 
     shaped = load_shaper_config(default_shaper_config())
-    camera = ChannelConfig("CAMERA", "robot", "latest", priority=0, queue=1)
-    shaped = dataclasses.replace(shaped, channels=(*shaped.channels, camera))
-    plain = dataclasses.replace(shaped, channels=tuple(
-        dataclasses.replace(c, mode="always", hz=None, queue=10_000, coding="none", fec=False)
-        for c in shaped.channels))
-    return shaped, plain
+    return shaped, shaped.unshaped()
 
 
 def _traffic(urls: tuple[str, str], seconds: float, stop: threading.Event) -> None:
     import lcm
 
     from costeer.comms.lcmtypes.costeer_lcm import (
+        image_t,
         robot_state_t,
         sct_event_t,
         shared_input_t,
@@ -91,7 +86,7 @@ def _traffic(urls: tuple[str, str], seconds: float, stop: threading.Event) -> No
         m.q_rad, m.qd_rad_s = [0.01 * k + i for i in range(7)], [0.1] * 7
         robot.publish("ROBOT_STATE", m.encode())
         if k % 10 == 0:
-            robot.publish("CAMERA", os.urandom(16_000))
+            robot.publish("CAMERA", _image(image_t, now_us).encode())
         if k % 25 == 0:
             e = sct_event_t()
             e.utime, e.seq, e.kind, e.detail_json = now_us, k, "tick", '{"state": "grasp"}'
@@ -105,6 +100,15 @@ def _traffic(urls: tuple[str, str], seconds: float, stop: threading.Event) -> No
             station.publish("SHARED_INPUT", u.encode())
         k += 1
         time.sleep(max(0.0, t0 + k * 0.02 - time.time()))
+
+
+def _image(image_t: type, utime: int) -> object:
+    """A 16 kB image, as incompressible as a JPEG (the DRC's 512x272 q50 was 16.2 kB)."""
+    img = image_t()
+    img.utime, img.camera, img.width, img.height, img.format = utime, "head", 512, 272, "jpeg"
+    img.data = os.urandom(16_000)
+    img.size = len(img.data)
+    return img
 
 
 def _cell(band: dict[str, float], config: Any, shaped: bool, seconds: float, port: int,

@@ -23,6 +23,7 @@ channels:
   AFFORDANCE_UPDATE:    {from: robot, mode: always, priority: 3, queue: 16, coding: zstd}
   PROCESS_STATUS:       {from: robot, mode: always, priority: 2, queue: 32, coding: zstd}
   SHAPER_STATS_ROBOT:   {from: robot, mode: latest, priority: 1, coding: zstd}
+  CAMERA:               {from: robot, mode: latest, priority: 0}  # JPEG: coding gains nothing
   # station -> robot
   STOP:                 {from: station, mode: always, priority: 7, queue: 8}
   STATION_HEARTBEAT:    {from: station, mode: latest, priority: 6}

@@ -166,6 +166,13 @@ def test_decimation_passes_the_configured_rate() -> None:
         sent += len(_drain(o))
     assert sent == pytest.approx(40, abs=1)
     assert o.counters.dropped == 500 - sent
+    jittered = _outgoing("STATE")  # 19 Hz with jitter: still 4 Hz on average, not 3
+    rng, t, n = random.Random(2), 0.0, 0
+    while t < 20.0:
+        t += 0.052 + rng.uniform(-0.01, 0.01)
+        jittered.offer(b"state", t)
+        n += len(_drain(jittered))
+    assert n / 20.0 == pytest.approx(4.0, abs=0.1)
 
 
 def test_a_full_queue_drops_its_oldest() -> None:

@@ -32,11 +32,14 @@ _PORTS = {"robot": (17001, 17100), "station": (17002, 17200)}  # (listen, the li
               help="Send at this fixed rate instead of detecting the band.")
 @click.option("--clock-offset-s", type=float, default=0.0, show_default=True,
               help="Run this side's clock off by this much (to test the offset estimate).")
+@click.option("--unshaped", is_flag=True,
+              help="A plain bridge for comparison: every configured channel sent as it comes "
+                   "(no decimation, coding, FEC or pacing).")
 @click.option("--duration", "duration_s", type=float, default=None,
               help="Run this long, then exit [s] (default: until Ctrl-C).")
 @click.option("--quiet", is_flag=True, help="No live status line.")
 def command(side: str, config_path: str | None, lcm_url: str | None, listen: str | None,
-            peer: str | None, rate_bps: float | None, clock_offset_s: float,
+            peer: str | None, rate_bps: float | None, clock_offset_s: float, unshaped: bool,
             duration_s: float | None, quiet: bool) -> int:
     """Bridge this side's LCM network to the far shaper endpoint over a restricted link."""
     from costeer.comms import DEFAULT_LCM_URLS
@@ -44,6 +47,8 @@ def command(side: str, config_path: str | None, lcm_url: str | None, listen: str
     from costeer.comms.shaper import ShaperEndpoint, default_shaper_config, load_shaper_config
 
     config = load_shaper_config(config_path or default_shaper_config())
+    if unshaped:
+        config, rate_bps = config.unshaped(), 1e9
     listen_port, link_port = _PORTS[side]
     endpoint = ShaperEndpoint(
         config, side, lcm_url or DEFAULT_LCM_URLS[side],

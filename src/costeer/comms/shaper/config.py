@@ -7,7 +7,7 @@ a checksum of the channel list in every packet makes a mismatch an error, not ga
 from __future__ import annotations
 
 import zlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
@@ -87,6 +87,13 @@ class ShaperConfig:
                 return i
         raise InputError(f"unknown channel {name!r}; "
                          + format_choices(name, [c.name for c in self.channels], "channels"))
+
+    def unshaped(self) -> ShaperConfig:
+        """The same channels bridged plainly: every message as it comes, uncoded, unprotected
+        (the baseline that shows what the shaping does)."""
+        plain = tuple(replace(c, mode="always", hz=None, queue=10_000, coding="none", fec=False)
+                      for c in self.channels)
+        return replace(self, channels=plain)
 
     def outgoing(self, side: str) -> list[ChannelConfig]:
         return [c for c in self.channels if c.source == side]

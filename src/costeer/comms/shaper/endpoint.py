@@ -205,7 +205,8 @@ class ShaperEndpoint:
         if out is not None:
             out.counters.link_bytes += wire
         self._last_sent_s = now
-        self._next_send_s = max(self._next_send_s, now - 0.002) + wire * 8.0 / self.rate_bps
+        # A late wake-up loses its time rather than saving it up: never above the rate.
+        self._next_send_s = max(self._next_send_s, now) + wire * 8.0 / self.rate_bps
 
     def _on_lcm(self, cid: int) -> Callable[[str, bytes], None]:
         def handler(channel: str, data: bytes) -> None:

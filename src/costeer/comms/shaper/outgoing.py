@@ -32,7 +32,7 @@ class Outgoing:
         size = 1 if channel.mode == "latest" else channel.queue
         self._queue: deque[tuple[float, bytes]] = deque()
         self._size = size
-        self._t_accepted = -float("inf")
+        self._next_due_s = -float("inf")
         self._released = 0
         self._msg_no = 0
         self._fragments: deque[tuple[int, int, int, int, bytes]] = deque()  # (no, i, k, n, b)
@@ -49,10 +49,14 @@ class Outgoing:
         c = self.channel
         self.counters.messages += 1
         self.counters.lcm_bytes += len(data)
-        if c.mode == "decimate" and c.hz and now_s - self._t_accepted < 1.0 / c.hz - 1e-3:
-            self.counters.dropped += 1
-            return
-        self._t_accepted = now_s
+        if c.mode == "decimate" and c.hz:
+            if now_s < self._next_due_s:
+                self.counters.dropped += 1
+                return
+            # Keep the phase, so that jittery arrivals still pass hz on average; after a gap
+            # start afresh rather than let a burst through.
+            period = 1.0 / c.hz
+            self._next_due_s = max(self._next_due_s + period, now_s + 0.5 * period)
         if len(self._queue) >= self._size:
             self._queue.popleft()
             self.counters.dropped += 1

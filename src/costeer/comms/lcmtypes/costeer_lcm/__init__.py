@@ -11,6 +11,7 @@ from .shared_input_t import shared_input_t as shared_input_t
 from .stop_t import stop_t as stop_t
 from .stop_ack_t import stop_ack_t as stop_ack_t
 from .heartbeat_t import heartbeat_t as heartbeat_t
+from .image_t import image_t as image_t
 from .robot_state_t import robot_state_t as robot_state_t
 from .sct_status_t import sct_status_t as sct_status_t
 from .sct_event_t import sct_event_t as sct_event_t

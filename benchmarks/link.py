@@ -1,0 +1,187 @@
+"""``costeer bench link``: demo 1 run by the robot-side and station processes over the link.
+
+Per DRC band, in the same run: the processes ``costeer robot`` and ``costeer station`` on
+their own LCM networks, joined by two ``costeer shaper`` processes over the link emulator
+(here, in this process, so that its counters are read), shaped and unshaped (``--unshaped``:
+the same channels bridged as they come). A stand-in for the perception server publishes a
+16 kB camera image at ``--camera-hz`` on the robot side. The station presses Stop
+``--stop-at`` seconds after the start and resumes 2 s later. Mode: supervised autonomy (the
+operator's approval is given up front); shared control over the link is not built yet.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import threading
+import time
+from typing import Any
+
+import click
+
+from _common import print_table, summary, write_json
+
+LOCAL = "127.0.0.1"
+
+
+def _free_port() -> int:
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind((LOCAL, 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def _costeer(*args: str, **kw: Any) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "costeer", *args], **kw)
+
+
+def _camera(url: str, hz: float, stop: threading.Event) -> None:
+    import lcm
+
+    from costeer.comms.lcmtypes.costeer_lcm import image_t
+
+    bus = lcm.LCM(url)
+    while hz > 0 and not stop.wait(1.0 / hz):
+        img = image_t()
+        img.utime, img.camera, img.width, img.height = int(time.time() * 1e6), "head", 512, 272
+        img.format, img.data = "jpeg", os.urandom(16_000)
+        img.size = len(img.data)
+        bus.publish("CAMERA", img.encode())
+
+
+def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
+         camera_hz: float, timeout_s: float) -> dict[str, Any]:
+    from costeer.comms.link import LinkEmulator, LinkParams
+
+    urls = (f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304",
+            f"udpm://239.255.76.68:{port + 1}?ttl=0&recv_buf_size=4194304")
+    params = LinkParams(rate_bps=band["rate_bps"], delay_s=band["delay_s"])
+    pr, ps = _free_port(), _free_port()
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    extra = [] if shaped else ["--unshaped"]
+    procs: list[subprocess.Popen] = []
+    per_second: list[float] = []
+    stop = threading.Event()
+    with LinkEmulator((LOCAL, 0), (LOCAL, 0), a_peer=(LOCAL, pr), b_peer=(LOCAL, ps),
+                      a_to_b=params, b_to_a=params, seed=port) as emu:
+        a, b = emu.addresses["a"], emu.addresses["b"]
+        try:
+            procs.append(_costeer("shaper", "--side", "robot", "--lcm", urls[0], "--listen",
+                                  f"{LOCAL}:{pr}", "--peer", f"{a[0]}:{a[1]}", "--quiet",
+                                  *extra, **quiet))
+            procs.append(_costeer("shaper", "--side", "station", "--lcm", urls[1], "--listen",
+                                  f"{LOCAL}:{ps}", "--peer", f"{b[0]}:{b[1]}", "--quiet",
+                                  *extra, **quiet))
+            procs.append(_costeer("robot", "--lcm", urls[0], "--once", "--wait",
+                                  str(timeout_s), **quiet))
+            station = _costeer("station", "--lcm", urls[1], "--stop-at", str(stop_at_s),
+                               "--timeout", str(timeout_s), "--quiet",
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+            procs.append(station)
+            cam = threading.Thread(target=_camera, args=(urls[0], camera_hz, stop), daemon=True)
+            cam.start()
+            last = None
+            while station.poll() is None:
+                time.sleep(1.0)
+                c = emu.counters()["a_to_b"]
+                now, wire = time.monotonic(), c.delivered_bytes + 28 * c.delivered
+                if last is not None:
+                    per_second.append((wire - last[1]) * 8.0 / (now - last[0]))
+                last = (now, wire)
+            out = station.stdout.read() if station.stdout else ""
+        finally:
+            stop.set()
+            for p in procs:
+                if p.poll() is None:
+                    p.terminate()
+            for p in procs:
+                try:
+                    p.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    p.kill()
+        drops = emu.counters()["a_to_b"].queue_drops
+    try:
+        report = json.loads(out.strip().splitlines()[-1])
+    except (IndexError, ValueError):
+        report = {"success": False, "reason": "the station printed no report"}
+    return {"success": bool(report.get("success")), "task_time_s": report.get("task_time_s"),
+            "link_bps_max": max(per_second) if per_second else None,
+            "state_rate_hz": report.get("state_rate_hz"),
+            "state_latency_p99_s": report.get("state_latency_p99_s"),
+            "stop_latency_s": (report.get("stop_latency_s") or [None])[0],
+            "router_queue_drops": drops, "reason": report.get("reason", "")}
+
+
+def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    def vals(key: str) -> list[float]:
+        return [r[key] for r in runs if r[key] is not None]
+
+    def p99(key: str) -> float | None:
+        v = vals(key)
+        return summary(v)["p99"] if v else None
+
+    return {"runs": len(runs), "success_rate": sum(r["success"] for r in runs) / len(runs),
+            "task_time_s": summary(vals("task_time_s"))["median"] if vals("task_time_s")
+            else None,
+            "link_bps_max": max(vals("link_bps_max")) if vals("link_bps_max") else None,
+            "state_rate_hz": min(vals("state_rate_hz")) if vals("state_rate_hz") else None,
+            "state_latency_p99_s": max(vals("state_latency_p99_s"))
+            if vals("state_latency_p99_s") else None,
+            "stop_latency_p99_s": p99("stop_latency_s"),
+            "router_queue_drops": sum(vals("router_queue_drops")), "details": runs}
+
+
+@click.command(name="link")
+@click.option("--runs", type=int, default=1, show_default=True,
+              help="Runs per band and mode (each is one real-time demo 1, about a minute).")
+@click.option("--band", "bands", multiple=True,
+              help="Only these bands (1mbps-50ms, 100kbps-500ms); default both.")
+@click.option("--stop-at", "stop_at_s", type=float, default=8.0, show_default=True,
+              help="The station presses Stop this long after the start [s].")
+@click.option("--camera-hz", type=float, default=2.0, show_default=True,
+              help="Camera images (16 kB) per second on the robot side.")
+@click.option("--timeout", "timeout_s", type=float, default=240.0, show_default=True,
+              help="Give a run up after this long [s].")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None,
+              help="Write the results here.")
+def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: float,
+            timeout_s: float, json_out: str | None) -> int:
+    """Demo 1 through the two processes over the emulated link, shaped and unshaped."""
+    from rich.progress import Progress
+
+    from costeer.comms.link import DRC_BANDS
+    from costeer.errors import InputError, format_choices
+
+    for b in bands:
+        if b not in DRC_BANDS:
+            raise InputError(f"--band: unknown band {b!r}; " + format_choices(b, DRC_BANDS,
+                                                                              "bands"))
+    chosen = {k: v for k, v in DRC_BANDS.items() if not bands or k in bands}
+    port = 24000 + (os.getpid() % 300) * 10
+    results = []
+    with Progress(transient=True) as progress:
+        task = progress.add_task("demo 1 over the link", total=len(chosen) * 2 * runs)
+        for name, band in chosen.items():
+            modes: dict[str, Any] = {}
+            for shaped in (True, False):
+                cell = []
+                for _ in range(runs):
+                    cell.append(_run(band, shaped, port, stop_at_s, camera_hz, timeout_s))
+                    port += 2
+                    progress.advance(task)
+                modes["shaped" if shaped else "unshaped"] = _cell(cell)
+            results.append({"name": name, "rate_bps": band["rate_bps"],
+                            "delay_s": band["delay_s"], "modes": {"supervised": modes}})
+    keys = ["success_rate", "task_time_s", "link_bps_max", "state_rate_hz",
+            "state_latency_p99_s", "stop_latency_p99_s", "router_queue_drops"]
+    print_table(["band", "mode", *keys],
+                [[b["name"], m, *[b["modes"]["supervised"][m][k] for k in keys]]
+                 for b in results for m in ("shaped", "unshaped")],
+                "demo 1, supervised autonomy, over the emulated link")
+    write_json(json_out, {"bands": results, "runs": runs, "camera_hz": camera_hz,
+                          "stop_at_s": stop_at_s})
+    return 0
