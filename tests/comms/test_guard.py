@@ -68,7 +68,7 @@ def _station(url: str, stop_after_s: float, resume_after_s: float, beat_until_s:
 def test_stop_holds_until_resume_and_is_acknowledged_with_the_hold_time(networks) -> None:
     url = networks[0]
     arm = _Arm()
-    guard = GuardedRobot(arm, Bus(url), realtime=False)
+    guard = GuardedRobot(arm, url, realtime=False).start()
     acks: list = []
     presses: list = []
     station = threading.Thread(target=_station, args=(url, 0.3, 0.8, 1.5, acks, presses))
@@ -83,17 +83,18 @@ def test_stop_holds_until_resume_and_is_acknowledged_with_the_hold_time(networks
         held_s = max(held_s, time.monotonic() - before)  # step() blocks while holding
         time.sleep(0.005)
     station.join()
+    guard.close()
     assert 0.3 < held_s < 1.0 and acks
     ack = acks[0]
-    assert ack.stop_id == 7 and 0 < ack.utime_holding - presses[0] < 200_000
+    assert ack.stop_id == 7 and 0 < ack.utime_holding - presses[0] < 50_000  # held at once
     assert guard.time_s < arm.time_s - 0.2  # the SCT clock stood still while holding
 
 
 def test_heartbeat_loss_holds_and_only_resume_releases(networks) -> None:
-    bus = Bus(networks[0])
     station = Bus(networks[0])
     arm = _Arm()
-    guard = GuardedRobot(arm, bus, heartbeat_timeout_s=0.2, realtime=False)
+    guard = GuardedRobot(arm, networks[0], heartbeat_timeout_s=0.2, realtime=False).start()
+    guard.armed = True  # executing
     guard.last_heartbeat_s = time.monotonic() - 1.0  # the station went silent a second ago
     assert guard.must_hold() == "heartbeat_lost"
     released = threading.Event()
@@ -119,4 +120,5 @@ def test_heartbeat_loss_holds_and_only_resume_releases(networks) -> None:
         if released.wait(0.05):
             break
     thread.join(timeout=2.0)
+    guard.close()
     assert released.is_set()

@@ -1,15 +1,18 @@
 """The robot side's safety rules for a remote operator, around any robot behind the Protocol.
 
-:class:`GuardedRobot` is a :class:`costeer.robot.Robot` that wraps another. On every step it
-reads the robot side's LCM network and publishes the robot state; it holds the arm when the
-operator pressed Stop (acknowledging each Stop with the time the arm was holding) or when the
-station's heartbeat has been silent for ``heartbeat_timeout_s``, and resumes only when the
-operator says ``resume``. While it holds, the SCT's clock (``time_s``) stands still, so that
-state timeouts count only time the robot was allowed to move.
+:class:`GuardedRobot` is a :class:`costeer.robot.Robot` that wraps another. A link thread of
+its own reads the robot side's LCM network and publishes the robot state (20 Hz) and the
+heartbeat (4 Hz) whatever the executor is doing (planning a motion, say). On ``STOP`` it holds
+the arm at once -- from that thread, between two physics steps -- and acknowledges on
+``STOP_ACK`` with the time the arm was holding; it also holds when the station's heartbeat has
+been silent for ``heartbeat_timeout_s``. Only an operator's ``resume`` sent after the hold began
+(with the heartbeat back) lets the executor move the arm again. While it holds, the SCT's clock
+(``time_s``) stands still, so that state timeouts count only time the robot could move.
 """
 
 from __future__ import annotations
 
+import threading
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -27,74 +30,148 @@ class Shutdown(Exception):
 class GuardedRobot:
     """A robot that obeys Stop, heartbeat loss and resume from the operator over LCM."""
 
-    def __init__(self, inner: Any, bus: Bus, *, heartbeat_timeout_s: float = 1.0,
+    def __init__(self, inner: Any, lcm_url: str, *, heartbeat_timeout_s: float = 1.0,
                  state_hz: float = 20.0, hold_step_s: float = 0.01, realtime: bool = True):
         self.inner = inner
         self.realtime = realtime
-        self._anchor: tuple[float, float] | None = None  # (wall, robot time) of pacing
-        self.bus = bus
         self.heartbeat_timeout_s = heartbeat_timeout_s
         self.hold_step_s = hold_step_s
         self._state_period_s = 1.0 / state_hz
-        self._t_state = 0.0
-        self._t_heartbeat_out = 0.0
+        self._lock = threading.RLock()  # the inner robot is used by two threads
+        self._anchor: tuple[float, float] | None = None  # (wall, robot time) of pacing
         self._seq = 0
         self.last_heartbeat_s: float | None = None
         self.hold_reason = ""
         self._held_s = 0.0
-        self._stops: dict[int, int] = {}  # stop_id -> utime_holding (0: not yet holding)
+        self._stops: dict[int, int] = {}  # stop_id -> utime_holding
+        self._unreleased: set[int] = set()  # stops not yet followed by a resume
         self._resume_us = 0
+        self._latched = ""  # heartbeat loss while armed: held until a resume
+        self.armed = False
+        """Executing: a heartbeat loss now latches (idle, the robot just waits for it)."""
         self.shutdown = False
-        self.commands: list[t.operator_command_t] = []
-        bus.on("STOP", self._on_stop)
-        bus.on("STATION_HEARTBEAT", self._on_heartbeat)
-        bus.on("OPERATOR_COMMAND", self._on_command)
+        self._bus = Bus(lcm_url)
+        self._bus.on("STOP", self._on_stop)
+        self._bus.on("STATION_HEARTBEAT", self._on_heartbeat)
+        self._bus.on("OPERATOR_COMMAND", self._on_command)
+        self._closed = threading.Event()
+        self._thread = threading.Thread(target=self._link, name="robot-link", daemon=True)
 
-    # -- the Protocol, delegated -------------------------------------------------------------
+    def start(self) -> GuardedRobot:
+        self._thread.start()
+        return self
+
+    def close(self) -> None:
+        self._closed.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=2.0)
+
+    def __enter__(self) -> GuardedRobot:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- the Protocol, delegated under the lock ----------------------------------------------
     @property
     def info(self) -> Any:
         return self.inner.info
 
     @property
     def time_s(self) -> float:
-        return self.inner.time_s - self._held_s
+        with self._lock:
+            return self.inner.time_s - self._held_s
 
     def state(self, frames: Sequence[str] = ()) -> Any:
-        return self.inner.state(frames)
+        with self._lock:
+            return self.inner.state(frames)
 
     def frame_pose(self, name: str) -> Any:
-        return self.inner.frame_pose(name)
+        with self._lock:
+            return self.inner.frame_pose(name)
 
     def frame_names(self) -> tuple[str, ...]:
         return self.inner.frame_names()
 
     def wrench(self, frame: str = "world") -> Any:
-        return self.inner.wrench(frame)
+        with self._lock:
+            return self.inner.wrench(frame)
 
     def command_pose(self, frame: str, T_world_target: Any, *,
                      track_orientation: bool = True) -> None:
-        if not self.hold_reason:
-            self.inner.command_pose(frame, T_world_target, track_orientation=track_orientation)
+        with self._lock:
+            if not self.must_hold():
+                self.inner.command_pose(frame, T_world_target,
+                                        track_orientation=track_orientation)
 
     def command_joints(self, q: Sequence[float]) -> None:
-        if not self.hold_reason:
-            self.inner.command_joints(q)
+        with self._lock:
+            if not self.must_hold():
+                self.inner.command_joints(q)
 
     def command_fingers(self, targets: Sequence[float]) -> None:
-        if not self.hold_reason:
-            self.inner.command_fingers(targets)
+        with self._lock:
+            if not self.must_hold():
+                self.inner.command_fingers(targets)
 
     def hold(self) -> None:
-        self.inner.hold()
+        with self._lock:
+            self.inner.hold()
 
     def step(self, duration_s: float) -> None:
-        self.service()
+        if self.shutdown:
+            raise Shutdown()
         if self.must_hold():
             self.hold_until_resumed()
             self._anchor = None  # pace from now on: no catching up the time spent holding
-        self.inner.step(duration_s)
+        with self._lock:
+            self.inner.step(duration_s)
         if self.realtime:
             self._pace()
+
+    def idle(self, duration_s: float) -> None:
+        """Hold the arm and let ``duration_s`` of robot time pass (waiting for a plan)."""
+        with self._lock:
+            self.inner.hold()
+            self.inner.step(duration_s)
+
+    # -- the rules ---------------------------------------------------------------------------
+    def must_hold(self) -> str:
+        """Why the robot must hold now ('' when it may move)."""
+        with self._lock:
+            if self._unreleased:
+                return "stop"
+            if self._latched:
+                return self._latched
+            if self.last_heartbeat_s is None or \
+                    time.monotonic() - self.last_heartbeat_s > self.heartbeat_timeout_s:
+                return "heartbeat_lost"
+            return ""
+
+    def hold_until_resumed(self) -> None:
+        """Hold the arm (physics keeps running in real time) until the operator resumes."""
+        t_hold_us = now_us()
+        with self._lock:
+            self.hold_reason = self.must_hold()
+            self.inner.hold()
+            t0 = self.inner.time_s
+        try:
+            while True:
+                wall = time.monotonic()
+                with self._lock:
+                    self.inner.step(self.hold_step_s)
+                    why = self.must_hold()
+                    if why:
+                        self.hold_reason = why
+                    elif self._resume_us > t_hold_us:
+                        break
+                if self.shutdown:
+                    raise Shutdown()
+                time.sleep(max(0.0, self.hold_step_s - (time.monotonic() - wall)))
+        finally:
+            with self._lock:
+                self._held_s += self.inner.time_s - t0
+                self.hold_reason = ""
 
     def _pace(self) -> None:
         """Keep the robot's time with the wall clock (a simulation runs faster otherwise)."""
@@ -106,60 +183,35 @@ class GuardedRobot:
         if lag > 0:
             time.sleep(lag)
 
-    # -- the rules ---------------------------------------------------------------------------
-    def must_hold(self) -> str:
-        """Why the robot must hold now ('' when it may move)."""
-        if any(v == 0 for v in self._stops.values()):
-            return "stop"
-        if self.last_heartbeat_s is None or \
-                time.monotonic() - self.last_heartbeat_s > self.heartbeat_timeout_s:
-            return "heartbeat_lost"
-        return ""
+    # -- the link thread ---------------------------------------------------------------------
+    def _link(self) -> None:
+        t_state = t_beat = 0.0
+        while not self._closed.is_set():
+            self._bus.poll(0.005)
+            wall = time.monotonic()
+            if wall - t_beat >= 0.25:
+                hb = t.heartbeat_t()
+                hb.utime, hb.seq, hb.sender = now_us(), self._seq, "robot"
+                self._bus.publish("ROBOT_HEARTBEAT", hb)
+                t_beat = wall
+            with self._lock:
+                silent = self.last_heartbeat_s is None or \
+                    wall - self.last_heartbeat_s > self.heartbeat_timeout_s
+                if self.armed and silent and not self._latched:
+                    self.inner.hold()  # at once, even while the executor plans a motion
+                    self._latched = "heartbeat_lost"
+            if wall - t_state >= self._state_period_s:
+                self._publish_state()
+                t_state = wall
 
-    def hold_until_resumed(self) -> None:
-        """Hold the arm (physics keeps running in real time) until the operator resumes."""
-        self.hold_reason = self.must_hold()
-        t_hold_us = now_us()
-        self.inner.hold()
-        t0 = self.inner.time_s
-        try:
-            while True:
-                wall = time.monotonic()
-                self.inner.step(self.hold_step_s)
-                self._ack_stops()
-                self.service()
-                if self.shutdown:
-                    raise Shutdown()
-                why = self.must_hold()
-                if why:
-                    self.hold_reason = why
-                elif self._resume_us > t_hold_us:
-                    break
-                time.sleep(max(0.0, self.hold_step_s - (time.monotonic() - wall)))
-        finally:
-            self._held_s += self.inner.time_s - t0
-            self.hold_reason = ""
-        self.publish_state(force=True)
-
-    def service(self) -> None:
-        """Read the network and publish the robot state and heartbeat when due."""
-        self.bus.poll()
-        self.publish_state()
-
-    def publish_state(self, force: bool = False) -> None:
-        wall = time.monotonic()
-        if wall - self._t_heartbeat_out >= 0.25:
-            hb = t.heartbeat_t()
-            hb.utime, hb.seq, hb.sender = now_us(), self._seq, "robot"
-            self.bus.publish("ROBOT_HEARTBEAT", hb)
-            self._t_heartbeat_out = wall
-        if not force and wall - self._t_state < self._state_period_s:
-            return
-        self._t_state = wall
+    def _publish_state(self) -> None:
         info = self.inner.info
-        snap = self.inner.state([info.hand_frame])
+        with self._lock:
+            snap = self.inner.state([info.hand_frame])
+            holding = self.must_hold() or self.hold_reason
+            sim_time_s = self.inner.time_s - self._held_s
         msg = t.robot_state_t()
-        msg.utime, msg.seq, msg.sim_time_s = now_us(), self._seq, float(self.time_s)
+        msg.utime, msg.seq, msg.sim_time_s = now_us(), self._seq, float(sim_time_s)
         self._seq += 1
         msg.num_joints = len(snap.joint_names)
         msg.joint_names = list(snap.joint_names)
@@ -169,36 +221,31 @@ class GuardedRobot:
         msg.T_world_tool.position_m = [float(v) for v in T.translation_m]
         msg.T_world_tool.quat_wxyz = [float(v) for v in T.quat_wxyz]
         msg.gripper_m = float(sum(snap.fingers)) if len(snap.fingers) else 0.0
-        msg.holding, msg.hold_reason = bool(self.hold_reason), self.hold_reason
-        self.bus.publish("ROBOT_STATE", msg)
-
-    def _ack_stops(self) -> None:
-        for stop_id, held in list(self._stops.items()):
-            if held == 0:
-                self._stops[stop_id] = now_us()
-            self._send_ack(stop_id)
+        msg.holding, msg.hold_reason = bool(holding), holding
+        self._bus.publish("ROBOT_STATE", msg)
 
     def _send_ack(self, stop_id: int) -> None:
         ack = t.stop_ack_t()
         ack.utime, ack.stop_id, ack.utime_holding = now_us(), stop_id, self._stops[stop_id]
-        self.bus.publish("STOP_ACK", ack)
+        self._bus.publish("STOP_ACK", ack)
 
-    # -- messages ----------------------------------------------------------------------------
     def _on_stop(self, msg: t.stop_t) -> None:
-        if msg.stop_id in self._stops:
-            if self._stops[msg.stop_id]:
-                self._send_ack(msg.stop_id)  # a repeat: the ack was lost or is on its way
-            return
-        self._stops[msg.stop_id] = 0
-        if not self.hold_reason:
-            self.inner.hold()  # at once, before the executor's next tick
+        if msg.stop_id not in self._stops:
+            with self._lock:  # waits for at most one physics step
+                self.inner.hold()
+                self._stops[msg.stop_id] = now_us()
+                self._unreleased.add(msg.stop_id)
+        self._send_ack(msg.stop_id)  # every repeat too: an earlier ack may have been lost
 
     def _on_heartbeat(self, msg: t.heartbeat_t) -> None:
-        self.last_heartbeat_s = time.monotonic()
+        with self._lock:
+            self.last_heartbeat_s = time.monotonic()
 
     def _on_command(self, msg: t.operator_command_t) -> None:
         if msg.kind == "resume":
-            self._resume_us = max(self._resume_us, now_us())
+            with self._lock:
+                self._resume_us = max(self._resume_us, now_us())
+                self._unreleased.clear()
+                self._latched = ""
         elif msg.kind == "shutdown":
             self.shutdown = True
-        self.commands.append(msg)

@@ -53,13 +53,14 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     plans: list[t.plan_t] = []
     bus.on("PLAN", lambda msg: plans.append(msg) if msg.approved else None)
     sim = Simulation(build_scene(world), control_rate_hz=min(config.rate_hz, 100.0))
-    robot = GuardedRobot(sim.robot(), bus, heartbeat_timeout_s=config.heartbeat_timeout_s)
+    robot = GuardedRobot(sim.robot(), config.lcm_url,
+                         heartbeat_timeout_s=config.heartbeat_timeout_s).start()
     results: list[dict[str, Any]] = []
     done_ids: set[str] = set()
     t_wait = time.monotonic()
     try:
         while not robot.shutdown:
-            plan = _wait_for_plan(robot, status, plans, done_ids, config, t_wait)
+            plan = _wait_for_plan(robot, bus, status, plans, done_ids, config, t_wait)
             if plan is None:
                 break
             done_ids.add(plan.plan_id)
@@ -75,8 +76,10 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
                 ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world),
                               log=log, config=ex_config,
                               motion=OnlinePlanner.for_simulation(world, sim))
+                robot.armed = True
                 result = ex.run()
             finally:
+                robot.armed = False
                 robot.hold()
                 arbiter.close()
                 log.close()
@@ -91,20 +94,19 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
         robot.hold()
     for _ in range(3):  # the last status should reach the station even on a lossy link
         status.publish()
-        robot.publish_state(force=True)
-        time.sleep(0.1)
+        time.sleep(0.2)
+    robot.close()
     return results
 
 
-def _wait_for_plan(robot: GuardedRobot, status: SctStatus, plans: list, done: set[str],
-                   config: RobotSideConfig, t0: float) -> t.plan_t | None:
-    """Hold the arm, publishing state, until a new approved plan arrives."""
-    robot.hold()
+def _wait_for_plan(robot: GuardedRobot, bus: Bus, status: SctStatus, plans: list,
+                   done: set[str], config: RobotSideConfig, t0: float) -> t.plan_t | None:
+    """Hold the arm until a new approved plan arrives (and nothing says hold)."""
     t_status = 0.0
     while True:
         wall = time.monotonic()
-        robot.inner.step(0.02)
-        robot.service()
+        robot.idle(0.02)
+        bus.poll()
         if robot.shutdown:
             return None
         fresh = [p for p in plans if p.plan_id not in done]
