@@ -22,7 +22,8 @@ class Channel:
     """A channel name, its message type and the side that publishes it."""
 
     name: str
-    type: type
+    type: Any
+    """The generated LCM class (``encode``, ``decode``)."""
     source: str
     """robot or station: where the message is published (the shaper carries it across)."""
 
@@ -47,7 +48,7 @@ CHANNELS: dict[str, Channel] = {c.name: c for c in [
 ]}
 
 
-def message_type(channel: str) -> type:
+def message_type(channel: str) -> Any:
     """The LCM type of a known channel."""
     from costeer.errors import InputError, format_choices
 

@@ -17,6 +17,8 @@ import time
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus, now_us
 
@@ -104,12 +106,12 @@ class GuardedRobot:
                 self.inner.command_pose(frame, T_world_target,
                                         track_orientation=track_orientation)
 
-    def command_joints(self, q: Sequence[float]) -> None:
+    def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         with self._lock:
             if not self.must_hold():
                 self.inner.command_joints(q)
 
-    def command_fingers(self, targets: Sequence[float]) -> None:
+    def command_fingers(self, targets: Sequence[float] | np.ndarray) -> None:
         with self._lock:
             if not self.must_hold():
                 self.inner.command_fingers(targets)

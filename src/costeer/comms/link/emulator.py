@@ -169,7 +169,7 @@ class LinkEmulator:
             msg = json.loads(data)
             direction = msg.pop("direction", None)
             self.set(direction, **msg)
-            reply = {"ok": True}
+            reply: dict[str, object] = {"ok": True}
         except (ValueError, TypeError, InputError) as exc:
             reply = {"ok": False, "error": str(exc)}
         self._control.sendto(json.dumps(reply).encode(), addr)

@@ -61,7 +61,7 @@ class LinkParams:
             if key not in valid:
                 raise InputError(f"{where}: unknown setting {key!r}; "
                                  + format_choices(str(key), valid, "settings"))
-        typed = {k: (None if v is None else (int(v) if k in _INTS else float(v)))
+        typed: dict[str, Any] = {k: (None if v is None else (int(v) if k in _INTS else float(v)))
                  for k, v in changes.items()}
         return replace(self, **typed)
 

@@ -77,9 +77,9 @@ class BandDetector:
             self.latency_s = statistics.median(self._latencies)
             self._latencies.clear()
         since = None if self.t_last_change_s is None else now_s - self.t_last_change_s
-        if self.latency_s is not None and self.bands and (since is None
-                                                          or since > self.disallow_s):
-            best = min(self.bands, key=lambda b: abs(b.latency_s - self.latency_s))
+        latency = self.latency_s
+        if latency is not None and self.bands and (since is None or since > self.disallow_s):
+            best = min(self.bands, key=lambda b: abs(b.latency_s - latency))
             if best.rate_bps != self.rate_bps:
                 self.rate_bps, self.band, self.t_last_change_s = best.rate_bps, best.name, now_s
                 return True

@@ -134,8 +134,8 @@ class ShaperEndpoint:
         while not self._stop.is_set():
             now = time.monotonic()
             wake = min(t_stats, self._next_wake(now))
-            ready, _, _ = select.select([lc_fd, self._sock], [], [], min(0.05, max(0.0,
-                                                                               wake - now)))
+            readers: list[Any] = [lc_fd, self._sock]
+            ready, _, _ = select.select(readers, [], [], min(0.05, max(0.0, wake - now)))
             if lc_fd in ready:
                 for _ in range(256):
                     if not select.select([lc_fd], [], [], 0)[0]:
