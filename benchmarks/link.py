@@ -110,6 +110,7 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
         report = {"success": False, "reason": "the station printed no report"}
     return {"success": bool(report.get("success")), "task_time_s": report.get("task_time_s"),
             "link_bps_max": max(per_second) if per_second else None,
+            "link_bps_mean": sum(per_second) / len(per_second) if per_second else None,
             "state_rate_hz": report.get("state_rate_hz"),
             "state_latency_p99_s": report.get("state_latency_p99_s"),
             "stop_latency_s": (report.get("stop_latency_s") or [None])[0],
@@ -128,6 +129,8 @@ def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "task_time_s": summary(vals("task_time_s"))["median"] if vals("task_time_s")
             else None,
             "link_bps_max": max(vals("link_bps_max")) if vals("link_bps_max") else None,
+            "link_bps_mean": summary(vals("link_bps_mean"))["mean"] if vals("link_bps_mean")
+            else None,
             "state_rate_hz": min(vals("state_rate_hz")) if vals("state_rate_hz") else None,
             "state_latency_p99_s": max(vals("state_latency_p99_s"))
             if vals("state_latency_p99_s") else None,
@@ -176,7 +179,7 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
                 modes["shaped" if shaped else "unshaped"] = _cell(cell)
             results.append({"name": name, "rate_bps": band["rate_bps"],
                             "delay_s": band["delay_s"], "modes": {"supervised": modes}})
-    keys = ["success_rate", "task_time_s", "link_bps_max", "state_rate_hz",
+    keys = ["success_rate", "task_time_s", "link_bps_max", "link_bps_mean", "state_rate_hz",
             "state_latency_p99_s", "stop_latency_p99_s", "router_queue_drops"]
     print_table(["band", "mode", *keys],
                 [[b["name"], m, *[b["modes"]["supervised"][m][k] for k in keys]]

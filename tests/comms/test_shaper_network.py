@@ -161,11 +161,11 @@ def test_fec_delivers_through_loss_that_loses_plain_messages(networks, listen):
                            rate_bps=1_500_000) as robot, \
             ShaperEndpoint(cfg, "station", station_url, (LOCAL, ps), emu.addresses["b"],
                            rate_bps=1_500_000):
-        for _ in range(60):
+        for _ in range(60):  # 0.9 Mbps offered with the FEC: below the 1.5 Mbps pacing
             robot_bus.publish("PROTECTED", os.urandom(4_800))
             robot_bus.publish("PLAIN", os.urandom(4_800))
-            time.sleep(0.05)
-        time.sleep(0.5)
+            time.sleep(0.1)
+        time.sleep(1.0)
     protected, plain = len(on_station.on("PROTECTED")) / 60, len(on_station.on("PLAIN")) / 60
     assert protected >= 0.85 and plain <= 0.8, (protected, plain)
     assert robot.last_stats is not None
