@@ -169,3 +169,27 @@ def test_fec_delivers_through_loss_that_loses_plain_messages(networks, listen):
     protected, plain = len(on_station.on("PROTECTED")) / 60, len(on_station.on("PLAIN")) / 60
     assert protected >= 0.85 and plain <= 0.8, (protected, plain)
     assert robot.last_stats is not None
+
+
+def test_an_on_request_channel_sends_only_what_the_far_side_asks_for(networks, listen):
+    from costeer.comms.lcmtypes.costeer_lcm import shaper_request_t
+
+    robot_url, station_url = networks
+    robot_bus, station_bus = lcm.LCM(robot_url), lcm.LCM(station_url)
+    on_station = listen(station_url)
+    cfg = parse_shaper_config("channels:\n  MAP: {from: robot, mode: on_request, queue: 2}\n")
+    pr, ps = free_udp_port(), free_udp_port()
+    with ShaperEndpoint(cfg, "robot", robot_url, (LOCAL, pr), (LOCAL, ps), rate_bps=1e6), \
+            ShaperEndpoint(cfg, "station", station_url, (LOCAL, ps), (LOCAL, pr), rate_bps=1e6):
+        time.sleep(0.2)
+        for i in range(3):
+            robot_bus.publish("MAP", bytes([i]) * 3000)
+        time.sleep(0.5)
+        assert not on_station.on("MAP")  # nothing goes unasked
+        req = shaper_request_t()
+        req.channel, req.count = "MAP", 1
+        station_bus.publish("SHAPER_REQUEST", req.encode())
+        assert _wait(lambda: on_station.on("MAP"))
+        time.sleep(0.3)
+    maps = on_station.on("MAP")
+    assert len(maps) == 1 and maps[0][1] == bytes([2]) * 3000  # the newest
