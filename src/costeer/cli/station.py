@@ -52,6 +52,10 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             return
         line = (f"robot: {status.phase} state {status.state_index + 1}/{status.num_states} "
                 f"{status.state_name}")
+        if report.shaper_stats:  # the robot-side shaper's 1 Hz statistics, carried across
+            st = report.shaper_stats[-1]
+            line += (f"  [link {st.band}: {st.sent_bps / 1e3:.0f} of {st.target_bps / 1e3:.0f}"
+                     f" kbps, {st.latency_s * 1e3:.0f} ms]")
         if line != shown["line"]:
             click.echo(line, err=True)
             shown["line"] = line
