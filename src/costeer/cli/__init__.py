@@ -41,6 +41,10 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "render": ("costeer.cli.render", "Render a world's simulated scene to a PNG."),
     "ui": ("costeer.cli.ui", "Serve the operator station in the browser."),
     "walk": ("costeer.cli.walk", "Plan footsteps and walk the G1 humanoid in MuJoCo."),
+    "link": ("costeer.cli.link", "Emulate a restricted link (rate, delay, loss) for UDP."),
+    "shaper": ("costeer.cli.shaper", "Bridge one side's LCM network over the link, shaped."),
+    "robot": ("costeer.cli.robot", "Serve the robot side: execute approved plans over LCM."),
+    "station": ("costeer.cli.station", "A minimal operator side over LCM: plan, send, watch."),
 }
 
 
