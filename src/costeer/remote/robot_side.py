@@ -70,7 +70,10 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
                        phase="running", level="supervised")
             log = PublishingEventLog(bus, status, config.log_path, names)
             arbiter = Arbiter(None, Automaton(), initial="auto")
-            ex_config = ExecutorConfig(rate_hz=config.rate_hz, limits=SafetyLimits.wheelchair(),
+            sim_robot = sim.robot()
+            limits = SafetyLimits.for_robot(sim_robot.description.spec,
+                                            world.instance(sim_robot.info.instance).pose)
+            ex_config = ExecutorConfig(rate_hz=config.rate_hz, limits=limits,
                                        max_time_s=config.max_time_s)
             try:
                 ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world),

@@ -229,6 +229,21 @@ def _mark(marks: Marks, path: Path_) -> tuple[int, int]:
     return marks.get(path)
 
 
+LocatedYAMLError = _Located
+"""A YAML value the builder refuses (a duplicate key, a recursive alias), with its position."""
+
+
+def load_yaml(text: str) -> tuple[Any, Marks]:
+    """The Python values of a YAML text and the positions of its keys and values, by path.
+
+    For costeer's other configuration files (shaper channels, link schedules), so that their
+    errors name a line and column as a world file's do. Raises ``yaml.MarkedYAMLError`` or
+    :data:`LocatedYAMLError`.
+    """
+    node = yaml.compose(text, Loader=_Loader)
+    return (_Builder().build(node) if node is not None else None), Marks(node)
+
+
 def _position(text: str, offset: int) -> tuple[int, int]:
     """1-based line and column of a character offset."""
     line = text.count("\n", 0, offset) + 1

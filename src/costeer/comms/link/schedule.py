@@ -63,22 +63,20 @@ def load_schedule(path: str | Path) -> Schedule:
 
 def parse_schedule(text: str, source: str = "<string>") -> Schedule:
     """Validate schedule text; errors name the file, line and column of the bad entry."""
-    from costeer.world.load import _Located, _mark, _to_python
+    from costeer.world.load import LocatedYAMLError, load_yaml
 
-    marks: dict[tuple[Any, ...], tuple[int, int]] = {}
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = _to_python(node, (), marks) if node is not None else None
+        data, marks = load_yaml(text)
     except yaml.MarkedYAMLError as exc:
         m = exc.problem_mark or exc.context_mark
         raise InputError(f"invalid YAML: {exc.problem or exc.context}",
                          SourceLocation.of(source, m.line + 1 if m else 0,
                                            m.column + 1 if m else 0)) from None
-    except _Located as exc:
+    except LocatedYAMLError as exc:
         raise InputError(str(exc), SourceLocation.of(source, exc.line, exc.column)) from None
 
     def fail(message: str, path: tuple[Any, ...]) -> InputError:
-        return InputError(message, SourceLocation.of(source, *_mark(marks, path)))
+        return InputError(message, SourceLocation.of(source, *marks.get(path)))
 
     if not isinstance(data, dict):
         raise fail("a schedule is a mapping with keys bands, schedule, repeat", ())
