@@ -6,8 +6,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from costeer.comms.link.params import LinkParams
 from costeer.errors import InputError, SourceLocation, format_choices
 
@@ -63,17 +61,9 @@ def load_schedule(path: str | Path) -> Schedule:
 
 def parse_schedule(text: str, source: str = "<string>") -> Schedule:
     """Validate schedule text; errors name the file, line and column of the bad entry."""
-    from costeer.world.load import LocatedYAMLError, load_yaml
+    from costeer.world.load import load_yaml
 
-    try:
-        data, marks = load_yaml(text)
-    except yaml.MarkedYAMLError as exc:
-        m = exc.problem_mark or exc.context_mark
-        raise InputError(f"invalid YAML: {exc.problem or exc.context}",
-                         SourceLocation.of(source, m.line + 1 if m else 0,
-                                           m.column + 1 if m else 0)) from None
-    except LocatedYAMLError as exc:
-        raise InputError(str(exc), SourceLocation.of(source, exc.line, exc.column)) from None
+    data, marks = load_yaml(text, source)
 
     def fail(message: str, path: tuple[Any, ...]) -> InputError:
         return InputError(message, SourceLocation.of(source, *marks.get(path)))

@@ -11,8 +11,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
-
 from costeer.errors import InputError, SourceLocation, format_choices
 
 __all__ = ["MODES", "Band", "ChannelConfig", "ShaperConfig", "default_shaper_config",
@@ -123,17 +121,9 @@ def load_shaper_config(path: str | Path) -> ShaperConfig:
 
 
 def parse_shaper_config(text: str, source: str = "<string>") -> ShaperConfig:
-    from costeer.world.load import LocatedYAMLError, load_yaml
+    from costeer.world.load import load_yaml
 
-    try:
-        data, marks = load_yaml(text)
-    except yaml.MarkedYAMLError as exc:
-        m = exc.problem_mark or exc.context_mark
-        raise InputError(f"invalid YAML: {exc.problem or exc.context}",
-                         SourceLocation.of(source, m.line + 1 if m else 0,
-                                           m.column + 1 if m else 0)) from None
-    except LocatedYAMLError as exc:
-        raise InputError(str(exc), SourceLocation.of(source, exc.line, exc.column)) from None
+    data, marks = load_yaml(text, source)
 
     def fail(message: str, *path: Any) -> InputError:
         return InputError(message, SourceLocation.of(source, *marks.get(tuple(path))))
