@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from costeer.errors import RobotSpecError, SourceLocation
 from costeer.robot.spec import GripperSpec, RobotSpec, Vec3
-from costeer.robot.spec_yaml import located_yaml, mark_of
+from costeer.world.load import Marks, load_yaml
 
 __all__ = ["load_robot_spec"]
 
@@ -156,7 +156,7 @@ def load_robot_spec(path: str | Path) -> RobotSpec:
     except OSError as exc:
         raise RobotSpecError(f"cannot read robot spec: {exc.strerror or exc}",
                              SourceLocation.of(path)) from None
-    data, marks = located_yaml(text, str(path), RobotSpecError)
+    data, marks = load_yaml(text, str(path), RobotSpecError)
     if not isinstance(data, dict):
         raise RobotSpecError("a robot spec is a YAML mapping (name, urdf, arm, ...)",
                              SourceLocation.of(path, 1, 1))
@@ -167,10 +167,10 @@ def load_robot_spec(path: str | Path) -> RobotSpec:
         err = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")[0]
         loc = tuple(x for x in err["loc"] if not (isinstance(x, str) and "[" in x))
         key = ".".join(str(x) for x in loc) or "(top level)"
-        line, col = mark_of(marks, loc)
+        line, col = marks.get(loc)
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
-            line, col = mark_of(marks, (*loc, "__key__"))
+            line, col = marks.get((*loc, "__key__"))
             msg = f"unknown key {loc[-1]!r}; valid keys: {', '.join(_keys(loc[:-1]))}"
         elif err["type"] == "missing":
             msg = "missing required key"
@@ -194,13 +194,13 @@ def _keys(loc: tuple[Any, ...]) -> list[str]:
     return sorted(cls.model_fields)
 
 
-def _compile(m: _SpecFile, path: Path, marks: Any) -> RobotSpec:
+def _compile(m: _SpecFile, path: Path, marks: Marks) -> RobotSpec:
     urdf_from: Literal["example-robot-data", "file"]
     if m.urdf.file is not None:
         urdf_path = (path.parent / m.urdf.file).resolve()
         if not urdf_path.is_file():
             raise RobotSpecError(f"urdf.file: no such file {str(urdf_path)!r}",
-                                 SourceLocation.of(path, *mark_of(marks, ("urdf", "file"))))
+                                 SourceLocation.of(path, *marks.get(("urdf", "file"))))
         urdf, urdf_from = str(urdf_path), "file"
         sha = hashlib.sha256(urdf_path.read_bytes()).hexdigest()[:16]
     else:

@@ -15,7 +15,13 @@ from typing import Any, ClassVar
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from costeer.errors import InputError, SourceLocation, WorldError, format_choices
+from costeer.errors import (
+    CosteerError,
+    InputError,
+    SourceLocation,
+    WorldError,
+    format_choices,
+)
 from costeer.geometry import Pose
 from costeer.world.facts import Atom, Formula, ParseError, atoms_of, parse_formula
 from costeer.world.model import WORLD, Fingers, FrameSpec, Instance, World
@@ -229,23 +235,24 @@ def _mark(marks: Marks, path: Path_) -> tuple[int, int]:
     return marks.get(path)
 
 
-def load_yaml(text: str, source: str = "<string>") -> tuple[Any, Marks]:
+def load_yaml(text: str, source: str = "<string>",
+              error: type[CosteerError] = InputError) -> tuple[Any, Marks]:
     """The Python values of a YAML text and the positions of its keys and values, by path.
 
-    For costeer's other configuration files (shaper channels, link schedules), so that their
-    errors name a line and column as a world file's do; bad YAML is an
-    :class:`~costeer.errors.InputError` at its place in ``source``.
+    For costeer's other configuration files (robot specs, shaper channels, link schedules),
+    so that their errors name a line and column as a world file's do; bad YAML raises
+    ``error`` (bad input by default) at its place in ``source``.
     """
     try:
         node = yaml.compose(text, Loader=_Loader)
         return (_Builder().build(node) if node is not None else None), Marks(node)
     except yaml.MarkedYAMLError as exc:
         m = exc.problem_mark or exc.context_mark
-        raise InputError(f"invalid YAML: {exc.problem or exc.context}",
-                         SourceLocation.of(source, m.line + 1 if m else 0,
-                                           m.column + 1 if m else 0)) from None
+        raise error(f"invalid YAML: {exc.problem or exc.context}",
+                    SourceLocation.of(source, m.line + 1 if m else 0,
+                                      m.column + 1 if m else 0)) from None
     except _Located as exc:
-        raise InputError(str(exc), SourceLocation.of(source, exc.line, exc.column)) from None
+        raise error(str(exc), SourceLocation.of(source, exc.line, exc.column)) from None
 
 
 def _position(text: str, offset: int) -> tuple[int, int]:
