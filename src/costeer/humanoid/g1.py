@@ -127,21 +127,9 @@ def _write_urdf(spec: HumanoidSpec, out_dir: Path) -> ET.ElementTree[ET.Element]
 def _write_mjcf(spec: HumanoidSpec, urdf: ET.ElementTree[ET.Element], out_dir: Path) -> None:
     import mujoco
 
-    urdf_root = urdf.getroot()
-    assert urdf_root is not None
-    root = ET.fromstring(ET.tostring(urdf_root))
-    extension = ET.SubElement(root, "mujoco")
-    ET.SubElement(extension, "compiler", meshdir=".", strippath="false", discardvisual="false",
-                  fusestatic="false", balanceinertia="true", angle="radian")
-    source = out_dir / "_mujoco_source.urdf"
-    source.write_text(ET.tostring(root, encoding="unicode"))
-    try:
-        mj = mujoco.MjSpec.from_file(str(source))
-    finally:
-        source.unlink()
-    mj.modelname = spec.name
-    mj.compiler.degree = False
-    mj.meshdir = "."
+    from costeer.robot.mjcf import spec_from_urdf
+
+    mj = spec_from_urdf(urdf, out_dir, spec.name)
     base = mj.body(spec.base_link)
     base.add_freejoint(name="floating_base")
     for geom in list(mj.geoms):

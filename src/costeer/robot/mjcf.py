@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -28,6 +29,7 @@ __all__ = [
     "WRIST_SITE",
     "build_mjcf",
     "finger_actuator_names",
+    "spec_from_urdf",
 ]
 
 VISUAL_GROUP = 2
@@ -53,12 +55,13 @@ def _subtree(spec_body) -> list:
     return out
 
 
-def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree[ET.Element],
-               out_dir: Path) -> list[tuple[str, str]]:
-    """Write ``out_dir/robot.xml``; return the self-collision exclusions (body-name pairs)."""
+def spec_from_urdf(urdf: ET.ElementTree[ET.Element], out_dir: Path, name: str) -> Any:
+    """A ``mujoco.MjSpec`` of a prepared URDF whose meshes sit in ``out_dir`` (radians)."""
     import mujoco
 
-    root = ET.fromstring(ET.tostring(urdf.getroot()))
+    urdf_root = urdf.getroot()
+    assert urdf_root is not None
+    root = ET.fromstring(ET.tostring(urdf_root))
     extension = ET.SubElement(root, "mujoco")
     ET.SubElement(extension, "compiler", meshdir=".", strippath="false", discardvisual="false",
                   fusestatic="false", balanceinertia="true", angle="radian")
@@ -68,9 +71,18 @@ def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree[ET.Element],
         mj = mujoco.MjSpec.from_file(str(source))
     finally:
         source.unlink()
-    mj.modelname = spec.name
+    mj.modelname = name
     mj.compiler.degree = False
     mj.meshdir = "."
+    return mj
+
+
+def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree[ET.Element],
+               out_dir: Path) -> list[tuple[str, str]]:
+    """Write ``out_dir/robot.xml``; return the self-collision exclusions (body-name pairs)."""
+    import mujoco
+
+    mj = spec_from_urdf(urdf, out_dir, spec.name)
 
     finger_bodies: set[str] = set()
     for joint_name in spec.finger_joints:
