@@ -16,7 +16,9 @@ and the object's pose and parameters (within their ranges) follow from them:
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -67,23 +69,36 @@ def select_near_ray(points_m: np.ndarray, hint: Hint, radius_m: float) -> np.nda
     return p[keep]
 
 
-def _horizontal_planes(points: np.ndarray, rng: np.random.Generator, *, count: int = 3,
-                       min_inliers: int = 50) -> list[tuple[float, np.ndarray]]:
-    """Up to ``count`` horizontal planes (height, inlier mask), largest first."""
+def _peel_planes(points: np.ndarray, rng: np.random.Generator, *, count: int, tries: int,
+                 min_inliers: int, keep: Callable[[Plane], bool] = lambda _p: True,
+                 **fit: Any) -> list[Plane]:
+    """Fit a plane, take its points away, fit again: up to ``count`` planes that ``keep``.
+
+    Each plane's ``inliers`` is a mask over all of ``points``; the largest come first.
+    """
     left = np.ones(len(points), bool)
-    out: list[tuple[float, np.ndarray]] = []
-    for _ in range(count):
+    out: list[Plane] = []
+    for _ in range(tries):
         idx = np.flatnonzero(left)
-        if len(idx) < min_inliers:
+        if len(idx) < min_inliers or len(out) == count:
             break
-        plane = fit_plane(points[idx], normal_near=_UP, max_angle_rad=np.radians(8.0), rng=rng)
+        plane = fit_plane(points[idx], rng=rng, **fit)
         if plane is None or plane.inliers.sum() < min_inliers:
             break
         mask = np.zeros(len(points), bool)
         mask[idx[plane.inliers]] = True
-        out.append((float(points[mask, 2].mean()), mask))
         left &= ~mask
+        if keep(plane):
+            out.append(Plane(plane.normal, plane.offset_m, mask))
     return out
+
+
+def _horizontal_planes(points: np.ndarray, rng: np.random.Generator, *, count: int = 3,
+                       min_inliers: int = 50) -> list[tuple[float, np.ndarray]]:
+    """Up to ``count`` horizontal planes (height, inlier mask), largest first."""
+    planes = _peel_planes(points, rng, count=count, tries=count, min_inliers=min_inliers,
+                          normal_near=_UP, max_angle_rad=np.radians(8.0))
+    return [(float(points[p.inliers, 2].mean()), p.inliers) for p in planes]
 
 
 def _support(points: np.ndarray, rng: np.random.Generator) -> float:
@@ -222,20 +237,9 @@ def _extent(values: np.ndarray, bin_m: float = 0.01, min_count: int = 3) -> tupl
 def _vertical_planes(points: np.ndarray, rng: np.random.Generator, count: int = 3,
                      min_inliers: int = 100) -> list[Plane]:
     """Up to ``count`` planes whose normal is horizontal (within 8 degrees), largest first."""
-    left = np.ones(len(points), bool)
-    out: list[Plane] = []
-    for _ in range(3 * count):
-        idx = np.flatnonzero(left)
-        if len(idx) < min_inliers or len(out) == count:
-            break
-        plane = fit_plane(points[idx], rng=rng, hypotheses=256)
-        if plane is None or plane.inliers.sum() < min_inliers:
-            break
-        mask = np.zeros(len(points), bool)
-        mask[idx[plane.inliers]] = True
-        left &= ~mask
-        if abs(plane.normal[2]) < np.sin(np.radians(8.0)):
-            out.append(Plane(plane.normal, plane.offset_m, mask))
+    out = _peel_planes(points, rng, count=count, tries=3 * count, min_inliers=min_inliers,
+                       keep=lambda p: abs(p.normal[2]) < np.sin(np.radians(8.0)),
+                       hypotheses=256)
     if not out:
         raise FitError("no vertical face found near the hint")
     return out
