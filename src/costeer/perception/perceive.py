@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.perception.fitting.affordance import FITTERS, apply_fit, fit_instance, fitter_for
+from costeer.perception.fitting.affordance import apply_fit, fit_instance, fittable, fitter_for
 from costeer.perception.fitting.fit import FitError
 from costeer.world import World
 
@@ -30,11 +30,10 @@ FIXED_CLASSES = ("_table",)
 
 
 def _fittable(world: World, name: str) -> bool:
+    """Placed, fittable and not an installation with a known pose."""
     inst = world.instance(name)
-    ancestors = world.ancestors(inst.class_name)
-    return (not inst.is_robot and inst.pose is not None
-            and not any(c in FIXED_CLASSES for c in ancestors)
-            and any(c in FITTERS for c in ancestors))
+    return (fittable(world, name) and inst.pose is not None
+            and not any(c in FIXED_CLASSES for c in world.ancestors(inst.class_name)))
 
 
 def perturb_priors(world: World, seed: int, *, max_m: float = 0.10,

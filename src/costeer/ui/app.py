@@ -153,11 +153,10 @@ class OperatorStation:
         self._require_control(cid)
 
     def fittable(self) -> tuple[str, ...]:
-        from costeer.perception.fitting.affordance import FITTERS
+        from costeer.perception.fitting.affordance import fittable
 
         world = self.session.world
-        return tuple(n for n, inst in world.instances.items() if not inst.is_robot
-                     and any(c in FITTERS for c in world.ancestors(inst.class_name)))
+        return tuple(n for n in world.instances if fittable(world, n))
 
     def request_view(self, cid: int, request: Any) -> Any:
         if not self.lock.is_authorised(cid):

@@ -102,17 +102,17 @@ def _table(points: np.ndarray, hint: Hint, known: Known, prior_yaw: float, seed:
 
 def known_of(world: World, instance: str) -> Known:
     """The instance's parameters and ranges from its template, and its feature's reach."""
-    from costeer.objects import library_for, resolve, shapes_at
+    from costeer.objects import library_for, parameters_of, resolve, shapes_at
 
     inst = world.instance(instance)
-    values = {k: float(x) for k, x in inst.properties.items()
-              if isinstance(x, int | float) and not isinstance(x, bool)}
     template = library_for(world).template_for(world, inst.class_name)
     if template is None:
-        return Known(values, {})
+        return Known({k: float(x) for k, x in inst.properties.items()
+                      if isinstance(x, int | float) and not isinstance(x, bool)}, {})
+    values = parameters_of(template, inst, world.source)
     ranges = {}
     for name, p in template.parameters.items():
-        v = values.setdefault(name, float(p.default))
+        v = values[name]
         # Near the value the world gives (+-30%: a RANSAC over every mug size finds circles
         # in clutter), never outside the template's own limits.
         lo, hi = 0.7 * v, 1.3 * v
@@ -136,6 +136,12 @@ FITTERS: dict[str, Fitter] = {"_mug": Fitter(_mug), "_container": Fitter(_mug),
                               "_microwave": Fitter(_microwave, 400, 0.15, 0.35),
                               "_table": Fitter(_table, 480, 0.72, 0.4)}
 """Class -> fitter; an instance uses the fitter of its class or nearest ancestor."""
+
+
+def fittable(world: World, instance: str) -> bool:
+    """True for an object (not a robot) whose class or an ancestor has a fitter."""
+    inst = world.instance(instance)
+    return not inst.is_robot and any(c in FITTERS for c in world.ancestors(inst.class_name))
 
 
 def fitter_for(world: World, instance: str) -> Fitter:
