@@ -23,6 +23,14 @@ import numpy as np
 from costeer.errors import CosteerError, Interrupted
 from costeer.execution.active import PathShape
 from costeer.execution.command import Command, Shaping
+from costeer.execution.effects import (
+    EFFECT_POLL_S,
+    EFFECT_WAIT_S,
+    PRESS_RETRIES,
+    harder,
+    missing,
+    pressed_effect,
+)
 from costeer.execution.log import EventLog
 from costeer.execution.monitors import Fault, GraspWatch, SafetyLimits
 from costeer.execution.observation import Observation
@@ -32,7 +40,8 @@ from costeer.execution.ticks import Tick, TickOutcome
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlanner
 from costeer.robot.interface import Robot
-from costeer.sct.model import SCT
+from costeer.sct.model import SCT, SCTBlock, SCTState
+from costeer.world.facts import Literal
 from costeer.world.state import WorldState
 
 __all__ = ["ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
@@ -277,31 +286,10 @@ class Executor:
                  t_start: float) -> tuple[Fault | None, Pose]:
         block_ends = {b.last: b for b in sct.blocks}
         for state in sct.states:
-            runner = Tick(self, state, T_w_hand_set)
-            self.log.write("state_entered", self.robot.time_s, self.tick, state=state.index,
-                           action=state.grounded_action, block=state.block,
-                           operation=state.operation, source=self.arbiter.active,
-                           mapping=state.mapping.kind, constraint=state.constraint.kind)
-            outcome: TickOutcome | None = None
-            wall0 = time.perf_counter()
-            while outcome is None:
-                outcome = runner.once()
-                limit = self.config.max_time_s
-                if outcome is None and limit is not None and \
-                        self.robot.time_s - t_start > limit:
-                    outcome = TickOutcome(fault=Fault("max_time", f"run exceeded {limit} s",
-                                                      state.index, self.robot.time_s))
-                if self.config.realtime:
-                    lag = wall0 + runner.ticks * self.dt_s - time.perf_counter()
-                    if lag > 0:
-                        time.sleep(lag)
-            T_w_hand_set = runner.T_w_hand_set
+            outcome, T_w_hand_set = self._run_state(state, T_w_hand_set, t_start)
             if outcome.fault is not None:
                 return outcome.fault, T_w_hand_set
             self.states_done += 1
-            self.log.write("state_left", self.robot.time_s, self.tick, state=state.index,
-                           cause=outcome.cause, duration_s=outcome.duration_s,
-                           source=self.arbiter.active)
             block = block_ends.get(state.index)
             if block is not None:
                 self.world_state = self.world_state.apply(block.effect)
@@ -309,7 +297,82 @@ class Executor:
                                action=state.grounded_action, block=block.name,
                                effect=[str(lit) for lit in block.effect],
                                facts=self.world_state.sorted_facts())
+                fault, T_w_hand_set = self._verify(state, block, T_w_hand_set, t_start)
+                if fault is not None:
+                    return fault, T_w_hand_set
         return None, T_w_hand_set
+
+    def _run_state(self, state: SCTState, T_w_hand_set: Pose,
+                   t_start: float) -> tuple[TickOutcome, Pose]:
+        """Tick ``state`` until it is left or fails."""
+        runner = Tick(self, state, T_w_hand_set)
+        self.log.write("state_entered", self.robot.time_s, self.tick, state=state.index,
+                       action=state.grounded_action, block=state.block,
+                       operation=state.operation, source=self.arbiter.active,
+                       mapping=state.mapping.kind, constraint=state.constraint.kind)
+        outcome: TickOutcome | None = None
+        wall0 = time.perf_counter()
+        while outcome is None:
+            outcome = runner.once()
+            limit = self.config.max_time_s
+            if outcome is None and limit is not None and \
+                    self.robot.time_s - t_start > limit:
+                outcome = TickOutcome(fault=Fault("max_time", f"run exceeded {limit} s",
+                                                  state.index, self.robot.time_s))
+            if self.config.realtime:
+                lag = wall0 + runner.ticks * self.dt_s - time.perf_counter()
+                if lag > 0:
+                    time.sleep(lag)
+        if outcome.fault is None:
+            self.log.write("state_left", self.robot.time_s, self.tick, state=state.index,
+                           cause=outcome.cause, duration_s=outcome.duration_s,
+                           source=self.arbiter.active)
+        return outcome, runner.T_w_hand_set
+
+    def _observed(self, literals: tuple[Literal, ...]) -> list[Literal]:
+        """Hold still up to :data:`EFFECT_WAIT_S` until the estimate shows ``literals``;
+        the ones still missing."""
+        assert self.recovery is not None
+        waited = 0.0
+        while True:
+            absent = missing(literals, self.recovery.estimate(self.world_state))
+            if not absent or waited >= EFFECT_WAIT_S - 1e-9:
+                return absent
+            self.robot.step(EFFECT_POLL_S)
+            waited += EFFECT_POLL_S
+
+    def _verify(self, state: SCTState, block: SCTBlock, T_w_hand_set: Pose,
+                t_start: float) -> tuple[Fault | None, Pose]:
+        """After a press (:mod:`costeer.execution.effects`): its effect on the pressed object
+        must show in the measured state; press harder, then fail the state if it does not."""
+        literals = pressed_effect(state, block)
+        if not literals or self.recovery is None:
+            return None, T_w_hand_set
+        for press in range(1, PRESS_RETRIES + 2):
+            absent = self._observed(literals)
+            if not absent:
+                self.log.write("effect_observed", self.robot.time_s, self.tick,
+                               state=state.index, effect=[str(lit) for lit in literals],
+                               presses=press)
+                return None, T_w_hand_set
+            if press > PRESS_RETRIES:
+                break
+            again = harder(state, press)
+            assert again.transition.force is not None
+            self.log.write("press_again", self.robot.time_s, self.tick, state=state.index,
+                           missing=[str(lit) for lit in absent],
+                           force_n=again.transition.force.value_n)
+            outcome, T_w_hand_set = self._run_state(again, T_w_hand_set, t_start)
+            if outcome.fault is not None:
+                return outcome.fault, T_w_hand_set
+        strongest = harder(state, PRESS_RETRIES).transition.force
+        assert strongest is not None
+        return Fault("effect_not_observed",
+                     f"{' '.join(str(lit) for lit in absent)} not measured after pressing "
+                     f"{PRESS_RETRIES + 1} times up to "
+                     f"{strongest.value_n:.1f} N "
+                     f"({state.grounded_action}, block {block.name})",
+                     state.index, self.robot.time_s, recoverable=True), T_w_hand_set
 
     # -- faults and recovery ----------------------------------------------------------------
     def _stop(self, fault: Fault) -> None:
