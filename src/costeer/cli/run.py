@@ -147,7 +147,7 @@ def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = 
     log = EventLog(log_path)
     try:
         ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world), log=log,
-                      config=config, recovery=recovery, motion=motion)
+                      config=config, recovery=recovery, motion=motion, estimate=estimate)
         result = ex.run()
         robot.hold()
         sim.step(settle_s)  # let the physics settle (a released door swings open)

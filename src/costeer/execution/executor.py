@@ -16,6 +16,7 @@ from __future__ import annotations
 import gc
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -41,7 +42,7 @@ from costeer.geometry import Pose
 from costeer.motion.online import MotionPlanner
 from costeer.robot.interface import Robot
 from costeer.sct.model import SCT, SCTBlock, SCTState
-from costeer.world.facts import Literal
+from costeer.world.facts import Atom, Literal
 from costeer.world.state import WorldState
 
 __all__ = ["ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
@@ -139,7 +140,8 @@ class Executor:
     def __init__(self, sct: SCT, robot: Robot, arbiter: Arbiter, *,
                  world_state: WorldState | None = None, log: EventLog | None = None,
                  config: ExecutorConfig | None = None, recovery: Recovery | None = None,
-                 motion: MotionPlanner | None = None):
+                 motion: MotionPlanner | None = None,
+                 estimate: Callable[[WorldState], frozenset[Atom]] | None = None):
         self.sct = sct
         self.robot = robot
         self.arbiter = arbiter
@@ -148,6 +150,9 @@ class Executor:
         self.config = config or ExecutorConfig()
         self.recovery = recovery
         self.motion = motion
+        self.estimate = estimate or (recovery.estimate if recovery is not None else None)
+        """What holds now, measured (the recovery's estimator by default); it verifies a
+        press's effect (:mod:`costeer.execution.effects`). None: effects are not verified."""
         """Plans point-to-point motions from the measured configuration (None: Cartesian)."""
         self.plan_s: list[float] = []
         """Wall time of each motion planned at a state's entry [s] (not in ``tick_s``)."""
@@ -332,10 +337,10 @@ class Executor:
     def _observed(self, literals: tuple[Literal, ...]) -> list[Literal]:
         """Hold still up to :data:`EFFECT_WAIT_S` until the estimate shows ``literals``;
         the ones still missing."""
-        assert self.recovery is not None
+        assert self.estimate is not None
         waited = 0.0
         while True:
-            absent = missing(literals, self.recovery.estimate(self.world_state))
+            absent = missing(literals, self.estimate(self.world_state))
             if not absent or waited >= EFFECT_WAIT_S - 1e-9:
                 return absent
             self.robot.step(EFFECT_POLL_S)
@@ -346,7 +351,7 @@ class Executor:
         """After a press (:mod:`costeer.execution.effects`): its effect on the pressed object
         must show in the measured state; press harder, then fail the state if it does not."""
         literals = pressed_effect(state, block)
-        if not literals or self.recovery is None:
+        if not literals or self.estimate is None:
             return None, T_w_hand_set
         for press in range(1, PRESS_RETRIES + 2):
             absent = self._observed(literals)

@@ -1,0 +1,68 @@
+"""A stiffer button than the world file says (model error): execution measures that the door
+did not open, presses again harder, and fails the state with a clear reason when even that
+does not open it. Real simulator, real planner."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import pytest
+
+from costeer.cli.run import execute_task
+from costeer.execution.effects import PRESS_RETRIES, PRESS_STEP
+from costeer.pipeline import load_inputs
+from costeer.resources import default_cats, library_dir
+
+pytestmark = pytest.mark.slow
+
+
+def _worlds(button_scale: float):  # type: ignore[no-untyped-def]
+    world, library, _ = load_inputs(library_dir() / "kitchen" / "demo3.yaml", default_cats())
+    micro = world.instances["lab_microwave"]
+    nominal = float(micro.properties.get("open_button_force", 4.0))
+    props = {**micro.properties, "open_button_force": nominal * button_scale}
+    truth = replace(world, instances={**world.instances,
+                                      "lab_microwave": replace(micro, properties=props)})
+    return world, truth, library
+
+
+def _events(path, name):  # type: ignore[no-untyped-def]
+    return [e for e in map(json.loads, path.read_text().splitlines()) if e["event"] == name]
+
+
+def test_a_stiff_button_is_pressed_again_until_the_door_opens(tmp_path):
+    world, truth, library = _worlds(1.25)  # the latch needs ~97% of 5 N; the file says 4 N
+    log = tmp_path / "run.jsonl"
+    report = execute_task(world, library, autonomy="auto", sim_world=truth,
+                          log_path=str(log))
+    r = report.result
+    assert r.success and r.goal_satisfied and report.physics_agrees, r.fault
+    again = _events(log, "press_again")
+    assert again and again[0]["missing"] == ["(not (enclosed lab_microwave))"]
+    assert again[0]["force_n"] > 4.0
+    assert _events(log, "effect_observed")[-1]["presses"] == len(again) + 1
+
+
+def test_the_nominal_button_opens_at_the_first_press(tmp_path):
+    world, truth, library = _worlds(1.0)
+    log = tmp_path / "run.jsonl"
+    report = execute_task(world, library, autonomy="auto", sim_world=truth,
+                          log_path=str(log), recover=False)
+    assert report.result.success and report.physics_agrees, report.result.fault
+    assert not _events(log, "press_again")
+    assert _events(log, "effect_observed")[0]["presses"] == 1
+
+
+def test_a_button_that_never_gives_fails_the_state_instead_of_going_on_blind(tmp_path):
+    scale = 1.0 + PRESS_STEP * PRESS_RETRIES + 1.0  # past what the presses again ask for
+    world, truth, library = _worlds(scale)
+    log = tmp_path / "run.jsonl"
+    report = execute_task(world, library, autonomy="auto", sim_world=truth,
+                          log_path=str(log), recover=False)
+    r = report.result
+    assert not r.success and r.fault is not None
+    assert r.fault.kind == "effect_not_observed"
+    assert "(not (enclosed lab_microwave))" in r.fault.message
+    assert len(_events(log, "press_again")) == PRESS_RETRIES
+    assert "(enclosed lab_microwave)" in report.physics_facts  # it really stayed shut
