@@ -10,7 +10,7 @@ from dataclasses import replace
 import pytest
 
 from costeer.cli.run import execute_task
-from costeer.execution.effects import PRESS_RETRIES, PRESS_STEP
+from costeer.execution.effects import PRESS_RETRIES
 from costeer.pipeline import load_inputs
 from costeer.resources import default_cats, library_dir
 
@@ -55,8 +55,9 @@ def test_the_nominal_button_opens_at_the_first_press(tmp_path):
 
 
 def test_a_button_that_never_gives_fails_the_state_instead_of_going_on_blind(tmp_path):
-    scale = 1.0 + PRESS_STEP * PRESS_RETRIES + 1.0  # past what the presses again ask for
-    world, truth, library = _worlds(scale)
+    # 40 N (the template's largest): far past what the presses ask for (4 N, then +25% and
+    # +50%, each tared from the contact the previous press left)
+    world, truth, library = _worlds(10.0)
     log = tmp_path / "run.jsonl"
     report = execute_task(world, library, autonomy="auto", sim_world=truth,
                           log_path=str(log), recover=False)

@@ -78,7 +78,24 @@ def test_a_turned_mug_is_grasped_from_a_reachable_symmetric_copy_in_the_check():
     turns = {round(math.atan2(*(f.offset.rotation @ spec.offset.rotation.T)[[1, 0], 0]), 9)
              for f in frames.values() if f.name.endswith(("pre_grasp", "/grasp"))}
     assert len(turns) == 1
-    report = check_sct(sct, world)
-    grasp_states = [c for c in report.states if c.index in
-                    {s.index for s in sct.states if s.action == "_container.grasp"}]
-    assert grasp_states and all(c.ok for c in grasp_states), report.failure
+    # the check of the grasp itself (from the arm's nominal posture): every state reachable
+    grasp = replace(sct, states=tuple(s for s in sct.states if s.action == "_container.grasp"))
+    report = check_sct(grasp, world)
+    assert report.ok, report.failure
+
+
+@pytest.mark.slow
+def test_execution_grasps_the_turned_mug_through_the_same_copy():
+    from costeer.cli.run import execute_task
+
+    world, library = _world(150.0)
+    goal = "(grasped red_mug edan_arm)"
+    planned = _grasp_frames(plan_task(world, library, goal).sct)
+    report = execute_task(world, library, goal, autonomy="auto", recover=False)
+    r = report.result
+    # the authored pre-grasp is ~20 cm out of the arm's reach (the check says so); only the
+    # turned copy can be executed, and the hand then holds the mug
+    assert r.success and r.goal_satisfied and report.physics_agrees, r.fault
+    assert "(grasped red_mug edan_arm)" in report.physics_facts
+    again = _grasp_frames(plan_task(world, library, goal).sct)
+    assert all(again[k].offset.isclose(planned[k].offset) for k in planned)
