@@ -16,6 +16,7 @@ collisions (the check judges the motions themselves).
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -24,6 +25,7 @@ from costeer.geometry import Pose
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
+from costeer.motion.program import SolverOptions
 from costeer.motion.targets import actuated_frame
 from costeer.objects.symmetry import Symmetry, clear_turns, symmetry_of
 from costeer.sct.model import SCT, SCTState
@@ -31,6 +33,9 @@ from costeer.sct.turn import set_frame_prefix, turn_set_frames
 
 __all__ = ["choose_symmetric_grasps", "symmetric_sets"]
 
+_SCREEN = SolverOptions(restarts=3)
+"""IK for the screen: a few restarts (a copy it misses is judged by the check's own IK when
+no copy passes; each failed solve with the default 10 restarts took ~2 s)."""
 _MIN_RADIUS_M = 1e-3
 """A target closer than this to the axis says nothing about the hand's side."""
 
@@ -72,6 +77,13 @@ def _hand_side(states: list[SCTState], sym: Symmetry) -> np.ndarray | None:
     return None if best is None else best[1]
 
 
+@lru_cache(maxsize=8)
+def _arm(robot: str, T_world_robot: Pose) -> KinematicModel:
+    """The arm's kinematics without obstacles, kept per process: a model builds its IK seed
+    library once, and every plan (each replan too) asks again."""
+    return KinematicModel.for_robot(robot, T_world_robot=T_world_robot, obstacles=[])
+
+
 def _reachable(model: KinematicModel, states: list[SCTState]) -> bool:
     rotation = None
     for s in states:
@@ -88,7 +100,7 @@ def _reachable(model: KinematicModel, states: list[SCTState]) -> bool:
         rotation = goal.rotation
         c = PoseConstraint(frame, goal, position_tol_m=s.transition.tolerance_m / np.sqrt(3.0),
                            angle_tol_rad=s.transition.angle_tolerance_rad, name="target")
-        if not solve_ik(model, [c], nominal_q=model.nominal_q).ok:
+        if not solve_ik(model, [c], nominal_q=model.nominal_q, options=_SCREEN).ok:
             return False
     return True
 
@@ -110,8 +122,7 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
             r = world.instance(robot)
             if r.robot is None:
                 continue
-            built[robot] = KinematicModel.for_robot(
-                r.robot, T_world_robot=r.pose or Pose.identity(), obstacles=[])
+            built[robot] = _arm(r.robot, r.pose or Pose.identity())
         for turn in clear_turns(sym, side):
             candidate = turn_set_frames(chosen, index, prefix, sym.turn(turn)) if turn else chosen
             if _reachable(built[robot], _group(candidate, index, prefix)):
