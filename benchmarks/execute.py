@@ -81,9 +81,9 @@ def run_one(job: Job) -> dict[str, Any]:
     """One seeded run (in a worker process or a Ray task): the numbers the tables need."""
     import numpy as np
 
-    from costeer.cli.run import execute_task
     from costeer.pipeline import load_inputs
     from costeer.resources import default_cats
+    from costeer.run import RunSetup, run_task
     from costeer.sim import randomize_world, sample_wide_scene
 
     demo, source, seed, planned, spread, robot = job
@@ -104,8 +104,8 @@ def run_one(job: Job) -> dict[str, Any]:
     else:
         world = randomize_world(world, seed)
     try:
-        report = execute_task(world, library, autonomy=SOURCES[source], seed=seed,
-                              plan_motions=planned, sim_world=truth)
+        report = run_task(RunSetup(autonomy=SOURCES[source], seed=seed, plan_motions=planned),
+                          world, library, sim_world=truth)
     except Exception as exc:  # a planner or model error is a failed run, with its reason
         error = f"{type(exc).__name__}: {exc}"
         return head | {"error": error, "cause": error, "wall_s": time.perf_counter() - t0}

@@ -216,9 +216,9 @@ def _fitting(sim, runs: int) -> list[dict]:
 
 
 def _perceive(runs: int, progress, task) -> list[dict]:
-    from costeer.cli.run import execute_task
     from costeer.pipeline import load_inputs
     from costeer.resources import default_cats
+    from costeer.run import RunSetup, run_task
 
     out = []
     for demo in (1, 2, 3):
@@ -227,8 +227,8 @@ def _perceive(runs: int, progress, task) -> list[dict]:
         per_seed = []
         for seed in range(runs):
             try:
-                report = execute_task(world, library, autonomy="auto", seed=seed,
-                                      perceive=True)
+                report = run_task(RunSetup(autonomy="auto", seed=seed, perceive=True),
+                                  world, library)
                 r = report.result
                 per_seed.append({"seed": seed, "success": bool(r.success),
                                  "fault": str(r.fault) if r.fault else None,

@@ -9,7 +9,8 @@ import pytest
 PACKAGES = ["costeer", "costeer.geometry", "costeer.world", "costeer.cat", "costeer.symbolic",
             "costeer.sct", "costeer.errors", "costeer.pipeline", "costeer.objects",
             "costeer.humanoid", "costeer.humanoid.footsteps", "costeer.humanoid.walking",
-            "costeer.comms", "costeer.comms.link", "costeer.comms.shaper", "costeer.remote"]
+            "costeer.comms", "costeer.comms.link", "costeer.comms.shaper", "costeer.remote",
+            "costeer.run"]
 
 
 @pytest.mark.parametrize("name", PACKAGES)

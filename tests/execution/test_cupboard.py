@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from costeer.cli.run import execute_task
 from costeer.motion.feasibility import check_and_repair
 from costeer.objects import object_models
 from costeer.pipeline import plan_task
+from costeer.run import RunSetup, run_task
 
 from .furniture import inputs, record_objects
 
@@ -58,7 +58,7 @@ def test_the_check_accepts_the_plan_that_runs():
 def test_the_mug_ends_on_the_shelf_behind_the_open_door(monkeypatch, autonomy):
     rows = record_objects(monkeypatch)
     world, library = inputs("cupboard")
-    report = execute_task(world, library, autonomy=autonomy, seed=0, recover=False)
+    report = run_task(RunSetup(autonomy=autonomy, seed=0, recover=False), world, library)
     r = report.result
     assert r.success and r.goal_satisfied and report.physics_agrees, r.fault
     assert report.plan == PLAN

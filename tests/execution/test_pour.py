@@ -13,10 +13,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from costeer.cli.run import execute_task
 from costeer.execution import ticks
 from costeer.pipeline import load_inputs, plan_task
 from costeer.resources import default_cats, library_dir
+from costeer.run import RunSetup, run_task
 from costeer.sim.simulation import Simulation
 
 BOTTLE, CUP = "green_bottle", "red_cup"
@@ -80,7 +80,7 @@ def test_pour_plans_with_fast_downward_and_the_sct_has_a_limited_coupled_rotatio
 def test_pour_reaches_the_goal_within_the_tilt_limit_about_the_tip(monkeypatch, autonomy):
     rows = _record(monkeypatch)
     world, library = _inputs()
-    report = execute_task(world, library, autonomy=autonomy, seed=0, recover=False)
+    report = run_task(RunSetup(autonomy=autonomy, seed=0, recover=False), world, library)
     r = report.result
     assert r.success and r.goal_satisfied and report.physics_agrees, r.fault
     assert "(filled red_cup)" in r.final_facts
@@ -120,7 +120,7 @@ def test_the_tilt_limit_holds_while_the_stick_keeps_pushing(monkeypatch):
     monkeypatch.setattr(pipeline, "plan_task", endless_pour)
     rows = _record(monkeypatch)
     world, library = _inputs()
-    report = execute_task(world, library, autonomy="auto", recover=False)
+    report = run_task(RunSetup(autonomy="auto", recover=False), world, library)
     fault = report.result.fault
     assert fault is not None and fault.kind == "timeout", fault
     pour = _pour_rows(rows)

@@ -123,16 +123,17 @@ def test_a_run_whose_mug_is_out_of_reach_takes_the_other_one(tmp_path) -> None:
     # real planner, Drake and MuJoCo: the mug the planner picks stands 1.3 m from the arm's
     # base; its pre-grasp cannot be planned, the state fails at once, and the replan
     # (excluding that grasp) takes the other mug
-    from costeer.cli.run import execute_task
     from costeer.geometry import Pose
     from costeer.pipeline import plan_task
+    from costeer.run import RunSetup, run_task
 
     world, library, goal = _two_mugs(tmp_path)
     (step,) = plan_task(world, library, goal).result.steps
     chosen = step.args[1]
     other = ({"red_mug", "blue_mug"} - {chosen}).pop()
     far = world.with_instance_pose(chosen, Pose.from_xyz_rpy([1.05, 0.5, 0.72]))
-    report = execute_task(far, library, goal, autonomy="auto", log_path=str(tmp_path / "l"))
+    report = run_task(RunSetup(autonomy="auto"), far, library, goal,
+                      log_path=str(tmp_path / "l"))
     r = report.result
     assert r.success and r.recoveries == 1, r.fault
     (failure,) = r.failures

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from costeer.cli.run import execute_task
 from costeer.execution import ticks
 from costeer.pipeline import load_inputs
 from costeer.resources import default_cats, library_dir
+from costeer.run import RunSetup, run_task
 
 pytestmark = pytest.mark.slow
 
@@ -27,7 +27,7 @@ def test_dropped_mug_is_noticed_replanned_and_the_goal_still_reached(monkeypatch
 
     monkeypatch.setattr(ticks.Tick, "once", once)
     log = tmp_path / "run.jsonl"
-    report = execute_task(world, library, autonomy="auto", log_path=str(log))
+    report = run_task(RunSetup(autonomy="auto"), world, library, log_path=str(log))
     r = report.result
     assert dropped, "the disturbance was not injected"
     assert r.recoveries >= 1

@@ -7,181 +7,24 @@ block and the Automaton the rest; ``--auto-states 3-5,8`` sets it). With ``--rec
 failed state (timeout, slip) makes the executor read the symbolic state from the simulation,
 replan and continue.
 
-:func:`execute_task` is the composition the benchmarks use too.
+The run itself is :func:`costeer.run.run_task`, the composition the benchmarks use too;
+this command only reads the options into a :class:`~costeer.run.RunSetup`.
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import click
 
 from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
 from costeer.cli.options import FiniteFloat, InputPath, OutputFile
 
-__all__ = ["RunReport", "command", "default_schedule", "execute_task"]
+if TYPE_CHECKING:
+    from costeer.run import Autonomy, Device
 
-
-@dataclass
-class RunReport:
-    """What a run produced: the execution result, the plan and the physics check."""
-
-    result: Any
-    plan: list[str]
-    physics_facts: list[str] = field(default_factory=list)
-    physics_agrees: bool | None = None
-    log_events: int = 0
-    perception: dict[str, Any] | None = None
-    """With ``--perceive``: the fit errors per object and those never seen."""
-    traceback: str = ""
-    """The traceback of a bug caught in the executor (empty otherwise)."""
-
-    def to_dict(self) -> dict[str, Any]:
-        r = self.result
-        return {"success": r.success, "goal_satisfied": r.goal_satisfied,
-                "final_facts": list(r.final_facts), "sim_time_s": round(r.sim_time_s, 3),
-                "states": r.states, "switches": r.switches, "recoveries": r.recoveries,
-                "physics_agrees": self.physics_agrees, "physics_facts": self.physics_facts,
-                "plan": self.plan, "fault": str(r.fault) if r.fault else None,
-                "failures": [f.to_dict() for f in r.failures],
-                **({"perception": self.perception} if self.perception is not None else {})}
-
-
-def default_schedule(sct: Any) -> tuple[Any, ...]:
-    """Mixed autonomy: in every CAT the person steers the first block, the Automaton the rest."""
-    from costeer.execution import ScheduleEntry
-
-    out = []
-    for action_index in sorted({b.action_index for b in sct.blocks}):
-        blocks = [b for b in sct.blocks if b.action_index == action_index]
-        if len(blocks) > 1:
-            out.append(ScheduleEntry(blocks[1].first, blocks[-1].last, "auto"))
-    return tuple(out)
-
-
-def execute_task(world: Any, library: Any, goal: Any = None, *, autonomy: str = "auto",
-                 seed: int = 0, log_path: str | None = None, device: str = "sim",
-                 auto_states: str | None = None, recover: bool = True,
-                 rate_hz: float = 100.0, max_time_s: float = 600.0,
-                 settle_s: float = 1.5, user_model: Any = None,
-                 plan_motions: bool = True, perceive: bool = False,
-                 sim_world: Any = None) -> RunReport:
-    """Plan ``goal`` in ``world``, execute the SCT in a fresh simulation, check the physics.
-
-    With ``perceive`` the simulation stands where ``world`` says, costeer gets perturbed
-    priors and plans and executes on what it fits (:mod:`costeer.perception.perceive`).
-    ``sim_world`` is the world the simulator builds when it differs from the one the robot
-    believes (model error: the same poses, other spring forces); default ``world``.
-    """
-    from costeer.execution import (
-        Arbiter,
-        Automaton,
-        CallbackRecovery,
-        EventLog,
-        Executor,
-        ExecutorConfig,
-        KeyboardSource,
-        SafetyLimits,
-        SimulatedUser,
-        parse_schedule,
-    )
-    from costeer.motion.online import OnlinePlanner
-    from costeer.pipeline import plan_task
-    from costeer.sim import Simulation, build_scene
-    from costeer.sim.facts import checked_predicates, facts_from_truth
-    from costeer.world import WorldState
-
-    sim: Any = None
-    perception = None
-    robot: Any = None
-    if perceive:
-        from costeer.perception.belief import PerceivedRobot
-        from costeer.perception.perceive import Perception, perturb_priors
-
-        sim = Simulation(build_scene(world if sim_world is None else sim_world),
-                         control_rate_hz=min(rate_hz, 100.0))
-        prior = perturb_priors(world, seed)
-        first = plan_task(prior, library, goal)
-        if not first.found or first.sct is None:
-            raise _NoPlan(f"no plan for {first.result.goal}: {first.result.reason}")
-        robot = PerceivedRobot.of_simulation(sim, sim.robot(first.sct.states[0].robot
-                                                            if first.sct.states else None))
-        perception = Perception(sim, robot, prior, seed=seed)
-        perception.need(sorted({a for step in first.sct.plan for a in step.args}))
-        perception.look()
-        world = perception.world
-    task = plan_task(world, library, goal)
-    if not task.found or task.sct is None:
-        raise _NoPlan(f"no plan for {task.result.goal}: {task.result.reason}")
-    sct = task.sct
-    schedule: tuple[Any, ...] = ()
-    if autonomy == "mixed":
-        schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
-        _check_schedule(schedule, len(sct.states))
-    if sim is None:
-        sim = Simulation(build_scene(world if sim_world is None else sim_world),
-                         control_rate_hz=min(rate_hz, 100.0))
-    if perception is None:
-        robot = sim.robot(sct.states[0].robot if sct.states else None)
-    user = None
-    if autonomy in ("shared", "mixed"):
-        user = KeyboardSource() if device == "keyboard" else SimulatedUser(seed, user_model)
-    arbiter = Arbiter(user, Automaton(), initial="auto" if autonomy == "auto" else "user",
-                      schedule=schedule)
-    limits = SafetyLimits.for_robot(robot.description.spec,
-                                    world.instance(robot.info.instance).pose)
-    config = ExecutorConfig(rate_hz=rate_hz, limits=limits, max_time_s=max_time_s,
-                            realtime=device == "keyboard")
-
-    def estimate(believed: WorldState) -> frozenset[Any]:
-        return facts_from_truth(sim, believed.facts)
-
-    def replan(state: WorldState, exclude: Any = ()) -> Any:
-        belief = perception.world if perception is not None else world
-        return plan_task(belief, library, task.result.goal, state, exclude=exclude).sct
-
-    recovery = CallbackRecovery(estimate, replan) if recover else None
-    motion = OnlinePlanner.for_simulation(world, sim) if plan_motions else None
-    log = EventLog(log_path)
-    try:
-        ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world), log=log,
-                      config=config, recovery=recovery, motion=motion)
-        result = ex.run()
-        robot.hold()
-        sim.step(settle_s)  # let the physics settle (a released door swings open)
-        final = result.world_state
-        assert final is not None  # the executor always reports the state it ended in
-        physics = facts_from_truth(sim, frozenset(final.facts))
-        decided = checked_predicates(sim)
-        checked = {a for a in final.facts if a.predicate in decided}
-        agrees = {a for a in physics if a.predicate in decided} == checked
-        log.write("physics", sim.time_s, ex.tick, facts=sorted(str(a) for a in physics),
-                  agrees=agrees)
-    finally:
-        arbiter.close()
-        log.close()
-        if perception is not None:
-            perception.close()
-    seen = ({"fitted": perception.fitted, "never_seen": perception.pending}
-            if perception is not None else None)
-    return RunReport(result, [str(s) for s in sct.plan], sorted(str(a) for a in physics),
-                     agrees, len(log.events), seen, ex.traceback)
-
-
-class _NoPlan(Exception):
-    pass
-
-
-def _check_schedule(schedule: tuple[Any, ...], n_states: int) -> None:
-    """``--auto-states`` names states of the planned SCT (0 .. n-1)."""
-    from costeer.errors import InputError
-
-    for entry in schedule:
-        if entry.first < 0 or entry.last >= n_states:
-            raise InputError(f"--auto-states {entry.first}-{entry.last}: the SCT has "
-                             f"{n_states} states (0-{n_states - 1})")
+__all__ = ["command"]
 
 
 @click.command(name="run")
@@ -215,8 +58,8 @@ def _check_schedule(schedule: tuple[Any, ...], n_states: int) -> None:
               type=FiniteFloat(0.0, 86400.0, low_open=True),
               help="Stop after this much simulated time [s], 0 < S <= 86400.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
-def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: str,
-            seed: int, randomize_seed: int | None, device: str, auto_states: str | None,
+def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: Autonomy,
+            seed: int, randomize_seed: int | None, device: Device, auto_states: str | None,
             log_path: str | None, rate_hz: float, no_recover: bool, cartesian: bool,
             perceive: bool, max_time_s: float, as_json: bool) -> int:
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
@@ -229,6 +72,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
     from costeer.execution import parse_schedule
     from costeer.pipeline import load_inputs, parse_goal
     from costeer.resources import default_cats, default_world
+    from costeer.run import NoPlan, RunSetup, run_task
 
     world, library, warnings = load_inputs(world_path or default_world(),
                                            cats_dir or default_cats())
@@ -239,14 +83,14 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
 
         world = randomize_world(world, randomize_seed)
     parsed = parse_goal(goal, world, library) if goal else None
-    if auto_states:
-        parse_schedule(auto_states)  # its syntax, before planning
+    setup = RunSetup(autonomy=autonomy,
+                     schedule=parse_schedule(auto_states) if auto_states else None,
+                     device=device, seed=seed, rate_hz=rate_hz, max_time_s=max_time_s,
+                     realtime=device == "keyboard", recover=not no_recover,
+                     plan_motions=not cartesian, perceive=perceive)
     try:
-        report = execute_task(world, library, parsed, autonomy=autonomy, seed=seed,
-                              log_path=log_path, device=device, auto_states=auto_states,
-                              recover=not no_recover, rate_hz=rate_hz, max_time_s=max_time_s,
-                              plan_motions=not cartesian, perceive=perceive)
-    except _NoPlan as exc:
+        report = run_task(setup, world, library, parsed, log_path=log_path)
+    except NoPlan as exc:
         click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
         return EXIT_NO_PLAN
     except Interrupted as exc:

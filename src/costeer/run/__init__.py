@@ -1,0 +1,45 @@
+"""One composition of a run, shared by every application that executes an SCT.
+
+- :class:`RunSetup` -- how a run is composed, as a frozen value: autonomy and schedule, the
+  simulated user, tick rate and time limit, real-time pacing, recovery, planned motions,
+  perception.
+- :func:`build_executor` -- the executor of one SCT in a simulation from a setup: the
+  arbiter, the robot's workspace limit, the configuration, the recovery
+  (:func:`sim_recovery`) and the motion planner (:func:`motion_planner`). The operator
+  station (a stop relay, the browser's source, a kept planner) and the robot-side process
+  (a guarded robot, a publishing log) call it with their own robot, source and log.
+- :func:`run_task` -- a whole run in a fresh simulation (plan, perceive, execute, check the
+  physics), as ``costeer run`` and the benchmarks do; it raises :class:`NoPlan` without a
+  plan and returns a :class:`RunReport`.
+
+This package sits above ``execution``, ``motion``, ``sim`` and ``pipeline``, and below the
+applications (``cli``, ``ui``, ``remote``, ``benchmarks``); it imports the simulator and the
+motion engine only when a run is built.
+"""
+
+from costeer.run.compose import build_executor, motion_planner, safety_limits, sim_recovery
+from costeer.run.setup import (
+    AUTONOMY,
+    Autonomy,
+    Device,
+    RunSetup,
+    check_schedule,
+    default_schedule,
+)
+from costeer.run.task import NoPlan, RunReport, run_task
+
+__all__ = [
+    "AUTONOMY",
+    "Autonomy",
+    "Device",
+    "NoPlan",
+    "RunReport",
+    "RunSetup",
+    "build_executor",
+    "check_schedule",
+    "default_schedule",
+    "motion_planner",
+    "run_task",
+    "safety_limits",
+    "sim_recovery",
+]
