@@ -42,17 +42,17 @@ class RobotSideConfig:
 
 def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     """Serve plans until shut down (or one plan with ``once``); return each run's result."""
-    from costeer.execution import Arbiter, Automaton, Executor, ExecutorConfig, SafetyLimits
-    from costeer.motion.online import OnlinePlanner
+    from costeer.run import RunSetup, build_executor
     from costeer.sct.export import from_dict
     from costeer.sim import Simulation, build_scene
-    from costeer.world import WorldState
 
     bus = Bus(config.lcm_url)
     status = SctStatus(bus)
     plans: list[t.plan_t] = []
     bus.on("PLAN", lambda msg: plans.append(msg) if msg.approved else None)
-    sim = Simulation(build_scene(world), control_rate_hz=min(config.rate_hz, 100.0))
+    setup = RunSetup(autonomy="auto", rate_hz=config.rate_hz, max_time_s=config.max_time_s,
+                     recover=False)
+    sim = Simulation(build_scene(world), control_rate_hz=setup.control_rate_hz)
     robot = GuardedRobot(sim.robot(), config.lcm_url,
                          heartbeat_timeout_s=config.heartbeat_timeout_s).start()
     results: list[dict[str, Any]] = []
@@ -69,22 +69,16 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
                        phase="running", level="supervised")
             log = PublishingEventLog(bus, status, config.log_path, names)
-            arbiter = Arbiter(None, Automaton(), initial="auto")
-            sim_robot = sim.robot()
-            limits = SafetyLimits.for_robot(sim_robot.description.spec,
-                                            world.instance(sim_robot.info.instance).pose)
-            ex_config = ExecutorConfig(rate_hz=config.rate_hz, limits=limits,
-                                       max_time_s=config.max_time_s)
+            ex = None
             try:
-                ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world),
-                              log=log, config=ex_config,
-                              motion=OnlinePlanner.for_simulation(world, sim))
+                ex = build_executor(setup, sct, world, sim, robot=robot, log=log)
                 robot.armed = True
                 result = ex.run()
             finally:
                 robot.armed = False
                 robot.hold()
-                arbiter.close()
+                if ex is not None:
+                    ex.arbiter.close()
                 log.close()
             status.set(phase="done" if result.success else "failed")
             results.append({"plan_id": plan.plan_id, **result.to_dict()})

@@ -14,30 +14,25 @@ from __future__ import annotations
 import threading
 import time
 from collections import deque
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from costeer.cat import CatLibrary
 from costeer.errors import CosteerError, InputError
-from costeer.execution import (
-    Arbiter,
-    Automaton,
-    CallbackRecovery,
-    EventLog,
-    ExecutionResult,
-    Executor,
-    ExecutorConfig,
-    SafetyLimits,
-)
+from costeer.execution import EventLog, ExecutionResult, Executor
 from costeer.geometry import Pose
 from costeer.pipeline import PlannedTask, clip, parse_goal, plan_task
+from costeer.run import RunSetup, build_executor, motion_planner
 from costeer.sim import Simulation, build_scene
 from costeer.ui.goals import GoalChoice, reachable_goals
 from costeer.ui.relay import StopRelay
 from costeer.ui.source import BrowserSource
 from costeer.ui.view import SessionView, make_view
 from costeer.world import World, WorldState
+
+if TYPE_CHECKING:
+    from costeer.motion.online import OnlinePlanner
 
 __all__ = ["MODES", "NOTE_LENGTH", "Session"]
 
@@ -68,7 +63,7 @@ class Session:
         self.goals: tuple[GoalChoice, ...] = ()
         self.mode = "shared"
         self.executor: Executor | None = None
-        self._planner: Any = None
+        self._planner: OnlinePlanner | None = None
         self._perception: Any = None
         self.result: ExecutionResult | None = None
         self._thread: threading.Thread | None = None
@@ -182,50 +177,27 @@ class Session:
             self.relay.close()
             self.source.clear()
             self.source.observation = None
-            arbiter = Arbiter(self.source, Automaton(), initial="auto"
-                              if self.mode == "auto" else "user")
-            self.executor = Executor(self.task.sct, self.relay, arbiter,
-                                     world_state=self._planning_state(), log=EventLog(),
-                                     config=self._config(), recovery=self._recovery(),
-                                     motion=self._motion())
+            setup = RunSetup(autonomy="auto" if self.mode == "auto" else "shared",
+                             max_time_s=None, realtime=self.realtime)
+            self.executor = build_executor(
+                setup, self.task.sct, self.world, self.sim, library=self.library,
+                robot=self.relay, user=self.source, log=EventLog(),
+                world_state=self._planning_state(), belief=lambda: self.world,
+                motion=self._motion(), lock=self.sim_lock)
             self.result = None
             self._thread = threading.Thread(target=self._run, args=(self.executor,),
                                             name="costeer-executor", daemon=True)
             self._thread.start()
             self.note(f"executing {clip(self.goal_text)} in {self.mode} mode")
 
-    def _config(self) -> ExecutorConfig:
-        """As ``costeer run``: the same workspace box, paced to the wall clock."""
-        robot = self.sim.robot()
-        limits = SafetyLimits.for_robot(robot.description.spec,
-                                        self.world.instance(robot.info.instance).pose)
-        return ExecutorConfig(limits=limits, realtime=self.realtime)
-
-    def _motion(self) -> Any:
-        """As ``costeer run``: point-to-point motions planned from the scene as it is then.
+    def _motion(self) -> OnlinePlanner:
+        """Point-to-point motions planned from the scene as it is then, as in ``costeer run``.
 
         Built at the first Execute and kept: the robots and the static scene do not change
         (affordance corrections move objects, which the planner reads live each time)."""
         if self._planner is None:
-            from costeer.motion.online import OnlinePlanner
-
-            self._planner = OnlinePlanner.for_simulation(self.world, self.sim, self.sim_lock)
+            self._planner = motion_planner(self.world, self.sim, self.sim_lock)
         return self._planner
-
-    def _recovery(self) -> CallbackRecovery:
-        """A failed state (timeout, slip): read the facts from the scene and replan."""
-        from costeer.sim.facts import facts_from_truth
-
-        goal = self.task.result.goal if self.task is not None else None
-
-        def estimate(believed: WorldState) -> frozenset[Any]:
-            with self.sim_lock:
-                return facts_from_truth(self.sim, believed.facts)
-
-        def replan(state: WorldState, exclude: Any = ()) -> Any:
-            return plan_task(self.world, self.library, goal, state, exclude=exclude).sct
-
-        return CallbackRecovery(estimate, replan)
 
     def _run(self, executor: Executor) -> None:
         result = executor.run()
