@@ -82,6 +82,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         if not repair.ok:
             return _report_infeasible(repair, as_json)
         task = repair.task
+        assert task is not None  # a repair that is ok carries its plan
     else:
         task = plan_task(world, library, goal, timeout_s=timeout_s)
     result, sct = task.result, task.sct

@@ -16,10 +16,14 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING
 
 from costeer.motion.model import KinematicModel, Obstacle, _rigid, _shape
 from costeer.motion.scene import instance_of_obstacle
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from pydrake.geometry import CollisionFilterManager, FrameId, GeometryId, GeometrySet
 
 __all__ = ["Attachment", "LooseObjects", "allow_start_contact", "allow_support_contact", "attach",
            "detach", "release", "rest"]
@@ -34,29 +38,29 @@ class Attachment:
     instance: str
     link: str
     """The holding link, or ``world`` for an object at rest."""
-    geometry_ids: tuple[Any, ...]
+    geometry_ids: tuple[GeometryId, ...]
     supports: tuple[str, ...]
     """Scene instances the object touched when it was grasped (e.g. the table)."""
     shapes: tuple[Obstacle, ...] = ()
     """The shapes with their poses in the link's frame (``T_link_shape``)."""
-    touching: tuple[Any, ...] = ()
+    touching: tuple[GeometryId, ...] = ()
     """Geometries it touched when attached or put down (the table under a grasped mug, the
     fingers around a released one): contact with them is allowed for the next motion."""
 
 
-def _manager(model: KinematicModel) -> Any:
+def _manager(model: KinematicModel) -> CollisionFilterManager:
     return model.scene_graph.collision_filter_manager(
         model.scene_graph.GetMyMutableContextFromRoot(model.root_context))
 
 
-def _set(ids: Sequence[Any]) -> Any:
+def _set(ids: Sequence[GeometryId]) -> GeometrySet:
     from pydrake.geometry import GeometrySet
 
     return GeometrySet(list(ids))
 
 
-def _register(model: KinematicModel, frame_id: Any, shapes: Sequence[Obstacle], prefix: str
-              ) -> list[Any]:
+def _register(model: KinematicModel, frame_id: FrameId, shapes: Sequence[Obstacle], prefix: str
+              ) -> list[GeometryId]:
     from pydrake.geometry import GeometryInstance, ProximityProperties
 
     sg_context = model.scene_graph.GetMyMutableContextFromRoot(model.root_context)
@@ -76,7 +80,7 @@ def rest(model: KinematicModel, instance: str, shapes: Sequence[Obstacle]) -> At
 
 
 def attach(model: KinematicModel, instance: str, shapes: Sequence[Obstacle], link: str,
-           q: Any) -> Attachment:
+           q: npt.ArrayLike) -> Attachment:
     """Attach ``shapes`` (world poses at configuration ``q``) to ``link`` of ``model``."""
     from pydrake.geometry import CollisionFilterDeclaration
 
@@ -104,7 +108,7 @@ def attach(model: KinematicModel, instance: str, shapes: Sequence[Obstacle], lin
                       tuple(scene))
 
 
-def release(model: KinematicModel, attachment: Attachment, q: Any) -> Attachment:
+def release(model: KinematicModel, attachment: Attachment, q: npt.ArrayLike) -> Attachment:
     """Detach a held object and leave it at rest where the hand is at configuration ``q``."""
     T_world_link = model.fk(q, attachment.link)
     detach(model, attachment)
@@ -146,7 +150,7 @@ def allow_support_contact(model: KinematicModel, attachments: Sequence[Attachmen
 
 
 @contextmanager
-def allow_start_contact(model: KinematicModel, q: Any, within_m: float = _CONTACT_M
+def allow_start_contact(model: KinematicModel, q: npt.ArrayLike, within_m: float = _CONTACT_M
                         ) -> Iterator[None]:
     """Within the block, the pairs closer than ``within_m`` at ``q`` are not checked.
 
@@ -186,7 +190,7 @@ class LooseObjects:
     def held_names(self) -> tuple[str, ...]:
         return tuple(a.instance for a in self.held)
 
-    def grasp(self, instance: str, link: str, q: Any) -> None:
+    def grasp(self, instance: str, link: str, q: npt.ArrayLike) -> None:
         """``instance`` now moves with ``link`` (from its pose at rest)."""
         resting = self.resting.pop(instance, None)
         if resting is None or instance in self.held_names:
@@ -197,7 +201,7 @@ class LooseObjects:
         self.held.append(a)
         self.fresh.append(a)
 
-    def release(self, instance: str, q: Any) -> None:
+    def release(self, instance: str, q: npt.ArrayLike) -> None:
         """``instance`` stays where the hand leaves it."""
         for a in [a for a in self.held if a.instance == instance]:
             self.held.remove(a)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +27,9 @@ from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.motion_check import MotionVerdict, closest, miss_text
 from costeer.motion.program import SolverOptions
+
+if TYPE_CHECKING:
+    from costeer.sct.model import SCTState
 
 __all__ = ["check_cartesian", "waypoints"]
 
@@ -40,7 +43,7 @@ _TRACK_RAD = 0.03
 _NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
 
 
-def waypoints(state: Any, T_start: Pose, T_goal: Pose, T_target: Pose) -> list[Pose]:
+def waypoints(state: SCTState, T_start: Pose, T_goal: Pose, T_target: Pose) -> list[Pose]:
     """Poses of the actuated frame along the state's Cartesian path, ``T_goal`` last."""
     op, tr = state.operation, state.transition
     if op == "rotate_about" and tr.threshold is not None:

@@ -10,7 +10,16 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import TYPE_CHECKING
+
+import numpy.typing as npt
+
+if TYPE_CHECKING:  # pydrake is read as untyped (pyproject.toml): these name what is meant
+    from pydrake.geometry import GeometryId, SceneGraph, SceneGraphInspector
+    from pydrake.multibody.plant import MultibodyPlant
+    from pydrake.systems.framework import Context
+
+    from costeer.geometry import Box
 
 __all__ = ["CollisionQueries"]
 
@@ -18,26 +27,29 @@ __all__ = ["CollisionQueries"]
 class CollisionQueries:
     """Needs ``plant``, ``scene_graph``, ``context``, ``root_context`` and ``set_q``."""
 
-    plant: Any
-    scene_graph: Any
-    context: Any
-    root_context: Any
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    context: Context
+    """The plant's context (inside ``root_context``)."""
+    root_context: Context
+    """The diagram's context: the plant's and the scene graph's."""
 
-    def set_q(self, q: Any) -> None:
+    def set_q(self, q: npt.ArrayLike) -> None:
         raise NotImplementedError
 
-    def _inspector(self) -> Any:
+    def _inspector(self) -> SceneGraphInspector:
         """The geometry inspector of this model's context (sees attached objects too)."""
         return self.plant.get_geometry_query_input_port().Eval(self.context).inspector()
 
     @property
-    def _geometry_by_name(self) -> dict[str, Any]:
+    def _geometry_by_name(self) -> dict[str, GeometryId]:
         inspector = self._inspector()
         return {self._geometry_label(gid, inspector): gid
                 for gid in inspector.GetAllGeometryIds()
                 if inspector.GetProximityProperties(gid) is not None}
 
-    def _geometry_label(self, gid: Any, inspector: Any = None) -> str:
+    def _geometry_label(self, gid: GeometryId,
+                        inspector: SceneGraphInspector | None = None) -> str:
         inspector = inspector or self._inspector()
         body = self.plant.GetBodyFromFrameId(inspector.GetFrameId(gid))
         owner = body.name() if body is not None else "world"
@@ -71,7 +83,7 @@ class CollisionQueries:
             manager.RemoveDeclaration(filter_id)
 
     @contextmanager
-    def keep_inside(self, link: str, box: Any) -> Iterator[None]:
+    def keep_inside(self, link: str, box: Box) -> Iterator[None]:
         """Within the block, ``link``'s origin outside ``box`` counts as a collision.
 
         A workspace limit (a ``costeer.geometry.Box``: the wheelchair arm's hand stays ahead
@@ -79,7 +91,7 @@ class CollisionQueries:
         :meth:`distances` reports a pair ``workspace`` / ``<link>`` at minus the distance.
         """
         previous = getattr(self, "_keep_inside", None)
-        self._keep_inside: tuple[str, Any] | None = (link, box)
+        self._keep_inside: tuple[str, Box] | None = (link, box)
         try:
             yield
         finally:
@@ -100,7 +112,8 @@ class CollisionQueries:
     def has_collision_geometry(self) -> bool:
         return bool(self._geometry_by_name)
 
-    def distances(self, q: Any, max_distance_m: float = 0.1) -> list[tuple[float, str, str]]:
+    def distances(self, q: npt.ArrayLike, max_distance_m: float = 0.1
+                  ) -> list[tuple[float, str, str]]:
         """Signed distances [m] of the unfiltered geometry pairs closer than ``max_distance_m``."""
         self.set_q(q)
         query = self.plant.get_geometry_query_input_port().Eval(self.context)
@@ -114,7 +127,7 @@ class CollisionQueries:
             out.append((-outside, "workspace", keep[0]))
         return sorted(out)
 
-    def in_collision(self, q: Any, clearance_m: float = 0.0) -> bool:
+    def in_collision(self, q: npt.ArrayLike, clearance_m: float = 0.0) -> bool:
         """True when an unfiltered pair is closer than ``clearance_m`` (0: penetrating) at ``q``.
 
         With zero clearance this is Drake's broad-phase ``HasCollisions`` (about 70 us for
@@ -129,10 +142,10 @@ class CollisionQueries:
         return any(p.distance < clearance_m
                    for p in query.ComputeSignedDistancePairwiseClosestPoints(clearance_m))
 
-    def _colliding_pairs(self, q: Any) -> list[tuple[str, str]]:
+    def _colliding_pairs(self, q: npt.ArrayLike) -> list[tuple[str, str]]:
         return [(a, b) for d, a, b in self.distances(q, 0.0) if d < 0.0]
 
-    def min_distance(self, q: Any, max_distance_m: float = 0.1) -> tuple[float, str, str]:
+    def min_distance(self, q: npt.ArrayLike, max_distance_m: float = 0.1) -> tuple[float, str, str]:
         """The closest pair (distance [m], geometry a, geometry b); ``max_distance_m`` if none."""
         d = self.distances(q, max_distance_m)
         return d[0] if d else (max_distance_m, "", "")

@@ -12,15 +12,35 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Protocol
+
+import numpy as np
 
 from costeer.motion.constraints.base import Constraint
 from costeer.motion.program import Violations, labels
 
-__all__ = ["Conflict", "explain_infeasible", "named"]
+__all__ = ["Conflict", "Solution", "Solve", "explain_infeasible", "named"]
 
-Solve = Callable[[Sequence[Constraint]], Any]
-"""A solver bound to a model: constraints -> a result with ``ok`` and ``violations``."""
+
+class Solution(Protocol):
+    """What a solve returns (an :class:`~costeer.motion.IkResult` or a
+    :class:`~costeer.motion.TrajectoryResult`): whether every constraint holds, the
+    violations per constraint, and the configurations a time window covers."""
+
+    @property
+    def ok(self) -> bool:
+        ...
+
+    @property
+    def violations(self) -> Violations:
+        ...
+
+    def configurations(self, window: tuple[float, float] | None = None) -> list[np.ndarray]:
+        ...
+
+
+Solve = Callable[[Sequence[Constraint]], Solution]
+"""A solver bound to a model: constraints -> a :class:`Solution`."""
 
 
 @dataclass(frozen=True)

@@ -16,10 +16,10 @@ the class, another object-robot set), until a plan checks out or none is left.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypedDict, Unpack
 
 import numpy as np
 
@@ -28,7 +28,7 @@ from costeer.motion.attached import LooseObjects, allow_support_contact, detach,
 from costeer.motion.cartesian import check_cartesian, waypoints
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
-from costeer.motion.model import KinematicModel
+from costeer.motion.model import KinematicModel, Obstacle
 from costeer.motion.motion_check import MotionVerdict, check_motion, closest
 from costeer.motion.online import CLEARANCES_M, LIMIT_MARGIN_RAD, limit_margin, plan_to_pose
 from costeer.motion.scene import obstacles_from_world, scene_shapes
@@ -40,6 +40,15 @@ from costeer.motion.targets import (
     target_frame_pose,
 )
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from costeer.cat import CatLibrary
+    from costeer.pipeline import PlannedTask
+    from costeer.sct.model import SCT, SCTState
+    from costeer.symbolic import GroundedAction
+    from costeer.world import Formula, Literal, World, WorldState
 
 __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "check_and_repair",
            "check_sct", "robot_models"]
@@ -122,8 +131,8 @@ class RepairReport:
 
     ok: bool
     attempts: tuple[RepairAttempt, ...]
-    task: Any = None
-    """The feasible ``costeer.pipeline.PlannedTask`` when ok."""
+    task: PlannedTask | None = None
+    """The feasible plan and its SCT when ok."""
 
     def to_dict(self) -> dict[str, Any]:
         return {"ok": self.ok, "attempts": [
@@ -131,8 +140,8 @@ class RepairReport:
              "check": a.report.to_dict() if a.report else None} for a in self.attempts]}
 
 
-def robot_models(world: Any, collisions: bool = True, obstacles: Any = None
-                 ) -> dict[str, KinematicModel]:
+def robot_models(world: World, collisions: bool = True,
+                 obstacles: Sequence[Obstacle] | None = None) -> dict[str, KinematicModel]:
     """A Drake model per robot instance, placed at its pose, with the scene's obstacles.
 
     ``obstacles``: the static obstacles when the caller has them (a running simulation's);
@@ -142,10 +151,10 @@ def robot_models(world: Any, collisions: bool = True, obstacles: Any = None
         obstacles = obstacles_from_world(world) if collisions else []
     return {r.name: KinematicModel.for_robot(r.robot, T_world_robot=r.pose or Pose.identity(),
                                              obstacles=obstacles)
-            for r in world.robots}
+            for r in world.robots if r.robot is not None}
 
 
-def _fail(state: Any, t0: float, residual: float, reason: str) -> StateCheck:
+def _fail(state: SCTState, t0: float, residual: float, reason: str) -> StateCheck:
     return StateCheck(state.index, state.operation, state.robot, False, time.perf_counter() - t0,
                       residual, reason)
 
@@ -162,8 +171,8 @@ class _Settings:
     limit_margin_rad: float
 
 
-def _verdict(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkFrame,
-             goal: Any, T_target: Any, loose: LooseObjects, how: _Settings) -> MotionVerdict:
+def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: LinkFrame,
+             goal: Pose, T_target: Pose, loose: LooseObjects, how: _Settings) -> MotionVerdict:
     tol = planning_tolerances(state.transition)
     relax = (tol.relax_position_m, tol.relax_angle_rad)
     c = PoseConstraint(frame, goal, position_tol_m=tol.position_tol_m,
@@ -188,8 +197,8 @@ def _verdict(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkF
                                relax=relax)
 
 
-def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkFrame,
-                 goal: Any, T_target: Any, loose: LooseObjects, how: _Settings
+def _check_state(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: LinkFrame,
+                 goal: Pose, T_target: Pose, loose: LooseObjects, how: _Settings
                  ) -> tuple[StateCheck, TrajectoryResult | None]:
     t0 = time.perf_counter()
     v = _verdict(model, state, q_prev, frame, goal, T_target, loose, how)
@@ -199,7 +208,7 @@ def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: L
                       loose.held_names, v.relaxation_text()), v.trajectory
 
 
-def _grasp_effects(state: Any) -> list[tuple[str, str, bool]]:
+def _grasp_effects(state: SCTState) -> list[tuple[str, str, bool]]:
     """(object, robot, grasped) for each ``(grasped ?object ?robot)`` effect of the state."""
     out = []
     for lit in state.block_effect:
@@ -209,10 +218,11 @@ def _grasp_effects(state: Any) -> list[tuple[str, str, bool]]:
     return out
 
 
-def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | None = None,
-              q_start: Mapping[str, Any] | None = None, collisions: bool = True,
+def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | None = None,
+              q_start: Mapping[str, npt.ArrayLike] | None = None, collisions: bool = True,
               min_distance_m: float = 0.0, options: TrajectoryOptions = _OPTIONS,
-              shapes: Mapping[str, Any] | None = None, workspace: Box | None = None,
+              shapes: Mapping[str, Sequence[Obstacle]] | None = None,
+              workspace: Box | None = None,
               clearances_m: tuple[float, ...] = CLEARANCES_M,
               limit_margin_rad: float = LIMIT_MARGIN_RAD) -> FeasibilityReport:
     """Check every state of ``sct`` in sequence, each from where the previous one ends.
@@ -258,11 +268,12 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
             held = objects.held_frames(state.robot)
             target = state_target(state, model, q[state.robot], held)
             if target is None:
-                unresolved = (state.target.kind == "frame" and state.motion_ref is not None
+                ref = state.motion_ref
+                unresolved = (state.target.kind == "frame" and ref is not None
                               and actuated_frame(state, held) is None)
-                reason = (f"the actuated frame {state.motion_ref.name} is on "
-                          f"{state.motion_ref.anchor}, which {state.robot} does not hold"
-                          if unresolved else "not a motion")
+                reason = (f"the actuated frame {ref.name} is on {ref.anchor}, which "
+                          f"{state.robot} does not hold"
+                          if unresolved and ref is not None else "not a motion")
                 checks.append(StateCheck(state.index, state.operation, state.robot,
                                          not unresolved, 0.0, 0.0, reason,
                                          held=loose[state.robot].held_names))
@@ -318,7 +329,7 @@ class _MovingParts:
     ``(enclosed m)`` holds, open at the template's open angle once it does not), as
     obstacles for the states checked under those facts; updated by each block's effect."""
 
-    def __init__(self, world: Any, collisions: bool):
+    def __init__(self, world: World, collisions: bool):
         from costeer.objects import object_models
         from costeer.objects.shapes import moving_links
 
@@ -326,16 +337,16 @@ class _MovingParts:
         self.facts = set(world.init)
         self.models = ({n: m for n, m in object_models(world).items()
                         if not m.is_free and moving_links(m)} if collisions else {})
-        self._shapes: dict[str, list[Any]] | None = None
+        self._shapes: dict[str, list[Obstacle]] | None = None
 
-    def apply(self, effect: Any) -> None:
+    def apply(self, effect: Iterable[Literal]) -> None:
         if not effect:
             return
         for lit in effect:
             (self.facts.add if lit.positive else self.facts.discard)(lit.atom)
         self._shapes = None
 
-    def shapes(self) -> dict[str, list[Any]]:
+    def shapes(self) -> dict[str, list[Obstacle]]:
         from costeer.motion.scene import shapes_from_states
         from costeer.objects.state import ObjectState, initial_state
 
@@ -354,7 +365,7 @@ class _MovingParts:
 class _ObjectPoses:
     """Where each instance is during the check, and which robot link holds it."""
 
-    def __init__(self, world: Any):
+    def __init__(self, world: World):
         self.T_world = {name: inst.pose for name, inst in world.instances.items()
                         if inst.pose is not None}
         self.held: dict[str, tuple[str, LinkFrame]] = {}
@@ -375,15 +386,31 @@ class _ObjectPoses:
             self.T_world[instance] = model.fk(q, held[1])
 
 
-def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts: int = 4,
-                     timeout_s: float = 30.0, state: Any = None, **check: Any) -> RepairReport:
+class CheckOptions(TypedDict, total=False):
+    """The keywords of :func:`check_sct` that :func:`check_and_repair` passes on."""
+
+    models: Mapping[str, KinematicModel] | None
+    q_start: Mapping[str, npt.ArrayLike] | None
+    collisions: bool
+    min_distance_m: float
+    options: TrajectoryOptions
+    shapes: Mapping[str, Sequence[Obstacle]] | None
+    workspace: Box | None
+    clearances_m: tuple[float, ...]
+    limit_margin_rad: float
+
+
+def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | None = None, *,
+                     max_attempts: int = 4, timeout_s: float = 30.0,
+                     state: WorldState | None = None, **check: Unpack[CheckOptions]
+                     ) -> RepairReport:
     """Plan, check, and replan without each failing grounded CAT until a plan checks out."""
     from costeer.pipeline import plan_task
 
-    models = check.pop("models", None) or robot_models(world, check.get("collisions", True))
+    check["models"] = check.get("models") or robot_models(world, check.get("collisions", True))
     if check.get("shapes") is None:  # the loose objects' shapes, once for every attempt
         check["shapes"] = scene_shapes(world)[1] if check.get("collisions", True) else {}
-    excluded: list[Any] = []
+    excluded: list[GroundedAction] = []
     attempts: list[RepairAttempt] = []
     while len(attempts) < max_attempts:
         task = plan_task(world, library, goal, state=state, timeout_s=timeout_s,
@@ -394,7 +421,7 @@ def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts
                                           f"no plan avoiding {', '.join(names) or 'nothing'}: "
                                           f"{task.result.reason}"))
             return RepairReport(False, tuple(attempts))
-        report = check_sct(task.sct, world, models=models, **check)
+        report = check_sct(task.sct, world, **check)
         plan = tuple(str(s) for s in task.result.steps)
         if report.ok:
             attempts.append(RepairAttempt(plan, names, report, "feasible"))

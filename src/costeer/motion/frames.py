@@ -37,7 +37,7 @@ class LinkFrame:
         return f"{self.link}{self.offset!r}"
 
 
-def as_link_frame(value: Any) -> LinkFrame:
+def as_link_frame(value: object) -> LinkFrame:
     """A :class:`LinkFrame` from a LinkFrame, a link name, or anything with ``link``/``offset``."""
     if isinstance(value, LinkFrame):
         return value

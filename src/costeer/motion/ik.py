@@ -18,13 +18,13 @@ import itertools
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from costeer.motion.constraints.base import Constraint
 from costeer.motion.constraints.joints import JointLimits
-from costeer.motion.newton import pose_targets, refine
+from costeer.motion.newton import PoseTarget, pose_targets, refine
 from costeer.motion.program import (
     DEFAULT_SOLVER,
     SolverOptions,
@@ -38,6 +38,12 @@ from costeer.motion.program import (
 )
 from costeer.motion.seeds import nearest, ranked_seeds, target_score
 
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
+
 __all__ = ["IkProblem", "IkResult", "build_ik", "solve_ik"]
 
 _COST_SCALE = 1e-3  # keeps the posture cost small next to constraint multipliers
@@ -47,9 +53,9 @@ _COST_SCALE = 1e-3  # keeps the posture cost small next to constraint multiplier
 class IkProblem:
     """A built single-shot IK program: the Drake program, its variables and what it holds."""
 
-    prog: Any
+    prog: MathematicalProgram
     """The Drake ``MathematicalProgram`` (print it with ``str(problem.prog)``)."""
-    q: Any
+    q: np.ndarray
     """Its configuration decision variables, in ``model.position_names`` order."""
     constraints: tuple[Constraint, ...]
     nominal_q: np.ndarray
@@ -77,12 +83,12 @@ class IkResult:
         return [self.q]
 
 
-def _tightened(model: Any, bounds: tuple[np.ndarray, np.ndarray]) -> bool:
+def _tightened(model: KinematicModel, bounds: tuple[np.ndarray, np.ndarray]) -> bool:
     lo, hi = bounds
     return bool(np.any(lo > model.lower) or np.any(hi < model.upper))
 
 
-def _first(model: Any, constraints: Sequence[Constraint], nominal: np.ndarray,
+def _first(model: KinematicModel, constraints: Sequence[Constraint], nominal: np.ndarray,
            bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions) -> list[np.ndarray]:
     """Candidate starts of the first attempt without a warm start, nearest the pose targets
     first (position + 0.2 m per radian): the nominal posture and the posture library's
@@ -97,7 +103,7 @@ def _first(model: Any, constraints: Sequence[Constraint], nominal: np.ndarray,
     return [*library[:ahead], nominal, *library[ahead:]][:count]
 
 
-def _presolve(model: Any, targets: Sequence[Any], starts: Sequence[np.ndarray],
+def _presolve(model: KinematicModel, targets: Sequence[PoseTarget], starts: Sequence[np.ndarray],
               bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions) -> np.ndarray:
     """The first start the Newton pre-solve brings onto the targets (else the first one,
     refined as far as it went)."""
@@ -111,7 +117,7 @@ def _presolve(model: Any, targets: Sequence[Any], starts: Sequence[np.ndarray],
     return first
 
 
-def _restarts(model: Any, constraints: Sequence[Constraint], seed: np.ndarray,
+def _restarts(model: KinematicModel, constraints: Sequence[Constraint], seed: np.ndarray,
               bounds: tuple[np.ndarray, np.ndarray], options: SolverOptions
               ) -> Iterator[np.ndarray]:
     """The restart seeds, in order: near ``seed``, then the seed library, then uniform.
@@ -135,7 +141,8 @@ def _restarts(model: Any, constraints: Sequence[Constraint], seed: np.ndarray,
         yield np.clip(model.random_q(rng), lo, hi)
 
 
-def _bounds(model: Any, constraints: Sequence[Constraint]) -> tuple[np.ndarray, np.ndarray]:
+def _bounds(model: KinematicModel, constraints: Sequence[Constraint]
+            ) -> tuple[np.ndarray, np.ndarray]:
     """The model's joint limits intersected with every :class:`JointLimits` constraint."""
     lo, hi = np.array(model.lower), np.array(model.upper)
     for c in constraints:
@@ -145,12 +152,13 @@ def _bounds(model: Any, constraints: Sequence[Constraint]) -> tuple[np.ndarray, 
     return lo, np.maximum(lo, hi)
 
 
-def _weights(model: Any, weights: Sequence[float] | None) -> np.ndarray:
+def _weights(model: KinematicModel, weights: Sequence[float] | None) -> np.ndarray:
     w = np.ones(model.nq) if weights is None else np.asarray(weights, dtype=float)
     return np.where(model.active, w, 0.0)
 
 
-def build_ik(model: Any, constraints: Sequence[Constraint], nominal_q: Any = None,
+def build_ik(model: KinematicModel, constraints: Sequence[Constraint],
+             nominal_q: npt.ArrayLike | None = None,
              weights: Sequence[float] | None = None) -> IkProblem:
     """The single-shot IK program for ``constraints`` around ``nominal_q`` (model default)."""
     from pydrake.solvers import MathematicalProgram
@@ -166,8 +174,9 @@ def build_ik(model: Any, constraints: Sequence[Constraint], nominal_q: Any = Non
     return IkProblem(prog, q, tuple(constraints), readonly(nominal), readonly(w))
 
 
-def solve_ik(model: Any, constraints: Sequence[Constraint], *, nominal_q: Any = None,
-             seed_q: Any = None, weights: Sequence[float] | None = None,
+def solve_ik(model: KinematicModel, constraints: Sequence[Constraint], *,
+             nominal_q: npt.ArrayLike | None = None, seed_q: npt.ArrayLike | None = None,
+             weights: Sequence[float] | None = None,
              options: SolverOptions = DEFAULT_SOLVER) -> IkResult:
     """Solve single-shot IK; warm start from ``seed_q``, restarts on failure."""
     t0 = time.perf_counter()

@@ -12,14 +12,24 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from costeer.errors import MotionError, format_choices
 from costeer.geometry import Pose
 from costeer.motion.collisions import CollisionQueries
 from costeer.motion.frames import WORLD_FRAME, LinkFrame, as_link_frame
+
+if TYPE_CHECKING:  # pydrake is read as untyped (pyproject.toml): these name what is meant
+    from pydrake.geometry import SceneGraph, Shape
+    from pydrake.math import RigidTransform
+    from pydrake.multibody.plant import MultibodyPlant
+    from pydrake.multibody.tree import Frame
+    from pydrake.systems.framework import Diagram
+
+    from costeer.robot.description import RobotDescription
 
 __all__ = ["ROBOT_FRAME", "KinematicModel", "Obstacle"]
 
@@ -42,13 +52,13 @@ class Obstacle:
     """``T_world_shape``: the shape's centre and axes in the world [m, rad]."""
 
 
-def _rigid(pose: Pose) -> Any:
+def _rigid(pose: Pose) -> RigidTransform:
     from pydrake.math import RigidTransform, RotationMatrix
 
     return RigidTransform(RotationMatrix(np.asarray(pose.rotation)), np.asarray(pose.translation_m))
 
 
-def _shape(obstacle: Obstacle) -> Any:
+def _shape(obstacle: Obstacle) -> Shape:
     from pydrake.geometry import Box, Capsule, Cylinder, Sphere
 
     s = obstacle.size_m
@@ -67,7 +77,11 @@ def _shape(obstacle: Obstacle) -> Any:
 class KinematicModel(CollisionQueries):
     """One robot as a Drake plant; build it with :meth:`from_urdf` or :meth:`for_robot`."""
 
-    def __init__(self, diagram: Any, plant: Any, scene_graph: Any, root_link: str,
+    description: RobotDescription | None = None
+    """The prepared description it was built from (:meth:`for_robot`; None from a URDF)."""
+
+    def __init__(self, diagram: Diagram, plant: MultibodyPlant, scene_graph: SceneGraph,
+                 root_link: str,
                  fixed_positions: Mapping[str, float], nominal: Mapping[str, float] | None,
                  name: str = "robot"):
         self.name = name
@@ -192,7 +206,7 @@ class KinematicModel(CollisionQueries):
         return [self.plant.get_frame(FrameIndex(i)).name()
                 for i in range(self.plant.num_frames())]
 
-    def frame(self, name: str) -> Any:
+    def frame(self, name: str) -> Frame:
         """The Drake frame of a link (``world`` and ``robot`` are the world and root frames)."""
         if name == WORLD_FRAME:
             return self.plant.world_frame()
@@ -205,17 +219,17 @@ class KinematicModel(CollisionQueries):
         return self.plant.GetFrameByName(name)
 
     # -- kinematics ---------------------------------------------------------------------
-    def check_q(self, q: Any) -> np.ndarray:
+    def check_q(self, q: npt.ArrayLike) -> np.ndarray:
         q = np.asarray(q, dtype=float)
         if q.shape != (self.nq,):
             raise MotionError(f"configuration has shape {q.shape}, robot {self.name!r} needs "
                               f"({self.nq},) for joints {', '.join(self.position_names)}")
         return q
 
-    def set_q(self, q: Any) -> None:
+    def set_q(self, q: npt.ArrayLike) -> None:
         self.plant.SetPositions(self.context, self.check_q(q))
 
-    def fk(self, q: Any, frame: LinkFrame | str, reference: str = WORLD_FRAME) -> Pose:
+    def fk(self, q: npt.ArrayLike, frame: LinkFrame | str, reference: str = WORLD_FRAME) -> Pose:
         """``T_reference_frame`` at configuration ``q``."""
         ref = as_link_frame(frame)
         self.set_q(q)
@@ -223,12 +237,12 @@ class KinematicModel(CollisionQueries):
                                              self.frame(ref.link))
         return Pose.from_matrix(X.GetAsMatrix4()) @ ref.offset
 
-    def com_w(self, q: Any) -> np.ndarray:
+    def com_w(self, q: npt.ArrayLike) -> np.ndarray:
         """Centre of mass of the whole robot in the world [m]."""
         self.set_q(q)
         return np.array(self.plant.CalcCenterOfMassPositionInWorld(self.context))
 
-    def clip(self, q: Any) -> np.ndarray:
+    def clip(self, q: npt.ArrayLike) -> np.ndarray:
         return np.clip(self.check_q(q), self.lower, self.upper)
 
     def random_q(self, rng: np.random.Generator) -> np.ndarray:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -24,6 +24,9 @@ from costeer.motion.constraints.pose import (
     PoseConstraint,
     PositionConstraint,
 )
+
+if TYPE_CHECKING:
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["PoseTarget", "pose_targets", "refine"]
 
@@ -50,7 +53,7 @@ class PoseTarget:
     angle_tol_rad: float
 
 
-def _position(c: Any) -> tuple[np.ndarray, float] | None:
+def _position(c: PoseConstraint | PositionConstraint) -> tuple[np.ndarray, float] | None:
     if isinstance(c, PoseConstraint):
         return np.asarray(c.target.translation_m, float), c.position_tol_m
     lo, hi = np.asarray(c.lower_m, float), np.asarray(c.upper_m, float)
@@ -94,7 +97,7 @@ def _rotvec(R: np.ndarray) -> np.ndarray:
     return v * (angle / (2.0 * np.sin(angle)))
 
 
-def _rows(model: Any, t: PoseTarget) -> tuple[np.ndarray, np.ndarray, bool]:
+def _rows(model: KinematicModel, t: PoseTarget) -> tuple[np.ndarray, np.ndarray, bool]:
     """(error, Jacobian rows wrt q, within the aim) of one target at the model's context."""
     from pydrake.multibody.tree import JacobianWrtVariable
 
@@ -122,7 +125,7 @@ def _step(J: np.ndarray, e: np.ndarray) -> np.ndarray:
     return J.T @ np.linalg.solve(J @ J.T + _DAMPING * np.eye(len(e)), e)
 
 
-def refine(model: Any, targets: Sequence[PoseTarget], q: np.ndarray,
+def refine(model: KinematicModel, targets: Sequence[PoseTarget], q: np.ndarray,
            bounds: tuple[np.ndarray, np.ndarray], iterations: int) -> tuple[np.ndarray, bool]:
     """Damped least-squares steps from ``q`` towards ``targets``: (configuration, converged).
 

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping, Sequence
-from contextlib import nullcontext
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass, field
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, TypedDict, Unpack, runtime_checkable
 
 import numpy as np
 
@@ -30,11 +30,14 @@ from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
 from costeer.motion.motion_check import MotionVerdict, check_motion, samples_along
 from costeer.motion.program import readonly
-from costeer.motion.scene import SceneShapes
+from costeer.motion.scene import MeasurementSource, SceneShapes
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 
+if TYPE_CHECKING:
+    from costeer.world import World
+
 __all__ = ["CLEARANCES_M", "LIMIT_MARGIN_RAD", "JointPath", "MotionPlan", "MotionPlanner",
-           "MotionRequest", "OnlinePlanner",
+           "MotionRequest", "OnlinePlanner", "PlannerOptions",
            "limit_margin", "plan_to_pose"]
 
 _OPTIONS = TrajectoryOptions(knots=5)
@@ -143,6 +146,15 @@ class MotionPlanner(Protocol):
         ...
 
 
+class PlannerOptions(TypedDict, total=False):
+    """The keywords of :class:`OnlinePlanner` beyond its models and scene."""
+
+    clearances_m: Sequence[float]
+    joint_speed_rad_s: float
+    limit_margin_rad: float
+    options: TrajectoryOptions
+
+
 class OnlinePlanner:
     """Plans with one Drake model per robot (static obstacles built in) and a live scene.
 
@@ -167,9 +179,11 @@ class OnlinePlanner:
         self.options = options
 
     @classmethod
-    def for_simulation(cls, world: Any, sim: Any, lock: Any = None, **options: Any
-                       ) -> OnlinePlanner:
-        """A planner reading a running ``costeer.sim.Simulation`` (under ``lock``, if given)."""
+    def for_simulation(cls, world: World, sim: MeasurementSource,
+                       lock: AbstractContextManager[object] | None = None,
+                       **options: Unpack[PlannerOptions]) -> OnlinePlanner:
+        """A planner reading a running simulation (``costeer.sim.Simulation``, or anything
+        that measures the objects) under ``lock``, if given; ``options`` as the constructor's."""
         from costeer.motion.feasibility import robot_models
         from costeer.motion.scene import live_shapes
 

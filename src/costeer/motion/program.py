@@ -12,11 +12,18 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from types import MappingProxyType
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
 from costeer.motion.constraints.base import CHECK_SLACK, Constraint, _unit
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from pydrake.solvers import MathematicalProgram, MathematicalProgramResult, SnoptSolver
+    from pydrake.solvers import SolverOptions as DrakeOptions
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["SolverOptions", "Violations", "check", "labels", "readonly", "run_snopt"]
 
@@ -70,7 +77,7 @@ DEFAULT_SOLVER = SolverOptions()
 
 
 @lru_cache(maxsize=16)
-def snopt(options: SolverOptions, polish: bool = False) -> tuple[Any, Any]:
+def snopt(options: SolverOptions, polish: bool = False) -> tuple[SnoptSolver, DrakeOptions]:
     """(solver, Drake solver options) for these options (``polish``: the tight tolerance)."""
     from pydrake.solvers import SnoptSolver
     from pydrake.solvers import SolverOptions as DrakeOptions
@@ -85,8 +92,9 @@ def snopt(options: SolverOptions, polish: bool = False) -> tuple[Any, Any]:
     return solver, drake_options
 
 
-def run_snopt(prog: Any, variables: Any, guess: np.ndarray, options: SolverOptions,
-              verify: Callable[[np.ndarray], tuple[bool, T]]) -> tuple[Any, np.ndarray, bool, T]:
+def run_snopt(prog: MathematicalProgram, variables: np.ndarray, guess: np.ndarray,
+              options: SolverOptions, verify: Callable[[np.ndarray], tuple[bool, T]]
+              ) -> tuple[MathematicalProgramResult, np.ndarray, bool, T]:
     """One attempt from ``guess``: (Drake result, raw solution, verified, verification).
 
     Solved with the loose tolerance first. When ``verify`` rejects the solution and SNOPT
@@ -123,17 +131,17 @@ def labels(constraints: Sequence[Constraint]) -> list[str]:
     return out
 
 
-def readonly(array: Any) -> np.ndarray:
+def readonly(array: npt.ArrayLike) -> np.ndarray:
     out = np.array(array, dtype=float, copy=True)
     out.setflags(write=False)
     return out
 
 
-def limit_violation(model: Any, q: np.ndarray) -> float:
+def limit_violation(model: KinematicModel, q: np.ndarray) -> float:
     return float(np.maximum(np.maximum(model.lower - q, q - model.upper), 0.0).max(initial=0.0))
 
 
-def check(model: Any, constraints: Sequence[Constraint], q: np.ndarray,
+def check(model: KinematicModel, constraints: Sequence[Constraint], q: np.ndarray,
           names: Sequence[str]) -> tuple[bool, dict[str, dict[str, float]]]:
     """(all satisfied, violations per constraint) of configuration ``q``."""
     ok = limit_violation(model, q) <= CHECK_SLACK[""]

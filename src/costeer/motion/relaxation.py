@@ -13,12 +13,17 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 from costeer.motion.constraints.base import Constraint
-from costeer.motion.explain import Conflict, explain_infeasible, named
+from costeer.motion.explain import Conflict, Solution, explain_infeasible, named
+
+if TYPE_CHECKING:
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["Relaxation", "RelaxationSchedule", "RelaxedResult", "solve_relaxed"]
+
+S = TypeVar("S", bound=Solution)
 
 
 @dataclass(frozen=True)
@@ -48,11 +53,11 @@ class Relaxation:
 
 
 @dataclass(frozen=True, eq=False)
-class RelaxedResult:
-    """The outcome of :func:`solve_relaxed`."""
+class RelaxedResult(Generic[S]):
+    """The outcome of :func:`solve_relaxed` (``S``: what the solve returns)."""
 
     ok: bool
-    result: Any
+    result: S
     """The solver's result for the constraints actually solved (relaxed when ``steps > 0``)."""
     steps: float
     """Relaxation used, in schedule steps (0: the request held as stated; may be fractional)."""
@@ -69,7 +74,7 @@ def _relax(cs: Sequence[Constraint], steps: float, s: RelaxationSchedule) -> lis
             for c in cs]
 
 
-def _amounts(model: Any, result: Any, original: Sequence[Constraint], steps: float,
+def _amounts(model: KinematicModel, result: Solution, original: Sequence[Constraint], steps: float,
              s: RelaxationSchedule) -> tuple[Relaxation, ...]:
     out = []
     for c in original:
@@ -84,10 +89,10 @@ def _amounts(model: Any, result: Any, original: Sequence[Constraint], steps: flo
     return tuple(out)
 
 
-def solve_relaxed(model: Any, solve: Callable[[Sequence[Constraint]], Any],
+def solve_relaxed(model: KinematicModel, solve: Callable[[Sequence[Constraint]], S],
                   constraints: Sequence[Constraint],
                   schedule: RelaxationSchedule = RelaxationSchedule(),
-                  explain: bool = True) -> RelaxedResult:
+                  explain: bool = True) -> RelaxedResult[S]:
     """Solve ``constraints`` with ``solve``, relaxing the relaxable ones until it succeeds."""
     cs = named(constraints)
     result = solve(cs)

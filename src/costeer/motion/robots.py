@@ -10,15 +10,18 @@ description's collision exclusions are applied.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 from costeer.geometry import Pose
+
+if TYPE_CHECKING:
+    from costeer.motion.model import KinematicModel, Obstacle
 
 __all__ = ["load_prepared"]
 
 
-def load_prepared(cls: Any, robot: str, T_world_robot: Pose | None,
-                  obstacles: Sequence[Any], planar_base: bool) -> Any:
+def load_prepared(cls: type[KinematicModel], robot: str, T_world_robot: Pose | None,
+                  obstacles: Sequence[Obstacle], planar_base: bool) -> KinematicModel:
     """A :class:`~costeer.motion.model.KinematicModel` of a prepared robot model."""
     from costeer.robot.description import prepare
 

@@ -16,12 +16,17 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from costeer.motion.program import readonly
+from costeer.motion.program import Violations, readonly
 from costeer.motion.trajectory import TrajectoryResult
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["PathOptions", "edge_free", "path_trajectory", "plan_path", "shortcut"]
 
@@ -55,8 +60,8 @@ def _steps(a: np.ndarray, b: np.ndarray, resolution: float) -> int:
     return max(1, int(np.ceil(float(np.max(np.abs(b - a), initial=0.0)) / resolution)))
 
 
-def edge_free(model: Any, a: np.ndarray, b: np.ndarray, options: PathOptions = DEFAULT_PATH
-              ) -> bool:
+def edge_free(model: KinematicModel, a: np.ndarray, b: np.ndarray,
+              options: PathOptions = DEFAULT_PATH) -> bool:
     """True when the straight joint-space segment ``a -> b`` (end excluded) is collision free."""
     n = _steps(a, b, options.resolution_rad)
     return not any(model.in_collision(a + (b - a) * (k / n), options.clearance_m)
@@ -85,7 +90,7 @@ class _Tree:
         return out[::-1]
 
 
-def _extend(model: Any, tree: _Tree, q: np.ndarray, options: PathOptions,
+def _extend(model: KinematicModel, tree: _Tree, q: np.ndarray, options: PathOptions,
             active: np.ndarray) -> tuple[int, bool]:
     """One step from the nearest node towards ``q``: (new node or -1, reached ``q``)."""
     i = tree.nearest(q, active)
@@ -97,8 +102,8 @@ def _extend(model: Any, tree: _Tree, q: np.ndarray, options: PathOptions,
     return tree.add(new, i), gap <= options.step_rad
 
 
-def plan_path(model: Any, q_start: Any, q_goal: Any, options: PathOptions = DEFAULT_PATH
-              ) -> list[np.ndarray] | None:
+def plan_path(model: KinematicModel, q_start: npt.ArrayLike, q_goal: npt.ArrayLike,
+              options: PathOptions = DEFAULT_PATH) -> list[np.ndarray] | None:
     """RRT-Connect from ``q_start`` to ``q_goal``; None when no path within the budget.
 
     Both ends are trusted (the caller checked them); every edge is checked at
@@ -126,7 +131,7 @@ def plan_path(model: Any, q_start: Any, q_goal: Any, options: PathOptions = DEFA
     return None
 
 
-def shortcut(model: Any, path: Sequence[np.ndarray], options: PathOptions = DEFAULT_PATH
+def shortcut(model: KinematicModel, path: Sequence[np.ndarray], options: PathOptions = DEFAULT_PATH
              ) -> list[np.ndarray]:
     """Random shortcuts: replace a stretch between two points of the path by a straight edge."""
     pts = [np.asarray(p, float) for p in path]
@@ -149,8 +154,8 @@ def _resample(path: Sequence[np.ndarray], spacing: float) -> np.ndarray:
     return np.asarray(out)
 
 
-def spline_free(model: Any, trajectory: TrajectoryResult, options: PathOptions = DEFAULT_PATH
-                ) -> bool:
+def spline_free(model: KinematicModel, trajectory: TrajectoryResult,
+                options: PathOptions = DEFAULT_PATH) -> bool:
     """True when the spline is collision free at ``resolution_rad`` spacing."""
     knots = trajectory.knots_q
     total = float(np.abs(np.diff(knots, axis=0)).max(axis=1).sum())
@@ -159,8 +164,9 @@ def spline_free(model: Any, trajectory: TrajectoryResult, options: PathOptions =
     return not any(model.in_collision(model.clip(q), options.clearance_m) for q in qs)
 
 
-def path_trajectory(model: Any, path: Sequence[np.ndarray], options: PathOptions = DEFAULT_PATH,
-                    violations: Any = None) -> TrajectoryResult | None:
+def path_trajectory(model: KinematicModel, path: Sequence[np.ndarray],
+                    options: PathOptions = DEFAULT_PATH,
+                    violations: Violations | None = None) -> TrajectoryResult | None:
     """A collision-free knot trajectory through ``path`` (None when no spacing works)."""
     t0 = time.perf_counter()
     pts = [np.asarray(p, float) for p in path]

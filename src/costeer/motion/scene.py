@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
@@ -29,6 +29,9 @@ from costeer.motion.model import Obstacle
 from costeer.objects import ObjectModel, object_models
 from costeer.objects.shapes import PlacedShape, moving_links, shapes_at
 from costeer.objects.state import ObjectState, initial_state
+
+if TYPE_CHECKING:
+    from costeer.world import World
 
 __all__ = ["MeasurementSource", "SceneShapes", "instance_of_obstacle", "live_shapes",
            "obstacles_from_world", "scene_shapes", "shapes_from_states", "world_states"]
@@ -60,7 +63,7 @@ def _obstacle(shape: PlacedShape) -> Obstacle:
     return Obstacle(shape.name, shape.kind, shape.size_m, shape.T_world_shape)
 
 
-def world_states(world: Any, models: Mapping[str, ObjectModel]) -> dict[str, ObjectState]:
+def world_states(world: World, models: Mapping[str, ObjectModel]) -> dict[str, ObjectState]:
     """Every object as the world file has it: its pose, joints as the initial facts imply."""
     out = {}
     for name, model in models.items():
@@ -71,12 +74,12 @@ def world_states(world: Any, models: Mapping[str, ObjectModel]) -> dict[str, Obj
     return out
 
 
-def obstacles_from_world(world: Any) -> list[Obstacle]:
+def obstacles_from_world(world: World) -> list[Obstacle]:
     """Static collision geometry of a world's objects as obstacles named ``instance/shape``."""
     return scene_shapes(world)[0]
 
 
-def scene_shapes(world: Any) -> tuple[list[Obstacle], dict[str, list[Obstacle]]]:
+def scene_shapes(world: World) -> tuple[list[Obstacle], dict[str, list[Obstacle]]]:
     """(static obstacles, shapes of each free object by instance), at the initial poses."""
     models = object_models(world)
     shapes = shapes_from_states(models, world_states(world, models), sweep=False)

@@ -13,7 +13,7 @@ deterministic, so equal inputs still give equal answers.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 from weakref import WeakKeyDictionary
 
 import numpy as np
@@ -25,6 +25,10 @@ from costeer.motion.constraints.pose import (
     PositionConstraint,
 )
 
+if TYPE_CHECKING:
+    from costeer.motion.frames import LinkFrame
+    from costeer.motion.model import KinematicModel
+
 __all__ = ["SeedLibrary", "nearest", "ranked_seeds", "scores", "target_score"]
 
 _METRES_PER_RAD = 0.2
@@ -34,14 +38,14 @@ _LIBRARY_SEED = 12345
 class SeedLibrary:
     """``size`` seeded random configurations of a model and their frame poses (cached)."""
 
-    def __init__(self, model: Any, size: int):
+    def __init__(self, model: KinematicModel, size: int):
         rng = np.random.default_rng(_LIBRARY_SEED)
         self.model = model
         self.q = np.array([model.random_q(rng) for _ in range(size)])
         self._links: dict[tuple[str, str], tuple[np.ndarray, np.ndarray]] = {}
-        self._frames: dict[tuple[Any, ...], tuple[np.ndarray, np.ndarray]] = {}
+        self._frames: dict[tuple[str, str, bytes, bytes], tuple[np.ndarray, np.ndarray]] = {}
 
-    def poses(self, frame: Any, reference: str) -> tuple[np.ndarray, np.ndarray]:
+    def poses(self, frame: LinkFrame, reference: str) -> tuple[np.ndarray, np.ndarray]:
         """(positions ``N x 3``, rotations ``N x 9`` row-major) of ``frame`` in ``reference``.
 
         The link's poses are computed once per (link, reference); a frame's offset is applied
@@ -62,10 +66,10 @@ class SeedLibrary:
         return self._frames[key]
 
 
-_LIBRARIES: WeakKeyDictionary[Any, dict[int, SeedLibrary]] = WeakKeyDictionary()
+_LIBRARIES: WeakKeyDictionary[KinematicModel, dict[int, SeedLibrary]] = WeakKeyDictionary()
 
 
-def _library(model: Any, size: int) -> SeedLibrary:
+def _library(model: KinematicModel, size: int) -> SeedLibrary:
     per_model = _LIBRARIES.setdefault(model, {})
     if size not in per_model:
         per_model[size] = SeedLibrary(model, size)
@@ -92,7 +96,8 @@ def _score(p: np.ndarray, R9: np.ndarray, c: PoseLike) -> np.ndarray:
     return score
 
 
-def scores(model: Any, constraints: Sequence[Constraint], size: int) -> np.ndarray | None:
+def scores(model: KinematicModel, constraints: Sequence[Constraint], size: int
+           ) -> np.ndarray | None:
     """Each library configuration's distance to the pose targets (None: nothing to rank)."""
     if size <= 0:
         return None
@@ -101,7 +106,7 @@ def scores(model: Any, constraints: Sequence[Constraint], size: int) -> np.ndarr
     return np.sum(per, axis=0) if per else None
 
 
-def target_score(model: Any, constraints: Sequence[Constraint], q: np.ndarray) -> float:
+def target_score(model: KinematicModel, constraints: Sequence[Constraint], q: np.ndarray) -> float:
     """The same distance for one configuration (to compare a start with the library)."""
     total = 0.0
     for c in _pose_like(constraints):
@@ -110,7 +115,7 @@ def target_score(model: Any, constraints: Sequence[Constraint], q: np.ndarray) -
     return total
 
 
-def nearest(model: Any, constraints: Sequence[Constraint], size: int, count: int
+def nearest(model: KinematicModel, constraints: Sequence[Constraint], size: int, count: int
             ) -> tuple[list[np.ndarray], np.ndarray]:
     """(up to ``count`` library configurations nearest the pose targets, their scores)."""
     s = scores(model, constraints, size) if count > 0 else None
@@ -123,7 +128,7 @@ def nearest(model: Any, constraints: Sequence[Constraint], size: int, count: int
     return [np.array(library.q[i]) for i in order], s[order]
 
 
-def ranked_seeds(model: Any, constraints: Sequence[Constraint], size: int, count: int
+def ranked_seeds(model: KinematicModel, constraints: Sequence[Constraint], size: int, count: int
                  ) -> list[np.ndarray]:
     """Up to ``count`` library configurations, nearest the pose targets first.
 

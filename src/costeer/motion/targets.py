@@ -17,12 +17,16 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from costeer.geometry import Pose, rotation_exp
 from costeer.motion.frames import LinkFrame
+
+if TYPE_CHECKING:
+    from costeer.motion.model import KinematicModel
+    from costeer.sct.model import SCTState, TransitionSpec
 
 __all__ = ["PlanningTolerance", "actuated_frame", "is_planned", "planning_tolerances",
            "state_target", "target_frame_pose"]
@@ -42,7 +46,7 @@ class PlanningTolerance:
     """How much the angle may widen [rad]: up to the state's own angle tolerance."""
 
 
-def planning_tolerances(transition: Any) -> PlanningTolerance:
+def planning_tolerances(transition: TransitionSpec) -> PlanningTolerance:
     """The plan aims at half the state's tolerances (a person or the tracking error may use
     the other half) and may relax up to the state's own tolerances, never beyond."""
     box_m = transition.tolerance_m / math.sqrt(3.0)  # the cube inside the tolerance sphere
@@ -50,13 +54,13 @@ def planning_tolerances(transition: Any) -> PlanningTolerance:
     return PlanningTolerance(box_m / 2.0, angle / 2.0, box_m / 2.0, angle / 2.0)
 
 
-def is_planned(state: Any) -> bool:
+def is_planned(state: SCTState) -> bool:
     """Whether execution plans a joint path into this state (a point-to-point motion)."""
     return (state.mapping.kind == "path_start_stop" and state.target.kind == "frame"
             and state.constraint.kind == "none" and state.motion_ref is not None)
 
 
-def target_frame_pose(state: Any, model: Any, q: np.ndarray) -> Pose | None:
+def target_frame_pose(state: SCTState, model: KinematicModel, q: np.ndarray) -> Pose | None:
     """The world pose of the state's target frame (a link frame by FK at ``q``)."""
     ref = state.target.frame
     if ref is None:
@@ -68,7 +72,7 @@ def target_frame_pose(state: Any, model: Any, q: np.ndarray) -> Pose | None:
     return None
 
 
-def actuated_frame(state: Any, held: Mapping[str, LinkFrame] | None = None
+def actuated_frame(state: SCTState, held: Mapping[str, LinkFrame] | None = None
                    ) -> LinkFrame | None:
     """The state's actuated frame on a robot link: a link frame, or a frame of a held
     object (``held``: instance -> the holding link at ``T_link_object``); None otherwise."""
@@ -83,7 +87,7 @@ def actuated_frame(state: Any, held: Mapping[str, LinkFrame] | None = None
     return LinkFrame(holder.link, holder.offset @ ref.offset)
 
 
-def state_target(state: Any, model: Any, q: np.ndarray,
+def state_target(state: SCTState, model: KinematicModel, q: np.ndarray,
                  held: Mapping[str, LinkFrame] | None = None) -> tuple[LinkFrame, Pose] | None:
     """(actuated frame, its goal pose in the world) of a motion state; None otherwise.
 

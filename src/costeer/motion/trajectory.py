@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -31,6 +31,12 @@ from costeer.motion.program import (
     total,
 )
 from costeer.motion.spline import knot_derivative_maps, spline
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["TrajectoryOptions", "TrajectoryProblem", "TrajectoryResult", "build_trajectory",
            "solve_trajectory"]
@@ -61,8 +67,8 @@ class TrajectoryOptions:
 class TrajectoryProblem:
     """A built trajectory program: Drake program, knot variables (``knots x nq``), settings."""
 
-    prog: Any
-    q: Any
+    prog: MathematicalProgram
+    q: np.ndarray
     constraints: tuple[Constraint, ...]
     times_s: np.ndarray
     q_start: np.ndarray
@@ -92,11 +98,11 @@ class TrajectoryResult:
         s = self.times_s / self.times_s[-1]
         return [q for q, sj in zip(self.knots_q, s, strict=True) if in_window(window, sj)]
 
-    def positions(self, t_s: Any) -> np.ndarray:
+    def positions(self, t_s: npt.ArrayLike) -> np.ndarray:
         """Spline positions at times ``t_s`` [s] (scalar or array)."""
         return spline(self.times_s, self.knots_q)(np.clip(t_s, 0.0, self.times_s[-1]))
 
-    def velocities(self, t_s: Any) -> np.ndarray:
+    def velocities(self, t_s: npt.ArrayLike) -> np.ndarray:
         return spline(self.times_s, self.knots_q)(np.clip(t_s, 0.0, self.times_s[-1]), 1)
 
     def sample(self, count: int) -> tuple[np.ndarray, np.ndarray]:
@@ -105,8 +111,9 @@ class TrajectoryResult:
         return t, self.positions(t)
 
 
-def _smoothness_cost(model: Any, prog: Any, q: Any, options: TrajectoryOptions,
-                     nominal: np.ndarray, weights: np.ndarray) -> None:
+def _smoothness_cost(model: KinematicModel, prog: MathematicalProgram, q: np.ndarray,
+                     options: TrajectoryOptions, nominal: np.ndarray, weights: np.ndarray
+                     ) -> None:
     k, nq = options.knots, model.nq
     Mv, Ma = knot_derivative_maps(k, float(options.duration_s))
     H = np.zeros((k * nq, k * nq))
@@ -120,8 +127,9 @@ def _smoothness_cost(model: Any, prog: Any, q: Any, options: TrajectoryOptions,
     prog.AddQuadraticCost(2.0 * _COST_SCALE * H, _COST_SCALE * b, q.reshape(-1))
 
 
-def build_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any,
-                     options: TrajectoryOptions = TrajectoryOptions(), nominal_q: Any = None,
+def build_trajectory(model: KinematicModel, constraints: Sequence[Constraint],
+                     q_start: npt.ArrayLike, options: TrajectoryOptions = TrajectoryOptions(),
+                     nominal_q: npt.ArrayLike | None = None,
                      weights: Sequence[float] | None = None) -> TrajectoryProblem:
     """The knot-point program from ``q_start`` (fixed first knot) under ``constraints``."""
     from pydrake.solvers import MathematicalProgram
@@ -155,7 +163,7 @@ def build_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any
                              options)
 
 
-def _clip_knots(model: Any, x: np.ndarray) -> np.ndarray:
+def _clip_knots(model: KinematicModel, x: np.ndarray) -> np.ndarray:
     return np.array([model.clip(q) for q in x])
 
 
@@ -163,7 +171,7 @@ def _final_constraints(constraints: Sequence[Constraint]) -> list[Constraint]:
     return [c for c in constraints if in_window(c.window_, 1.0)]
 
 
-def _verify(model: Any, problem: TrajectoryProblem, knots: np.ndarray, names: list[str]
+def _verify(model: KinematicModel, problem: TrajectoryProblem, knots: np.ndarray, names: list[str]
             ) -> tuple[bool, dict[str, dict[str, float]]]:
     worst: dict[str, dict[str, float]] = {n: {} for n in names}
     ok = True
@@ -179,10 +187,11 @@ def _verify(model: Any, problem: TrajectoryProblem, knots: np.ndarray, names: li
     return ok, worst
 
 
-def solve_trajectory(model: Any, constraints: Sequence[Constraint], q_start: Any, *,
-                     options: TrajectoryOptions = TrajectoryOptions(), nominal_q: Any = None,
-                     seed_knots: Any = None, weights: Sequence[float] | None = None,
-                     ) -> TrajectoryResult:
+def solve_trajectory(model: KinematicModel, constraints: Sequence[Constraint],
+                     q_start: npt.ArrayLike, *, options: TrajectoryOptions = TrajectoryOptions(),
+                     nominal_q: npt.ArrayLike | None = None,
+                     seed_knots: npt.ArrayLike | None = None,
+                     weights: Sequence[float] | None = None) -> TrajectoryResult:
     """Solve for a smooth trajectory from ``q_start``; warm start from ``seed_knots``."""
     t0 = time.perf_counter()
     problem = build_trajectory(model, constraints, q_start, options, nominal_q, weights)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from contextlib import AbstractContextManager, nullcontext
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from costeer.execution import (
     Arbiter,
@@ -33,6 +33,7 @@ if TYPE_CHECKING:
     from costeer.run.setup import RunSetup
     from costeer.sct import SCT
     from costeer.sim import Simulation
+    from costeer.symbolic import GroundedAction
 
 __all__ = ["build_executor", "motion_planner", "safety_limits", "sim_recovery"]
 
@@ -43,7 +44,7 @@ def build_executor(setup: RunSetup, sct: SCT, world: World, sim: Simulation, *,
                    world_state: WorldState | None = None,
                    belief: Callable[[], World] | None = None,
                    motion: MotionPlanner | None = None,
-                   lock: AbstractContextManager[Any] | None = None) -> Executor:
+                   lock: AbstractContextManager[object] | None = None) -> Executor:
     """The executor that runs ``sct`` in ``sim`` as ``setup`` says.
 
     ``library``: the CATs replanning uses (needed with ``setup.recover``);
@@ -79,7 +80,7 @@ def safety_limits(world: World, sim: Simulation, instance: str) -> SafetyLimits:
 
 
 def motion_planner(world: World, sim: Simulation,
-                   lock: AbstractContextManager[Any] | None = None) -> OnlinePlanner:
+                   lock: AbstractContextManager[object] | None = None) -> OnlinePlanner:
     """Point-to-point motions planned from the simulation's scene as it is at each request.
 
     Building it loads the robots' Drake models (about a second): the station keeps one for
@@ -90,7 +91,7 @@ def motion_planner(world: World, sim: Simulation,
 
 
 def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibrary, sct: SCT,
-                 lock: AbstractContextManager[Any] | None = None) -> CallbackRecovery:
+                 lock: AbstractContextManager[object] | None = None) -> CallbackRecovery:
     """A failed state (timeout, slip): read the facts from the simulation's ground truth and
     replan to ``sct``'s goal on the world ``belief()`` returns then."""
     from costeer.pipeline import plan_task
@@ -100,7 +101,7 @@ def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibra
         with lock if lock is not None else nullcontext():
             return facts_from_truth(sim, believed.facts)
 
-    def replan(state: WorldState, exclude: Sequence[Any] = ()) -> SCT | None:
+    def replan(state: WorldState, exclude: Sequence[GroundedAction] = ()) -> SCT | None:
         return plan_task(belief(), library, sct.goal, state, exclude=exclude).sct
 
     return CallbackRecovery(estimate, replan)

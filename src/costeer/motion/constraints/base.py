@@ -21,6 +21,8 @@ from costeer.errors import MotionError
 from costeer.geometry import Pose
 
 if TYPE_CHECKING:
+    from pydrake.solvers import MathematicalProgram
+
     from costeer.motion.model import KinematicModel
 
 __all__ = ["CHECK_SLACK", "Constraint", "Window", "in_window", "to_jsonable"]
@@ -65,7 +67,7 @@ class Constraint:
     kind: ClassVar[str] = "constraint"
     relaxable: ClassVar[bool] = False
 
-    def bind(self, model: KinematicModel, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         """Add this constraint on configuration variables ``q`` of program ``prog``."""
         raise NotImplementedError
 
@@ -85,12 +87,12 @@ class Constraint:
 
     def with_name(self, name: str) -> Self:
         """A copy with this name (every constraint class has ``name`` and ``window`` fields)."""
-        changes: dict[str, Any] = {"name": name}
+        changes: dict[str, object] = {"name": name}
         return dataclasses.replace(self, **changes)
 
     def with_window(self, window: Window | None) -> Self:
         """A copy active in this time window (``None``: the whole trajectory)."""
-        changes: dict[str, Any] = {"window": window}
+        changes: dict[str, object] = {"window": window}
         return dataclasses.replace(self, **changes)
 
     def satisfied(self, model: KinematicModel, q: np.ndarray) -> bool:

@@ -8,12 +8,17 @@ overlap at the nominal posture are filtered when the model is built (see ``Kinem
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from costeer.errors import MotionError
 from costeer.motion.constraints.base import Constraint, Window, check_window
+
+if TYPE_CHECKING:
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["MinimumDistanceConstraint"]
 
@@ -35,7 +40,7 @@ class MinimumDistanceConstraint(Constraint):
     def __post_init__(self) -> None:
         check_window(self.window)
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         from pydrake.multibody.inverse_kinematics import MinimumDistanceLowerBoundConstraint
 
         if not model.has_collision_geometry():
@@ -45,9 +50,9 @@ class MinimumDistanceConstraint(Constraint):
                                                 model.context, None, self.influence_m)
         prog.AddConstraint(c, q)
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         d, _a, _b = model.min_distance(q, self.min_m + self.influence_m)
         return {"distance_m": max(0.0, self.min_m - d)}
 
-    def closest_pair(self, model: Any, q: np.ndarray) -> tuple[float, str, str]:
+    def closest_pair(self, model: KinematicModel, q: np.ndarray) -> tuple[float, str, str]:
         return model.min_distance(q, self.min_m + self.influence_m)

@@ -9,12 +9,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from costeer.errors import MotionError
 from costeer.motion.constraints.base import Constraint, Window, check_window
+
+if TYPE_CHECKING:
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["ComPositionConstraint", "QuasiStaticBalance", "support_halfplanes"]
 
@@ -35,7 +40,7 @@ class ComPositionConstraint(Constraint):
     def __post_init__(self) -> None:
         check_window(self.window)
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         from pydrake.multibody.inverse_kinematics import ComPositionConstraint as DrakeCom
 
         r = prog.NewContinuousVariables(3, "com")
@@ -46,7 +51,7 @@ class ComPositionConstraint(Constraint):
         prog.AddConstraint(c, np.concatenate([q, r]))
         prog.SetInitialGuess(r, model.com_w(model.nominal_q))
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         c = model.com_w(q)
         lo, hi = np.asarray(self.lower_m, float), np.asarray(self.upper_m, float)
         return {"com_m": float(np.linalg.norm(np.maximum(np.maximum(lo - c, c - hi), 0.0)))}
@@ -82,7 +87,7 @@ class QuasiStaticBalance(Constraint):
         check_window(self.window)
         support_halfplanes(np.asarray(self.support_xy_m), self.margin_m)
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         from pydrake.multibody.inverse_kinematics import ComInPolyhedronConstraint
 
         A2, b = support_halfplanes(np.asarray(self.support_xy_m), self.margin_m + _MARGIN_M)
@@ -92,7 +97,7 @@ class QuasiStaticBalance(Constraint):
                                       np.full(len(b), -math.inf), b, model.context)
         prog.AddConstraint(c, q)
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         A, b = support_halfplanes(np.asarray(self.support_xy_m), self.margin_m)
         c = model.com_w(q)[:2]
         return {"com_m": float(max(0.0, (A @ c - b).max()))}

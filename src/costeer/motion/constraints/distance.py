@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from costeer.errors import MotionError
 from costeer.motion.constraints.base import Constraint, Window, check_window
 from costeer.motion.frames import LinkFrame
+
+if TYPE_CHECKING:
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["FrameDistanceConstraint"]
 
@@ -36,7 +41,7 @@ class FrameDistanceConstraint(Constraint):
             raise MotionError(f"frame distance {self.label!r}: need 0 <= min_m <= max_m, "
                               f"got {self.min_m}, {self.max_m}")
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         from pydrake.multibody.inverse_kinematics import PointToPointDistanceConstraint
 
         lo = self.min_m + _MARGIN_M if self.min_m > 0 else 0.0
@@ -47,11 +52,11 @@ class FrameDistanceConstraint(Constraint):
             np.asarray(self.frame_b.offset.translation_m), lo, hi, model.context)
         prog.AddConstraint(c, q)
 
-    def distance_m(self, model: Any, q: np.ndarray) -> float:
+    def distance_m(self, model: KinematicModel, q: np.ndarray) -> float:
         a = model.fk(q, self.frame_a).translation_m
         b = model.fk(q, self.frame_b).translation_m
         return float(np.linalg.norm(a - b))
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         d = self.distance_m(model, q)
         return {"distance_m": max(0.0, self.min_m - d, d - self.max_m)}

@@ -7,12 +7,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from costeer.motion.constraints.base import Constraint, Window, check_window
 from costeer.motion.frames import WORLD_FRAME, LinkFrame
+
+if TYPE_CHECKING:
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["GazeConstraint"]
 
@@ -43,7 +48,7 @@ class GazeConstraint(Constraint):
         a = np.asarray(self.axis, float)
         return self.frame.offset.rotation @ (a / np.linalg.norm(a))
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         from pydrake.multibody.inverse_kinematics import GazeTargetConstraint
 
         c = GazeTargetConstraint(model.plant, model.frame(self.frame.link),
@@ -52,7 +57,7 @@ class GazeConstraint(Constraint):
                                  _ANGLE_MARGIN * self.cone_half_angle_rad, model.context)
         prog.AddConstraint(c, q)
 
-    def angle_rad(self, model: Any, q: np.ndarray) -> float:
+    def angle_rad(self, model: KinematicModel, q: np.ndarray) -> float:
         """Angle between the gaze ray and the direction to the target [rad]."""
         X = model.fk(q, self.frame, self.reference)
         a = np.asarray(self.axis, float)
@@ -63,7 +68,7 @@ class GazeConstraint(Constraint):
             return 0.0
         return math.acos(float(np.clip(ray @ to_target / n, -1.0, 1.0)))
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         return {"angle_rad": max(0.0, self.angle_rad(model, q) - self.cone_half_angle_rad)}
 
     def relaxed(self, position_m: float, angle_rad: float) -> GazeConstraint:

@@ -10,11 +10,16 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from costeer.motion.constraints.base import Constraint, Window, check_window
+
+if TYPE_CHECKING:
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["JointLimits", "LinearJointEquality"]
 
@@ -41,7 +46,7 @@ class JointLimits(Constraint):
         """Hold joints at given values (a posture goal, or joints not allowed to move)."""
         return cls(lower=values, upper=values, name=name, window=window)
 
-    def bounds(self, model: Any) -> tuple[np.ndarray, np.ndarray]:
+    def bounds(self, model: KinematicModel) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) per position of ``model``; unbounded joints get -inf / inf."""
         lo = np.full(model.nq, -math.inf)
         hi = np.full(model.nq, math.inf)
@@ -51,12 +56,12 @@ class JointLimits(Constraint):
             hi[model.index(k)] = v
         return lo, hi
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         lo, hi = self.bounds(model)
         lo, hi = np.maximum(lo, model.lower), np.minimum(hi, model.upper)
         prog.AddBoundingBoxConstraint(lo, hi, q)
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         lo, hi = self.bounds(model)
         excess = np.maximum(np.maximum(lo - q, q - hi), 0.0)
         return {"joint": float(excess.max(initial=0.0))}
@@ -77,14 +82,14 @@ class LinearJointEquality(Constraint):
         check_window(self.window)
         object.__setattr__(self, "coefficients", MappingProxyType(dict(self.coefficients)))
 
-    def _row(self, model: Any) -> np.ndarray:
+    def _row(self, model: KinematicModel) -> np.ndarray:
         a = np.zeros(model.nq)
         for k, v in self.coefficients.items():
             a[model.index(k)] = v
         return a
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         prog.AddLinearEqualityConstraint(self._row(model).reshape(1, -1), [self.value], q)
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         return {"joint": abs(float(self._row(model) @ q) - self.value)}

@@ -13,13 +13,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from costeer.geometry import Pose, angle_between_rotations
 from costeer.motion.constraints.base import Constraint, Window, check_window
 from costeer.motion.frames import WORLD_FRAME, LinkFrame
+
+if TYPE_CHECKING:
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.solvers import MathematicalProgram
+
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["OrientationConstraint", "PoseConstraint", "PositionConstraint"]
 
@@ -28,13 +34,13 @@ _POSITION_MARGIN_M = 5e-5
 _ANGLE_MARGIN = 0.8
 
 
-def _drake_rigid(pose: Pose) -> Any:
+def _drake_rigid(pose: Pose) -> RigidTransform:
     from pydrake.math import RigidTransform, RotationMatrix
 
     return RigidTransform(RotationMatrix(np.asarray(pose.rotation)), np.asarray(pose.translation_m))
 
 
-def _drake_rotation(R: np.ndarray) -> Any:
+def _drake_rotation(R: np.ndarray) -> RotationMatrix:
     from pydrake.math import RotationMatrix
 
     return RotationMatrix(np.asarray(R))
@@ -51,8 +57,9 @@ def _box_excess_m(p: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> float:
     return float(np.linalg.norm(excess))
 
 
-def _bind_position(model: Any, prog: Any, q: Any, frame: LinkFrame, reference: str,
-                   target: Pose, lower: np.ndarray, upper: np.ndarray) -> None:
+def _bind_position(model: KinematicModel, prog: MathematicalProgram, q: np.ndarray,
+                   frame: LinkFrame, reference: str, target: Pose, lower: np.ndarray,
+                   upper: np.ndarray) -> None:
     from pydrake.multibody.inverse_kinematics import PositionConstraint as DrakePosition
 
     lo, hi = _box_for_solver(lower, upper)
@@ -62,8 +69,8 @@ def _bind_position(model: Any, prog: Any, q: Any, frame: LinkFrame, reference: s
     prog.AddConstraint(c, q)
 
 
-def _bind_orientation(model: Any, prog: Any, q: Any, frame: LinkFrame, reference: str,
-                      target: Pose, angle_tol_rad: float) -> None:
+def _bind_orientation(model: KinematicModel, prog: MathematicalProgram, q: np.ndarray,
+                      frame: LinkFrame, reference: str, target: Pose, angle_tol_rad: float) -> None:
     from pydrake.multibody.inverse_kinematics import OrientationConstraint as DrakeOrientation
 
     c = DrakeOrientation(model.plant, model.frame(reference), _drake_rotation(target.rotation),
@@ -93,11 +100,11 @@ class PositionConstraint(Constraint):
     def __post_init__(self) -> None:
         check_window(self.window)
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         _bind_position(model, prog, q, self.frame, self.reference, self.target,
                        np.asarray(self.lower_m, float), np.asarray(self.upper_m, float))
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         p = self.target.inverse().transform_point(
             model.fk(q, self.frame, self.reference).translation_m)
         return {"position_m": _box_excess_m(p, np.asarray(self.lower_m), np.asarray(self.upper_m))}
@@ -126,11 +133,11 @@ class OrientationConstraint(Constraint):
     def __post_init__(self) -> None:
         check_window(self.window)
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         _bind_orientation(model, prog, q, self.frame, self.reference, self.target,
                           self.angle_tol_rad)
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         R = model.fk(q, self.frame, self.reference).rotation
         angle = angle_between_rotations(R, self.target.rotation)
         return {"angle_rad": max(0.0, angle - self.angle_tol_rad)}
@@ -159,17 +166,17 @@ class PoseConstraint(Constraint):
     def __post_init__(self) -> None:
         check_window(self.window)
 
-    def bind(self, model: Any, prog: Any, q: Any) -> None:
+    def bind(self, model: KinematicModel, prog: MathematicalProgram, q: np.ndarray) -> None:
         t = np.full(3, self.position_tol_m)
         _bind_position(model, prog, q, self.frame, self.reference, self.target, -t, t)
         _bind_orientation(model, prog, q, self.frame, self.reference, self.target,
                           self.angle_tol_rad)
 
-    def errors(self, model: Any, q: np.ndarray) -> tuple[float, float]:
+    def errors(self, model: KinematicModel, q: np.ndarray) -> tuple[float, float]:
         """(distance [m], angle [rad]) of ``frame`` from the target at ``q``."""
         return model.fk(q, self.frame, self.reference).distance_to(self.target)
 
-    def violations(self, model: Any, q: np.ndarray) -> dict[str, float]:
+    def violations(self, model: KinematicModel, q: np.ndarray) -> dict[str, float]:
         X = model.fk(q, self.frame, self.reference)
         p = self.target.inverse().transform_point(X.translation_m)
         t = np.full(3, self.position_tol_m)

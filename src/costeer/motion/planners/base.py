@@ -13,7 +13,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Generic, Protocol, TypeVar
 
 import numpy as np
 
@@ -22,7 +22,26 @@ from costeer.motion.explain import Conflict
 from costeer.motion.relaxation import Relaxation, RelaxationSchedule, solve_relaxed
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult, solve_trajectory
 
-__all__ = ["MotionPlan", "Planner"]
+if TYPE_CHECKING:
+    from costeer.motion.model import KinematicModel
+
+__all__ = ["MotionPlan", "PlanRequest", "Planner"]
+
+
+class PlanRequest(Protocol):
+    """What every planner's request has: the start configuration and, optionally, how long
+    the motion takes (``duration_s``: None keeps the planner's options)."""
+
+    @property
+    def q_start(self) -> np.ndarray:
+        ...
+
+    @property
+    def duration_s(self) -> float | None:
+        ...
+
+
+R = TypeVar("R", bound=PlanRequest)
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,12 +72,13 @@ class MotionPlan:
         return text
 
 
-class Planner(ABC):
-    """Base of the planner classes: subclasses implement :meth:`constraints`."""
+class Planner(ABC, Generic[R]):
+    """Base of the planner classes, for requests of type ``R``; subclasses implement
+    :meth:`constraints`."""
 
     name = "planner"
 
-    def __init__(self, model: Any, options: TrajectoryOptions | None = None,
+    def __init__(self, model: KinematicModel, options: TrajectoryOptions | None = None,
                  relax: RelaxationSchedule | None = None):
         self.model = model
         self.options = options or TrajectoryOptions()
@@ -66,21 +86,21 @@ class Planner(ABC):
         """When set, relax pose constraints until a plan exists (None: never relax)."""
 
     @abstractmethod
-    def constraints(self, request: Any) -> Sequence[Constraint]:
+    def constraints(self, request: R) -> Sequence[Constraint]:
         """The library constraints that state the request."""
 
-    def start(self, request: Any) -> np.ndarray:
+    def start(self, request: R) -> np.ndarray:
         return self.model.clip(request.q_start)
 
-    def nominal(self, request: Any) -> np.ndarray:
+    def nominal(self, request: R) -> np.ndarray:
         """The posture every knot stays close to; the start by default."""
         return self.start(request)
 
-    def trajectory_options(self, request: Any) -> TrajectoryOptions:
-        duration = getattr(request, "duration_s", None)
+    def trajectory_options(self, request: R) -> TrajectoryOptions:
+        duration = request.duration_s
         return self.options if duration is None else replace(self.options, duration_s=duration)
 
-    def plan(self, request: Any) -> MotionPlan:
+    def plan(self, request: R) -> MotionPlan:
         """Solve the request; relax and explain as configured."""
         start, nominal = self.start(request), self.nominal(request)
         options = self.trajectory_options(request)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +23,9 @@ from costeer.motion.constraints.base import Constraint
 from costeer.motion.frames import WORLD_FRAME, LinkFrame, as_link_frame
 from costeer.motion.planners.base import MotionPlan, Planner
 from costeer.motion.trajectory import TrajectoryOptions
+
+if TYPE_CHECKING:
+    from costeer.motion.model import KinematicModel
 
 __all__ = ["EndPoseGoal", "EndPosePlanner", "EndPoseRequest", "base_pose"]
 
@@ -49,13 +52,13 @@ class EndPoseRequest:
     duration_s: float | None = None
 
 
-def base_pose(model: Any, q: np.ndarray, base_joints: Sequence[str]) -> Pose:
+def base_pose(model: KinematicModel, q: np.ndarray, base_joints: Sequence[str]) -> Pose:
     """The planar base pose (x, y, yaw) in ``q``, as a pose of the base mount's frame."""
     x, y, yaw = (float(q[model.index(j)]) for j in base_joints)
     return Pose.from_xyz_rpy([x, y, 0.0], [0.0, 0.0, yaw])
 
 
-class EndPosePlanner(Planner):
+class EndPosePlanner(Planner[EndPoseRequest]):
     """A base placement and the manipulation from it, solved together."""
 
     name = "end_pose"

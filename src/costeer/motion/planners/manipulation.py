@@ -40,7 +40,7 @@ class ReachRequest:
     duration_s: float | None = None
 
 
-class ManipulationPlanner(Planner):
+class ManipulationPlanner(Planner[ReachRequest]):
     """A smooth reach to an end-effector pose."""
 
     name = "manipulation"

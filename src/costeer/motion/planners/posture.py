@@ -28,7 +28,7 @@ class PostureRequest:
     duration_s: float | None = None
 
 
-class PosturePlanner(Planner):
+class PosturePlanner(Planner[PostureRequest]):
     """A smooth joint-space move."""
 
     name = "posture"
