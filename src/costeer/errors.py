@@ -29,6 +29,7 @@ __all__ = [
     "SourceLocation",
     "WorldError",
     "format_choices",
+    "read_source",
 ]
 
 
@@ -50,6 +51,31 @@ class SourceLocation:
     @classmethod
     def of(cls, path: str | Path, line: int = 0, column: int = 0) -> SourceLocation:
         return cls(str(path), int(line), int(column))
+
+
+def read_source(path: str | Path, what: str, error: type[CosteerError] | None = None,
+                form: str = "text") -> str:
+    """The UTF-8 text of a user's file (``what``: ``world file``, ``CAT file`` ...).
+
+    A file that cannot be read raises ``error`` (default :class:`InputError`) naming it; one
+    that is not UTF-8 names the line and column of the first bad byte (``form``: what the
+    file should be, e.g. ``YAML text``). Every loader reads its file through this.
+    """
+    error = error or InputError
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        raise error(f"cannot read {what}: {exc.strerror or exc}",
+                    SourceLocation.of(path)) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        col = len(data[data.rfind(b"\n", 0, exc.start) + 1:exc.start].decode(
+            "utf-8", "replace")) + 1
+        raise error(f"not a text file: byte 0x{data[exc.start]:02x} is not UTF-8 "
+                    f"(a {what} is {form} in UTF-8)",
+                    SourceLocation.of(path, line, col)) from None
 
 
 def format_choices(name: str, valid: Iterable[str], what: str = "names") -> str:

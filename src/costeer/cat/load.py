@@ -17,7 +17,7 @@ import lark
 from lark import Token, Tree
 
 from costeer.cat.ast import Block, CatAction, Operation, Parameter, Ref, Use
-from costeer.errors import CatError, SourceLocation, format_choices
+from costeer.errors import CatError, SourceLocation, format_choices, read_source
 from costeer.world.facts import (
     MAX_NESTING,
     Atom,
@@ -101,10 +101,7 @@ def load_cat(path: str | Path) -> CatAction:
     if path.suffix != ".cat":
         raise CatError("a CAT file name is the action name plus '.cat'",
                        SourceLocation.of(path))
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise CatError(f"cannot read CAT file: {exc}", SourceLocation.of(path)) from None
+    text = read_source(path, "CAT file", CatError)
     return parse_cat(text, path.name[: -len(".cat")], str(path))
 
 

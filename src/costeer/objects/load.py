@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from costeer.errors import SourceLocation, WorldError, format_choices
+from costeer.errors import WorldError, format_choices, read_source
 from costeer.objects.check import check_template
 from costeer.objects.expr import Expr
 from costeer.objects.model import (
@@ -45,11 +45,7 @@ _PLACEMENT = {"xyz", "rpy", "frame", "align"}
 def load_template(path: str | Path) -> Template:
     """Read and check one template file."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise WorldError(f"cannot read object template: {exc.strerror or exc}",
-                         SourceLocation.of(path)) from None
+    text = read_source(path, "object template", WorldError, form="YAML text")
     return parse_template(text, str(path), base_dir=path.parent)
 
 

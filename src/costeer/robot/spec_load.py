@@ -12,7 +12,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from costeer.errors import RobotSpecError, SourceLocation
+from costeer.errors import RobotSpecError, SourceLocation, read_source
 from costeer.robot.spec import GripperSpec, RobotSpec, Vec3
 from costeer.world.load import Marks, load_yaml
 
@@ -151,11 +151,7 @@ class _SpecFile(_Strict):
 def load_robot_spec(path: str | Path) -> RobotSpec:
     """Read and validate a robot spec file; errors name the file, line and column."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise RobotSpecError(f"cannot read robot spec: {exc.strerror or exc}",
-                             SourceLocation.of(path)) from None
+    text = read_source(path, "robot spec", RobotSpecError, form="YAML text")
     data, marks = load_yaml(text, str(path), RobotSpecError)
     if not isinstance(data, dict):
         raise RobotSpecError("a robot spec is a YAML mapping (name, urdf, arm, ...)",

@@ -21,6 +21,7 @@ from costeer.errors import (
     SourceLocation,
     WorldError,
     format_choices,
+    read_source,
 )
 from costeer.geometry import Pose
 from costeer.world.facts import Atom, Formula, ParseError, atoms_of, parse_formula
@@ -265,21 +266,7 @@ def _position(text: str, offset: int) -> tuple[int, int]:
 
 def load_world(path: str | Path) -> World:
     """Read and validate a world file; every error names the file, line and column."""
-    path = Path(path)
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise WorldError(f"cannot read world file: {exc.strerror or exc}",
-                         SourceLocation.of(path)) from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        col = len(data[data.rfind(b"\n", 0, exc.start) + 1:exc.start].decode(
-            "utf-8", "replace")) + 1
-        raise WorldError(f"not a text file: byte 0x{data[exc.start]:02x} is not UTF-8 "
-                         "(a world file is YAML text in UTF-8)",
-                         SourceLocation.of(path, line, col)) from None
+    text = read_source(path, "world file", WorldError, form="YAML text")
     return parse_world(text, str(path))
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from costeer.comms.link.params import LinkParams
-from costeer.errors import InputError, SourceLocation, format_choices
+from costeer.errors import InputError, SourceLocation, format_choices, read_source
 
 __all__ = ["DRC_BANDS", "BandStep", "Schedule", "load_schedule", "parse_schedule"]
 
@@ -51,11 +51,7 @@ class Schedule:
 def load_schedule(path: str | Path) -> Schedule:
     """Read a schedule file (YAML: ``bands``, ``schedule``, ``repeat``)."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read schedule: {exc.strerror or exc}",
-                         SourceLocation.of(path)) from None
+    text = read_source(path, "schedule", form="YAML text")
     return parse_schedule(text, str(path))
 
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 
-from costeer.errors import InputError, SourceLocation, format_choices
+from costeer.errors import InputError, SourceLocation, format_choices, read_source
 
 __all__ = ["MODES", "Band", "ChannelConfig", "ShaperConfig", "default_shaper_config",
            "load_shaper_config", "parse_shaper_config"]
@@ -112,11 +112,7 @@ def default_shaper_config() -> Path:
 def load_shaper_config(path: str | Path) -> ShaperConfig:
     """Read and validate a shaper file; errors name the file, line, column and the key."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"cannot read shaper config: {exc.strerror or exc}",
-                         SourceLocation.of(path)) from None
+    text = read_source(path, "shaper config", form="YAML text")
     return parse_shaper_config(text, str(path))
 
 
