@@ -20,6 +20,7 @@ from costeer.objects import (
     with_templates,
 )
 from costeer.world import FrameSpec, Instance, load_world
+from costeer.world.load import MAX_DEPTH
 
 ROOT = Path(__file__).resolve().parents[2]
 KITCHEN = ROOT / "library" / "kitchen"
@@ -79,6 +80,17 @@ def test_format_errors_name_the_file_line_and_column() -> None:
         MINIMAL + "  lid:\n    parent: body\n    joint: {name: j, type: rotary}\n")
     assert "crate.yaml:1:1" in _error("- just a list\n")
     assert "unknown function 'eval'" in _error(MINIMAL.replace("side / 2", "eval('1')"))
+
+
+def test_bad_yaml_is_located_as_in_a_world_file() -> None:
+    # templates are read by the world loader's YAML reader: the same checks and positions
+    assert _error(MINIMAL + "class: again\n").startswith("crate.yaml:")
+    assert "duplicate key 'class'" in _error(MINIMAL + "class: again\n")
+    assert _error("class: crate\nlinks: &l {body: *l}\n").startswith("crate.yaml:2:")
+    assert "alias refers to a value that contains it" in _error(
+        "class: crate\nlinks: &l {body: *l}\n")
+    assert "a mapping key must be a plain value" in _error("? [1]\n: x\n")
+    assert f"{MAX_DEPTH} levels" in _error("class: crate\nlinks: " + "[" * 150 + "]" * 150)
 
 
 def test_cross_references_are_checked_at_load() -> None:

@@ -1,18 +1,21 @@
-"""YAML read with the line and column of every key and value, for located errors."""
+"""YAML values with the line and column of every key and value, for located errors.
+
+The object-template parser walks :class:`Node` values; they are read by the world loader's
+YAML reader (:func:`costeer.world.load.load_yaml`), so every costeer YAML file has the same
+checks and positions."""
 
 from __future__ import annotations
 
 from collections.abc import Collection, Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import yaml
+from costeer.errors import CosteerError, SourceLocation
 
-from costeer.errors import SourceLocation
+if TYPE_CHECKING:
+    from costeer.world.load import Marks
 
 __all__ = ["Located", "Node", "parse_yaml"]
-
-_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class Located(Exception):
@@ -89,40 +92,35 @@ def _kind(value: Any) -> str:
 
 
 def parse_yaml(text: str, source: str) -> Node:
-    """The YAML document of ``text`` as :class:`Node` values (duplicate keys refused)."""
+    """The YAML document of ``text`` as :class:`Node` values (duplicate keys refused).
+
+    Read by :func:`costeer.world.load.load_yaml`, the one YAML-with-positions reader (its
+    limits, alias and duplicate-key checks); this wraps its values and marks in nodes."""
+    from costeer.world.load import load_yaml
+
     try:
-        root = yaml.compose(text, Loader=_Loader)
-    except yaml.MarkedYAMLError as exc:
-        m = exc.problem_mark or exc.context_mark
-        where = SourceLocation(source, m.line + 1, m.column + 1) if m else SourceLocation(source)
-        raise Located(f"invalid YAML: {exc.problem or exc.context}", where) from None
-    if root is None:
+        data, marks = load_yaml(text, source)
+    except CosteerError as exc:
+        raise Located(exc.message, exc.location or SourceLocation(source)) from None
+    if data is None:
         return Node(None, SourceLocation(source, 1, 1), "")
-    return _convert(root, source, "", None)
+    return _node(data, marks, (), source, "", None)
 
 
-def _at(node: yaml.Node, source: str) -> SourceLocation:
-    return SourceLocation(source, node.start_mark.line + 1, node.start_mark.column + 1)
-
-
-def _convert(node: yaml.Node, source: str, key: str, key_where: SourceLocation | None) -> Node:
-    where = _at(node, source)
-    if isinstance(node, yaml.MappingNode):
+def _node(value: Any, marks: Marks, path: tuple[Any, ...], source: str, key: str,
+          key_where: SourceLocation | None) -> Node:
+    where = SourceLocation(source, *marks.get(path))
+    if isinstance(value, dict):
         out: dict[str, Node] = {}
-        for k, v in node.value:
-            name = str(_scalar(k))
-            kw = _at(k, source)
-            if name in out:
+        for k, v in value.items():
+            name = str(k)
+            kw = SourceLocation(source, *marks.get((*path, k, "__key__")))
+            if name in out:  # 1 and '1'
                 raise Located(f"duplicate key {name!r}", kw)
-            out[name] = _convert(v, source, f"{key}.{name}" if key else name, kw)
+            out[name] = _node(v, marks, (*path, k), source, f"{key}.{name}" if key else name,
+                              kw)
         return Node(out, where, key, key_where)
-    if isinstance(node, yaml.SequenceNode):
-        return Node([_convert(v, source, f"{key}[{i}]", None) for i, v in enumerate(node.value)],
-                    where, key, key_where)
-    return Node(_scalar(node), where, key, key_where)
-
-
-def _scalar(node: yaml.Node) -> Any:
-    if not isinstance(node, yaml.ScalarNode):
-        raise Located("a key is a plain name", SourceLocation("", node.start_mark.line + 1))
-    return yaml.constructor.SafeConstructor().construct_object(node)
+    if isinstance(value, list):
+        return Node([_node(v, marks, (*path, i), source, f"{key}[{i}]", None)
+                     for i, v in enumerate(value)], where, key, key_where)
+    return Node(value, where, key, key_where)

@@ -118,7 +118,8 @@ class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[mi
 
 _TAG = "tag:yaml.org,2002:"
 MAX_DEPTH = 100
-"""Deepest nesting of mappings and lists a world file may have (it needs fewer than 10)."""
+"""Deepest nesting of mappings and lists a world file (or another costeer YAML file: object
+templates, robot specs) may have; they need fewer than 10."""
 _DECIMAL = re.compile(r"[-+]?(0|[1-9][0-9]*)")
 
 
@@ -141,8 +142,8 @@ class _Builder:
         if id(node) in self._open:
             raise _Located("a YAML alias refers to a value that contains it", *where)
         if depth >= MAX_DEPTH:
-            raise _Located(f"nested deeper than {MAX_DEPTH} levels (the limit of a world "
-                           "file)", *where)
+            raise _Located(f"nested deeper than {MAX_DEPTH} levels (the limit of a costeer "
+                           "YAML file)", *where)
         self._open.add(id(node))
         try:
             if isinstance(node, yaml.SequenceNode):
