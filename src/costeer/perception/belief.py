@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from costeer.geometry import Pose
+from costeer.robot.interface import Wrench, wrench_in
 
 __all__ = ["PerceivedRobot"]
 
@@ -69,12 +70,9 @@ class PerceivedRobot:
         snap = self._robot.state(())
         return replace(snap, frames={f: self.frame_pose(f) for f in frames})
 
-    def wrench(self, frame: str = "world") -> Any:
+    def wrench(self, frame: str = "world") -> Wrench:
         native = self._robot.wrench(self._robot.info.wrist_frame)
-        if frame == native.frame:
-            return native
-        T_wrist_frame = self.frame_pose(native.frame).inverse() @ self.frame_pose(frame)
-        return native.expressed_in(T_wrist_frame, frame)
+        return wrench_in(native, frame, self.frame_pose)
 
     def __getattr__(self, name: str) -> Any:  # commands, info, time, q, hold ... unchanged
         return getattr(self._robot, name)

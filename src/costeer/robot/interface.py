@@ -21,7 +21,7 @@ themselves) can be commanded; the others are read-only.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Protocol, runtime_checkable
@@ -30,7 +30,7 @@ import numpy as np
 
 from costeer.geometry import Pose
 
-__all__ = ["WORLD_FRAME", "Robot", "RobotInfo", "RobotState", "Wrench"]
+__all__ = ["WORLD_FRAME", "Robot", "RobotInfo", "RobotState", "Wrench", "wrench_in"]
 
 WORLD_FRAME = "world"
 
@@ -81,6 +81,14 @@ class Wrench:
         sign = -1.0 if axis.startswith("-") else 1.0
         index = "xyz".index(axis.lstrip("+-"))
         return sign * float(self.force_n[index])
+
+
+def wrench_in(native: Wrench, frame: str, frame_pose: Callable[[str], Pose]) -> Wrench:
+    """``native`` (as the sensor measured it) expressed in ``frame``, frames resolved by
+    ``frame_pose`` (name -> world pose): the one step every robot's ``wrench(frame)`` takes."""
+    if frame == native.frame:
+        return native
+    return native.expressed_in(frame_pose(native.frame).inverse() @ frame_pose(frame), frame)
 
 
 @dataclass(frozen=True)

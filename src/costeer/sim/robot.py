@@ -16,7 +16,7 @@ import numpy as np
 from costeer.errors import RobotError
 from costeer.geometry import Pose
 from costeer.robot.controllers import DEFAULT_LIMITS, ControllerLimits, DiffIKController
-from costeer.robot.interface import WORLD_FRAME, RobotInfo, RobotState, Wrench
+from costeer.robot.interface import WORLD_FRAME, RobotInfo, RobotState, Wrench, wrench_in
 from costeer.robot.mjcf import WRIST_SITE, finger_actuator_names
 from costeer.sim.ik_model import build_ik_model, self_collision_pairs
 
@@ -94,11 +94,7 @@ class SimRobot:
         return tuple(self._sim.scene.frames)
 
     def wrench(self, frame: str = WORLD_FRAME) -> Wrench:
-        native = self._wrist_wrench()
-        if frame == native.frame:
-            return native
-        T_wrist_frame = self.frame_pose(native.frame).inverse() @ self.frame_pose(frame)
-        return native.expressed_in(T_wrist_frame, frame)
+        return wrench_in(self._wrist_wrench(), frame, self.frame_pose)
 
     def _wrist_wrench(self) -> Wrench:
         """Sensor reading minus the hand's static load, as environment-on-robot, wrist frame.
