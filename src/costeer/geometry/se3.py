@@ -103,14 +103,13 @@ def _skew(v: np.ndarray) -> np.ndarray:
 def rotation_exp(omega: Sequence[float] | np.ndarray) -> np.ndarray:
     """Rotation matrix of a rotation vector [rad] (axis times angle), Rodrigues' formula."""
     w = np.asarray(omega, dtype=float)
-    theta = np.linalg.norm(w)
+    theta = float(np.linalg.norm(w))
     K = _skew(w)
-    R: np.ndarray
     if theta < 1e-9:
         R = np.eye(3) + K + 0.5 * K @ K
     else:
-        R = np.eye(3) + np.sin(theta) / theta * K + (1 - np.cos(theta)) / theta**2 * K @ K
-    return R
+        R = np.eye(3) + math.sin(theta) / theta * K + (1 - math.cos(theta)) / theta**2 * K @ K
+    return np.asarray(R, dtype=float)
 
 
 def rotation_log(R: np.ndarray) -> np.ndarray:
@@ -188,7 +187,7 @@ class Pose:
         """Unit vector of a local axis (``x``, ``y``, ``z``, ``-x`` ...) in the parent frame."""
         sign = -1.0 if name.startswith("-") else 1.0
         index = {"x": 0, "y": 1, "z": 2}[name.lstrip("+-")]
-        return sign * self.rotation[:, index]
+        return np.asarray(sign * self.rotation[:, index], dtype=float)
 
     # -- algebra ------------------------------------------------------------------------
     def __matmul__(self, other: Pose) -> Pose:

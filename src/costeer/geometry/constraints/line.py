@@ -43,4 +43,5 @@ class Line(PositionConstraint):
 
     def project_point(self, p_w: np.ndarray) -> np.ndarray:
         v = np.asarray(p_w, dtype=float) - self.origin_m
-        return self.origin_m + float(v @ self.direction_w) * self.direction_w
+        p = self.origin_m + float(v @ self.direction_w) * self.direction_w
+        return np.asarray(p, dtype=float)

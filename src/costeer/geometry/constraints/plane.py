@@ -43,4 +43,5 @@ class Plane(PositionConstraint):
 
     def project_point(self, p_w: np.ndarray) -> np.ndarray:
         p = np.asarray(p_w, dtype=float)
-        return p - float((p - self.origin_m) @ self.normal_w) * self.normal_w
+        on_plane = p - float((p - self.origin_m) @ self.normal_w) * self.normal_w
+        return np.asarray(on_plane, dtype=float)
