@@ -9,10 +9,10 @@ from dataclasses import replace
 
 import pytest
 
-from costeer.cli.run import execute_task
 from costeer.execution.effects import PRESS_RETRIES
 from costeer.pipeline import load_inputs
 from costeer.resources import default_cats, library_dir
+from costeer.run import RunSetup, run_task
 
 pytestmark = pytest.mark.slow
 
@@ -34,8 +34,8 @@ def _events(path, name):  # type: ignore[no-untyped-def]
 def test_a_stiff_button_is_pressed_again_until_the_door_opens(tmp_path):
     world, truth, library = _worlds(1.25)  # the latch needs ~97% of 5 N; the file says 4 N
     log = tmp_path / "run.jsonl"
-    report = execute_task(world, library, autonomy="auto", sim_world=truth,
-                          log_path=str(log))
+    report = run_task(RunSetup(autonomy="auto"), world, library, sim_world=truth,
+                      log_path=str(log))
     r = report.result
     assert r.success and r.goal_satisfied and report.physics_agrees, r.fault
     again = _events(log, "press_again")
@@ -47,8 +47,8 @@ def test_a_stiff_button_is_pressed_again_until_the_door_opens(tmp_path):
 def test_the_nominal_button_opens_at_the_first_press(tmp_path):
     world, truth, library = _worlds(1.0)
     log = tmp_path / "run.jsonl"
-    report = execute_task(world, library, autonomy="auto", sim_world=truth,
-                          log_path=str(log), recover=False)
+    report = run_task(RunSetup(autonomy="auto", recover=False), world, library,
+                      sim_world=truth, log_path=str(log))
     assert report.result.success and report.physics_agrees, report.result.fault
     assert not _events(log, "press_again")
     assert _events(log, "effect_observed")[0]["presses"] == 1
@@ -59,8 +59,8 @@ def test_a_button_that_never_gives_fails_the_state_instead_of_going_on_blind(tmp
     # +50%, each tared from the contact the previous press left)
     world, truth, library = _worlds(10.0)
     log = tmp_path / "run.jsonl"
-    report = execute_task(world, library, autonomy="auto", sim_world=truth,
-                          log_path=str(log), recover=False)
+    report = run_task(RunSetup(autonomy="auto", recover=False), world, library,
+                      sim_world=truth, log_path=str(log))
     r = report.result
     assert not r.success and r.fault is not None
     assert r.fault.kind == "effect_not_observed"

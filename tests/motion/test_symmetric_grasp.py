@@ -86,12 +86,13 @@ def test_a_turned_mug_is_grasped_from_a_reachable_symmetric_copy_in_the_check():
 
 @pytest.mark.slow
 def test_execution_grasps_the_turned_mug_through_the_same_copy():
-    from costeer.cli.run import execute_task
+    from costeer.pipeline import parse_goal
+    from costeer.run import RunSetup, run_task
 
     world, library = _world(150.0)
-    goal = "(grasped red_mug edan_arm)"
+    goal = parse_goal("(grasped red_mug edan_arm)", world, library)
     planned = _grasp_frames(plan_task(world, library, goal).sct)
-    report = execute_task(world, library, goal, autonomy="auto", recover=False)
+    report = run_task(RunSetup(autonomy="auto", recover=False), world, library, goal)
     r = report.result
     # the authored pre-grasp is ~20 cm out of the arm's reach (the check says so); only the
     # turned copy can be executed, and the hand then holds the mug

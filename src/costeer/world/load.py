@@ -21,6 +21,7 @@ from costeer.errors import (
     SourceLocation,
     WorldError,
     format_choices,
+    read_source,
 )
 from costeer.geometry import Pose
 from costeer.world.facts import Atom, Formula, ParseError, atoms_of, parse_formula
@@ -117,7 +118,8 @@ class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[mi
 
 _TAG = "tag:yaml.org,2002:"
 MAX_DEPTH = 100
-"""Deepest nesting of mappings and lists a world file may have (it needs fewer than 10)."""
+"""Deepest nesting of mappings and lists a world file (or another costeer YAML file: object
+templates, robot specs) may have; they need fewer than 10."""
 _DECIMAL = re.compile(r"[-+]?(0|[1-9][0-9]*)")
 
 
@@ -140,8 +142,8 @@ class _Builder:
         if id(node) in self._open:
             raise _Located("a YAML alias refers to a value that contains it", *where)
         if depth >= MAX_DEPTH:
-            raise _Located(f"nested deeper than {MAX_DEPTH} levels (the limit of a world "
-                           "file)", *where)
+            raise _Located(f"nested deeper than {MAX_DEPTH} levels (the limit of a costeer "
+                           "YAML file)", *where)
         self._open.add(id(node))
         try:
             if isinstance(node, yaml.SequenceNode):
@@ -265,21 +267,7 @@ def _position(text: str, offset: int) -> tuple[int, int]:
 
 def load_world(path: str | Path) -> World:
     """Read and validate a world file; every error names the file, line and column."""
-    path = Path(path)
-    try:
-        data = path.read_bytes()
-    except OSError as exc:
-        raise WorldError(f"cannot read world file: {exc.strerror or exc}",
-                         SourceLocation.of(path)) from None
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        col = len(data[data.rfind(b"\n", 0, exc.start) + 1:exc.start].decode(
-            "utf-8", "replace")) + 1
-        raise WorldError(f"not a text file: byte 0x{data[exc.start]:02x} is not UTF-8 "
-                         "(a world file is YAML text in UTF-8)",
-                         SourceLocation.of(path, line, col)) from None
+    text = read_source(path, "world file", WorldError, form="YAML text")
     return parse_world(text, str(path))
 
 
