@@ -55,6 +55,7 @@ def test_the_template_symmetry_gives_turns_that_keep_the_handle_behind_the_body(
     assert symmetry_of(world, "lab_microwave") is None  # no symmetry declared
 
 
+@pytest.mark.slow
 def test_an_unturned_mug_keeps_the_authored_grasp():
     world, library = _world()
     frames = _grasp_frames(plan_task(world, library).sct)
