@@ -8,7 +8,7 @@ import pytest
 
 from costeer.geometry import Pose, angle_between_rotations
 from costeer.motion import KinematicModel
-from costeer.robot import robot_names
+from costeer.robot.models import arm_names as robot_names
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from costeer.errors import RobotError, RobotSpecError
-from costeer.robot import prepare, robot_names
+from costeer.robot import prepare
+from costeer.robot.models import arm_names as robot_names
 from costeer.robot.meshes import check_same_extent
 
 

@@ -9,6 +9,7 @@ from costeer.cli import main
 from costeer.errors import RobotSpecError
 from costeer.motion import KinematicModel
 from costeer.robot import load_robot_spec, robot_names, robot_spec
+from costeer.robot.models import arm_names
 
 GOOD = """\
 name: test_arm
@@ -73,13 +74,16 @@ def test_a_gripper_or_fingers_is_required(tmp_path):
         load_robot_spec(_spec(tmp_path, text))
 
 
-def test_the_library_ships_panda_and_jaco():
-    assert robot_names() == ["jaco_wheelchair", "panda_wheelchair"]
+def test_the_library_ships_panda_jaco_and_the_g1():
+    assert robot_names() == ["g1", "jaco_wheelchair", "panda_wheelchair"]
+    assert arm_names() == ["jaco_wheelchair", "panda_wheelchair"]
     with pytest.raises(RobotSpecError, match="did you mean 'jaco_wheelchair'"):
         robot_spec("jaco_wheelchar")
+    with pytest.raises(RobotSpecError, match="'g1' is a humanoid"):
+        robot_spec("g1")
 
 
-@pytest.mark.parametrize("name", robot_names())
+@pytest.mark.parametrize("name", arm_names())
 def test_home_puts_the_hand_in_the_workspace_clear_of_everything(name):
     """The home posture is where a run starts: inside the spec's own workspace box (the
     executor clamps set-points into it) and free of self-collision."""

@@ -1,11 +1,15 @@
-"""The Unitree G1 (29 DoF, 33 kg) from example-robot-data, prepared once into the cache.
+"""The Unitree G1 (29 DoF, 33 kg), compiled from its robot spec into the cache.
 
-``prepare_g1()`` writes ``robot.urdf`` (meshes as .obj, Drake-loadable) and ``robot.xml``
-(MuJoCo: a free-floating pelvis, one torque motor per joint at the URDF's effort limit, box
-soles under the feet) under ``$COSTEER_CACHE/humanoids/g1-<key>``. The URDF's collision
-geometry of a foot is four 5 mm spheres at the sole's corners; the MuJoCo model replaces
-them with one box through the same corners, so a foot rests flat and its contact forces sit
-at the corners the walking controller assumes (:data:`G1.sole_corners_m`).
+The robot is data: ``library/robots/g1.yaml`` (a humanoid spec, ``docs/robot-format.md``),
+read into a :class:`~costeer.robot.humanoid_spec.HumanoidSpec`. ``prepare_g1()`` compiles a
+spec into ``robot.urdf`` (meshes as .obj, Drake-loadable) and ``robot.xml`` (MuJoCo: a
+free-floating base, one torque motor per joint at the URDF's effort limit, box soles under
+the feet) under ``$COSTEER_CACHE/humanoids/<name>-<key>``: one description for both engines.
+The URDF's collision geometry of a foot is four 5 mm spheres at the sole's corners; the
+MuJoCo model replaces them with one box through the spec's corners, so a foot rests flat and
+its contact forces sit at the corners the walking controller assumes
+(:data:`G1.sole_corners_m`). The cache key covers the spec, the library versions and the
+source of the preparation code, so changed code rebuilds the files.
 """
 
 from __future__ import annotations
@@ -17,59 +21,23 @@ import os
 import shutil
 import tempfile
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from costeer.errors import RobotError
+from costeer.errors import RobotError, format_choices
+from costeer.robot.humanoid_spec import HandSpec, HumanoidSpec
+from costeer.robot.models import humanoid_spec
 
-__all__ = ["G1", "HUMANOID_PREP_VERSION", "HumanoidSpec", "PreparedHumanoid", "prepare_g1"]
-
-HUMANOID_PREP_VERSION = 1
-"""Bump when the prepared files change for the same inputs."""
+__all__ = ["G1", "HandSpec", "HumanoidSpec", "PreparedHumanoid", "prepare_g1",
+           "prepare_humanoid"]
 
 ROBOT_GROUP = 2
 """Contact bit of the robot's geoms: they touch the terrain, never each other."""
 
-
-@dataclass(frozen=True)
-class HumanoidSpec:
-    """A biped as data: where its model comes from and the facts the planners need."""
-
-    name: str
-    urdf: str
-    """Path inside example-robot-data's ``robots/`` folder."""
-    base_link: str
-    feet: tuple[str, str]
-    """Links of the (left, right) feet; their frames are the ankle-roll joints."""
-    sole_corners_m: tuple[tuple[float, float], ...]
-    """Sole corners (x, y) in a foot's frame [m], counter-clockwise."""
-    sole_depth_m: float
-    """Height of the sole plane below the foot frame [m]."""
-    standing: tuple[tuple[str, float], ...]
-    """Joint angles of the standing posture [rad] (others zero)."""
-    stance_width_m: float
-    """Nominal distance between the feet's frames, side to side [m]."""
-
-
-G1 = HumanoidSpec(
-    name="g1",
-    urdf="g1_description/urdf/g1_29dof_rev_1_0.urdf",
-    base_link="pelvis",
-    feet=("left_ankle_roll_link", "right_ankle_roll_link"),
-    sole_corners_m=((-0.05, -0.03), (0.125, -0.03), (0.125, 0.03), (-0.05, 0.03)),
-    sole_depth_m=0.035,
-    standing=(
-        ("left_hip_pitch_joint", -0.35), ("left_knee_joint", 0.7),
-        ("left_ankle_pitch_joint", -0.35),
-        ("right_hip_pitch_joint", -0.35), ("right_knee_joint", 0.7),
-        ("right_ankle_pitch_joint", -0.35),
-        ("left_shoulder_roll_joint", 0.2), ("right_shoulder_roll_joint", -0.2),
-        ("left_elbow_joint", 0.6), ("right_elbow_joint", 0.6),
-    ),
-    stance_width_m=0.24,
-)
+G1 = humanoid_spec("g1")
+"""The shipped G1, from ``library/robots/g1.yaml``."""
 
 
 @dataclass(frozen=True)
@@ -88,37 +56,43 @@ def _cache_root() -> Path:
 
 
 def _key(spec: HumanoidSpec) -> str:
+    """The cache key: the spec (not where it was read from), the versions of the libraries
+    that shape the files, and the source of the modules that write them."""
     versions = []
     for dist in ("example-robot-data", "mujoco", "trimesh"):
         try:
             versions.append(importlib.metadata.version(dist))
         except importlib.metadata.PackageNotFoundError:
             versions.append("missing")
-    text = json.dumps([HUMANOID_PREP_VERSION, repr(spec), versions])
+    code = hashlib.sha256()
+    import costeer.robot.meshes
+    import costeer.robot.mjcf
+    import costeer.robot.urdf
+    for module in (costeer.robot.urdf, costeer.robot.mjcf, costeer.robot.meshes):
+        code.update(Path(str(module.__file__)).read_bytes())
+    code.update(Path(__file__).read_bytes())
+    text = json.dumps([repr(replace(spec, source="", description="")), versions,
+                       code.hexdigest()])
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
 def _write_urdf(spec: HumanoidSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
-    from costeer.robot.urdf import _DROPPED, _Converter, _rewrite_link, example_robot_data_dir
+    from costeer.robot.urdf import load_source_urdf, rewrite_meshes
 
-    share = example_robot_data_dir()
-    tree = ET.parse(share / "robots" / spec.urdf)
+    source, tree = load_source_urdf(spec.urdf, spec.urdf_from, spec.name)
     robot = tree.getroot()
     assert robot is not None
-    robot.set("name", spec.name)
-    mesh_dir = out_dir / "meshes"
-    mesh_dir.mkdir(parents=True, exist_ok=True)
-    for tag in _DROPPED:
-        for element in robot.iter():
-            for child in list(element.findall(tag)):
-                element.remove(child)
-    convert = _Converter(share, mesh_dir, (share / "robots" / spec.urdf).parent)
-    links = {link.get("name"): link for link in robot.findall("link")}
-    for needed in (spec.base_link, *spec.feet):
+    links = {link.get("name", ""): link for link in robot.findall("link")}
+    for needed in (spec.base_link, *spec.feet, *(h.link for _, h in spec.hands)):
         if needed not in links:
-            raise RobotError(f"{spec.urdf} has no link {needed!r}")
-    for link in links.values():
-        _rewrite_link(link, convert, mesh_dir)
+            raise RobotError(f"robot {spec.name!r} ({spec.source or spec.urdf}): the URDF has "
+                             f"no link {needed!r}; {format_choices(needed, links, 'links')}")
+    joints = {j.get("name", "") for j in robot.findall("joint")}
+    for name, _value in spec.standing:
+        if name not in joints:
+            raise RobotError(f"robot {spec.name!r}: standing_rad names {name!r}, not a joint; "
+                             f"{format_choices(name, joints, 'joints')}")
+    rewrite_meshes(robot, source, out_dir)
     ET.indent(tree)
     tree.write(out_dir / "robot.urdf", encoding="unicode", xml_declaration=True)
     return tree
@@ -154,8 +128,8 @@ def _write_mjcf(spec: HumanoidSpec, urdf: ET.ElementTree[ET.Element], out_dir: P
     for joint in mj.joints:
         if joint.type != mujoco.mjtJoint.mjJNT_HINGE:
             continue
-        joint.armature = 0.01
-        joint.damping = [0.1, 0.0, 0.0]
+        joint.armature = spec.joint_armature
+        joint.damping = [spec.joint_damping, 0.0, 0.0]
         limit = _effort(urdf, joint.name)
         act = mj.add_actuator(name=f"{joint.name}_motor", target=joint.name,
                               trntype=mujoco.mjtTrn.mjTRN_JOINT)
@@ -188,7 +162,7 @@ def _effort(urdf: ET.ElementTree[ET.Element], joint_name: str) -> float:
     raise RobotError(f"joint {joint_name!r} has no effort limit in the URDF")
 
 
-def prepare_g1(spec: HumanoidSpec = G1) -> PreparedHumanoid:
+def prepare_humanoid(spec: HumanoidSpec = G1) -> PreparedHumanoid:
     """The prepared humanoid, built into the cache on first use (concurrent uses are safe)."""
     folder = _cache_root() / "humanoids" / f"{spec.name}-{_key(spec)}"
     if not (folder / "robot.xml").is_file():
@@ -208,3 +182,7 @@ def prepare_g1(spec: HumanoidSpec = G1) -> PreparedHumanoid:
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
     return PreparedHumanoid(spec, folder, folder / "robot.urdf", folder / "robot.xml")
+
+
+prepare_g1 = prepare_humanoid
+"""The name the humanoid package used before humanoids were robot specs."""

@@ -18,13 +18,13 @@ from typing import Any, Literal
 
 import numpy as np
 
-from costeer.humanoid.g1 import G1, HumanoidSpec, prepare_g1
+from costeer.humanoid.g1 import G1, HumanoidSpec, prepare_humanoid
 
 __all__ = ["HANDS", "ReachPlan", "plan_reach"]
 
-HANDS = {"left": ("left_wrist_yaw_link", (0.1, 0.0, 0.0)),
-         "right": ("right_wrist_yaw_link", (0.1, 0.0, 0.0))}
-"""Per hand: the link and the palm point in its frame [m] that reaches the target."""
+HANDS = {name: (hand.link, hand.palm_point_m) for name, hand in G1.hands}
+"""Per hand of the G1: the link and the palm point in its frame [m] that reaches the target
+(the spec's ``hands``; other specs: :meth:`HumanoidSpec.hand`)."""
 
 
 @dataclass(frozen=True)
@@ -49,7 +49,7 @@ def _plant(spec: HumanoidSpec) -> Any:
     from pydrake.multibody.plant import MultibodyPlant
 
     plant = MultibodyPlant(0.0)
-    Parser(plant).AddModels(str(prepare_g1(spec).urdf_path))
+    Parser(plant).AddModels(str(prepare_humanoid(spec).urdf_path))
     plant.Finalize()
     return plant
 
@@ -104,7 +104,7 @@ def plan_reach(model: Any, qpos: np.ndarray, hand: Literal["left", "right"],
     b = -hull.equations[:, 2] - margin_m
     ik.prog().AddConstraint(ComInPolyhedronConstraint(plant, None, W, A, np.full(len(b), -np.inf),
                                                       b, ik.context()), q)
-    link, point = HANDS[hand]
+    link, point = spec.hand(hand).link, spec.hand(hand).palm_point_m
     target = np.asarray(target_m, float)
     ik.AddPositionConstraint(plant.GetFrameByName(link), np.asarray(point), W,
                              target - tolerance_m, target + tolerance_m)

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from costeer.humanoid.g1 import G1, HumanoidSpec, prepare_g1
+from costeer.humanoid.g1 import G1, HumanoidSpec, prepare_humanoid
 from costeer.humanoid.terrain import Terrain
 
 __all__ = ["TIMESTEP_S", "build_scene"]
@@ -23,7 +23,7 @@ def build_scene(terrain: Terrain, spec: HumanoidSpec = G1) -> Any:
     """A compiled ``mujoco.MjModel``: the terrain and the humanoid in its standing keyframe."""
     import mujoco
 
-    prepared = prepare_g1(spec)
+    prepared = prepare_humanoid(spec)
     mj = mujoco.MjSpec.from_file(str(prepared.mjcf_path))
     mj.option.timestep = TIMESTEP_S
     mj.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST

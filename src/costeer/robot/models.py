@@ -2,7 +2,8 @@
 
 A robot model is a spec file in the library's ``robots/`` folder (``library/robots/NAME.yaml``);
 a world file's ``robot:`` names one of them or gives the path of a user's spec file (the world
-loader makes that path absolute). No Python is needed to add an arm.
+loader makes that path absolute). No Python is needed to add an arm;
+a spec with ``floating_base`` is a humanoid (:mod:`costeer.robot.humanoid_spec`).
 """
 
 from __future__ import annotations
@@ -12,14 +13,15 @@ from typing import Any
 
 from costeer.errors import RobotSpecError, format_choices
 from costeer.robot.spec import RobotSpec
-from costeer.robot.spec_load import load_robot_spec
+from costeer.robot.humanoid_spec import HumanoidSpec, is_humanoid_file, load_humanoid_spec
+from costeer.robot.spec_load import load_robot_spec, read_spec_file
 
-__all__ = ["DEFAULT_ROBOT", "is_spec_path", "robot_names", "robot_spec", "robots_dir",
-           "world_robot_specs"]
+__all__ = ["DEFAULT_ROBOT", "any_robot_spec", "arm_names", "humanoid_spec", "is_spec_path",
+           "robot_names", "robot_spec", "robots_dir", "world_robot_specs"]
 
 DEFAULT_ROBOT = "panda_wheelchair"
 
-_MEMO: dict[tuple[str, float], RobotSpec] = {}
+_MEMO: dict[tuple[str, float], RobotSpec | HumanoidSpec] = {}
 
 
 def robots_dir() -> Path:
@@ -40,11 +42,29 @@ def is_spec_path(ref: str) -> bool:
 
 
 def robot_spec(ref: str) -> RobotSpec:
-    """The spec of a library robot (``panda_wheelchair``) or of a spec file (a path).
+    """The spec of a library arm (``panda_wheelchair``) or of an arm's spec file (a path).
 
     Raises :class:`RobotSpecError` (bad input, exit 2) for an unknown name, listing the valid
-    ones, and for a spec file that breaks the format, with its file:line:col.
+    ones, for a spec file that breaks the format, with its file:line:col, and for a humanoid.
     """
+    spec = any_robot_spec(ref)
+    if not isinstance(spec, RobotSpec):
+        raise RobotSpecError(f"robot {ref!r} is a humanoid (floating_base); an arm is needed "
+                             f"here: {format_choices(ref, arm_names(), 'arms')}")
+    return spec
+
+
+def humanoid_spec(ref: str) -> HumanoidSpec:
+    """The spec of a library humanoid (``g1``) or of a humanoid's spec file (a path)."""
+    spec = any_robot_spec(ref)
+    if not isinstance(spec, HumanoidSpec):
+        raise RobotSpecError(f"robot {ref!r} is not a humanoid (no floating_base)")
+    return spec
+
+
+def any_robot_spec(ref: str) -> RobotSpec | HumanoidSpec:
+    """The spec of a library robot or a spec file: an arm's or a humanoid's (it has
+    ``floating_base``). Errors as :func:`robot_spec`'s."""
     if is_spec_path(ref):
         path = Path(ref)
         if not path.is_file():
@@ -59,7 +79,8 @@ def robot_spec(ref: str) -> RobotSpec:
     key = (str(path.resolve()), path.stat().st_mtime)
     spec = _MEMO.get(key)
     if spec is None:
-        spec = load_robot_spec(path)
+        data, _marks = read_spec_file(path)
+        spec = load_humanoid_spec(path) if is_humanoid_file(data) else load_robot_spec(path)
         if not is_spec_path(ref) and spec.name != ref:
             raise RobotSpecError(f"library robot file {path.name} is named {spec.name!r}; "
                                  f"a library spec's name is its file name ({ref!r})")
@@ -67,7 +88,13 @@ def robot_spec(ref: str) -> RobotSpec:
     return spec
 
 
-def world_robot_specs(world: Any) -> dict[str, RobotSpec]:
+def arm_names() -> list[str]:
+    """The shipped robots that are arms (not humanoids), sorted."""
+    return [n for n in robot_names()
+            if not is_humanoid_file(read_spec_file(robots_dir() / f"{n}.yaml")[0])]
+
+
+def world_robot_specs(world: Any) -> dict[str, RobotSpec | HumanoidSpec]:
     """The spec of every robot instance of a world, by instance name.
 
     An unknown name or a missing spec file is reported at the world file's ``robot:`` line;
@@ -76,7 +103,7 @@ def world_robot_specs(world: Any) -> dict[str, RobotSpec]:
     out = {}
     for inst in world.robots:
         try:
-            out[inst.name] = robot_spec(inst.robot)
+            out[inst.name] = any_robot_spec(inst.robot)
         except RobotSpecError as exc:
             if exc.location is not None:
                 raise

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import hashlib
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
@@ -16,32 +16,35 @@ from costeer.errors import RobotSpecError, SourceLocation
 from costeer.robot.spec import GripperSpec, RobotSpec, Vec3
 from costeer.world.load import Marks, load_yaml
 
-__all__ = ["load_robot_spec"]
+__all__ = ["Strict", "SpecPose", "SpecUrdf", "load_robot_spec", "read_spec_file",
+           "urdf_source", "validate_spec"]
+
+_M = TypeVar("_M", bound=BaseModel)
 
 
 # -- the file format -------------------------------------------------------------------------
 
-class _Strict(BaseModel):
+class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-class _Pose(_Strict):
+class SpecPose(Strict):
     xyz: Vec3 = (0.0, 0.0, 0.0)
     rpy: Vec3 = (0.0, 0.0, 0.0)
 
 
-class _Urdf(_Strict):
+class SpecUrdf(Strict):
     example_robot_data: str | None = None
     file: str | None = None
 
     @model_validator(mode="after")
-    def _one(self) -> _Urdf:
+    def _one(self) -> SpecUrdf:
         if (self.example_robot_data is None) == (self.file is None):
             raise ValueError("give exactly one of example_robot_data or file")
         return self
 
 
-class _Arm(_Strict):
+class _Arm(Strict):
     base_link: str
     joints: list[str] = Field(min_length=1)
     home_rad: list[float]
@@ -57,15 +60,15 @@ class _Arm(_Strict):
         return self
 
 
-class _Hand(_Strict):
+class _Hand(Strict):
     link: str
     wrist_link: str | None = None
-    tool_frame: _Pose = _Pose()
+    tool_frame: SpecPose = SpecPose()
     approach_axis: Literal["x", "y", "z", "-x", "-y", "-z"] = "z"
     closing_axis: Literal["x", "y", "z", "-x", "-y", "-z"] = "y"
 
 
-class _Fingers(_Strict):
+class _Fingers(Strict):
     joints: list[str] = Field(min_length=1)
     coupled: bool = False
     open: list[float]
@@ -87,7 +90,7 @@ class _Fingers(_Strict):
         return self
 
 
-class _Box(_Strict):
+class _Box(Strict):
     size: Vec3
     mass: float = Field(gt=0)
 
@@ -96,11 +99,11 @@ class _FingerBox(_Box):
     z: float
 
 
-class _Gripper(_Strict):
+class _Gripper(Strict):
     kind: Literal["parallel"]
     prefix: str = "gripper_"
     attach_link: str
-    attach: _Pose = _Pose()
+    attach: SpecPose = SpecPose()
     palm: _Box
     finger: _FingerBox
     stroke_m: float = Field(gt=0)
@@ -109,13 +112,13 @@ class _Gripper(_Strict):
     kp: float = Field(default=2000.0, gt=0)
 
 
-class _Mount(_Strict):
+class _Mount(Strict):
     base: Literal["wheelchair"] = "wheelchair"
     xyz: Vec3
     rpy: Vec3 = (0.0, 0.0, 0.0)
 
 
-class _Workspace(_Strict):
+class _Workspace(Strict):
     lower_m: Vec3
     upper_m: Vec3
 
@@ -126,10 +129,10 @@ class _Workspace(_Strict):
         return self
 
 
-class _SpecFile(_Strict):
+class _SpecFile(Strict):
     name: str
     description: str | None = None
-    urdf: _Urdf
+    urdf: SpecUrdf
     arm: _Arm
     hand: _Hand | None = None
     fingers: _Fingers | None = None
@@ -149,8 +152,18 @@ class _SpecFile(_Strict):
 # -- loading ---------------------------------------------------------------------------------
 
 def load_robot_spec(path: str | Path) -> RobotSpec:
-    """Read and validate a robot spec file; errors name the file, line and column."""
+    """Read and validate an arm's spec file; errors name the file, line and column."""
     path = Path(path)
+    data, marks = read_spec_file(path)
+    if "floating_base" in data:
+        raise RobotSpecError(f"robot {data.get('name', path.stem)!r} is a humanoid "
+                             "(floating_base); an arm is needed here",
+                             SourceLocation.of(path, *marks.get(("floating_base", "__key__"))))
+    return _compile(validate_spec(_SpecFile, data, marks, path), path, marks)
+
+
+def read_spec_file(path: Path) -> tuple[dict[str, Any], Marks]:
+    """A spec file's YAML mapping and the positions of its keys (for messages)."""
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
@@ -160,8 +173,14 @@ def load_robot_spec(path: str | Path) -> RobotSpec:
     if not isinstance(data, dict):
         raise RobotSpecError("a robot spec is a YAML mapping (name, urdf, arm, ...)",
                              SourceLocation.of(path, 1, 1))
+    return data, marks
+
+
+def validate_spec(cls: type[_M], data: dict[str, Any], marks: Marks, path: Path) -> _M:
+    """``cls.model_validate(data)``; the first error names the key, file, line and column
+    (an unknown key lists the valid ones)."""
     try:
-        model = _SpecFile.model_validate(data)
+        return cls.model_validate(data)
     except ValidationError as exc:
         # A misspelt key shows as an unknown key and a missing one: name the misspelling.
         err = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")[0]
@@ -171,16 +190,14 @@ def load_robot_spec(path: str | Path) -> RobotSpec:
         msg = err["msg"]
         if err["type"] == "extra_forbidden":
             line, col = marks.get((*loc, "__key__"))
-            msg = f"unknown key {loc[-1]!r}; valid keys: {', '.join(_keys(loc[:-1]))}"
+            msg = f"unknown key {loc[-1]!r}; valid keys: {', '.join(_keys(cls, loc[:-1]))}"
         elif err["type"] == "missing":
             msg = "missing required key"
         raise RobotSpecError(f"{key}: {msg}", SourceLocation.of(path, line, col)) from None
-    return _compile(model, path, marks)
 
 
-def _keys(loc: tuple[Any, ...]) -> list[str]:
-    """The valid keys of the mapping at ``loc`` in the spec format."""
-    cls: Any = _SpecFile
+def _keys(cls: Any, loc: tuple[Any, ...]) -> list[str]:
+    """The valid keys of the mapping at ``loc`` in the spec format ``cls``."""
     for part in loc:
         field = cls.model_fields.get(part) if isinstance(part, str) else None
         if field is None:
@@ -194,24 +211,28 @@ def _keys(loc: tuple[Any, ...]) -> list[str]:
     return sorted(cls.model_fields)
 
 
-def _compile(m: _SpecFile, path: Path, marks: Marks) -> RobotSpec:
-    urdf_from: Literal["example-robot-data", "file"]
-    if m.urdf.file is not None:
-        urdf_path = (path.parent / m.urdf.file).resolve()
+def urdf_source(u: SpecUrdf, path: Path, marks: Marks
+                ) -> tuple[str, Literal["example-robot-data", "file"], str]:
+    """(URDF, where it comes from, hash of a user file's bytes) of a spec's ``urdf:``; a user
+    file is relative to the spec file and must exist."""
+    if u.file is not None:
+        urdf_path = (path.parent / u.file).resolve()
         if not urdf_path.is_file():
             raise RobotSpecError(f"urdf.file: no such file {str(urdf_path)!r}",
                                  SourceLocation.of(path, *marks.get(("urdf", "file"))))
-        urdf, urdf_from = str(urdf_path), "file"
-        sha = hashlib.sha256(urdf_path.read_bytes()).hexdigest()[:16]
-    else:
-        urdf, urdf_from, sha = m.urdf.example_robot_data or "", "example-robot-data", ""
+        return str(urdf_path), "file", hashlib.sha256(urdf_path.read_bytes()).hexdigest()[:16]
+    return u.example_robot_data or "", "example-robot-data", ""
+
+
+def _compile(m: _SpecFile, path: Path, marks: Marks) -> RobotSpec:
+    urdf, urdf_from, sha = urdf_source(m.urdf, path, marks)
     gripper = None
     if m.gripper is not None:
         g = m.gripper
         gripper = GripperSpec(g.prefix, g.attach_link, g.attach.xyz, g.attach.rpy, g.palm.size,
                               g.palm.mass, g.finger.size, g.finger.z, g.finger.mass,
                               g.stroke_m, g.speed_m_s)
-        tool = m.hand.tool_frame if m.hand else _Pose(xyz=(0.0, 0.0, g.finger.z))
+        tool = m.hand.tool_frame if m.hand else SpecPose(xyz=(0.0, 0.0, g.finger.z))
         hand_link = m.hand.link if m.hand else gripper.palm_link
         wrist = (m.hand.wrist_link if m.hand else None) or hand_link
         fingers: dict[str, Any] = dict(

@@ -18,7 +18,8 @@ from costeer.robot.meshes import MeshPart, check_same_extent, convert_mesh, mesh
 from costeer.robot.spec import RobotSpec
 from costeer.robot.wheelchair import WHEELCHAIR_LINK, wheelchair_link
 
-__all__ = ["MOUNT_JOINT", "example_robot_data_dir", "prepare_urdf"]
+__all__ = ["MOUNT_JOINT", "example_robot_data_dir", "load_source_urdf", "prepare_urdf",
+           "rewrite_meshes"]
 
 MOUNT_JOINT = "wheelchair_to_arm"
 _PACKAGE = "package://example-robot-data/"
@@ -118,35 +119,49 @@ def _rewrite_link(link: ET.Element, convert: _Converter, mesh_dir: Path) -> None
                                   f"{v_source.name} of link {link.get('name')!r}", tol_m=0.01)
 
 
-def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
-    """Write ``out_dir/robot.urdf`` and ``out_dir/meshes/*.obj``; return the URDF tree."""
-    from costeer.robot.gripper import add_gripper
-
-    share = example_robot_data_dir()
-    source = share / "robots" / spec.urdf if spec.urdf_from == "example-robot-data" \
-        else Path(spec.urdf)
+def load_source_urdf(urdf: str, from_: str, robot_name: str) -> tuple[Path, ET.ElementTree[ET.Element]]:
+    """Parse a spec's source URDF (``from_``: ``example-robot-data`` or ``file``); the robot
+    element is renamed ``robot_name``. A missing or broken file is a :class:`RobotError`."""
+    source = example_robot_data_dir() / "robots" / urdf if from_ == "example-robot-data" \
+        else Path(urdf)
     try:
         tree = ET.parse(source)
     except (OSError, ET.ParseError) as exc:
-        raise RobotError(f"cannot read the URDF {str(source)!r} of robot {spec.name!r}: "
+        raise RobotError(f"cannot read the URDF {str(source)!r} of robot {robot_name!r}: "
                          f"{exc}") from None
-    robot = tree.getroot()
-    robot.set("name", spec.name)
+    root = tree.getroot()
+    assert root is not None
+    root.set("name", robot_name)
+    return source, tree
+
+
+def rewrite_meshes(robot: ET.Element, source: Path, out_dir: Path) -> None:
+    """Drop the elements neither backend uses and convert every link's meshes to .obj files
+    in ``out_dir/meshes`` (each source mesh once), pointing the URDF at them."""
     mesh_dir = out_dir / "meshes"
     mesh_dir.mkdir(parents=True, exist_ok=True)
-    convert = _Converter(share, mesh_dir, source.parent)
     for tag in _DROPPED:
         for element in robot.iter():
             for child in list(element.findall(tag)):
                 element.remove(child)
+    convert = _Converter(example_robot_data_dir(), mesh_dir, source.parent)
+    for link in robot.findall("link"):
+        _rewrite_link(link, convert, mesh_dir)
+
+
+def prepare_urdf(spec: RobotSpec, out_dir: Path) -> ET.ElementTree[ET.Element]:
+    """Write ``out_dir/robot.urdf`` and ``out_dir/meshes/*.obj``; return the URDF tree."""
+    from costeer.robot.gripper import add_gripper
+
+    source, tree = load_source_urdf(spec.urdf, spec.urdf_from, spec.name)
+    robot = tree.getroot()
     links = {link.get("name", ""): link for link in robot.findall("link")}
     if spec.arm_base_link not in links:
         raise RobotError(f"{spec.urdf} has no link {spec.arm_base_link!r}; "
                          f"{format_choices(spec.arm_base_link, links, 'links')}")
     _drop_above(robot, spec.arm_base_link)
+    rewrite_meshes(robot, source, out_dir)
     links = {link.get("name", ""): link for link in robot.findall("link")}
-    for link in links.values():
-        _rewrite_link(link, convert, mesh_dir)
     if spec.gripper is not None:
         if spec.gripper.attach_link not in links:
             raise RobotError(f"gripper.attach_link: {spec.urdf} has no link "
