@@ -9,6 +9,8 @@ parameters:
   width:     {default: 1.20, min: 0.20, max: 3.00, unit: m, doc: extent along the table's Y}
   thickness: {default: 0.03, min: 0.01, max: 0.10, unit: m, doc: the top slab}
   friction:  {default: 0.6, min: 0.05, max: 2.0, doc: sliding friction of the top}
+  stance_clearance: {default: 0.30, min: 0.05, max: 1.00, unit: m,
+                     doc: "distance of a standing robot's feet from the front edge"}
 
 derived:
   leg_x: depth / 2 - 0.05
@@ -32,5 +34,11 @@ links:
 supports:
   top: {link: body, x_m: [-depth / 2, depth / 2], y_m: [-width / 2, width / 2], z_m: height,
         max_tilt_rad: radians(10)}
+
+# Where a standing robot (a humanoid's feet midpoint) stands to work at the table: on the
+# floor, `stance_clearance` in front of the edge at the table's -X side, +X facing the table.
+# A walk_to operation's target (docs/cat-format.md).
+frames:
+  stance_front: {xyz: [-depth / 2 - stance_clearance, 0, 0]}
 
 symmetry: {}

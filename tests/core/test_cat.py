@@ -186,7 +186,13 @@ def test_a_world_without_the_action_class_does_not_use_the_action(kitchen) -> No
     assert "_bottle.pour" not in narrowed.actions and "_microwave.open" in narrowed.actions
     unused = sorted(a for a in lib.actions if a.split(".")[0] not in world.classes)
     assert "_bottle.pour" in unused and "_drawer_unit.close" in unused
-    assert len(notes) == len(unused)  # one note per action the world has no class for
+    # the humanoid's actions: their own class is declared, their robot's (_humanoid) is not
+    humanoid = ["_container.reach", "_table.walk_to"]
+    assert not set(humanoid) & set(narrowed.actions) and not set(humanoid) & set(unused)
+    # one note per action the world has no class for
+    assert len(notes) == len(unused) + len(humanoid)
+    assert any("'_table.walk_to' is not used" in n and "no class '_humanoid'" in n
+               for n in notes)
     assert any("'_bottle.pour' is not used" in n and "no class '_bottle'" in n for n in notes)
     _w, loaded, warnings = load_inputs(kitchen / "demo1.yaml", kitchen / "cats")
     assert set(loaded.actions) == set(narrowed.actions) and warnings == []

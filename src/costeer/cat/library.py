@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
 
-from costeer.cat.ast import CatAction
+from costeer.cat.ast import CatAction, Ref
 from costeer.cat.load import load_cat
 from costeer.errors import CatError, SourceLocation, format_choices
 from costeer.world.facts import atoms_of
@@ -82,18 +82,30 @@ def for_world(library: CatLibrary, world: World) -> tuple[CatLibrary, list[str]]
     An action belongs to the object class that starts its name (``_bottle.pour`` to
     ``_bottle``, as in the CAT format). A shared library serves worlds without bottles: an
     action whose own class the world does not declare is left out (a warning, since it may be a
-    typo), while an unknown type of any other parameter stays an error of :func:`validate`.
+    typo). So is an action whose robot (the parameter its operations move: the root of their
+    motion references) has a class the world does not declare: the library serves worlds with
+    an arm (``_manipulator``) and with a humanoid (``_humanoid``). An unknown type of any other
+    parameter stays an error of :func:`validate`.
     """
     kept: dict[str, CatAction] = {}
     notes: list[str] = []
     for name, action in library.actions.items():
         owner = name.split(".", 1)[0] if "." in name else None
-        if owner and owner.startswith("_") and owner not in world.classes:
+        missing = [owner] if owner and owner.startswith("_") and owner not in world.classes \
+            else [t for t in _robot_types(action) if t not in world.classes]
+        if missing:
             notes.append(f"{action.source}: action {name!r} is not used: the world "
-                         f"{world.source} has no class {owner!r}")
+                         f"{world.source} has no class {missing[0]!r}")
             continue
         kept[name] = action
     return CatLibrary(kept, library.source), notes
+
+
+def _robot_types(action: CatAction) -> list[str]:
+    """The classes of the parameters an action's operations move (their motion refs' roots)."""
+    roots = {op.motion_ref.root for block in action.blocks for op in block.operations
+             if isinstance(op.motion_ref, Ref)}
+    return sorted({p.type for p in action.parameters if p.name in roots})
 
 
 def validate(library: CatLibrary, world: World,

@@ -178,6 +178,8 @@ def transition_text(t: TransitionSpec) -> str:
         return f"moved {t.threshold:g} m along {t.axis}"
     if t.kind == "angle_reached":
         return f"rotated {t.threshold:g} rad about {t.axis}"
+    if t.kind == "stance_reached":
+        return f"stance within {t.tolerance_m * 1000:g} mm, {t.angle_tolerance_rad:g} rad"
     return "fingers done"
 
 

@@ -73,10 +73,13 @@ class MappingSpec:
     kinds: ``translation_3d`` (steer in 3-D), ``axis_1d`` (along one target axis),
     ``path_start_stop`` (a button starts/stops a point-to-point motion to the target),
     ``coupled_rotation`` (translation input drives a rotation about a target axis),
-    ``none`` (the robot acts alone, the person waits).
+    ``none`` (the robot acts alone, the person waits), ``walk_goal`` (a humanoid walks to the
+    target stance: the person steers the walking goal, forward/sideways/turn, at
+    ``speed_mps``; the Automaton sends the target's).
     """
 
-    kind: Kind["translation_3d", "axis_1d", "path_start_stop", "coupled_rotation", "none"]
+    kind: Kind["translation_3d", "axis_1d", "path_start_stop", "coupled_rotation", "none",
+               "walk_goal"]
     axis: str | None = None
     """Target-frame axis for ``axis_1d`` and ``coupled_rotation``."""
     speed_mps: float = 0.10
@@ -121,12 +124,14 @@ class TransitionSpec:
     not part of the transition, because an actuated frame and its target may differ by design,
     e.g. the fingertip's Z points into the button whose Z points out), ``fingers_done`` (the
     finger motion finished), ``displacement`` (moved ``threshold`` m along ``axis``),
-    ``angle_reached`` (rotated ``threshold`` rad). A ``force`` condition overrides the kind.
+    ``angle_reached`` (rotated ``threshold`` rad), ``stance_reached`` (a humanoid's feet stand
+    within ``tolerance_m``/``angle_tolerance_rad`` of the target stance; ``threshold``: the
+    most footsteps one plan may take). A ``force`` condition overrides the kind.
     ``timeout_s`` fails the state.
     """
 
     kind: Kind["pose_reached", "position_reached", "fingers_done", "displacement",
-               "angle_reached"]
+               "angle_reached", "stance_reached"]
     tolerance_m: float = 0.005
     angle_tolerance_rad: float = 0.05
     threshold: float | None = None

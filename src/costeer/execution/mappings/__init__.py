@@ -62,5 +62,8 @@ def make_mapping(kind: str, axis: str | None = None, params: Mapping[str, Any] |
         default_input = "x" if rotation_axis.lstrip("+-") == "z" else "-z"
         return CoupledRotation(str(params.get("input_axis", default_input)), rotation_axis,
                                shaping)
+    if kind == "walk_goal":
+        raise ExecutionError("a walk_to state needs a humanoid (a robot spec with "
+                             "floating_base); this robot is an arm")
     raise ExecutionError(f"unknown input mapping {kind!r}; "
                          f"{format_choices(kind, MAPPING_KINDS, 'mappings')}")

@@ -6,6 +6,7 @@ from costeer.sct.primitives import (  # noqa: F401  (importing registers them)
     reach_full_pose,
     reach_position,
     rotate_about,
+    walk_to,
 )
 from costeer.sct.primitives.base import (
     COMMON_KEYWORDS,
