@@ -214,11 +214,14 @@ def _check_schedule(schedule: tuple[Any, ...], n_states: int) -> None:
 @click.option("--max-time", "max_time_s", default=600.0, show_default=True,
               type=FiniteFloat(0.0, 86400.0, low_open=True),
               help="Stop after this much simulated time [s], 0 < S <= 86400.")
+@click.option("--approve", is_flag=True,
+              help="Humanoid: show each walk's planned footsteps and ask before walking "
+                   "them (default: approve automatically, logged).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: str,
             seed: int, randomize_seed: int | None, device: str, auto_states: str | None,
             log_path: str | None, rate_hz: float, no_recover: bool, cartesian: bool,
-            perceive: bool, max_time_s: float, as_json: bool) -> int:
+            perceive: bool, max_time_s: float, approve: bool, as_json: bool) -> int:
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
 
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
@@ -241,6 +244,11 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
     parsed = parse_goal(goal, world, library) if goal else None
     if auto_states:
         parse_schedule(auto_states)  # its syntax, before planning
+    from costeer.cli.run_humanoid import humanoid_robot_of
+
+    if humanoid_robot_of(world) is not None:
+        return _run_humanoid(world, library, parsed, autonomy, seed, log_path, auto_states,
+                             max_time_s, approve, as_json)
     try:
         report = execute_task(world, library, parsed, autonomy=autonomy, seed=seed,
                               log_path=log_path, device=device, auto_states=auto_states,
@@ -275,6 +283,38 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
             click.echo(f"perceived: {fits or 'nothing'}"
                        + (f"; never seen: {', '.join(report.perception['never_seen'])}"
                           if report.perception["never_seen"] else ""))
+    if r.fault is not None:
+        raise ExecutionError(f"execution stopped: {r.fault}"
+                             + (f" (log: {log_path})" if log_path else ""))
+    return EXIT_OK if r.success else EXIT_FAULT
+
+
+def _run_humanoid(world: Any, library: Any, goal: Any, autonomy: str, seed: int,
+                  log_path: str | None, auto_states: str | None, max_time_s: float,
+                  approve: bool, as_json: bool) -> int:
+    """``costeer run`` with a humanoid (:mod:`costeer.cli.run_humanoid`)."""
+    from costeer.cli.run_humanoid import execute_humanoid_task, prompt_approve
+    from costeer.errors import ExecutionError
+
+    try:
+        report = execute_humanoid_task(world, library, goal, autonomy=autonomy, seed=seed,
+                                       log_path=log_path, auto_states=auto_states,
+                                       approve=prompt_approve if approve else None,
+                                       max_time_s=max_time_s)
+    except _NoPlan as exc:
+        click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
+        return EXIT_NO_PLAN
+    r = report.result
+    if as_json:
+        click.echo(json.dumps(report.to_dict()))
+    else:
+        click.echo(f"plan: {', '.join(report.plan)}")
+        click.echo(f"{'success' if r.success else 'FAILED'}: {r.states} states "
+                   f"({r.steered_states} steered), {r.steps_walked} steps in {r.plans} "
+                   f"footstep plans, {r.sim_time_s:.1f} s simulated; goal "
+                   f"{'satisfied' if r.goal_satisfied else 'NOT satisfied'}; physics "
+                   f"{'agrees' if report.physics_agrees else 'DISAGREES'}")
+        click.echo("final facts: " + " ".join(r.final_facts))
     if r.fault is not None:
         raise ExecutionError(f"execution stopped: {r.fault}"
                              + (f" (log: {log_path})" if log_path else ""))

@@ -71,8 +71,10 @@ def _set_from_mujoco(plant: Any, ctx: Any, model: Any, qpos: np.ndarray,
 
 def plan_reach(model: Any, qpos: np.ndarray, hand: Literal["left", "right"],
                target_m: np.ndarray, spec: HumanoidSpec = G1, margin_m: float = 0.03,
-               tolerance_m: float = 0.002) -> ReachPlan:
-    """Plan a standing reach from the MuJoCo state ``qpos`` (of ``model``)."""
+               tolerance_m: float = 0.002,
+               point_m: tuple[float, float, float] | None = None) -> ReachPlan:
+    """Plan a standing reach from the MuJoCo state ``qpos`` (of ``model``): the hand's palm
+    point (or ``point_m`` in the hand's link) to ``target_m``."""
     from pydrake.multibody.inverse_kinematics import (
         ComInPolyhedronConstraint,
         InverseKinematics,
@@ -104,7 +106,8 @@ def plan_reach(model: Any, qpos: np.ndarray, hand: Literal["left", "right"],
     b = -hull.equations[:, 2] - margin_m
     ik.prog().AddConstraint(ComInPolyhedronConstraint(plant, None, W, A, np.full(len(b), -np.inf),
                                                       b, ik.context()), q)
-    link, point = spec.hand(hand).link, spec.hand(hand).palm_point_m
+    link = spec.hand(hand).link
+    point = point_m if point_m is not None else spec.hand(hand).palm_point_m
     target = np.asarray(target_m, float)
     ik.AddPositionConstraint(plant.GetFrameByName(link), np.asarray(point), W,
                              target - tolerance_m, target + tolerance_m)

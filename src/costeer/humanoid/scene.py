@@ -61,6 +61,12 @@ def build_scene(terrain: Terrain, spec: HumanoidSpec = G1) -> Any:
         world.add_geom(name=f"obstacle_{ob.name}", type=mujoco.mjtGeom.mjGEOM_BOX,
                        size=[s / 2 for s in ob.size_m], pos=list(ob.centre_m),
                        rgba=[0.55, 0.38, 0.22, 1], contype=1, conaffinity=2, condim=3)
+    for prop in terrain.props:
+        world.add_geom(name=f"prop_{prop.name}", pos=list(prop.centre_m),
+                       type=(mujoco.mjtGeom.mjGEOM_CYLINDER if prop.kind == "cylinder"
+                             else mujoco.mjtGeom.mjGEOM_BOX),
+                       size=[*prop.size_m, 0.0, 0.0][:3], rgba=list(prop.rgba),
+                       contype=0, conaffinity=0)
     world.add_light(name="sun", pos=[0, 0, 5], dir=[0.2, 0.3, -1], diffuse=[0.8, 0.8, 0.8],
                     type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
     world.add_light(name="fill", pos=[2, -3, 3], dir=[-0.3, 0.6, -0.5], diffuse=[0.3, 0.3, 0.3])

@@ -20,7 +20,7 @@ import numpy as np
 
 from costeer.errors import InputError, format_choices
 
-__all__ = ["TERRAINS", "Obstacle", "Patch", "Terrain", "terrain"]
+__all__ = ["TERRAINS", "Obstacle", "Patch", "Prop", "Terrain", "terrain"]
 
 
 @dataclass(frozen=True)
@@ -57,12 +57,26 @@ class Obstacle:
 
 
 @dataclass(frozen=True)
+class Prop:
+    """A loose object drawn in the scene that nothing touches (a mug on a table): the G1
+    model has no fingers to hold it, so it is a marker of where the reach goes."""
+
+    name: str
+    centre_m: tuple[float, float, float]
+    kind: str
+    """``cylinder`` (size: radius, half height) or ``box`` (size: half extents)."""
+    size_m: tuple[float, ...]
+    rgba: tuple[float, float, float, float] = (0.8, 0.2, 0.2, 1.0)
+
+
+@dataclass(frozen=True)
 class Terrain:
     """A named set of patches; raised patches are boxes standing on the floor."""
 
     name: str
     patches: tuple[Patch, ...]
     obstacles: tuple[Obstacle, ...] = ()
+    props: tuple[Prop, ...] = ()
 
     def patch(self, name: str) -> Patch:
         for p in self.patches:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from costeer.humanoid.footsteps import FootstepPlan, FootstepPlanner, FootstepProblem, Stance
 from costeer.humanoid.walking.walker import Walker, WalkResult
 
-__all__ = ["ReplanResult", "walk_replanning"]
+__all__ = ["ReplanResult", "first_steps", "walk_replanning"]
 
 
 @dataclass(frozen=True)
@@ -34,7 +34,8 @@ class ReplanResult:
         return sum(plan.n_steps for plan, _ in self.chunks)
 
 
-def _first(plan: FootstepPlan, k: int) -> FootstepPlan:
+def first_steps(plan: FootstepPlan, k: int) -> FootstepPlan:
+    """The first ``k`` steps of a plan, as a plan of their own (it ends where they end)."""
     head = FootstepPlan(plan.steps[:k], plan.start, plan.goal, True, plan.cost,
                         0.0, 0.0, plan.searched_n)
     return FootstepPlan(head.steps, plan.start, head.final_stance(), True, plan.cost, 0.0, 0.0,
@@ -57,7 +58,7 @@ def walk_replanning(walker: Walker, goal: Stance, *, steps_per_plan: int = 2,
         if not plan.reached and plan.n_steps <= steps_per_plan:
             return ReplanResult(tuple(chunks), False, False, "the goal cannot be reached")
         last = plan.reached and plan.n_steps <= steps_per_plan
-        chunk = plan if last else _first(plan, steps_per_plan)
+        chunk = plan if last else first_steps(plan, steps_per_plan)
         result = walker.walk(chunk)
         chunks.append((chunk, result))
         if result.fell:

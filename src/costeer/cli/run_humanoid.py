@@ -1,0 +1,103 @@
+"""``costeer run`` for a world whose robot is a humanoid: plan with Fast Downward, generate the
+SCT, execute it with the humanoid in MuJoCo (:mod:`costeer.humanoid.task`).
+
+Autonomy levels: ``auto`` (supervised: every walk's footsteps are planned to the stance,
+logged, approved, walked; ``--approve`` asks the operator on the terminal, headless runs
+approve automatically), ``shared`` (the simulated joystick user steers the walking goal of
+every ``walk_to`` state, the footsteps replanned as it moves), ``mixed`` (the person steers
+the states of the schedule's user part: by default each CAT's first block, i.e. the walk).
+Reach states are whole-body motions the robot plans and executes at every level.
+:func:`execute_humanoid_task` is the composition the benchmark uses too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import click
+
+__all__ = ["HumanoidRunReport", "execute_humanoid_task", "humanoid_robot_of", "prompt_approve"]
+
+
+@dataclass
+class HumanoidRunReport:
+    """What a humanoid run produced: the result, the plan, the physics check."""
+
+    result: Any
+    plan: list[str]
+    physics_facts: list[str]
+    physics_agrees: bool
+    log_events: int
+
+    def to_dict(self) -> dict[str, Any]:
+        return {**self.result.to_dict(), "plan": self.plan, "physics_facts": self.physics_facts,
+                "physics_agrees": self.physics_agrees, "robot": "humanoid"}
+
+
+def humanoid_robot_of(world: Any) -> tuple[str, Any] | None:
+    """The (instance, HumanoidSpec) of a world's humanoid, or None when its robot is an arm."""
+    from costeer.robot.humanoid_spec import HumanoidSpec
+    from costeer.robot.models import world_robot_specs
+
+    for name, spec in world_robot_specs(world).items():
+        if isinstance(spec, HumanoidSpec):
+            return name, spec
+    return None
+
+
+def prompt_approve(plan: Any, state: Any) -> bool:
+    """Show the planned footsteps on the terminal and ask the operator."""
+    click.echo(f"state {state.index} ({state.grounded_action}): {plan.n_steps} footsteps")
+    for i, s in enumerate(plan.steps):
+        click.echo(f"  {i + 1:2d} {s.foot:5s} x {s.x_m:6.3f}  y {s.y_m:6.3f}  "
+                   f"yaw {s.yaw_rad:6.3f}")
+    return bool(click.confirm("walk them?", default=True))
+
+
+def execute_humanoid_task(world: Any, library: Any, goal: Any = None, *,
+                          autonomy: str = "auto", seed: int = 0, log_path: str | None = None,
+                          approve: Any = None, auto_states: str | None = None,
+                          max_time_s: float = 600.0) -> HumanoidRunReport:
+    """Plan ``goal`` in ``world``, execute the SCT with the humanoid in a fresh simulation."""
+    from costeer.cli.run import _check_schedule, _NoPlan, default_schedule
+    from costeer.errors import InputError
+    from costeer.execution import EventLog, parse_schedule
+    from costeer.humanoid.robot import HumanoidRobot
+    from costeer.humanoid.steer import SimulatedJoystick
+    from costeer.humanoid.task import auto_approve, execute_humanoid_sct, physics_facts
+    from costeer.humanoid.world_terrain import terrain_of_world
+    from costeer.pipeline import plan_task
+
+    found = humanoid_robot_of(world)
+    assert found is not None
+    name, spec = found
+    pose = world.instance(name).pose
+    if pose is not None and pose.distance_to(type(pose).identity())[0] > 1e-9:
+        raise InputError(f"instances.{name}.pose: the humanoid starts at the world origin "
+                         "facing +X; place the objects around it instead")
+    task = plan_task(world, library, goal)
+    if not task.found or task.sct is None:
+        raise _NoPlan(f"no plan for {task.result.goal}: {task.result.reason}")
+    sct = task.sct
+    steered: frozenset[int] = frozenset()
+    if autonomy == "shared":
+        steered = frozenset(range(len(sct.states)))
+    elif autonomy == "mixed":
+        schedule = parse_schedule(auto_states) if auto_states else default_schedule(sct)
+        _check_schedule(schedule, len(sct.states))
+        auto = {i for e in schedule for i in range(e.first, e.last + 1)}
+        steered = frozenset(i for i in range(len(sct.states)) if i not in auto)
+    robot = HumanoidRobot(terrain_of_world(world), spec)
+    log = EventLog(log_path)
+    try:
+        log.write("plan", robot.time_s, plan=[str(s) for s in sct.plan], autonomy=autonomy)
+        result = execute_humanoid_sct(sct, robot, log, steered=steered,
+                                      approve=approve or auto_approve,
+                                      joystick=SimulatedJoystick(seed), max_time_s=max_time_s)
+        physics, agrees = physics_facts(sct, robot)
+        log.write("physics", robot.time_s, facts=physics, agrees=agrees)
+    finally:
+        log.close()
+    return HumanoidRunReport(result, [str(s) for s in sct.plan], physics, agrees,
+                             len(log.events))
