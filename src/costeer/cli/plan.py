@@ -72,13 +72,23 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         goal_formula = parse_goal(goal, world, library) if goal else None
         # the workspace box `costeer run` gives the executor (the robot spec's, placed with
         # the robot): the check moves as execution will
+        from costeer.robot.humanoid_spec import HumanoidSpec
+
         specs = world_robot_specs(world)
         workspace = None
-        if specs:
-            name, spec = next(iter(specs.items()))
-            workspace = SafetyLimits.for_robot(spec, world.instance(name).pose).workspace
-        repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
-                                  collisions=not no_collisions, workspace=workspace)
+        humanoid = next((s for s in specs.values() if isinstance(s, HumanoidSpec)), None)
+        if humanoid is not None:
+            from costeer.humanoid.check import check_humanoid_sct
+
+            repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
+                                      checker=check_humanoid_sct, spec=humanoid)
+        else:
+            if specs:
+                name, spec = next(iter(specs.items()))
+                assert not isinstance(spec, HumanoidSpec)
+                workspace = SafetyLimits.for_robot(spec, world.instance(name).pose).workspace
+            repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
+                                      collisions=not no_collisions, workspace=workspace)
         if not repair.ok:
             return _report_infeasible(repair, as_json)
         task = repair.task

@@ -62,6 +62,7 @@ class HumanoidRunResult:
     sim_time_s: float
     states: int
     steered_states: int
+    """``walk_to`` states whose walking goal the person steered."""
     fault: str | None = None
     failures: list[dict[str, Any]] = field(default_factory=list)
     steps_walked: int = 0
@@ -145,7 +146,7 @@ def execute_humanoid_sct(sct: SCT, robot: HumanoidRobot, log: Any, *,
         ok, error = measured(robot, state) if not reason else (False, float("nan"))
         if ok:
             res.states += 1
-            res.steered_states += int(state.index in steered)
+            res.steered_states += int(state.index in steered and state.operation == "walk_to")
             for lit in state.block_effect:
                 (facts.add if lit.positive else facts.discard)(lit.atom)
             log.write("state_done", robot.time_s, index=state.index, error_m=error)
@@ -200,10 +201,12 @@ def _walk_steered(robot: HumanoidRobot, state: SCTState, log: Any,
     goal = np.array([mid[0], mid[1], 0.5 * (now.left.yaw_rad + now.right.yaw_rad)])
     want = np.array([*(0.5 * (target.left.xy + target.right.xy)),
                      0.5 * (target.left.yaw_rad + target.right.yaw_rad)])
-    start = robot.time_s
-    dt_s = 2.5  # about the time two steps take: the person moves the goal meanwhile
+    start = last = robot.time_s
+    joystick.speed_mps = state.mapping.speed_mps
     while robot.time_s - start < state.transition.timeout_s:
-        goal = joystick.steer(goal, want, dt_s)
+        # the person has pushed the goal for as long as the last steps took to walk
+        goal = joystick.steer(goal, want, max(robot.time_s - last, 1.0))
+        last = robot.time_s
         log.write("goal_steered", robot.time_s, index=state.index, x_m=float(goal[0]),
                   y_m=float(goal[1]), yaw_rad=float(goal[2]))
         plan = robot.plan_steps(robot.stance_goal(*map(float, goal)),

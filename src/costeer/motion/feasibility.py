@@ -377,12 +377,20 @@ class _ObjectPoses:
 
 def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts: int = 4,
                      timeout_s: float = 30.0, state: Any = None, **check: Any) -> RepairReport:
-    """Plan, check, and replan without each failing grounded CAT until a plan checks out."""
+    """Plan, check, and replan without each failing grounded CAT until a plan checks out.
+
+    ``checker``: the function that checks one SCT (default :func:`check_sct`, the arms'; a
+    humanoid's is :func:`costeer.humanoid.check.check_humanoid_sct`, given with its ``spec``).
+    """
     from costeer.pipeline import plan_task
 
-    models = check.pop("models", None) or robot_models(world, check.get("collisions", True))
-    if check.get("shapes") is None:  # the loose objects' shapes, once for every attempt
-        check["shapes"] = scene_shapes(world)[1] if check.get("collisions", True) else {}
+    checker = check.pop("checker", None)
+    if checker is None:
+        checker = check_sct
+        models = check.pop("models", None) or robot_models(world, check.get("collisions", True))
+        if check.get("shapes") is None:  # the loose objects' shapes, once for every attempt
+            check["shapes"] = scene_shapes(world)[1] if check.get("collisions", True) else {}
+        check["models"] = models
     excluded: list[Any] = []
     attempts: list[RepairAttempt] = []
     while len(attempts) < max_attempts:
@@ -394,7 +402,7 @@ def check_and_repair(world: Any, library: Any, goal: Any = None, *, max_attempts
                                           f"no plan avoiding {', '.join(names) or 'nothing'}: "
                                           f"{task.result.reason}"))
             return RepairReport(False, tuple(attempts))
-        report = check_sct(task.sct, world, models=models, **check)
+        report = checker(task.sct, world, **check)
         plan = tuple(str(s) for s in task.result.steps)
         if report.ok:
             attempts.append(RepairAttempt(plan, names, report, "feasible"))
