@@ -10,6 +10,14 @@ estimator; here the controller reads the simulator's state). With ``--push-n F``
 also gets one shove of F newtons on the pelvis for 0.1 s, horizontal in a random direction,
 at a random time between the first step and the last: a robustness check, since the gait
 itself does not replan its steps.
+
+``task``: the humanoid kitchen task (``library/kitchen/humanoid/demo1.yaml``: walk to the
+table, right palm to the mug) run end to end ``--task-runs`` times in supervised autonomy, as
+``costeer run --autonomy auto`` runs it (Fast Downward plans the CATs, footsteps approved
+automatically). Run i perturbs the world with ``randomize_world(world, seed + i, scale=3)``:
+the table within 6 cm, the mug within 9 cm more and 1 rad about its axis, so the stance and
+the reach target move from run to run. A run succeeds when every state's transition held in
+the simulation and the goal is satisfied.
 """
 
 from __future__ import annotations
@@ -68,7 +76,8 @@ def _shove(rng: np.random.Generator, walker: Walker, plan, push_n: float):  # ty
 
 
 @click.command(name="walk")
-@click.option("--runs", default=5, show_default=True, help="Walks per terrain.")
+@click.option("--runs", default=5, show_default=True, type=click.IntRange(0),
+              help="Walks per terrain (0: only the task row).")
 @click.option("--seed", default=0, show_default=True)
 @click.option("--terrain", "names", multiple=True, type=click.Choice(TERRAIN_NAMES),
               help="Terrains to walk (default: all).")
@@ -77,13 +86,15 @@ def _shove(rng: np.random.Generator, walker: Walker, plan, push_n: float):  # ty
 @click.option("--steps-per-plan", type=click.IntRange(1, 30), default=None,
               help="Walk plans of at most this many steps, replanning after each (drift is "
                    "then the final feet midpoint's distance from the goal, per step).")
+@click.option("--task-runs", default=3, show_default=True, type=click.IntRange(0),
+              help="Runs of the humanoid kitchen task in supervised autonomy (0: skip).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write results here.")
 def command(runs: int, seed: int, names: tuple[str, ...], push_n: float,
-            steps_per_plan: int | None, json_out: str | None) -> None:
+            steps_per_plan: int | None, task_runs: int, json_out: str | None) -> None:
     """Walking success, falls and drift per terrain in MuJoCo."""
     planner = FootstepPlanner()
     rows, out = [], []
-    names = names or TERRAIN_NAMES
+    names = (names or TERRAIN_NAMES) if runs else ()
     with Progress(transient=True) as progress:
         task = progress.add_task("walking", total=runs * len(names))
         for name in names:
@@ -127,10 +138,50 @@ def command(runs: int, seed: int, names: tuple[str, ...], push_n: float,
             rows.append([name, runs, entry["success_rate"], falls, unplanned,
                          entry["drift_m_per_step"], entry["landing_error_median_m"],
                          entry["wall_s_per_walk"]])
-    print_table(["terrain", "runs", "success", "falls", "no plan", "drift m/step",
-                 "landing err m", "wall s/walk"], rows,
-                title="G1 walking in MuJoCo" + (f" (one {push_n:g} N push per walk)"
-                                                if push_n else ""))
-    write_json(json_out, {"benchmark": "walk", "seed": seed, "terrains": out, "push_n": push_n,
+    if rows:
+        print_table(["terrain", "runs", "success", "falls", "no plan", "drift m/step",
+                     "landing err m", "wall s/walk"], rows,
+                    title="G1 walking in MuJoCo" + (f" (one {push_n:g} N push per walk)"
+                                                    if push_n else ""))
+    task_entry = _task(task_runs, seed) if task_runs else None
+    if task_entry is not None:
+        print_table(["task", "runs", "success", "falls", "median steps", "median sim s",
+                     "wall s/run"],
+                    [[task_entry["world"], task_runs, task_entry["success_rate"],
+                      task_entry["falls"], task_entry["median_steps"], task_entry["median_sim_s"],
+                      task_entry["wall_s_per_run"]]],
+                    title="The humanoid kitchen task, supervised autonomy")
+    write_json(json_out, {"benchmark": "walk", "seed": seed, "terrains": out, "task": task_entry,
+                          "push_n": push_n,
                           "steps_per_plan": steps_per_plan,
                           "state": "simulator ground truth (no estimator)"})
+
+
+def _task(runs: int, seed: int) -> dict:
+    """The humanoid kitchen task in supervised autonomy, ``runs`` perturbed worlds."""
+    from costeer.cli.run_humanoid import execute_humanoid_task
+    from costeer.pipeline import load_inputs
+    from costeer.resources import default_cats, library_dir
+    from costeer.sim import randomize_world
+
+    path = library_dir() / "kitchen" / "humanoid" / "demo1.yaml"
+    world, library, _ = load_inputs(path, default_cats())
+    ok, falls, steps, sim_s, wall, failures = 0, 0, [], [], [], []
+    with Progress(transient=True) as progress:
+        bar = progress.add_task("kitchen task", total=runs)
+        for i in range(runs):
+            t0 = time.perf_counter()
+            report = execute_humanoid_task(randomize_world(world, seed + i, scale=3.0), library)
+            wall.append(time.perf_counter() - t0)
+            r = report.result
+            ok += int(r.success and report.physics_agrees)
+            falls += int(any("fell" in f["reason"] for f in r.failures))
+            steps.append(r.steps_walked)
+            sim_s.append(r.sim_time_s)
+            failures += [f"run {i}: {f['reason']}" for f in r.failures]
+            progress.advance(bar)
+    return {"world": "kitchen/humanoid/demo1", "autonomy": "auto", "runs": runs,
+            "success_rate": ok / runs, "falls": falls,
+            "median_steps": float(np.median(steps)), "median_sim_s": float(np.median(sim_s)),
+            "wall_s_per_run": summary(wall)["median"], "failures": failures,
+            "perturbation": "randomize_world(scale=3)"}

@@ -1,0 +1,71 @@
+"""The humanoid as a robot spec: library/robots/g1.yaml read into a HumanoidSpec, its errors
+at file:line:col, and arms and humanoids told apart."""
+
+from __future__ import annotations
+
+import pytest
+
+from costeer.errors import RobotSpecError
+from costeer.robot.humanoid_spec import HumanoidSpec, load_humanoid_spec
+from costeer.robot.models import any_robot_spec, humanoid_spec, robot_spec, robots_dir
+
+G1_YAML = robots_dir() / "g1.yaml"
+
+
+def test_the_g1_spec_gives_the_facts_the_planners_use() -> None:
+    spec = humanoid_spec("g1")
+    assert isinstance(spec, HumanoidSpec) and spec.base_link == "pelvis"
+    assert spec.feet == ("left_ankle_roll_link", "right_ankle_roll_link")
+    assert len(spec.sole_corners_m) == 4 and spec.sole_depth_m == pytest.approx(0.035)
+    assert spec.hand("right").link == "right_wrist_yaw_link"
+    assert spec.hand_of_link("left_wrist_yaw_link") == "left"
+    assert spec.hand_of_link("pelvis") is None
+    assert dict(spec.standing)["left_knee_joint"] == pytest.approx(0.7)
+    with pytest.raises(RobotSpecError, match="no hand 'middle'.*left, right"):
+        spec.hand("middle")
+
+
+def test_the_humanoid_package_uses_the_library_spec() -> None:
+    from costeer.humanoid import G1
+
+    assert G1 == humanoid_spec("g1")
+
+
+def test_arms_and_humanoids_are_told_apart() -> None:
+    assert isinstance(any_robot_spec("g1"), HumanoidSpec)
+    assert not isinstance(any_robot_spec("panda_wheelchair"), HumanoidSpec)
+    with pytest.raises(RobotSpecError, match="'g1' is a humanoid"):
+        robot_spec("g1")
+    with pytest.raises(RobotSpecError, match="not a humanoid"):
+        humanoid_spec("panda_wheelchair")
+
+
+def _spec(tmp_path, text: str):
+    path = tmp_path / "biped.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_an_unknown_key_names_its_place_and_the_valid_keys(tmp_path) -> None:
+    text = G1_YAML.read_text().replace("    depth_m: 0.035", "    depth: 0.035")
+    path = _spec(tmp_path, text)
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if "depth: 0.035" in s)
+    with pytest.raises(RobotSpecError) as err:
+        load_humanoid_spec(path)
+    msg = str(err.value)
+    assert f"biped.yaml:{line}:5" in msg and "feet.sole" in msg
+    assert "valid keys: corners_m, depth_m" in msg
+
+
+def test_a_missing_hand_and_bad_values_are_reported(tmp_path) -> None:
+    text = G1_YAML.read_text()
+    no_left = text.replace("  left: {link: left_wrist_yaw_link, palm_point_m: [0.1, 0.0, 0.0]}\n",
+                           "")
+    with pytest.raises(RobotSpecError, match="hands.left: missing required key"):
+        load_humanoid_spec(_spec(tmp_path, no_left))
+    same = text.replace("right: right_ankle_roll_link", "right: left_ankle_roll_link")
+    with pytest.raises(RobotSpecError, match="the same link"):
+        load_humanoid_spec(_spec(tmp_path, same))
+    negative = text.replace("stance_width_m: 0.24", "stance_width_m: -0.24")
+    with pytest.raises(RobotSpecError, match="feet.stance_width_m: Input should be greater"):
+        load_humanoid_spec(_spec(tmp_path, negative))
