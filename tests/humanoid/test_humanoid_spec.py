@@ -21,7 +21,7 @@ def test_the_g1_spec_gives_the_facts_the_planners_use() -> None:
     assert spec.hand_of_link("left_wrist_yaw_link") == "left"
     assert spec.hand_of_link("pelvis") is None
     assert dict(spec.standing)["left_knee_joint"] == pytest.approx(0.7)
-    with pytest.raises(RobotSpecError, match="no hand 'middle'.*left, right"):
+    with pytest.raises(RobotSpecError, match=r"no hand 'middle'.*left, right"):
         spec.hand("middle")
 
 
@@ -61,11 +61,11 @@ def test_a_missing_hand_and_bad_values_are_reported(tmp_path) -> None:
     text = G1_YAML.read_text()
     no_left = text.replace("  left: {link: left_wrist_yaw_link, palm_point_m: [0.1, 0.0, 0.0]}\n",
                            "")
-    with pytest.raises(RobotSpecError, match="hands.left: missing required key"):
+    with pytest.raises(RobotSpecError, match=r"hands\.left: missing required key"):
         load_humanoid_spec(_spec(tmp_path, no_left))
     same = text.replace("right: right_ankle_roll_link", "right: left_ankle_roll_link")
     with pytest.raises(RobotSpecError, match="the same link"):
         load_humanoid_spec(_spec(tmp_path, same))
     negative = text.replace("stance_width_m: 0.24", "stance_width_m: -0.24")
-    with pytest.raises(RobotSpecError, match="feet.stance_width_m: Input should be greater"):
+    with pytest.raises(RobotSpecError, match=r"feet\.stance_width_m: Input should be greater"):
         load_humanoid_spec(_spec(tmp_path, negative))

@@ -33,7 +33,8 @@ def test_the_kitchen_task_plans_walk_then_reach(humanoid) -> None:
     reach = task.sct.states[2]
     assert reach.motion_ref.link == "right_wrist_yaw_link"
     mug = world.instance("red_mug").pose.translation_m
-    assert reach.target.frame.pose_world.translation_m == pytest.approx(mug + [-0.05, 0, 0.05])
+    at_mug = mug + np.array([-0.05, 0, 0.05])
+    assert reach.target.frame.pose_world.translation_m == pytest.approx(at_mug)
 
 
 def test_the_stance_frame_moves_with_the_table(humanoid) -> None:

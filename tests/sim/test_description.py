@@ -8,8 +8,8 @@ import pytest
 
 from costeer.errors import RobotError, RobotSpecError
 from costeer.robot import prepare
-from costeer.robot.models import arm_names as robot_names
 from costeer.robot.meshes import check_same_extent
+from costeer.robot.models import arm_names as robot_names
 
 
 def test_unknown_robot_lists_valid_names():

@@ -46,7 +46,7 @@ def terrain_of_world(world: World) -> Terrain:
                         half = [size[0], size[1] / 2] if shape.kind == "cylinder" \
                             else [v / 2 for v in size]
                         props.append(Prop(f"{name}_{shape.name}", _xyz(T), shape.kind,
-                                          tuple(half), tuple(shape.rgba)))
+                                          tuple(half), shape.rgba))
                     continue
                 if shape.kind != "box" or shape.role != "solid":
                     continue

@@ -17,7 +17,7 @@ from pydantic import Field, model_validator
 
 from costeer.errors import RobotSpecError, SourceLocation, format_choices
 from costeer.robot.spec import Vec3
-from costeer.robot.spec_load import Strict, SpecUrdf, read_spec_file, urdf_source, validate_spec
+from costeer.robot.spec_load import SpecUrdf, Strict, read_spec_file, urdf_source, validate_spec
 
 __all__ = ["HandSpec", "HumanoidSpec", "is_humanoid_file", "load_humanoid_spec"]
 

@@ -12,8 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from costeer.errors import RobotSpecError, format_choices
-from costeer.robot.spec import RobotSpec
 from costeer.robot.humanoid_spec import HumanoidSpec, is_humanoid_file, load_humanoid_spec
+from costeer.robot.spec import RobotSpec
 from costeer.robot.spec_load import load_robot_spec, read_spec_file
 
 __all__ = ["DEFAULT_ROBOT", "any_robot_spec", "arm_names", "humanoid_spec", "is_spec_path",

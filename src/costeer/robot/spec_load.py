@@ -16,8 +16,15 @@ from costeer.errors import RobotSpecError, SourceLocation
 from costeer.robot.spec import GripperSpec, RobotSpec, Vec3
 from costeer.world.load import Marks, load_yaml
 
-__all__ = ["Strict", "SpecPose", "SpecUrdf", "load_robot_spec", "read_spec_file",
-           "urdf_source", "validate_spec"]
+__all__ = [
+    "SpecPose",
+    "SpecUrdf",
+    "Strict",
+    "load_robot_spec",
+    "read_spec_file",
+    "urdf_source",
+    "validate_spec",
+]
 
 _M = TypeVar("_M", bound=BaseModel)
 

@@ -119,7 +119,8 @@ def _rewrite_link(link: ET.Element, convert: _Converter, mesh_dir: Path) -> None
                                   f"{v_source.name} of link {link.get('name')!r}", tol_m=0.01)
 
 
-def load_source_urdf(urdf: str, from_: str, robot_name: str) -> tuple[Path, ET.ElementTree[ET.Element]]:
+def load_source_urdf(urdf: str, from_: str, robot_name: str
+                     ) -> tuple[Path, ET.ElementTree[ET.Element]]:
     """Parse a spec's source URDF (``from_``: ``example-robot-data`` or ``file``); the robot
     element is renamed ``robot_name``. A missing or broken file is a :class:`RobotError`."""
     source = example_robot_data_dir() / "robots" / urdf if from_ == "example-robot-data" \
