@@ -214,6 +214,8 @@ def _check_schedule(schedule: tuple[Any, ...], n_states: int) -> None:
 @click.option("--max-time", "max_time_s", default=600.0, show_default=True,
               type=FiniteFloat(0.0, 86400.0, low_open=True),
               help="Stop after this much simulated time [s], 0 < S <= 86400.")
+@click.option("--png", "png_path", type=OutputFile(),
+              help="Humanoid: draw the robot at the end of the run into this PNG.")
 @click.option("--approve", is_flag=True,
               help="Humanoid: show each walk's planned footsteps and ask before walking "
                    "them (default: approve automatically, logged).")
@@ -221,7 +223,8 @@ def _check_schedule(schedule: tuple[Any, ...], n_states: int) -> None:
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: str,
             seed: int, randomize_seed: int | None, device: str, auto_states: str | None,
             log_path: str | None, rate_hz: float, no_recover: bool, cartesian: bool,
-            perceive: bool, max_time_s: float, approve: bool, as_json: bool) -> int:
+            perceive: bool, max_time_s: float, png_path: str | None, approve: bool,
+            as_json: bool) -> int:
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
 
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
@@ -248,7 +251,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
 
     if humanoid_robot_of(world) is not None:
         return _run_humanoid(world, library, parsed, autonomy, seed, log_path, auto_states,
-                             max_time_s, approve, as_json)
+                             max_time_s, approve, as_json, png_path)
     try:
         report = execute_task(world, library, parsed, autonomy=autonomy, seed=seed,
                               log_path=log_path, device=device, auto_states=auto_states,
@@ -291,7 +294,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
 
 def _run_humanoid(world: Any, library: Any, goal: Any, autonomy: str, seed: int,
                   log_path: str | None, auto_states: str | None, max_time_s: float,
-                  approve: bool, as_json: bool) -> int:
+                  approve: bool, as_json: bool, png_path: str | None) -> int:
     """``costeer run`` with a humanoid (:mod:`costeer.cli.run_humanoid`)."""
     from costeer.cli.run_humanoid import execute_humanoid_task, prompt_approve
     from costeer.errors import ExecutionError
@@ -300,7 +303,7 @@ def _run_humanoid(world: Any, library: Any, goal: Any, autonomy: str, seed: int,
         report = execute_humanoid_task(world, library, goal, autonomy=autonomy, seed=seed,
                                        log_path=log_path, auto_states=auto_states,
                                        approve=prompt_approve if approve else None,
-                                       max_time_s=max_time_s)
+                                       max_time_s=max_time_s, picture=png_path)
     except _NoPlan as exc:
         click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
         return EXIT_NO_PLAN

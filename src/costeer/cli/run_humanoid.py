@@ -58,8 +58,10 @@ def prompt_approve(plan: Any, state: Any) -> bool:
 def execute_humanoid_task(world: Any, library: Any, goal: Any = None, *,
                           autonomy: str = "auto", seed: int = 0, log_path: str | None = None,
                           approve: Any = None, auto_states: str | None = None,
-                          max_time_s: float = 600.0) -> HumanoidRunReport:
-    """Plan ``goal`` in ``world``, execute the SCT with the humanoid in a fresh simulation."""
+                          max_time_s: float = 600.0, picture: str | None = None
+                          ) -> HumanoidRunReport:
+    """Plan ``goal`` in ``world``, execute the SCT with the humanoid in a fresh simulation;
+    with ``picture``, draw the robot at the end into that PNG."""
     from costeer.cli.run import _check_schedule, _NoPlan, default_schedule
     from costeer.errors import InputError
     from costeer.execution import EventLog, parse_schedule
@@ -97,6 +99,10 @@ def execute_humanoid_task(world: Any, library: Any, goal: Any = None, *,
                                       joystick=SimulatedJoystick(seed), max_time_s=max_time_s)
         physics, agrees = physics_facts(sct, robot)
         log.write("physics", robot.time_s, facts=physics, agrees=agrees)
+        if picture is not None:
+            from costeer.humanoid.render import render_walk
+
+            render_walk(robot.walker.model, robot.walker.data, picture)
     finally:
         log.close()
     return HumanoidRunReport(result, [str(s) for s in sct.plan], physics, agrees,
