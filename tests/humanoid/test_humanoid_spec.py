@@ -69,3 +69,46 @@ def test_a_missing_hand_and_bad_values_are_reported(tmp_path) -> None:
     negative = text.replace("stance_width_m: 0.24", "stance_width_m: -0.24")
     with pytest.raises(RobotSpecError, match=r"feet\.stance_width_m: Input should be greater"):
         load_humanoid_spec(_spec(tmp_path, negative))
+
+
+def test_a_spec_naming_a_missing_link_or_joint_fails_to_prepare(tmp_path, monkeypatch) -> None:
+    from dataclasses import replace
+
+    from costeer.errors import RobotError
+    from costeer.humanoid.g1 import prepare_humanoid
+
+    monkeypatch.setenv("COSTEER_CACHE", str(tmp_path))
+    g1 = humanoid_spec("g1")
+    with pytest.raises(RobotError, match=r"no link 'left_foot'.*valid links"):
+        prepare_humanoid(replace(g1, feet=("left_foot", g1.feet[1])))
+    with pytest.raises(RobotError, match=r"standing_rad names 'left_knee'.*'left_knee_joint'"):
+        prepare_humanoid(replace(g1, standing=(("left_knee", 0.7),)))
+
+
+@pytest.mark.slow
+def test_the_prepared_model_follows_the_spec(tmp_path, monkeypatch) -> None:
+    """Another spec value is another prepared model (the cache key is the spec, not a
+    version number), and MuJoCo and Drake load the same links."""
+    from dataclasses import replace
+
+    import mujoco
+
+    from costeer.humanoid.g1 import prepare_humanoid
+
+    monkeypatch.setenv("COSTEER_CACHE", str(tmp_path))
+    g1 = humanoid_spec("g1")
+    a = prepare_humanoid(g1)
+    b = prepare_humanoid(replace(g1, joint_damping=0.3))
+    assert a.directory != b.directory
+    model = mujoco.MjModel.from_xml_path(str(b.mjcf_path))
+    knee = model.joint("left_knee_joint").dofadr[0]
+    assert model.dof_damping[knee] == pytest.approx(0.3)
+    assert prepare_humanoid(g1).directory == a.directory  # built once
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    plant = MultibodyPlant(0.0)
+    Parser(plant).AddModels(str(a.urdf_path))
+    plant.Finalize()
+    for link in (g1.base_link, *g1.feet, *(h.link for _, h in g1.hands)):
+        assert plant.HasBodyNamed(link) and model.body(link) is not None
