@@ -83,3 +83,20 @@ def test_the_check_rejects_a_mug_out_of_reach_and_a_table_too_far(humanoid) -> N
     report = check_humanoid_sct(plan_task(far, library).sct, far, spec)
     assert not report.ok and report.failure.index == 0
     assert "no plan of at most 10 steps" in report.failure.reason
+
+
+@pytest.mark.slow
+def test_rejected_footsteps_stop_the_run_before_a_step(kitchen, tmp_path) -> None:
+    import subprocess
+    import sys
+
+    log = tmp_path / "run.jsonl"
+    proc = subprocess.run([sys.executable, "-m", "costeer", "run", "--world",
+                           str(kitchen / "humanoid" / "demo1.yaml"), "--approve", "--log",
+                           str(log)], input="n\n", capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 5, proc.stderr
+    assert "footsteps" in proc.stdout and "walk them?" in proc.stdout
+    assert "rejected the footsteps" in proc.stderr and "Traceback" not in proc.stderr
+    events = _events(log)
+    assert [e["approved"] for e in events if e["event"] == "footsteps_approved"] == [False]
+    assert not any(e["event"] == "walked" for e in events)
