@@ -1,4 +1,5 @@
-"""``costeer bench footsteps`` and ``bench reach`` run and report what their docs promise."""
+"""``costeer bench footsteps``, ``bench reach`` and ``bench walk``'s task row run and report what
+their docs promise."""
 
 from __future__ import annotations
 
@@ -36,3 +37,15 @@ def test_bench_reach_plans_its_targets(tmp_path) -> None:
     report = json.loads(out.read_text())
     assert report["targets"] == 2 and report["plan_success_rate"] == 1.0
     assert "execute_success_rate" not in report
+
+
+@pytest.mark.slow
+def test_bench_walk_reports_the_kitchen_task(tmp_path, capsys) -> None:
+    out = tmp_path / "walk.json"
+    assert main(["bench", "walk", "--runs", "0", "--task-runs", "1", "--seed", "4",
+                 "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    task = report["task"]
+    assert report["terrains"] == [] and task["runs"] == 1 and task["autonomy"] == "auto"
+    assert task["success_rate"] == 1.0 and task["falls"] == 0 and task["median_steps"] >= 4
+    assert "humanoid kitchen task" in capsys.readouterr().out
