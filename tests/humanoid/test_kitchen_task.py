@@ -45,10 +45,10 @@ def test_supervised_autonomy_plans_approves_and_walks_then_reaches(kitchen, tmp_
 
 @pytest.mark.slow
 def test_shared_control_steers_the_goal_and_replans_the_steps(humanoid) -> None:
-    from costeer.cli.run_humanoid import execute_humanoid_task
+    from costeer.run import RunSetup, run_humanoid_task
 
     world, library, _ = humanoid
-    report = execute_humanoid_task(world, library, autonomy="shared", seed=3)
+    report = run_humanoid_task(RunSetup(autonomy="shared", seed=3), world, library)
     r = report.result
     assert r.success and report.physics_agrees, r.failures
     assert r.steered_states == 1 and r.plans >= 3  # replanned as the goal moved

@@ -14,19 +14,19 @@ and quasi-static, as the DRC's planners were; execution adds the walking control
 from __future__ import annotations
 
 import time
-from typing import Any
 
 import numpy as np
 
 from costeer.humanoid.footsteps import FootstepPlanner, FootstepProblem, Stance
 from costeer.motion.feasibility import FeasibilityReport, StateCheck
 from costeer.robot.humanoid_spec import HumanoidSpec
+from costeer.sct.model import SCT
+from costeer.world import World
 
 __all__ = ["check_humanoid_sct"]
 
 
-def check_humanoid_sct(sct: Any, world: Any, spec: HumanoidSpec, **_ignored: Any
-                       ) -> FeasibilityReport:
+def check_humanoid_sct(sct: SCT, world: World, spec: HumanoidSpec) -> FeasibilityReport:
     """Check an SCT for a humanoid (see the module); stops at the first failing state."""
     import mujoco
 
