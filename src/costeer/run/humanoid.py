@@ -4,9 +4,10 @@ robot is a humanoid.
 
 Autonomy levels (``RunSetup.autonomy``): ``auto`` (supervised: every walk's footsteps are
 planned to the stance, logged, approved, walked; ``costeer run --approve`` asks the operator
-on the terminal, headless runs approve automatically), ``shared`` (the simulated joystick user steers the walking goal of
-every ``walk_to`` state, the footsteps replanned as it moves), ``mixed`` (the person steers
-the states of the schedule's user part: by default each CAT's first block, i.e. the walk).
+on the terminal, headless runs approve automatically), ``shared`` (the simulated joystick
+user steers the walking goal of every ``walk_to`` state, the footsteps replanned as it
+moves), ``mixed`` (the person steers the states of the schedule's user part: by default each
+CAT's first block, i.e. the walk).
 Reach states are whole-body motions the robot plans and executes at every level. Of the
 :class:`~costeer.run.RunSetup`, the autonomy, schedule, seed and time limit apply (the
 device, tick rate, recovery, planned motions and perception are the arms').
