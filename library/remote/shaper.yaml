@@ -21,7 +21,7 @@ channels:
   STOP_ACK:             {from: robot, mode: always, priority: 7, queue: 8}
   ROBOT_HEARTBEAT:      {from: robot, mode: latest, priority: 6}
   AFFORDANCE_UPDATE:    {from: robot, mode: always, priority: 3, queue: 16, coding: zstd}
-  PROCESS_STATUS:       {from: robot, mode: always, priority: 2, queue: 32, coding: zstd}
+  PROCESS_STATUS:       {from: robot, mode: always, priority: 2, queue: 8, coding: zstd}  # each host's agent, 1 Hz
   SHAPER_STATS_ROBOT:   {from: robot, mode: latest, priority: 1, coding: zstd}
   CAMERA:               {from: robot, mode: latest, priority: 0}  # JPEG: coding gains nothing
   # station -> robot
@@ -31,4 +31,5 @@ channels:
   OPERATOR_COMMAND:     {from: station, mode: always, priority: 5, queue: 16, fec: true}
   PLAN:                 {from: station, mode: latest, priority: 3, coding: lzma, fec: true}
   AFFORDANCE_EDIT:      {from: station, mode: always, priority: 3, queue: 16, coding: zstd}
+  PROCESS_COMMAND:      {from: station, mode: always, priority: 4, queue: 16, fec: true}
   SHAPER_STATS_STATION: {from: station, mode: latest, priority: 1, coding: zstd}

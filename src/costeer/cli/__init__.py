@@ -45,6 +45,11 @@ _COMMANDS: dict[str, tuple[str, str]] = {
     "shaper": ("costeer.cli.shaper", "Bridge one side's LCM network over the link, shaped."),
     "robot": ("costeer.cli.robot", "Serve the robot side: execute approved plans over LCM."),
     "station": ("costeer.cli.station", "A minimal operator side over LCM: plan, send, watch."),
+    "launch": ("costeer.cli.launch", "Start and supervise a deployment's processes (supervisord)."),
+    "agent": ("costeer.cli.agent", "Report a host's supervised processes over LCM; obey commands."),
+    "processes": ("costeer.cli.processes", "Show every host's processes; start, stop, restart."),
+    "record": ("costeer.cli.record", "Record every channel of one side's LCM network."),
+    "replay": ("costeer.cli.replay", "Play recorded LCM logs back onto the station's network."),
 }
 
 

@@ -35,7 +35,7 @@ CHANNELS: dict[str, Channel] = {c.name: c for c in [
     Channel("STOP_ACK", t.stop_ack_t, "robot"),
     Channel("ROBOT_HEARTBEAT", t.heartbeat_t, "robot"),
     Channel("AFFORDANCE_UPDATE", t.affordance_update_t, "robot"),
-    Channel("PROCESS_STATUS", t.process_status_t, "robot"),
+    Channel("PROCESS_STATUS", t.process_list_t, "robot"),
     Channel("SHAPER_STATS_ROBOT", t.shaper_stats_t, "robot"),
     Channel("CAMERA", t.image_t, "robot"),
     Channel("OPERATOR_COMMAND", t.operator_command_t, "station"),
@@ -44,6 +44,7 @@ CHANNELS: dict[str, Channel] = {c.name: c for c in [
     Channel("STATION_HEARTBEAT", t.heartbeat_t, "station"),
     Channel("PLAN", t.plan_t, "station"),
     Channel("AFFORDANCE_EDIT", t.affordance_update_t, "station"),
+    Channel("PROCESS_COMMAND", t.process_command_t, "station"),
     Channel("SHAPER_STATS_STATION", t.shaper_stats_t, "station"),
 ]}
 

@@ -20,3 +20,5 @@ from .channel_stats_t import channel_stats_t as channel_stats_t
 from .shaper_stats_t import shaper_stats_t as shaper_stats_t
 from .shaper_request_t import shaper_request_t as shaper_request_t
 from .process_status_t import process_status_t as process_status_t
+from .process_list_t import process_list_t as process_list_t
+from .process_command_t import process_command_t as process_command_t

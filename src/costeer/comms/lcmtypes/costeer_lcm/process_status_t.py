@@ -9,17 +9,21 @@ import struct
 
 class process_status_t(object):
 
-    __slots__ = ["utime", "host", "name", "group", "state", "pid", "exit_code"]
+    __slots__ = ["utime", "host", "name", "group", "state", "pid", "exit_code", "description"]
 
-    __typenames__ = ["int64_t", "string", "string", "string", "string", "int32_t", "int32_t"]
+    __typenames__ = ["int64_t", "string", "string", "string", "string", "int32_t", "int32_t", "string"]
 
-    __dimensions__ = [None, None, None, None, None, None, None]
+    __dimensions__ = [None, None, None, None, None, None, None, None]
 
     def __init__(self):
         self.utime = 0
         """ LCM Type: int64_t """
         self.host = ""
-        """ LCM Type: string """
+        """
+        when supervisord last saw it change (its 'now' otherwise)
+        LCM Type: string
+        """
+
         self.name = ""
         """ LCM Type: string """
         self.group = ""
@@ -34,6 +38,8 @@ class process_status_t(object):
 
         self.exit_code = 0
         """ LCM Type: int32_t """
+        self.description = ""
+        """ LCM Type: string """
 
     def encode(self):
         buf = BytesIO()
@@ -60,6 +66,10 @@ class process_status_t(object):
         buf.write(__state_encoded)
         buf.write(b"\0")
         buf.write(struct.pack(">ii", self.pid, self.exit_code))
+        __description_encoded = self.description.encode('utf-8')
+        buf.write(struct.pack('>I', len(__description_encoded)+1))
+        buf.write(__description_encoded)
+        buf.write(b"\0")
 
     @staticmethod
     def decode(data: bytes):
@@ -84,12 +94,14 @@ class process_status_t(object):
         __state_len = struct.unpack('>I', buf.read(4))[0]
         self.state = buf.read(__state_len)[:-1].decode('utf-8', 'replace')
         self.pid, self.exit_code = struct.unpack(">ii", buf.read(8))
+        __description_len = struct.unpack('>I', buf.read(4))[0]
+        self.description = buf.read(__description_len)[:-1].decode('utf-8', 'replace')
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if process_status_t in parents: return 0
-        tmphash = (0x4fd01e411e50ab29) & 0xffffffffffffffff
+        tmphash = (0xc4b30955258dd24c) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
