@@ -2,7 +2,9 @@
 
 Plans the goal, sends the SCT as an approved plan, keeps the heartbeat, shows the robot's
 progress on a live line, optionally presses Stop (``--stop-at``) and resumes; prints a JSON
-summary (success, task time, robot state rate and latency, Stop latency).
+summary (success, task time, robot state rate and latency, Stop latency). Started while the
+robot executes, it attaches to the running SCT; the line says ``robot disconnected`` when the
+robot side is silent.
 """
 
 from __future__ import annotations
@@ -28,10 +30,12 @@ __all__ = ["command"]
               help="Say resume this long after the Stop press [s].")
 @click.option("--timeout", "timeout_s", type=float, default=300.0, show_default=True,
               help="Give up after this long [s].")
+@click.option("--resume-held", is_flag=True,
+              help="Say resume when the robot holds after a station or link loss.")
 @click.option("--quiet", is_flag=True, help="No live status line.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             lcm_url: str | None, stop_at_s: float | None, resume_after_s: float,
-            timeout_s: float, quiet: bool) -> int:
+            timeout_s: float, resume_held: bool, quiet: bool) -> int:
     """Plan, send the approved plan to the robot side, watch it run."""
     from costeer.comms import DEFAULT_LCM_URLS
     from costeer.pipeline import load_inputs, parse_goal
@@ -44,15 +48,25 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
         click.echo(f"costeer: warning: {w}", err=True)
     parsed = parse_goal(goal, world, library) if goal else None
     run = StationRun(lcm_url or DEFAULT_LCM_URLS["station"], stop_at_s=stop_at_s,
-                     resume_after_s=resume_after_s, timeout_s=timeout_s)
+                     resume_after_s=resume_after_s, timeout_s=timeout_s,
+                     resume_held=resume_held)
     shown = {"line": ""}
 
     def tick(report, status) -> None:
-        if quiet or status is None:
+        if quiet:
             return
-        line = (f"robot: {status.phase} state {status.state_index + 1}/{status.num_states} "
-                f"{status.state_name}")
-        if report.shaper_stats:  # the robot-side shaper's 1 Hz statistics, carried across
+        if not report.connected:
+            if not report.disconnects:
+                return  # not heard from yet
+            line = "robot disconnected: no state or heartbeat"
+        elif status is None:
+            return
+        else:
+            line = (f"robot: {status.phase} state {status.state_index + 1}/"
+                    f"{status.num_states} {status.state_name}"
+                    + (" (attached)" if report.attached else "")
+                    + (f" holding: {report.hold_reason}" if report.hold_reason else ""))
+        if report.connected and report.shaper_stats:  # the robot side's shaper's, carried
             st = report.shaper_stats[-1]
             line += (f"  [link {st.band}: {st.sent_bps / 1e3:.0f} of {st.target_bps / 1e3:.0f}"
                      f" kbps, {st.latency_s * 1e3:.0f} ms]")

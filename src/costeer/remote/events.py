@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+import threading
+from typing import IO, Any
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.execution import EventLog
@@ -19,25 +20,33 @@ class SctStatus:
         self.bus = bus
         self.msg = t.sct_status_t()
         self.msg.state_index, self.msg.phase, self.msg.level = -1, "idle", "supervised"
+        self._lock = threading.Lock()  # the guard's link thread republishes it once a second
 
     def set(self, **fields: Any) -> None:
-        for k, v in fields.items():
-            setattr(self.msg, k, v)
+        with self._lock:
+            for k, v in fields.items():
+                setattr(self.msg, k, v)
         self.publish()
 
+    def snapshot(self) -> t.sct_status_t:
+        """A copy to publish, stamped now (the fields set together stay together)."""
+        with self._lock:
+            msg = t.sct_status_t.decode(self.msg.encode())
+        msg.utime = now_us()
+        return msg
+
     def publish(self) -> None:
-        self.msg.utime = now_us()
-        self.bus.publish("SCT_STATUS", self.msg)
+        self.bus.publish("SCT_STATUS", self.snapshot())
 
 
 class PublishingEventLog(EventLog):
     """Writes every event to the file and publishes it on ``SCT_EVENT``; keeps the status."""
 
     def __init__(self, bus: Bus, status: SctStatus, path: str | None = None,
-                 state_names: dict[int, str] | None = None):
-        super().__init__(path)
+                 names: dict[int, str] | None = None, stream: IO[str] | None = None):
+        super().__init__(path, stream=stream)
         self.bus, self.status = bus, status
-        self.state_names = state_names or {}
+        self.state_names = names or {}
         self._seq = 0
 
     def write(self, event: str, t_s: float, tick: int = 0, **fields: Any) -> dict[str, Any]:

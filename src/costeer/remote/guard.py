@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -52,6 +52,9 @@ class GuardedRobot:
         self.armed = False
         """Executing: a heartbeat loss now latches (idle, the robot just waits for it)."""
         self.shutdown = False
+        self.status: Callable[[], t.sct_status_t] | None = None
+        """The SCT status to republish once a second (a station that connects mid-task, or
+        after the link was down, learns where the robot is; phase ``holding`` while held)."""
         self._bus = Bus(lcm_url)
         self._bus.on("STOP", self._on_stop)
         self._bus.on("STATION_HEARTBEAT", self._on_heartbeat)
@@ -187,7 +190,7 @@ class GuardedRobot:
 
     # -- the link thread ---------------------------------------------------------------------
     def _link(self) -> None:
-        t_state = t_beat = 0.0
+        t_state = t_beat = t_status = 0.0
         while not self._closed.is_set():
             self._bus.poll(0.005)
             wall = time.monotonic()
@@ -196,6 +199,12 @@ class GuardedRobot:
                 hb.utime, hb.seq, hb.sender = now_us(), self._seq, "robot"
                 self._bus.publish("ROBOT_HEARTBEAT", hb)
                 t_beat = wall
+            if self.status is not None and wall - t_status >= 1.0:
+                msg = self.status()
+                if msg.phase == "running" and (self.must_hold() or self.hold_reason):
+                    msg.phase = "holding"
+                self._bus.publish("SCT_STATUS", msg)
+                t_status = wall
             with self._lock:
                 silent = self.last_heartbeat_s is None or \
                     wall - self.last_heartbeat_s > self.heartbeat_timeout_s

@@ -15,14 +15,14 @@ from __future__ import annotations
 import json
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TextIO
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus
 from costeer.remote.events import PublishingEventLog, SctStatus
 from costeer.remote.guard import GuardedRobot, Shutdown
 
-__all__ = ["RobotSideConfig", "serve_robot"]
+__all__ = ["RobotSideConfig", "open_event_log", "serve_robot"]
 
 
 @dataclass(frozen=True)
@@ -54,7 +54,10 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     bus.on("PLAN", lambda msg: plans.append(msg) if msg.approved else None)
     sim = Simulation(build_scene(world), control_rate_hz=min(config.rate_hz, 100.0))
     robot = GuardedRobot(sim.robot(), config.lcm_url,
-                         heartbeat_timeout_s=config.heartbeat_timeout_s).start()
+                         heartbeat_timeout_s=config.heartbeat_timeout_s)
+    robot.status = status.snapshot
+    robot.start()
+    stream = open_event_log(config.log_path) if config.log_path else None
     results: list[dict[str, Any]] = []
     done_ids: set[str] = set()
     t_wait = time.monotonic()
@@ -68,7 +71,7 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             names = {s.index: f"{s.grounded_action}:{s.operation}" for s in sct.states}
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
                        phase="running", level="supervised")
-            log = PublishingEventLog(bus, status, config.log_path, names)
+            log = PublishingEventLog(bus, status, names=names, stream=stream)
             arbiter = Arbiter(None, Automaton(), initial="auto")
             sim_robot = sim.robot()
             limits = SafetyLimits.for_robot(sim_robot.description.spec,
@@ -95,6 +98,8 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
         pass
     finally:
         robot.hold()
+        if stream is not None:
+            stream.close()
     for _ in range(3):  # the last status should reach the station even on a lossy link
         status.publish()
         time.sleep(0.2)
@@ -102,10 +107,27 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     return results
 
 
+def open_event_log(path: str) -> TextIO:
+    """The event log, opened to append: a restarted robot side (supervisord restarts it after
+    a crash) and each later plan add to the file instead of truncating the runs before.
+
+    Each record is one ``write`` of a whole line, flushed; should the process have been killed
+    in the middle of one anyway, the torn line is ended first so that the next record starts
+    on a line of its own (and every later line parses)."""
+    stream = open(path, "a+", encoding="utf-8")
+    if stream.tell() > 0:
+        stream.seek(stream.tell() - 1)
+        last = stream.read(1)
+        if last != "\n":
+            stream.write("\n")
+            stream.flush()
+    return stream
+
+
 def _wait_for_plan(robot: GuardedRobot, bus: Bus, status: SctStatus, plans: list,
                    done: set[str], config: RobotSideConfig, t0: float) -> t.plan_t | None:
-    """Hold the arm until a new approved plan arrives (and nothing says hold)."""
-    t_status = 0.0
+    """Hold the arm until a new approved plan arrives (and nothing says hold); the guard
+    publishes the (idle) status meanwhile."""
     while True:
         wall = time.monotonic()
         robot.idle(0.02)
@@ -115,9 +137,6 @@ def _wait_for_plan(robot: GuardedRobot, bus: Bus, status: SctStatus, plans: list
         fresh = [p for p in plans if p.plan_id not in done]
         if fresh and not robot.must_hold():
             return fresh[-1]
-        if wall - t_status > 0.5:
-            status.publish()
-            t_status = wall
         if config.wait_s is not None and wall - t0 > config.wait_s:
             return None
         time.sleep(max(0.0, 0.02 - (time.monotonic() - wall)))

@@ -4,7 +4,14 @@ It plans the goal with Fast Downward here (task planning is the operator's), sen
 an approved plan (``approve``: the operator's approval, given up front), keeps the heartbeat
 going at 4 Hz, and follows the robot's state and SCT status. With ``stop_at_s`` it presses
 Stop that long after the robot started, repeats it every 0.2 s until acknowledged, and says
-``resume`` ``resume_after_s`` later. The viser station (``costeer ui``) is not wired to LCM yet.
+``resume`` ``resume_after_s`` later.
+
+A station started while the robot executes (the operator's machine restarted mid-task)
+attaches to the running SCT instead of planning: it shows where the robot is, and the robot
+keeps holding (its heartbeat rule) until an operator says resume (``resume_held``: this
+station says it). When the robot is silent for ``robot_timeout_s`` the report says
+``robot disconnected``; a robot side that comes back without the plan (restarted) ends the
+run as ``lost`` -- the station does not start the task again by itself.
 """
 
 from __future__ import annotations
@@ -28,6 +35,13 @@ class StationRun:
     resume_after_s: float = 2.0
     timeout_s: float = 300.0
     connect_timeout_s: float = 60.0
+    attach_wait_s: float = 2.5
+    """Listen this long for a running SCT to attach to before planning (the robot side
+    publishes its status once a second)."""
+    robot_timeout_s: float = 2.0
+    """No robot state or heartbeat for this long: the robot is disconnected."""
+    resume_held: bool = False
+    """Say resume when the robot holds after a station or link loss (approval up front)."""
 
 
 @dataclass
@@ -47,6 +61,15 @@ class StationReport:
     events: int = 0
     shaper_stats: list[Any] = field(default_factory=list)
     reason: str = ""
+    attached: bool = False
+    """The robot was already executing an SCT: this station followed it, planned nothing."""
+    connected: bool = False
+    """The robot was heard from in the last ``robot_timeout_s`` (live)."""
+    disconnects: int = 0
+    hold_reason: str = ""
+    """Why the robot holds now ('' when it moves), from its state."""
+    holds: list[str] = field(default_factory=list)
+    """Each hold seen, in order (stop, heartbeat_lost, ...)."""
 
     def to_dict(self) -> dict[str, Any]:
         lat = sorted(self.state_latency_s)
@@ -54,47 +77,63 @@ class StationReport:
                 "task_time_s": self.task_time_s, "state_rate_hz": self.states_hz,
                 "state_latency_p99_s": lat[int(0.99 * (len(lat) - 1))] if lat else None,
                 "stop_latency_s": self.stop_latency_s, "stop_ack_s": self.stop_ack_s,
-                "events": self.events, "reason": self.reason}
+                "events": self.events, "reason": self.reason, "attached": self.attached,
+                "disconnects": self.disconnects, "holds": self.holds}
 
 
 def run_station(world: Any, library: Any, goal: Any, run: StationRun,
                 on_tick: Any = None) -> StationReport:
-    """Plan, send, watch until the robot reports done or failed (or ``timeout_s``)."""
-    from costeer.pipeline import plan_task
-    from costeer.sct.export import to_json
-
-    task = plan_task(world, library, goal)
-    report = StationReport([str(s) for s in task.sct.plan] if task.sct else [])
-    if not task.found or task.sct is None:
-        report.reason = f"no plan: {task.result.reason}"
-        return report
+    """Plan (or attach), send, watch until the robot reports done or failed (or timeout)."""
     bus = Bus(run.lcm_url)
-    seen: dict[str, Any] = {"status": None, "robot": False, "acks": {}, "holding": False}
+    seen: dict[str, Any] = {"status": None, "robot_s": None, "acks": {}, "holding": False}
     states: list[float] = []
+    report = StationReport([])
 
     def on_state(msg: t.robot_state_t) -> None:
-        seen["robot"], seen["holding"] = True, msg.holding
+        seen["robot_s"], seen["holding"] = time.monotonic(), msg.holding
+        if msg.hold_reason != report.hold_reason and msg.hold_reason:
+            report.holds.append(msg.hold_reason)
+        report.hold_reason = msg.hold_reason if msg.holding else ""
         states.append(time.time())
         report.state_latency_s.append(time.time() - msg.utime / 1e6)
 
     bus.on("ROBOT_STATE", on_state)
-    bus.on("ROBOT_HEARTBEAT", lambda msg: seen.__setitem__("robot", True))
+    bus.on("ROBOT_HEARTBEAT", lambda msg: seen.__setitem__("robot_s", time.monotonic()))
     bus.on("SCT_STATUS", lambda msg: seen.__setitem__("status", msg))
     bus.on("SCT_EVENT", lambda msg: setattr(report, "events", report.events + 1))
     bus.on("STOP_ACK", lambda msg: seen["acks"].setdefault(msg.stop_id, (msg, time.time())))
     bus.on("SHAPER_STATS_ROBOT", report.shaper_stats.append)
-
-    plan = t.plan_t()
-    plan.plan_id = f"plan-{now_us()}"
-    plan.goal = str(task.result.goal)
-    plan.steps = report.plan
-    plan.num_steps = len(plan.steps)
-    plan.sct_json = to_json(task.sct, indent=None)
-    plan.approved = True
     hb = t.heartbeat_t()
     hb.sender = "station"
+
+    def beat() -> None:
+        hb.utime, hb.seq = now_us(), hb.seq + 1
+        bus.publish("STATION_HEARTBEAT", hb)
+
     t0 = time.monotonic()
-    t_beat = t_plan = 0.0
+    while time.monotonic() - t0 < run.attach_wait_s and seen["status"] is None:
+        bus.poll(0.05)
+    status = seen["status"]
+    plan = t.plan_t()
+    if status is not None and status.sct_id and status.phase in ("running", "holding"):
+        plan.plan_id, report.attached = status.sct_id, True  # restarted mid-task: follow it
+    else:
+        from costeer.pipeline import plan_task
+        from costeer.sct.export import to_json
+
+        task = plan_task(world, library, goal)
+        report.plan = [str(s) for s in task.sct.plan] if task.sct else []
+        if not task.found or task.sct is None:
+            report.reason = f"no plan: {task.result.reason}"
+            return report
+        plan.plan_id = f"plan-{now_us()}"
+        plan.goal = str(task.result.goal)
+        plan.steps = report.plan
+        plan.num_steps = len(plan.steps)
+        plan.sct_json = to_json(task.sct, indent=None)
+        plan.approved = True
+    t0 = time.monotonic()
+    t_beat = t_plan = t_held = 0.0
     t_running: float | None = None
     stop: t.stop_t | None = None
     t_stop_sent = t_resume_sent = 0.0
@@ -103,16 +142,26 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         wall = time.monotonic()
         bus.poll(0.01)
         if wall - t_beat >= 0.25:
-            hb.utime, hb.seq = now_us(), hb.seq + 1
-            bus.publish("STATION_HEARTBEAT", hb)
+            beat()
             t_beat = wall
+        heard = seen["robot_s"]
+        connected = heard is not None and wall - heard < run.robot_timeout_s
+        if report.connected and not connected:
+            report.disconnects += 1
+        report.connected = connected
         status = seen["status"]
         running = status is not None and status.sct_id == plan.plan_id
-        if not running and seen["robot"] and wall - t_plan > 3.0:
+        if t_running is not None and status is not None and not running:
+            report.phase = "lost"
+            report.reason = (f"robot restarted: plan {plan.plan_id} is no longer executing "
+                             f"(the robot reports {status.phase!r})")
+            break
+        if not running and t_running is None and connected and not report.attached \
+                and wall - t_plan > 3.0:
             plan.utime = now_us()
             bus.publish("PLAN", plan)  # again until the robot reports it running
             t_plan = wall
-        if not seen["robot"] and wall - t0 > run.connect_timeout_s:
+        if heard is None and wall - t0 > run.connect_timeout_s:
             report.reason = "robot disconnected: no state or heartbeat"
             return report
         if running and t_running is None:
@@ -122,6 +171,10 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
             report.success = status.phase == "done"
             report.task_time_s = wall - (t_running or wall)
             break
+        if running and run.resume_held and connected and \
+                report.hold_reason == "heartbeat_lost" and wall - t_held >= 1.0:
+            _say(bus, "resume")  # the operator's approval to go on, given up front
+            t_held = wall
         if t_running is not None and run.stop_at_s is not None:
             if stop is None and wall - t_running >= run.stop_at_s:
                 stop = t.stop_t()
@@ -139,9 +192,7 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
                     resumed = True  # the robot moves again
                 elif time.time() - stop.utime / 1e6 >= run.resume_after_s and \
                         wall - t_resume_sent >= 1.0:
-                    cmd = t.operator_command_t()
-                    cmd.utime, cmd.kind = now_us(), "resume"
-                    bus.publish("OPERATOR_COMMAND", cmd)  # again until the robot moves
+                    _say(bus, "resume")  # again until the robot moves
                     t_resume_sent = wall
                     seen["holding"] = True
         if on_tick is not None:
@@ -152,3 +203,9 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         window = [s for s in states if s >= states[0]]
         report.states_hz = (len(window) - 1) / max(1e-9, window[-1] - window[0])
     return report
+
+
+def _say(bus: Bus, kind: str) -> None:
+    cmd = t.operator_command_t()
+    cmd.utime, cmd.kind = now_us(), kind
+    bus.publish("OPERATOR_COMMAND", cmd)
