@@ -38,8 +38,8 @@ class LinkParams:
         for name in ("delay_s", "jitter_s"):
             if not getattr(self, name) >= 0:
                 raise InputError(f"{name}: expected a number >= 0, got {getattr(self, name)}")
-        if not 0.0 <= self.loss < 1.0:
-            raise InputError(f"loss: expected a probability in [0, 1), got {self.loss}")
+        if not 0.0 <= self.loss <= 1.0:  # 1: the link is down
+            raise InputError(f"loss: expected a probability in [0, 1], got {self.loss}")
         if self.queue_bytes is not None and self.queue_bytes < 1:
             raise InputError(f"queue_bytes: expected a positive size, got {self.queue_bytes}")
         if self.burst_bytes < 1 or self.overhead_bytes < 0:
