@@ -153,7 +153,11 @@ def parse_deployment(text: str, source: str = "<string>") -> Deployment:
             command = text_of(spec["command"], "command", *at, "command")
             try:
                 ProcessSpec(name, command).argv({k: "" for k in _PLACEHOLDERS})
-            except (KeyError, IndexError, ValueError) as exc:
+            except KeyError as exc:
+                raise fail(f"command: unknown placeholder {{{exc.args[0]}}}; placeholders are "
+                           + ", ".join("{" + p + "}" for p in _PLACEHOLDERS),
+                           *at, "command") from None
+            except (IndexError, ValueError) as exc:
                 raise fail(f"command: {exc}; placeholders are "
                            + ", ".join("{" + p + "}" for p in _PLACEHOLDERS),
                            *at, "command") from None

@@ -20,6 +20,9 @@ from costeer.errors import InputError, SourceLocation
 
 __all__ = ["ReplayReport", "default_channels", "read_log", "replay"]
 
+_SYNC = bytes.fromhex("EDA1DA01")
+"""The first four bytes of every event of an LCM log file."""
+
 
 @dataclass(frozen=True)
 class ReplayReport:
@@ -48,6 +51,11 @@ def read_log(path: str | Path) -> Iterator[tuple[int, str, bytes]]:
     path = Path(path)
     if not path.is_file():
         raise InputError("no such LCM log", SourceLocation.of(path))
+    with open(path, "rb") as f:
+        head = f.read(4)
+    if head and head != _SYNC:
+        raise InputError("not an LCM log (it does not start with an LCM event's sync word)",
+                         SourceLocation.of(path))
     try:
         log = lcm.EventLog(str(path), "r")
     except (OSError, ValueError) as exc:
