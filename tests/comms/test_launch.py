@@ -27,7 +27,8 @@ SLEEPER = "python3 -c 'import time; time.sleep(600)'"
 @pytest.mark.parametrize(("text", "where", "what"), [
     ("sides: {robot: {processes: {a: {command: x, restrat: always}}}}", "1:45", "restrat"),
     ("sides: {robot: {processes: {a: {command: x, restart: sometimes}}}}", "1:54", "always"),
-    ("sides: {robot: {processes: {a: {command: 'x {lcmurl}'}}}}", "1:42", "unknown placeholder {lcmurl}"),
+    ("sides: {robot: {processes: {a: {command: 'x {lcmurl}'}}}}", "1:42",
+     "unknown placeholder {lcmurl}"),
     ("sides: {robot: {processes: {agent: {command: x}}}}", "1:29", "launcher"),
     ("sides: {robots: {}}", "1:9", "robot"),
     ("sides: {robot: {processes: {a: {host: h}}}}", "1:32", "'command' is required"),
