@@ -28,6 +28,7 @@ class Rig:
 
     def __init__(self, tmp: Path, lcm_port: int, band: str = "1mbps-50ms"):
         self.tmp = tmp
+        self.lcm_port = lcm_port
         self.robot_url = f"udpm://239.255.76.67:{lcm_port}?ttl=0&recv_buf_size=4194304"
         self.station_url = f"udpm://239.255.76.68:{lcm_port + 1}?ttl=0&recv_buf_size=4194304"
         a, b, ctl, sr, ss = (free_udp_port() for _ in range(5))

@@ -6,8 +6,13 @@ resume."""
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
+import time
 
 import pytest
+
+from costeer.cli import main
 
 from .conftest import _PORTS
 from .rig import Watch, launched
@@ -40,3 +45,17 @@ def test_the_robot_holds_and_a_restarted_station_attaches_and_resumes(tmp_path) 
         assert any(ln.startswith("robot: running") for ln in shown), shown
     events = [json.loads(ln) for ln in (rig.logs / "robot.jsonl").read_text().splitlines()]
     assert events[-1]["event"] == "finished" and events[-1]["success"]
+
+    # the robot side's recording, replayed onto a network of its own, is the run again for a
+    # watching station: the SCT from where it held to its end
+    url = rig.station_url.replace(f":{rig.lcm_port + 1}?", f":{rig.lcm_port + 40}?")
+    viewer = subprocess.Popen([sys.executable, "-m", "costeer", "station", "--lcm", url,
+                               "--watch", "--timeout", "60"], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True)
+    time.sleep(2.0)
+    logs = sorted(rig.logs.glob("robot.lcmlog*"))
+    assert main(["replay", *map(str, logs), "--lcm", url, "--speed", "8", "--quiet"]) == 0
+    out, err = viewer.communicate(timeout=60)
+    replayed = json.loads(out.strip().splitlines()[-1])
+    assert replayed["success"] and replayed["attached"], (replayed, err[-300:])
+    assert "heartbeat_lost" in replayed["holds"]

@@ -32,10 +32,12 @@ __all__ = ["command"]
               help="Give up after this long [s].")
 @click.option("--resume-held", is_flag=True,
               help="Say resume when the robot holds after a station or link loss.")
+@click.option("--watch", is_flag=True,
+              help="Only follow an executing SCT (a replay, a second screen); send nothing.")
 @click.option("--quiet", is_flag=True, help="No live status line.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             lcm_url: str | None, stop_at_s: float | None, resume_after_s: float,
-            timeout_s: float, resume_held: bool, quiet: bool) -> int:
+            timeout_s: float, resume_held: bool, watch: bool, quiet: bool) -> int:
     """Plan, send the approved plan to the robot side, watch it run."""
     from costeer.comms import DEFAULT_LCM_URLS
     from costeer.pipeline import load_inputs, parse_goal
@@ -49,7 +51,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
     parsed = parse_goal(goal, world, library) if goal else None
     run = StationRun(lcm_url or DEFAULT_LCM_URLS["station"], stop_at_s=stop_at_s,
                      resume_after_s=resume_after_s, timeout_s=timeout_s,
-                     resume_held=resume_held)
+                     resume_held=resume_held, watch=watch)
     shown = {"line": ""}
 
     def tick(report, status) -> None:

@@ -42,6 +42,9 @@ class StationRun:
     """No robot state or heartbeat for this long: the robot is disconnected."""
     resume_held: bool = False
     """Say resume when the robot holds after a station or link loss (approval up front)."""
+    watch: bool = False
+    """Only watch: wait for an executing SCT and follow it; send nothing (no plan, heartbeat,
+    Stop or resume) -- for a second operator's screen, or a replay (``costeer replay``)."""
 
 
 @dataclass
@@ -110,13 +113,22 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         hb.utime, hb.seq = now_us(), hb.seq + 1
         bus.publish("STATION_HEARTBEAT", hb)
 
+    def executing() -> bool:
+        st = seen["status"]
+        return st is not None and bool(st.sct_id) and st.phase in ("running", "holding")
+
     t0 = time.monotonic()
-    while time.monotonic() - t0 < run.attach_wait_s and seen["status"] is None:
+    wait_s = run.connect_timeout_s if run.watch else run.attach_wait_s
+    while time.monotonic() - t0 < wait_s and \
+            (seen["status"] is None or (run.watch and not executing())):
         bus.poll(0.05)
     status = seen["status"]
     plan = t.plan_t()
-    if status is not None and status.sct_id and status.phase in ("running", "holding"):
+    if executing():
         plan.plan_id, report.attached = status.sct_id, True  # restarted mid-task: follow it
+    elif run.watch:
+        report.reason = f"no SCT executing within {wait_s:g} s"
+        return report
     else:
         from costeer.pipeline import plan_task
         from costeer.sct.export import to_json
@@ -141,7 +153,7 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
     while time.monotonic() - t0 < run.timeout_s:
         wall = time.monotonic()
         bus.poll(0.01)
-        if wall - t_beat >= 0.25:
+        if wall - t_beat >= 0.25 and not run.watch:
             beat()
             t_beat = wall
         heard = seen["robot_s"]
@@ -171,11 +183,11 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
             report.success = status.phase == "done"
             report.task_time_s = wall - (t_running or wall)
             break
-        if running and run.resume_held and connected and \
+        if running and run.resume_held and not run.watch and connected and \
                 report.hold_reason == "heartbeat_lost" and wall - t_held >= 1.0:
             _say(bus, "resume")  # the operator's approval to go on, given up front
             t_held = wall
-        if t_running is not None and run.stop_at_s is not None:
+        if t_running is not None and run.stop_at_s is not None and not run.watch:
             if stop is None and wall - t_running >= run.stop_at_s:
                 stop = t.stop_t()
                 stop.utime, stop.stop_id, stop.reason = now_us(), now_us(), "operator"
