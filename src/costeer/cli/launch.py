@@ -66,8 +66,8 @@ def command(deployment_path: str, side: str | None, hosts: tuple[str, ...],
         while duration_s is None or time.monotonic() - t0 < duration_s:
             for run, proc in procs:
                 if proc.poll() is not None:
-                    raise RuntimeError(f"supervisord of {run.side}/{run.host} exited "
-                                       f"({proc.returncode})")
+                    raise InputError(f"supervisord of {run.side}/{run.host} exited "
+                                     f"({proc.returncode}); its log: {run.folder}")
                 try:
                     infos = rpc(run.url).getAllProcessInfo()
                 except OSError:

@@ -200,6 +200,7 @@ class GuardedRobot:
     # -- the link thread ---------------------------------------------------------------------
     def _link(self) -> None:
         t_state = t_beat = t_status = 0.0
+        held_shown = state_shown = ""  # the hold the last status / state showed
         while not self._closed.is_set():
             self._bus.poll(0.005)
             wall = time.monotonic()
@@ -208,12 +209,6 @@ class GuardedRobot:
                 hb.utime, hb.seq, hb.sender = now_us(), self._seq, "robot"
                 self._bus.publish("ROBOT_HEARTBEAT", hb)
                 t_beat = wall
-            if self.status is not None and wall - t_status >= 1.0:
-                msg = self.status()
-                if msg.phase == "running" and (self.must_hold() or self.hold_reason):
-                    msg.phase = "holding"
-                self._bus.publish("SCT_STATUS", msg)
-                t_status = wall
             # Judge the silence only from what was read after the moment judged: this thread
             # may have been starved (another thread holding the GIL) with heartbeats waiting.
             t_judged = time.monotonic()
@@ -224,15 +219,23 @@ class GuardedRobot:
                 if self.armed and silent and not self._latched:
                     self.inner.hold()  # at once, even while the executor plans a motion
                     self._latched = "heartbeat_lost"
-            if wall - t_state >= self._state_period_s:
-                self._publish_state()
-                t_state = wall
+                why = self.must_hold() or self.hold_reason
+            # The status (once a second, and at once when a hold begins or ends) goes out
+            # before the state that shows the same hold, so that no one sees them disagree.
+            if self.status is not None and (wall - t_status >= 1.0 or why != held_shown):
+                msg = self.status()
+                if msg.phase == "running" and why:
+                    msg.phase = "holding"
+                self._bus.publish("SCT_STATUS", msg)
+                t_status, held_shown = wall, why
+            if wall - t_state >= self._state_period_s or why != state_shown:
+                self._publish_state(why)
+                t_state, state_shown = wall, why
 
-    def _publish_state(self) -> None:
+    def _publish_state(self, holding: str) -> None:
         info = self.inner.info
         with self._lock:
             snap = self.inner.state([info.hand_frame])
-            holding = self.must_hold() or self.hold_reason
             sim_time_s = self.inner.time_s - self._held_s
         msg = t.robot_state_t()
         msg.utime, msg.seq, msg.sim_time_s = now_us(), self._seq, float(sim_time_s)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from costeer.errors import InputError
 from costeer.remote.deployment import AGENT, Deployment, ProcessSpec
 
 __all__ = ["HostRun", "plan_host", "rpc", "start", "wait_ready", "write_config"]
@@ -113,8 +114,8 @@ def start(run: HostRun) -> subprocess.Popen:
         except OSError:
             run.socket.unlink()  # left by a supervisord that was killed
         else:
-            raise RuntimeError(f"a supervisord already serves {run.side}-{run.host} "
-                               f"({run.socket})")
+            raise InputError(f"a supervisord already serves {run.side}-{run.host} "
+                             f"({run.socket}): stop it, or give another --run-dir")
     log = open(run.folder / "supervisord.out", "ab")
     return subprocess.Popen([sys.executable, "-m", "supervisor.supervisord", "-c",
                              str(run.config)], stdout=log, stderr=subprocess.STDOUT,
@@ -127,16 +128,16 @@ def wait_ready(run: HostRun, proc: subprocess.Popen, timeout_s: float = 20.0) ->
     while time.monotonic() - t0 < timeout_s:
         if proc.poll() is not None:
             out = (run.folder / "supervisord.out").read_text(errors="replace")[-400:]
-            raise RuntimeError(f"supervisord for {run.side}-{run.host} exited "
-                               f"({proc.returncode}): {out.strip()}")
+            raise InputError(f"supervisord for {run.side}-{run.host} exited "
+                             f"({proc.returncode}): {' '.join(out.split())}")
         try:
             if rpc(run.url).getState()["statename"] == "RUNNING":
                 return
         except OSError:
             pass
         time.sleep(0.1)
-    raise RuntimeError(f"supervisord for {run.side}-{run.host} did not answer in "
-                       f"{timeout_s:g} s")
+    raise InputError(f"supervisord for {run.side}-{run.host} did not answer in "
+                     f"{timeout_s:g} s")
 
 
 def rpc(url: str) -> Any:
