@@ -52,7 +52,8 @@ def test_the_robot_holds_and_a_restarted_station_attaches_and_resumes(tmp_path) 
     viewer = subprocess.Popen([sys.executable, "-m", "costeer", "station", "--lcm", url,
                                "--watch", "--timeout", "60"], stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, text=True)
-    time.sleep(2.0)
+    assert viewer.stderr.readline().startswith("station: watching")
+    time.sleep(1.0)  # it has opened the bus
     logs = sorted(rig.logs.glob("robot.lcmlog*"))
     assert main(["replay", *map(str, logs), "--lcm", url, "--speed", "8", "--quiet"]) == 0
     out, err = viewer.communicate(timeout=60)

@@ -76,6 +76,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             click.echo(line, err=True)
             shown["line"] = line
 
+    if watch and not quiet:
+        click.echo("station: watching for an executing SCT", err=True)
     report = run_station(world, library, parsed, run, on_tick=tick)
     click.echo(json.dumps(report.to_dict()))
     return 0 if report.success else 5
