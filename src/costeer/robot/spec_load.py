@@ -12,7 +12,7 @@ from typing import Any, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from costeer.errors import RobotSpecError, SourceLocation
+from costeer.errors import RobotSpecError, SourceLocation, read_source
 from costeer.robot.spec import GripperSpec, RobotSpec, Vec3
 from costeer.world.load import Marks, load_yaml
 
@@ -171,11 +171,7 @@ def load_robot_spec(path: str | Path) -> RobotSpec:
 
 def read_spec_file(path: Path) -> tuple[dict[str, Any], Marks]:
     """A spec file's YAML mapping and the positions of its keys (for messages)."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise RobotSpecError(f"cannot read robot spec: {exc.strerror or exc}",
-                             SourceLocation.of(path)) from None
+    text = read_source(path, "robot spec", RobotSpecError, form="YAML text")
     data, marks = load_yaml(text, str(path), RobotSpecError)
     if not isinstance(data, dict):
         raise RobotSpecError("a robot spec is a YAML mapping (name, urdf, arm, ...)",
