@@ -13,7 +13,7 @@ from costeer.robot.models import arm_names as robot_names
 
 
 def test_unknown_robot_lists_valid_names():
-    with pytest.raises(RobotSpecError, match="valid robots: jaco_wheelchair, panda_wheelchair"):
+    with pytest.raises(RobotSpecError, match="valid robots: g1, jaco_wheelchair, panda_wheelchair"):
         prepare("panda_wheelchar")
 
 
