@@ -36,3 +36,14 @@ def test_bench_reach_plans_its_targets(tmp_path) -> None:
     report = json.loads(out.read_text())
     assert report["targets"] == 2 and report["plan_success_rate"] == 1.0
     assert "execute_success_rate" not in report
+
+
+@pytest.mark.slow
+def test_bench_posture_plans_executes_and_runs_its_baseline(tmp_path) -> None:
+    pytest.importorskip("pydrake")
+    out = tmp_path / "posture.json"
+    assert main(["bench", "posture", "--goals", "2", "--execute", "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert report["goals"] == 2 and report["plan_success_rate"] == 1.0
+    assert report["execute_success_rate"] == 1.0
+    assert report["baseline"]["solver"] == "IPOPT" and report["baseline"]["ratio"] > 0
