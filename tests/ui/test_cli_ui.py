@@ -28,3 +28,13 @@ def test_serves_on_loopback_and_exits(capsys: pytest.CaptureFixture[str]) -> Non
     assert main(["ui", "--port", "0", "--duration", "0.5", "--token", "auto"]) == 0
     out = capsys.readouterr().out
     assert "http://127.0.0.1:" in out and "?token=" in out
+
+
+@pytest.mark.slow
+def test_serves_the_humanoid_station_and_refuses_bad_terrain(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["ui", "--humanoid", "--terrain", "stairs", "--port", "0"]) == 2
+    assert "stairs" in capsys.readouterr().err
+    assert main(["ui", "--humanoid", "--terrain", "step", "--port", "0",
+                 "--duration", "0.5"]) == 0
+    assert "http://127.0.0.1:" in capsys.readouterr().out

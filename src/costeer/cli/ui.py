@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import ipaddress
 import time
+from typing import Any
 
 import click
 
 from costeer.cli.options import FiniteFloat, InputPath
+from costeer.humanoid.terrain import TERRAINS
 
 __all__ = ["command", "is_loopback"]
 
@@ -38,11 +40,16 @@ def is_loopback(host: str) -> bool:
                    "affordances must be corrected by hand.")
 @click.option("--device", type=click.Choice(["spacemouse", "joystick"]), default=None,
               help="A local input device on this computer (pyspacemouse or pygame).")
+@click.option("--humanoid", is_flag=True,
+              help="Serve the humanoid station: the G1 on --terrain, a draggable walking "
+                   "goal, footsteps to review and approve (--world and --cats unused).")
+@click.option("--terrain", "terrain_name", type=click.Choice(list(TERRAINS)), default="flat",
+              show_default=True, help="The humanoid's terrain (with --humanoid).")
 @click.option("--duration", "duration_s", type=FiniteFloat(0.0), default=None,
               help="Serve this long, then exit [s] (default: until Ctrl-C or SIGTERM).")
 def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
             token: str | None, perturb_seed: int | None, device: str | None,
-            duration_s: float | None) -> int:
+            humanoid: bool, terrain_name: str, duration_s: float | None) -> int:
     """Serve the operator station: 3-D view, goal, plan, execute, shared control, autonomy.
 
     Exit codes: 0 after Ctrl-C, SIGTERM or --duration, 2 bad input (e.g. --host without
@@ -53,10 +60,16 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
     if not is_loopback(host) and not token:
         raise InputError(f"--host {host} serves remote operators: give --token TOKEN "
                          "(or --token auto); no command is accepted without it")
+    from costeer.ui.control import new_token
+
+    if token == "auto":
+        token = new_token()
+    if humanoid:
+        return _serve(_humanoid_station(terrain_name, host, port, token, device, perturb_seed),
+                      host, token, None, duration_s)
     from costeer.pipeline import load_inputs
     from costeer.resources import default_cats, default_world
     from costeer.ui import OperatorStation, Session
-    from costeer.ui.control import new_token
 
     world, library, warnings = load_inputs(world_path or default_world(),
                                            cats_dir or default_cats())
@@ -67,10 +80,24 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
         from costeer.sim import randomize_world
 
         sim_world = randomize_world(world, perturb_seed)
-    if token == "auto":
-        token = new_token()
     session = Session(world, library, sim_world=sim_world)
     station = OperatorStation(session, host=host, port=port, token=token)
+    return _serve(station, host, token, device, duration_s)
+
+
+def _humanoid_station(terrain_name: str, host: str, port: int, token: str | None,
+                      device: str | None, perturb_seed: int | None) -> Any:
+    from costeer.errors import InputError
+    from costeer.ui.humanoid import HumanoidStation, WalkSession
+
+    if device is not None or perturb_seed is not None:
+        raise InputError("--humanoid takes neither --device nor --perturb")
+    return HumanoidStation(WalkSession(terrain_name), host=host, port=port, token=token)
+
+
+def _serve(station: Any, host: str, token: str | None, device: str | None,
+           duration_s: float | None) -> int:
+    """Print the station's address and serve until Ctrl-C, SIGTERM or ``duration_s``."""
     local = None
     try:
         if device is not None:
