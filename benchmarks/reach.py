@@ -6,7 +6,10 @@ kept only when the palm is in front of the robot and away from the body (x >= 0.
 CoM of that posture stays over the soles. Each target is planned from the plain standing
 posture (``plan_reach``: feet fixed, CoM 3 cm inside the support polygon) and, with
 ``--execute``, moved to by the walking controller in MuJoCo (success: no fall and the palm
-within 2 cm of the target). The DRC facts measured here: a G1 reach with both feet fixed and
+within 2 cm of the target). The check (``can_reach``, as ``plan --check`` calls it, from the
+standing posture put at the stance with no simulator) is timed on the same targets and on as
+many out of reach (each target moved 0.6 m further from the pelvis, horizontally): it must
+say yes to the first and no, with the closest miss, to the second. The DRC facts measured here: a G1 reach with both feet fixed and
 the CoM in the support box solved 20/20 in a median 29 ms.
 """
 
@@ -85,13 +88,38 @@ def command(count: int, seed: int, execute: bool, json_out: str | None) -> None:
     s = summary(ms)
     report = {"benchmark": "reach", "seed": seed, "targets": len(targets),
               "plan_success_rate": ok / len(targets), "plan_median_ms": s["median"],
-              "plan_p90_ms": s["p90"]}
+              "plan_p90_ms": s["p90"], "check": _check(targets)}
     if execute:
         report.update(execute_success_rate=executed / len(targets),
                       hand_error_median_m=summary(hand_err)["median"])
+    c = report["check"]
+    print_table(["targets", "check right", "yes median ms", "no median ms", "miss median m"],
+                [[2 * len(targets), c["correct_rate"], c["reachable_median_ms"],
+                  c["unreachable_median_ms"], c["miss_median_m"]]],
+                title="can_reach from a stance (plan --check), reachable and 0.6 m beyond")
     print_table(["targets", "planned", "median ms", "p90 ms", "executed", "hand err m"],
                 [[len(targets), report["plan_success_rate"], s["median"], s["p90"],
                   report.get("execute_success_rate", float("nan")),
                   report.get("hand_error_median_m", float("nan"))]],
                 title="G1 standing whole-body reach (Drake IK + MuJoCo)")
     write_json(json_out, report)
+
+
+def _check(targets: list[tuple[str, np.ndarray]]) -> dict:
+    """can_reach on the targets and on each moved 0.6 m further out (see the module)."""
+    from costeer.humanoid.can_reach import can_reach
+
+    yes_ms, no_ms, misses, right = [], [], [], 0
+    for hand, target in targets:
+        near = can_reach(hand, target)
+        yes_ms.append(near.solve_ms)
+        out = target.copy()
+        out[:2] += 0.6 * target[:2] / np.linalg.norm(target[:2])
+        far = can_reach(hand, out)
+        no_ms.append(far.solve_ms)
+        misses.append(far.miss_m)
+        right += int(near.planned) + int(not far.planned)
+    return {"correct_rate": right / (2 * len(targets)),
+            "reachable_median_ms": summary(yes_ms)["median"],
+            "unreachable_median_ms": summary(no_ms)["median"],
+            "miss_median_m": summary(misses)["median"]}

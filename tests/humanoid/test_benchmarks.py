@@ -35,6 +35,7 @@ def test_bench_reach_plans_its_targets(tmp_path) -> None:
     assert main(["bench", "reach", "--targets", "2", "--json", str(out)]) == 0
     report = json.loads(out.read_text())
     assert report["targets"] == 2 and report["plan_success_rate"] == 1.0
+    assert report["check"]["correct_rate"] == 1.0 and report["check"]["miss_median_m"] > 0.1
     assert "execute_success_rate" not in report
 
 

@@ -53,7 +53,7 @@ def test_a_posture_change_meets_its_goal_with_the_feet_fixed(walker, dz, lean, s
     from costeer.humanoid.g1 import G1
 
     centre_x = np.mean(np.asarray(G1.sole_corners_m)[:, 0])  # the robot faces +X
-    left, right = (start.site(s).xpos[:2] + [centre_x, 0.0] for s in SOLES)
+    left, right = (start.site(s).xpos[:2] + np.array([centre_x, 0.0]) for s in SOLES)
     mid = 0.5 * (left + right)
     want = mid + abs(side) * ((left if side >= 0 else right) - mid)
     assert np.linalg.norm(d.subtree_com[pelvis][:2] - want) < 0.008

@@ -29,7 +29,8 @@ def _wait(condition, what: str, timeout_s: float = 120.0) -> None:  # type: igno
 
 @pytest.fixture(scope="module")
 def station() -> Iterator[HumanoidStation]:
-    st = HumanoidStation(WalkSession("step", realtime=False, steps_per_chunk=4), port=0, shadows=False)
+    st = HumanoidStation(WalkSession("step", realtime=False, steps_per_chunk=4), port=0,
+                         shadows=False)
     yield st
     st.close()
 

@@ -114,7 +114,7 @@ class StandingProgram:
         self.W = W = plant.world_frame()
         self.ik = InverseKinematics(plant, with_joint_limits=True)
         self.q = self.ik.q()
-        support = []
+        support: list[np.ndarray] = []
         self.sole_centres_m: list[np.ndarray] = []
         for foot in spec.feet:
             F = plant.GetFrameByName(foot)

@@ -151,7 +151,7 @@ class HumanoidPanel:
             if phase != "start":
                 self.dragged(ev.target.position, ev.target.wxyz, final=phase == "end")
 
-        handle.on_update(lambda ev: self._guard(lambda: moved(ev))())
+        handle.on_update(lambda ev: self._guard(lambda: moved(ev))(None))
         self._handle = handle
 
     def _move_handle(self) -> None:

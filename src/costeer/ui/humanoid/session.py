@@ -16,6 +16,7 @@ from __future__ import annotations
 import threading
 import time
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -211,7 +212,7 @@ class WalkSession:
                 self.note(f"walked {plan.n_steps} steps; the feet's midpoint is "
                           f"{np.linalg.norm(mid - [gx, gy]) * 100:.1f} cm from the goal")
 
-    def _pacer(self):  # type: ignore[no-untyped-def]
+    def _pacer(self) -> Callable[[float], None]:
         """The walk's tick callback: snapshots for the viewer, real-time pacing."""
         wall0, ticks = time.perf_counter(), [0]
 
