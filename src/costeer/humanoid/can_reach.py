@@ -3,9 +3,12 @@
 ``can_reach(hand, target_m, stance=(x, y, yaw))`` puts the standing posture at a stance on
 the ground (no simulator: the Drake plant only) and plans the DRC-style standing reach of
 :mod:`~costeer.humanoid.reach`: feet fixed, CoM inside the support polygon, joint limits.
-When that program has no solution, a second program minimises the palm's distance to the
-target under the same constraints, so the answer says how close the closest posture comes
-(a check's "misses by 12 cm" rather than only "no"). Either program is SNOPT's, as the reach.
+It first minimises the palm's distance to the target under those constraints (a program
+that always has a solution, so SNOPT never has to prove infeasibility, which took it about
+3 s per unreachable target here); when the closest posture comes within ``CONFIRM_M``, the
+reach program with the palm constrained to the target, started from that posture, confirms
+and gives the plan. So the answer says how close the closest posture comes (a check's
+"misses by 12 cm" rather than only "no"). Both programs are SNOPT's, as the reach.
 """
 
 from __future__ import annotations
@@ -19,7 +22,10 @@ from costeer.humanoid.g1 import G1, HumanoidSpec
 from costeer.humanoid.reach import HANDS, hand_program
 from costeer.humanoid.standing import WholeBodyPosture, positions_from_mujoco, standing_positions
 
-__all__ = ["ReachCheck", "can_reach"]
+__all__ = ["CONFIRM_M", "ReachCheck", "can_reach"]
+
+CONFIRM_M = 0.03
+"""A closest posture this near the target is confirmed by the constrained reach [m]."""
 
 
 @dataclass(frozen=True)
@@ -35,7 +41,7 @@ class ReachCheck:
     """Distance of the palm from the target [m]: within the tolerance when planned."""
     status: str
     solve_ms: float
-    """Both programs' time when the first failed [ms]."""
+    """Both programs' time [ms]."""
     posture: WholeBodyPosture
     """The planned posture, or the closest one."""
 
@@ -68,20 +74,23 @@ def can_reach(hand: str, target_m: Any, *, stance: tuple[float, float, float] = 
     else:
         q_start = standing_positions(*stance, ground_z_m=ground_z_m, spec=spec)
     link, point = HANDS[hand] if hand in HANDS else ("", (0.0, 0.0, 0.0))
-    program = hand_program(q_start, hand, target, spec=spec, margin_m=margin_m,
-                           tolerance_m=tolerance_m)
-    _, posture = program.solve()
-    hand_m = program.point_m(link, point)
+    closest = hand_program(q_start, hand, target, spec=spec, margin_m=margin_m,
+                           tolerance_m=None)
+    _, posture = closest.solve()
+    hand_m = closest.point_m(link, point)
     miss = float(np.linalg.norm(hand_m - target))
-    planned = posture.ok and miss <= 2 * tolerance_m
-    status, total_ms = posture.status, posture.solve_ms
-    if not planned:
-        closest = hand_program(q_start, hand, target, spec=spec, margin_m=margin_m,
-                               tolerance_m=None)
-        _, posture = closest.solve()
-        hand_m = closest.point_m(link, point)
-        miss = float(np.linalg.norm(hand_m - target))
-        total_ms += posture.solve_ms
+    status, total_ms, planned = "closest posture only", posture.solve_ms, False
+    if miss <= CONFIRM_M:
+        exact = hand_program(q_start, hand, target, spec=spec, margin_m=margin_m,
+                             tolerance_m=tolerance_m)
+        exact.ik.prog().SetInitialGuess(exact.q, closest.plant.GetPositions(closest.ctx))
+        _, confirmed = exact.solve()
+        total_ms += confirmed.solve_ms
+        exact_m = exact.point_m(link, point)
+        exact_miss = float(np.linalg.norm(exact_m - target))
+        status = confirmed.status
+        if confirmed.ok and exact_miss <= 2 * tolerance_m:
+            planned, posture, hand_m, miss = True, confirmed, exact_m, exact_miss
     return ReachCheck(planned, hand, (float(target[0]), float(target[1]), float(target[2])),
                       (float(hand_m[0]), float(hand_m[1]), float(hand_m[2])), miss, status,
                       total_ms, posture)
