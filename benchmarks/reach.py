@@ -9,8 +9,9 @@ posture (``plan_reach``: feet fixed, CoM 3 cm inside the support polygon) and, w
 within 2 cm of the target). The check (``can_reach``, as ``plan --check`` calls it, from the
 standing posture put at the stance with no simulator) is timed on the same targets and on as
 many out of reach (each target moved 0.6 m further from the pelvis, horizontally): it must
-say yes to the first and no, with the closest miss, to the second. The DRC facts measured here: a G1 reach with both feet fixed and
-the CoM in the support box solved 20/20 in a median 29 ms.
+say yes to the first and no, with the closest miss, to the second. The DRC facts measured
+here: a G1 reach with both feet fixed and the CoM in the support box solved 20/20 in a
+median 29 ms.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from costeer.humanoid.g1 import G1, HumanoidSpec
-from costeer.humanoid.reach import HANDS, hand_program
+from costeer.humanoid.reach import hand_point, hand_program
 from costeer.humanoid.standing import WholeBodyPosture, positions_from_mujoco, standing_positions
 
 __all__ = ["CONFIRM_M", "ReachCheck", "can_reach"]
@@ -56,13 +56,14 @@ class ReachCheck:
 
 def can_reach(hand: str, target_m: Any, *, stance: tuple[float, float, float] = (0.0, 0.0, 0.0),
               ground_z_m: float = 0.0, model: Any = None, qpos: np.ndarray | None = None,
-              spec: HumanoidSpec = G1, margin_m: float = 0.03,
-              tolerance_m: float = 0.002) -> ReachCheck:
+              spec: HumanoidSpec = G1, margin_m: float = 0.03, tolerance_m: float = 0.002,
+              point_m: tuple[float, float, float] | None = None) -> ReachCheck:
     """Whether ``hand`` (``left``/``right``) reaches ``target_m`` (world) standing.
 
     The robot stands in its standing posture with the feet's midpoint at ``stance`` (x, y
     [m], yaw [rad]) on ground at ``ground_z_m``; or, given a MuJoCo ``model`` and ``qpos``,
-    as it stands in that state. See the module for what is checked.
+    as it stands in that state. The hand's palm point reaches, or ``point_m`` in the hand's
+    link. See the module for what is checked.
     """
     target = np.asarray(target_m, float).reshape(3)
     if not np.all(np.isfinite(target)):
@@ -73,16 +74,16 @@ def can_reach(hand: str, target_m: Any, *, stance: tuple[float, float, float] = 
         q_start = positions_from_mujoco(model, qpos, spec)
     else:
         q_start = standing_positions(*stance, ground_z_m=ground_z_m, spec=spec)
-    link, point = HANDS[hand] if hand in HANDS else ("", (0.0, 0.0, 0.0))
+    link, point = hand_point(spec, hand, point_m)
     closest = hand_program(q_start, hand, target, spec=spec, margin_m=margin_m,
-                           tolerance_m=None)
+                           tolerance_m=None, point_m=point_m)
     _, posture = closest.solve()
     hand_m = closest.point_m(link, point)
     miss = float(np.linalg.norm(hand_m - target))
     status, total_ms, planned = "closest posture only", posture.solve_ms, False
     if miss <= CONFIRM_M:
         exact = hand_program(q_start, hand, target, spec=spec, margin_m=margin_m,
-                             tolerance_m=tolerance_m)
+                             tolerance_m=tolerance_m, point_m=point_m)
         exact.ik.prog().SetInitialGuess(exact.q, closest.plant.GetPositions(closest.ctx))
         _, confirmed = exact.solve()
         total_ms += confirmed.solve_ms

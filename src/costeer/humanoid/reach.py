@@ -19,11 +19,11 @@ import numpy as np
 from costeer.humanoid.g1 import G1, HumanoidSpec
 from costeer.humanoid.standing import StandingProgram, positions_from_mujoco
 
-__all__ = ["HANDS", "ReachPlan", "hand_program", "plan_reach"]
+__all__ = ["HANDS", "ReachPlan", "hand_point", "hand_program", "plan_reach"]
 
-HANDS = {"left": ("left_wrist_yaw_link", (0.1, 0.0, 0.0)),
-         "right": ("right_wrist_yaw_link", (0.1, 0.0, 0.0))}
-"""Per hand: the link and the palm point in its frame [m] that reaches the target."""
+HANDS = {name: (hand.link, hand.palm_point_m) for name, hand in G1.hands}
+"""Per hand of the G1: the link and the palm point in its frame [m] that reaches the target
+(the spec's ``hands``; other specs: :meth:`HumanoidSpec.hand`)."""
 
 
 @dataclass(frozen=True)
@@ -42,17 +42,24 @@ class ReachPlan:
     solve_ms: float
 
 
+def hand_point(spec: HumanoidSpec, hand: str,
+               point_m: tuple[float, float, float] | None = None) -> tuple[str, np.ndarray]:
+    """The link of ``hand`` and the point in it that reaches: ``point_m``, else the palm's.
+    An unknown hand raises the spec's error, which lists the valid ones."""
+    spec_hand = spec.hand(hand)
+    return spec_hand.link, np.asarray(point_m if point_m is not None else
+                                      spec_hand.palm_point_m, float)
+
+
 def hand_program(q_start: np.ndarray, hand: str, target_m: np.ndarray, *,
                  spec: HumanoidSpec = G1, margin_m: float = 0.03,
-                 tolerance_m: float | None = 0.002) -> StandingProgram:
-    """The standing program with the palm on ``target_m``: within ``tolerance_m`` per axis,
-    or (``tolerance_m=None``) as close as it gets (a cost, for the closest miss)."""
-    if hand not in HANDS:
-        from costeer.errors import InputError, format_choices
-
-        raise InputError(f"unknown hand {hand!r}; {format_choices(hand, HANDS, 'hands')}")
+                 tolerance_m: float | None = 0.002,
+                 point_m: tuple[float, float, float] | None = None) -> StandingProgram:
+    """The standing program with the hand's point (:func:`hand_point`) on ``target_m``:
+    within ``tolerance_m`` per axis, or (``tolerance_m=None``) as close as it gets (a cost,
+    for the closest miss)."""
+    link, point = hand_point(spec, hand, point_m)
     program = StandingProgram(q_start, spec, margin_m)
-    link, point = HANDS[hand]
     frame = program.plant.GetFrameByName(link)
     target = np.asarray(target_m, float)
     if tolerance_m is None:
@@ -65,12 +72,14 @@ def hand_program(q_start: np.ndarray, hand: str, target_m: np.ndarray, *,
 
 def plan_reach(model: Any, qpos: np.ndarray, hand: Literal["left", "right"],
                target_m: np.ndarray, spec: HumanoidSpec = G1, margin_m: float = 0.03,
-               tolerance_m: float = 0.002) -> ReachPlan:
-    """Plan a standing reach from the MuJoCo state ``qpos`` (of ``model``)."""
+               tolerance_m: float = 0.002,
+               point_m: tuple[float, float, float] | None = None) -> ReachPlan:
+    """Plan a standing reach from the MuJoCo state ``qpos`` (of ``model``): the hand's palm
+    point (or ``point_m`` in the hand's link) to ``target_m``."""
     program = hand_program(positions_from_mujoco(model, qpos, spec), hand, target_m, spec=spec,
-                           margin_m=margin_m, tolerance_m=tolerance_m)
+                           margin_m=margin_m, tolerance_m=tolerance_m, point_m=point_m)
     _, posture = program.solve()
-    link, point = HANDS[hand]
+    link, point = hand_point(spec, hand, point_m)
     hand_m = program.point_m(link, point)
     target = np.asarray(target_m, float)
     ok = posture.ok and float(np.linalg.norm(hand_m - target)) <= 2 * tolerance_m

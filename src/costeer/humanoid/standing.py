@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from costeer.humanoid.g1 import G1, HumanoidSpec, prepare_g1
+from costeer.humanoid.g1 import G1, HumanoidSpec, prepare_humanoid
 
 __all__ = ["StandingProgram", "WholeBodyPosture", "positions_from_mujoco", "standing_positions"]
 
@@ -47,7 +47,7 @@ def plant_for(spec: HumanoidSpec) -> Any:
     from pydrake.multibody.plant import MultibodyPlant
 
     plant = MultibodyPlant(0.0)
-    Parser(plant).AddModels(str(prepare_g1(spec).urdf_path))
+    Parser(plant).AddModels(str(prepare_humanoid(spec).urdf_path))
     plant.Finalize()
     return plant
 
