@@ -37,4 +37,14 @@ def test_serves_the_humanoid_station_and_refuses_bad_terrain(
     assert "stairs" in capsys.readouterr().err
     assert main(["ui", "--humanoid", "--terrain", "step", "--port", "0",
                  "--duration", "0.5"]) == 0
-    assert "http://127.0.0.1:" in capsys.readouterr().out
+    assert "humanoid station at http://127.0.0.1:" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_a_humanoid_world_serves_the_humanoid_station(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from costeer.resources import library_dir
+
+    world = library_dir() / "kitchen" / "humanoid" / "demo1.yaml"
+    assert main(["ui", "--world", str(world), "--port", "0", "--duration", "0.5"]) == 0
+    assert "humanoid station at http://127.0.0.1:" in capsys.readouterr().out

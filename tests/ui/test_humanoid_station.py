@@ -108,3 +108,21 @@ def test_an_unreachable_goal_cannot_be_approved(station: HumanoidStation) -> Non
         station.approve(7)
     station.cancel(7)
     assert station.session.plan is None
+
+
+def test_a_humanoid_world_gives_the_session_its_terrain() -> None:
+    from costeer.humanoid.world_terrain import terrain_of_world
+    from costeer.pipeline import load_inputs
+    from costeer.resources import default_cats, library_dir
+
+    world, _, _ = load_inputs(library_dir() / "kitchen" / "humanoid" / "demo1.yaml",
+                              default_cats())
+    session = WalkSession(terrain_of_world(world), name="demo1.yaml", realtime=False)
+    try:
+        before = session.set_goal(1.5, 0.0, 0.0)
+        assert before.reached  # in front of the table
+        with pytest.raises(InputError, match="off the terrain"):  # under the table
+            session.set_goal(2.2, 0.0, 0.0)
+        assert session.goal == (1.5, 0.0, 0.0) and session.plan is before  # as they were
+    finally:
+        session.close()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ipaddress
 import time
+from pathlib import Path
 from typing import Any
 
 import click
@@ -66,7 +67,7 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
         token = new_token()
     if humanoid:
         return _serve(_humanoid_station(terrain_name, host, port, token, device, perturb_seed),
-                      host, token, None, duration_s)
+                      host, token, None, duration_s, "humanoid station")
     from costeer.pipeline import load_inputs
     from costeer.resources import default_cats, default_world
     from costeer.ui import OperatorStation, Session
@@ -75,6 +76,19 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
                                            cats_dir or default_cats())
     for w in warnings:
         click.echo(f"costeer: warning: {w}", err=True)
+    from costeer.cli.run_humanoid import humanoid_robot_of
+
+    found = humanoid_robot_of(world)
+    if found is not None:  # a humanoid world: the humanoid station on the world's terrain
+        from costeer.humanoid.world_terrain import terrain_of_world
+        from costeer.ui.humanoid import HumanoidStation, WalkSession
+
+        if device is not None or perturb_seed is not None:
+            raise InputError("a humanoid world takes neither --device nor --perturb")
+        session = WalkSession(terrain_of_world(world), name=Path(world.source).name,
+                              spec=found[1])
+        return _serve(HumanoidStation(session, host=host, port=port, token=token), host,
+                      token, None, duration_s, "humanoid station")
     sim_world = None
     if perturb_seed is not None:
         from costeer.sim import randomize_world
@@ -96,7 +110,7 @@ def _humanoid_station(terrain_name: str, host: str, port: int, token: str | None
 
 
 def _serve(station: Any, host: str, token: str | None, device: str | None,
-           duration_s: float | None) -> int:
+           duration_s: float | None, what: str = "operator station") -> int:
     """Print the station's address and serve until Ctrl-C, SIGTERM or ``duration_s``."""
     local = None
     try:
@@ -106,7 +120,7 @@ def _serve(station: Any, host: str, token: str | None, device: str | None,
             local = LocalDevice.open(device, station)
         shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
         url = f"http://{shown}:{station.port}/" + (f"?token={token}" if token else "")
-        click.echo(f"costeer: operator station at {url}  (Ctrl-C to stop)")
+        click.echo(f"costeer: {what} at {url}  (Ctrl-C to stop)")
         deadline = None if duration_s is None else time.monotonic() + duration_s
         while deadline is None or time.monotonic() < deadline:
             time.sleep(0.2)

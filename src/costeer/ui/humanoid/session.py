@@ -23,7 +23,8 @@ import numpy as np
 
 from costeer.errors import InputError
 from costeer.humanoid.footsteps import FootstepPlan, FootstepPlanner, FootstepProblem, Stance
-from costeer.humanoid.g1 import G1
+from costeer.humanoid.g1 import G1, HumanoidSpec
+from costeer.humanoid.terrain import Terrain
 from costeer.humanoid.terrain import terrain as named_terrain
 
 __all__ = ["WalkSession", "WalkView"]
@@ -52,13 +53,18 @@ class WalkView:
 class WalkSession:
     """One humanoid station's state; see the module docstring."""
 
-    def __init__(self, terrain_name: str = "flat", *, realtime: bool = True,
-                 steps_per_chunk: int = 2, max_steps: int = 10):
+    def __init__(self, terrain: str | Terrain = "flat", *, name: str | None = None,
+                 spec: HumanoidSpec = G1, realtime: bool = True, steps_per_chunk: int = 2,
+                 max_steps: int = 10):
+        """``terrain``: a terrain's name (``flat``, ``step``...) or a :class:`Terrain` (a
+        humanoid world's, :func:`~costeer.humanoid.world_terrain.terrain_of_world`), shown
+        as ``name``."""
         from costeer.humanoid.walking import Walker
 
-        self.terrain_name = terrain_name
-        self.terrain = named_terrain(terrain_name)
-        self.walker = Walker(self.terrain)
+        self.terrain_name = name or (terrain if isinstance(terrain, str) else "world")
+        self.terrain = named_terrain(terrain) if isinstance(terrain, str) else terrain
+        self.spec = spec
+        self.walker = Walker(self.terrain, spec)
         self.realtime = realtime
         self.steps_per_chunk = steps_per_chunk
         self.max_steps = max_steps
@@ -102,29 +108,29 @@ class WalkSession:
 
     # -- planning -------------------------------------------------------------------------
     def set_goal(self, x_m: float, y_m: float, yaw_rad: float) -> FootstepPlan:
-        """Move the walking goal (the feet's midpoint and heading) and replan to it."""
+        """Move the walking goal (the feet's midpoint and heading) and replan to it. A goal
+        off the terrain raises InputError and leaves the goal and the plan as they were."""
         values = (float(x_m), float(y_m), float(yaw_rad))
         if not all(np.isfinite(values)):
             raise InputError(f"walking goal must be finite numbers, got {values}")
-        with self._lock:
-            if self.walking:
-                raise InputError("the robot is walking: move the goal when it stands")
-            self.goal = (values[0], values[1], float(np.arctan2(np.sin(values[2]),
-                                                                np.cos(values[2]))))
-            return self.replan()
+        yaw = float(np.arctan2(np.sin(values[2]), np.cos(values[2])))
+        return self._plan_to((values[0], values[1], yaw))
 
     def replan(self) -> FootstepPlan:
         """Plan footsteps from the feet as they stand to the current goal (for review)."""
+        return self._plan_to(self.goal)
+
+    def _plan_to(self, target: tuple[float, float, float]) -> FootstepPlan:
         with self._lock:
             if self.walking:
-                raise InputError("the robot is walking: plan when it stands")
-            x, y, yaw = self.goal
-            goal = Stance.at(x, y, yaw, G1.stance_width_m,
+                raise InputError("the robot is walking: move the goal and plan when it stands")
+            x, y, yaw = target
+            goal = Stance.at(x, y, yaw, self.spec.stance_width_m,
                              z_m=self.terrain.height_at(np.array([x, y])))
             t0 = time.perf_counter()
             plan = self.planner.plan(FootstepProblem(self.terrain, self.walker.stance(), goal),
                                      n_max=self.max_steps)
-            self.plan, self.plan_ms = plan, (time.perf_counter() - t0) * 1e3
+            self.goal, self.plan, self.plan_ms = target, plan, (time.perf_counter() - t0) * 1e3
             if plan.reached:
                 self.note(f"{plan.n_steps} steps planned to ({x:.2f}, {y:.2f}, {yaw:.2f}) "
                           f"in {self.plan_ms:.0f} ms: review, then Approve")
