@@ -85,9 +85,9 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
 
         if device is not None or perturb_seed is not None:
             raise InputError("a humanoid world takes neither --device nor --perturb")
-        session = WalkSession(terrain_of_world(world), name=Path(world.source).name,
+        walking = WalkSession(terrain_of_world(world), name=Path(world.source).name,
                               spec=found[1])
-        return _serve(HumanoidStation(session, host=host, port=port, token=token), host,
+        return _serve(HumanoidStation(walking, host=host, port=port, token=token), host,
                       token, None, duration_s, "humanoid station")
     sim_world = None
     if perturb_seed is not None:
