@@ -47,8 +47,9 @@ class HumanoidStation:
         scene.configure_default_lights(cast_shadow=shadows)
         scene.add_grid("/floor", width=7.0, height=5.0, cell_size=0.25, section_size=1.0,
                        position=(1.5, 0.0, 0.0))
-        self.server.initial_camera.position = (-1.6, -2.4, 2.0)
-        self.server.initial_camera.look_at = (0.9, 0.0, 0.4)
+        # Behind and left of the robot, looking along its walk (the panel is on the right).
+        self.server.initial_camera.position = (-1.7, 1.4, 1.7)
+        self.server.initial_camera.look_at = (1.2, -0.2, 0.2)
         model = session.walker.model
         self.sim_view = SimView(self.server, model, shadows=shadows)
         draw_terrain(scene, model)
