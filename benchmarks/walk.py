@@ -159,9 +159,9 @@ def command(runs: int, seed: int, names: tuple[str, ...], push_n: float,
 
 def _task(runs: int, seed: int) -> dict:
     """The humanoid kitchen task in supervised autonomy, ``runs`` perturbed worlds."""
-    from costeer.cli.run_humanoid import execute_humanoid_task
     from costeer.pipeline import load_inputs
     from costeer.resources import default_cats, library_dir
+    from costeer.run import RunSetup, run_humanoid_task
     from costeer.sim import randomize_world
 
     path = library_dir() / "kitchen" / "humanoid" / "demo1.yaml"
@@ -171,7 +171,8 @@ def _task(runs: int, seed: int) -> dict:
         bar = progress.add_task("kitchen task", total=runs)
         for i in range(runs):
             t0 = time.perf_counter()
-            report = execute_humanoid_task(randomize_world(world, seed + i, scale=3.0), library)
+            report = run_humanoid_task(RunSetup(autonomy="auto"),
+                                       randomize_world(world, seed + i, scale=3.0), library)
             wall.append(time.perf_counter() - t0)
             r = report.result
             ok += int(r.success and report.physics_agrees)

@@ -18,7 +18,9 @@ from costeer.cli.options import (
 )
 
 if TYPE_CHECKING:
-    from costeer.motion.feasibility import RepairReport
+    from costeer.motion.feasibility import FeasibilityReport, RepairReport
+    from costeer.sct.model import SCT
+    from costeer.world import World
 
 __all__ = ["command"]
 
@@ -80,8 +82,11 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         if humanoid is not None:
             from costeer.humanoid.check import check_humanoid_sct
 
+            def check_humanoid(sct: SCT, checked: World) -> FeasibilityReport:
+                return check_humanoid_sct(sct, checked, humanoid)
+
             repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
-                                      checker=check_humanoid_sct, spec=humanoid)
+                                      checker=check_humanoid)
         else:
             if specs:
                 name, spec = next(iter(specs.items()))
@@ -92,6 +97,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         if not repair.ok:
             return _report_infeasible(repair, as_json)
         task = repair.task
+        assert task is not None  # a repair that is ok carries its plan
     else:
         task = plan_task(world, library, goal, timeout_s=timeout_s)
     result, sct = task.result, task.sct
