@@ -76,7 +76,7 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
                                            cats_dir or default_cats())
     for w in warnings:
         click.echo(f"costeer: warning: {w}", err=True)
-    from costeer.cli.run_humanoid import humanoid_robot_of
+    from costeer.run import humanoid_robot_of
 
     found = humanoid_robot_of(world)
     if found is not None:  # a humanoid world: the humanoid station on the world's terrain
