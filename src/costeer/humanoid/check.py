@@ -5,10 +5,12 @@ The robot starts in its standing keyframe at the world origin (as :mod:`costeer.
 starts it). A ``walk_to`` state is feasible when the footstep planner finds steps from the
 current feet to the state's stance frame on the world's terrain (N = 1..``max_steps``); the
 feet are then assumed to stand on the stance and the robot in its standing posture there. A
-reach state is feasible when the standing reach (:func:`costeer.humanoid.reach.plan_reach`:
-feet fixed, CoM over the soles, the point on the target) solves from the current posture; the
-posture found is where the next state starts. Nothing is simulated: the check is kinematic
-and quasi-static, as the DRC's planners were; execution adds the walking controller.
+reach state is feasible when the reach-while-standing check
+(:func:`costeer.humanoid.can_reach.can_reach`: feet fixed, CoM over the soles, the point on
+the target) plans it from the current posture, and a refusal says how close the closest
+posture comes; the posture found is where the next state starts. Nothing is simulated: the
+check is kinematic and quasi-static, as the DRC's planners were; execution adds the walking
+controller.
 """
 
 from __future__ import annotations
@@ -30,8 +32,8 @@ def check_humanoid_sct(sct: SCT, world: World, spec: HumanoidSpec) -> Feasibilit
     """Check an SCT for a humanoid (see the module); stops at the first failing state."""
     import mujoco
 
+    from costeer.humanoid.can_reach import can_reach
     from costeer.humanoid.g1 import prepare_humanoid
-    from costeer.humanoid.reach import plan_reach
     from costeer.humanoid.task import HUMANOID_OPERATIONS
     from costeer.humanoid.walking.walker import start_stance
     from costeer.humanoid.world_terrain import terrain_of_world
@@ -82,15 +84,17 @@ def check_humanoid_sct(sct: SCT, world: World, spec: HumanoidSpec) -> Feasibilit
             out.append(StateCheck(state.index, state.operation, state.robot, False, 0.0, 0.0,
                                   "the actuated frame is not on a hand link"))
             break
-        point = tuple(float(v) for v in ref.offset.translation_m)
-        reach = plan_reach(model, data.qpos, hand, p, spec, point_m=point)  # type: ignore[arg-type]
-        residual = float(np.linalg.norm(np.asarray(reach.hand_m) - p))
-        out.append(StateCheck(state.index, state.operation, state.robot, reach.ok,
-                              time.perf_counter() - t0, residual,
-                              "ok" if reach.ok else f"no standing reach of the {hand} hand "
-                              f"({reach.status}, {residual:.3f} m short)", motion="reach"))
-        if not reach.ok:
+        x, y, z = (float(v) for v in ref.offset.translation_m)
+        point = (x, y, z)
+        check = can_reach(hand, p, model=model, qpos=data.qpos, spec=spec, point_m=point)
+        out.append(StateCheck(state.index, state.operation, state.robot, check.planned,
+                              time.perf_counter() - t0, check.miss_m,
+                              "ok" if check.planned else f"no standing reach of the {hand} "
+                              f"hand: the closest posture misses by {check.miss_m:.3f} m",
+                              motion="reach"))
+        if not check.planned:
             break
+        reach = check.posture
         for name, value in reach.joints.items():
             data.qpos[model.joint(name).qposadr[0]] = value
         data.qpos[:3] = reach.base_pos_m
