@@ -99,59 +99,112 @@ def test_a_schedule_steps_through_bands_and_bad_entries_are_located() -> None:
         parse_schedule("schedule:\n  - {band: slo, for_s: 1}\n", "s.yaml")
 
 
-def _relay_probe(link_params: LinkParams, offered_bps: float, seconds: float):
+def test_a_late_loop_neither_loses_tokens_nor_bunches_packets() -> None:
+    """What load does to the relay: it looks rarely. The leave times are computed, so the
+    packets delivered by each look are exactly those an always-awake loop delivers by then."""
+    p = LinkParams(rate_bps=100_000, delay_s=0.05)
+    sends = [k * 0.02 for k in range(200)]
+    exact = _virtual(p, sends)[1]
+    due_by = sorted(a for _, a in exact)
+    late = Direction(p, random.Random(0), 0.0)
+    delivered, i = 0, 0
+    for look in [k * 0.37 for k in range(1, 40)]:  # a loop that wakes every 0.37 s
+        while i < len(sends) and sends[i] <= look:
+            late.offer(struct.pack("!d", sends[i]) + bytes(964), sends[i])
+            i += 1
+        delivered += len(late.due(look))
+        assert delivered == sum(1 for a in due_by if a <= look)
+
+
+def _relay_probe(link_params: LinkParams, count: int, hang_s: float = 60.0):
+    """Send ``count`` datagrams through a real relay on loopback at once; return
+    ``(sent at, arrived at, sequence number)`` per delivered one and the relay's counters.
+
+    The waits are for events (the relay has accounted for every datagram, the receiver has
+    them all); ``hang_s`` only bounds a hang, it is not a speed the test expects.
+    """
     rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    rx.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 * 1024 * 1024)
     rx.bind(LOCAL)
-    rx.settimeout(link_params.delay_s + 1.5)
+    rx.settimeout(0.1)
     tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    got: list[tuple[float, float]] = []
+    got: list[tuple[float, float, int]] = []
+    stop = threading.Event()
 
     def receive() -> None:
-        try:
-            while True:
+        while not stop.is_set():
+            try:
                 data = rx.recv(2048)
-                now = time.monotonic()
-                got.append((struct.unpack("!d", data[:8])[0], now))
-        except TimeoutError:
-            pass
+            except TimeoutError:
+                continue
+            sent, seq = struct.unpack("!dI", data[:12])
+            got.append((sent, time.monotonic(), seq))
+
+    def wait_for(condition) -> None:
+        deadline = time.monotonic() + hang_s
+        while not condition():
+            assert time.monotonic() < deadline, "the relay hung"
+            time.sleep(0.02)
 
     thread = threading.Thread(target=receive)
     thread.start()
-    with LinkEmulator(LOCAL, LOCAL, b_peer=rx.getsockname(), a_to_b=link_params,
-                      seed=1) as link:
-        t0 = time.monotonic()
-        k = 0
-        while time.monotonic() - t0 < seconds:
-            tx.sendto(struct.pack("!d", time.monotonic()) + bytes(964), link.addresses["a"])
-            k += 1
-            time.sleep(max(0.0, t0 + k * 8000 / offered_bps - time.monotonic()))
+    try:
+        with LinkEmulator(LOCAL, LOCAL, b_peer=rx.getsockname(), a_to_b=link_params,
+                          seed=1) as link:
+            for seq in range(count):
+                tx.sendto(struct.pack("!dI", time.monotonic(), seq) + bytes(960),
+                          link.addresses["a"])
+
+            def accounted() -> bool:
+                c = link.counters()["a_to_b"]
+                return c.received == count and c.delivered + c.queue_drops + c.lost == count
+
+            wait_for(accounted)
+            counters = link.counters()["a_to_b"]
+            wait_for(lambda: len(got) >= counters.delivered)
+    finally:
+        stop.set()
         thread.join()
-        counters = link.counters()["a_to_b"]
-    rx.close()
-    tx.close()
+        rx.close()
+        tx.close()
     return got, counters
 
 
-def test_the_relay_on_loopback_keeps_rate_and_delay() -> None:
-    got, counters = _relay_probe(LinkParams(rate_bps=1e6, delay_s=0.05), 2e6, 1.2)
-    arrive = [a for _, a in got]
-    rate = (len(arrive) - 1) * 1000 * 8 / (arrive[-1] - arrive[0])
-    assert rate == pytest.approx(1e6, rel=0.05)
-    assert min(a - s for s, a in got) == pytest.approx(0.05, abs=0.004)
-    assert counters.queue_drops > 0 and counters.delivered == len(got)
+def test_the_relay_on_loopback_keeps_rate_queue_and_delay() -> None:
+    """A burst of 60 datagrams (60 kB) into a 10 kB queue at 100 kbps through the real relay.
+
+    Load may make the relay and the receiver late, never early, so every check is a bound
+    that holds however slow the machine is: no datagram arrives before its send time plus the
+    delay; what got out fits the token bucket (burst + rate x time) measured to the last
+    arrival; the queue never held more than its size; the rest was dropped at the queue.
+    The exact leave times are checked in virtual time above.
+    """
+    p = LinkParams(rate_bps=100_000, delay_s=0.05, queue_bytes=10_000)
+    got, counters = _relay_probe(p, 60)
+    wire = 972 + p.overhead_bytes
+    assert counters.delivered == len(got) and counters.lost == 0
+    assert counters.queue_drops > 0  # 60 kB can't drain through 100 kbps while it is sent
+    assert counters.max_queue_bytes <= p.queue_limit_bytes
+    assert counters.delivered >= p.queue_limit_bytes // wire  # a full queue's worth got out
+    assert [seq for _, _, seq in got] == sorted(seq for _, _, seq in got)  # FIFO
+    assert all(a - s >= p.delay_s for s, a, _ in got)
+    first_sent = min(s for s, _, _ in got)
+    last_arrival = max(a for _, a, _ in got)
+    wire_out = counters.delivered * wire
+    assert wire_out <= p.burst_bytes + (last_arrival - p.delay_s - first_sent) * p.rate_bps / 8
 
 
 def test_the_link_changes_while_running_through_its_control_socket() -> None:
     with LinkEmulator(LOCAL, LOCAL, control=LOCAL) as link:
         ctl = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        ctl.settimeout(2.0)
+        ctl.settimeout(30.0)  # bounds a hang only
         ctl.sendto(json.dumps({"rate_bps": 1e5, "delay_s": 0.5}).encode(),
                    link.addresses["control"])
         assert json.loads(ctl.recv(1000)) == {"ok": True}
         ctl.sendto(json.dumps({"rate": 1}).encode(), link.addresses["control"])
         reply = json.loads(ctl.recv(1000))
         assert not reply["ok"] and "rate_bps" in reply["error"]
-        deadline = time.monotonic() + 2.0
+        deadline = time.monotonic() + 30.0  # bounds a hang only
         while link.directions["b_to_a"].params.delay_s != 0.5 and time.monotonic() < deadline:
             time.sleep(0.01)
         assert link.directions["a_to_b"].params.rate_bps == 1e5

@@ -50,6 +50,9 @@ class Direction:
         c = self.counters
         c.received += 1
         c.received_bytes += len(data)
+        # A late loop offers into a queue whose head may have left already: let it go first,
+        # so the full-queue test and the idle-bucket refill see the router's state at now_s.
+        self._drain(now_s)
         wire = len(data) + self.params.overhead_bytes
         if self._queued_bytes + wire > self.params.queue_limit_bytes:
             c.queue_drops += 1
