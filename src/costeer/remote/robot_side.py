@@ -42,7 +42,7 @@ class RobotSideConfig:
 
 def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     """Serve plans until shut down (or one plan with ``once``); return each run's result."""
-    from costeer.run import RunSetup, build_executor
+    from costeer.run import RunSetup, build_executor, motion_planner
     from costeer.sct.export import from_dict
     from costeer.sim import Simulation, build_scene
 
@@ -53,6 +53,8 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     setup = RunSetup(autonomy="auto", rate_hz=config.rate_hz, max_time_s=config.max_time_s,
                      recover=False)
     sim = Simulation(build_scene(world), control_rate_hz=setup.control_rate_hz)
+    # one motion planner for every plan, as the station keeps one: it reads the scene per request
+    motion = motion_planner(world, sim) if setup.plan_motions else None
     robot = GuardedRobot(sim.robot(), config.lcm_url,
                          heartbeat_timeout_s=config.heartbeat_timeout_s).start()
     results: list[dict[str, Any]] = []
@@ -71,7 +73,8 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             log = PublishingEventLog(bus, status, config.log_path, names)
             ex = None
             try:
-                ex = build_executor(setup, sct, world, sim, robot=robot, log=log)
+                ex = build_executor(setup, sct, world, sim, robot=robot, log=log,
+                                    motion=motion)
                 robot.armed = True
                 result = ex.run()
             finally:
