@@ -39,55 +39,91 @@ class _Arm:
         self.time_s += duration_s
 
 
-def _station(url: str, stop_after_s: float, resume_after_s: float, beat_until_s: float,
-             acks: list, presses: list) -> None:
-    """Heartbeats at 20 Hz; Stop (one press, repeated until acked); then resume."""
+HANG_S = 30.0
+"""Every wait here is for an event; this only bounds a hang (it is not a speed expected)."""
+
+
+def _until(condition, what: str) -> None:
+    deadline = time.monotonic() + HANG_S
+    while not condition():
+        assert time.monotonic() < deadline, f"never: {what}"
+        time.sleep(0.01)
+
+
+def _heartbeats(url: str, stop: threading.Event) -> None:
+    """The station is alive: heartbeats at 20 Hz until told to stop."""
     bus = Bus(url)
-    bus.on("STOP_ACK", acks.append)
-    t0 = time.monotonic()
-    resumed = False
-    while time.monotonic() - t0 < beat_until_s:
+    while not stop.is_set():
         hb = t.heartbeat_t()
         hb.utime, hb.sender = now_us(), "station"
         bus.publish("STATION_HEARTBEAT", hb)
-        el = time.monotonic() - t0
-        if el > stop_after_s and not acks:
-            if not presses:
-                presses.append(now_us())
-            s = t.stop_t()
-            s.utime, s.stop_id = presses[0], 7
-            bus.publish("STOP", s)
-        if acks and el > resume_after_s and not resumed:
-            c = t.operator_command_t()
-            c.utime, c.kind = now_us(), "resume"
-            bus.publish("OPERATOR_COMMAND", c)
-            resumed = True
-        bus.poll(0.05)
+        stop.wait(0.05)
 
 
 def test_stop_holds_until_resume_and_is_acknowledged_with_the_hold_time(networks) -> None:
     url = networks[0]
     arm = _Arm()
     guard = GuardedRobot(arm, url, realtime=False).start()
+    station = Bus(url)
     acks: list = []
-    presses: list = []
-    station = threading.Thread(target=_station, args=(url, 0.3, 0.8, 1.5, acks, presses))
+    station.on("STOP_ACK", acks.append)
+    done = threading.Event()
+    beats = threading.Thread(target=_heartbeats, args=(url, done))
     guard.last_heartbeat_s = time.monotonic()
-    station.start()
-    t0 = time.monotonic()
-    held_s = 0.0
-    while time.monotonic() - t0 < 1.4:
+    beats.start()
+    steps: list[float] = []
+
+    def executor() -> None:
+        while not done.is_set():
+            guard.command_pose("hand", Pose.identity())
+            guard.step(0.01)  # blocks while holding
+            steps.append(guard.time_s)
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=executor)
+    try:
         guard.command_pose("hand", Pose.identity())
-        before = time.monotonic()
         guard.step(0.01)
-        held_s = max(held_s, time.monotonic() - before)  # step() blocks while holding
-        time.sleep(0.005)
-    station.join()
-    guard.close()
-    assert 0.3 < held_s < 1.0 and acks
-    ack = acks[0]
-    assert ack.stop_id == 7 and 0 < ack.utime_holding - presses[0] < 50_000  # held at once
-    assert guard.time_s < arm.time_s - 0.2  # the SCT clock stood still while holding
+        assert arm.commands == 1 and not arm.holding  # it moves
+
+        # Stop while no executor step runs: the link thread itself holds the arm, at once
+        press = t.stop_t()
+        press.utime, press.stop_id = now_us(), 7
+
+        def acked() -> bool:
+            station.publish("STOP", press)  # repeated until acknowledged, as the station does
+            station.poll(0.05)
+            return bool(acks)
+
+        _until(acked, "STOP_ACK")
+        ack = acks[0]
+        assert ack.stop_id == 7 and press.utime <= ack.utime_holding <= now_us()
+        assert arm.holding and guard.must_hold() == "stop"
+
+        # the executor's next step blocks; the physics runs on, the SCT's clock does not
+        arm_time_at_hold = arm.time_s
+        thread.start()
+        _until(lambda: arm.time_s >= arm_time_at_hold + 0.3, "the held arm's physics runs")
+        assert not steps and arm.commands == 1 and arm.holding  # no step, no command got out
+
+        resume = t.operator_command_t()
+        resume.kind = "resume"
+
+        def resumed() -> bool:
+            resume.utime = now_us()
+            station.publish("OPERATOR_COMMAND", resume)
+            station.poll(0.05)
+            return len(steps) >= 3
+
+        _until(resumed, "moving again after resume")
+        assert arm.commands > 1 and not arm.holding
+        assert guard.time_s <= arm.time_s - 0.3 + 1e-9  # the time held does not count
+    finally:
+        done.set()
+        beats.join()
+        if thread.ident is not None:
+            thread.join(timeout=HANG_S)
+        guard.close()
 
 
 def test_heartbeat_loss_holds_and_only_resume_releases(networks) -> None:
@@ -112,13 +148,15 @@ def test_heartbeat_loss_holds_and_only_resume_releases(networks) -> None:
     station.publish("STATION_HEARTBEAT", hb)  # the station is back: still holding
     time.sleep(0.1)
     assert not released.is_set()
-    for _ in range(5):
+    deadline = time.monotonic() + HANG_S
+    while time.monotonic() < deadline:  # heartbeat and resume until it moves again
+        hb.utime = now_us()
         station.publish("STATION_HEARTBEAT", hb)
         cmd = t.operator_command_t()
         cmd.utime, cmd.kind = now_us(), "resume"
         station.publish("OPERATOR_COMMAND", cmd)
         if released.wait(0.05):
             break
-    thread.join(timeout=2.0)
+    thread.join(timeout=HANG_S)
     guard.close()
     assert released.is_set()

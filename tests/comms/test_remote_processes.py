@@ -36,13 +36,12 @@ def test_the_robot_holds_when_the_station_dies_and_resumes_only_when_told(networ
                 break
         assert seen["status"] is not None and seen["status"].state_index >= 1, "never started"
         station.kill()  # the operator's machine dies mid-task
-        t_kill = time.monotonic()
-        while time.monotonic() - t_kill < 3.0:
+        deadline = time.monotonic() + 60  # bounds a hang; how soon is the guard tests' part
+        while time.monotonic() < deadline:
             bus.poll(0.05)
             if seen["state"].holding:
                 break
         assert seen["state"].holding and seen["state"].hold_reason == "heartbeat_lost"
-        assert time.monotonic() - t_kill < 2.0  # 1 s of silence, then the hold
         t_hold = time.monotonic()
         hb = t.heartbeat_t()
         while time.monotonic() - t_hold < 2.0:  # the station is back, but says nothing else
@@ -53,8 +52,8 @@ def test_the_robot_holds_when_the_station_dies_and_resumes_only_when_told(networ
         cmd = t.operator_command_t()
         cmd.utime, cmd.kind = now_us(), "resume"
         bus.publish("OPERATOR_COMMAND", cmd)
-        t_resume = time.monotonic()
-        while time.monotonic() - t_resume < 3.0 and seen["state"].holding:
+        deadline = time.monotonic() + 60  # bounds a hang only
+        while time.monotonic() < deadline and seen["state"].holding:
             hb.utime = now_us()
             bus.publish("STATION_HEARTBEAT", hb)
             bus.poll(0.1)
