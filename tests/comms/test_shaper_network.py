@@ -37,7 +37,8 @@ def _state(seq: int) -> bytes:
     return m.encode()
 
 
-def _wait(predicate, timeout_s: float = 2.0) -> bool:
+def _wait(predicate, timeout_s: float = 30.0) -> bool:
+    """Poll until ``predicate`` holds; the timeout only bounds a hang (a loaded machine)."""
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         if predicate():

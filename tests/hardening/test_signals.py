@@ -18,7 +18,8 @@ DEMO3 = str(KITCHEN / "demo3.yaml")
 SLOW_SEARCH = str(Path(__file__).with_name("slow_search.py"))
 pytestmark = pytest.mark.slow  # real processes: each starts Python, most import MuJoCo
 WAIT_S = 180.0
-"""Generous: imports and the first plan take long on a loaded 2-core machine."""
+"""Generous: imports and the first plan take long on a loaded 2-core machine. Every wait is
+for an event (a log line, a process gone), so this bounds a hang and is not a speed."""
 
 
 def _wait_for(what, predicate, timeout_s: float = WAIT_S, proc=None):  # type: ignore[no-untyped-def]
@@ -77,7 +78,7 @@ def test_a_signal_during_run_holds_logs_stopped_and_finished(tmp_path, signum) -
         _wait_for("the second state", lambda: any(
             e["event"] == "state_entered" and e["state"] >= 1 for e in _events(log)), proc=proc)
         proc.send_signal(signum)
-        _out, err = proc.communicate(timeout=60)
+        _out, err = proc.communicate(timeout=WAIT_S)
     finally:
         proc.kill()
     assert proc.returncode == 128 + signum, err
@@ -109,12 +110,12 @@ def test_a_signal_during_plan_kills_the_search_and_removes_its_folder(tmp_path,
         time.sleep(0.5)
         assert _alive(search)
         proc.send_signal(signum)
-        _out, err = proc.communicate(timeout=30)
+        _out, err = proc.communicate(timeout=WAIT_S)
     finally:
         proc.kill()
     assert proc.returncode == 128 + signum, err
     assert f"stopped by {signal.Signals(signum).name}" in err and "Traceback" not in err
-    _wait_for("the search to end", lambda: not _alive(search), timeout_s=5)
+    _wait_for("the search to end", lambda: not _alive(search))
     assert not folder.exists()
 
 
@@ -122,11 +123,10 @@ def test_sigkill_of_plan_takes_the_search_along_and_the_next_start_cleans_up(tmp
     proc, search, folder, env = _start_slow_plan(tmp_path)
     try:
         proc.kill()  # SIGKILL: no handler runs
-        proc.communicate(timeout=30)
+        proc.communicate(timeout=WAIT_S)
         # The search is in its own session (no terminal signal reaches it): only the
         # parent-death signal ends it.
-        _wait_for("the search to die with its parent", lambda: not _alive(search),
-                  timeout_s=5)
+        _wait_for("the search to die with its parent", lambda: not _alive(search))
     finally:
         if _alive(search):
             os.kill(search, signal.SIGKILL)
@@ -149,7 +149,7 @@ def test_sigterm_stops_the_operator_station_as_ctrl_c(tmp_path) -> None:
 
         _wait_for("the station's address", address, proc=proc)
         proc.send_signal(signal.SIGTERM)
-        _out, err = proc.communicate(timeout=60)
+        _out, err = proc.communicate(timeout=WAIT_S)
     finally:
         proc.kill()
     assert proc.returncode == 0, err

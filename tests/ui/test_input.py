@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import given
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from costeer.ui.input import (
@@ -59,6 +59,7 @@ def test_jog_is_a_key_press() -> None:
     assert np.allclose(_axes(jog=(0.0, 0.0, 1.0)), [0, 0, KEY_SPEED])
 
 
+@settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])  # load: slow, not wrong
 @given(st.lists(st.sampled_from(sorted(KEYS)), max_size=8),
        st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=6))
 def test_axes_always_in_range(keys: list[str], pad_axes: list[float]) -> None:
