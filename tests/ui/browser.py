@@ -7,8 +7,10 @@ import time
 from collections.abc import Callable
 
 from playwright.sync_api import Page, expect
+from tests.ui.conftest import HANG_S
 
-WAIT_S = 60.0
+WAIT_S = HANG_S
+"""Waits for an event give up after this long: a hang, not slowness [s]."""
 
 
 def open_station(context, port: int, query: str = "") -> Page:

@@ -22,8 +22,13 @@ CHROMIUM_ARGS = [
     "--disable-background-networking", "--disable-component-update", "--disable-sync",
     "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
 ]
-TIMEOUT_MS = 60_000
-"""Generous: a loaded 2-core machine renders WebGL in software."""
+HANG_S = 300.0
+"""How long a browser test waits for anything before it calls it a hang [s]. Every wait is for
+an event (a text shown, a state reached), so this bounds a hang and is not a speed expected:
+a 2-core CI machine under the whole suite renders WebGL in software and runs the physics
+behind real time; 60 s was not enough there."""
+TIMEOUT_MS = int(HANG_S * 1000)
+"""The same for Playwright's own waits (``expect``, clicks, navigation) [ms]."""
 
 
 def in_ci() -> bool:

@@ -18,6 +18,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from playwright.sync_api import Page
+from tests.ui.conftest import HANG_S
 
 __all__ = ["KeyDriver", "Reading", "read_guide"]
 
@@ -35,6 +36,9 @@ MIN_KEY_M = 0.002
 
 SETTLE_S = 0.25
 """After a pulse, look again at a line this much (robot time) past the key release [s]."""
+
+LOOK_AGAIN_S = 60.0
+"""How long to wait for that line before steering from whatever the page shows [s]."""
 
 _LINE = re.compile(r"Next \(#(\d+) (\w+), t (\d+(?:\.\d+)?) s\): (.*)")
 _KEY = re.compile(r"\b([WSADRF]) (\d+(?:\.\d+)?) cm")
@@ -83,7 +87,7 @@ class KeyDriver:
         self.space_states: set[int] = set()
         """States driven by holding Space."""
 
-    def drive(self, until: Callable[[Reading], bool], what: str, timeout_s: float = 150.0) -> None:
+    def drive(self, until: Callable[[Reading], bool], what: str, timeout_s: float = HANG_S) -> None:
         """Steer until ``until(reading)`` holds or the run ends (the line disappears)."""
         deadline = time.monotonic() + timeout_s
         last: Reading | None = None
@@ -135,7 +139,9 @@ class KeyDriver:
         # Look again at a line drawn after the hand has settled: its robot clock must have
         # passed the release (the line's clock plus the wall time since it was read).
         wanted_s = r.time_s + (time.monotonic() - r.read_at) + SETTLE_S
-        give_up = time.monotonic() + 5.0
+        # Behind real time (a loaded machine) that takes longer than the pulse did; a stale line
+        # would make the next pulse overshoot, so the give-up only bounds a hang.
+        give_up = time.monotonic() + LOOK_AGAIN_S
         while time.monotonic() < give_up:
             now = read_guide(self.page)
             if now is None or now.state != r.state or now.time_s >= wanted_s:

@@ -25,8 +25,8 @@ from tests.ui.conftest import make_station
 from tests.ui.keydriver import KeyDriver, read_guide
 
 pytestmark = pytest.mark.slow
-RUN_S = 240.0
-"""A whole demo at the keyboard, in real time, on a loaded machine [s]."""
+RUN_S = 2 * WAIT_S
+"""A whole demo at the keyboard, in real time: bounds a hang on a loaded machine [s]."""
 
 
 @pytest.fixture(scope="module")
