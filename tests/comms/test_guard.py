@@ -132,7 +132,7 @@ def test_heartbeat_loss_holds_and_only_resume_releases(networks) -> None:
     guard = GuardedRobot(arm, networks[0], heartbeat_timeout_s=0.2, realtime=False).start()
     guard.armed = True  # executing
     guard.last_heartbeat_s = time.monotonic() - 1.0  # the station went silent a second ago
-    deadline = time.monotonic() + 2.0  # the link thread latches it on its next round
+    deadline = time.monotonic() + HANG_S  # the link thread latches it on its next round
     while guard.must_hold() != "heartbeat_lost" and time.monotonic() < deadline:
         time.sleep(0.01)
     assert guard.must_hold() == "heartbeat_lost"
