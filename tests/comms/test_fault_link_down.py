@@ -26,14 +26,14 @@ def test_the_link_down_for_10_s_holds_the_robot_until_the_operator_resumes(tmp_p
             assert time.monotonic() - watch.state_at > 8.0  # nothing came through
             rig.link(loss=0.0)
             assert watch.until(lambda: watch.state is not None and
-                               time.monotonic() - watch.state_at < 0.5, 10), "link not back"
+                               time.monotonic() - watch.state_at < 0.5, 60), "link not back"
             assert watch.holding("heartbeat_lost"), watch.state.hold_reason
             assert time.monotonic() - t_down >= 10.0
             index = watch.status.state_index
             watch.until(lambda: not watch.state.holding, 3.0)  # back, but no one said resume
             assert watch.holding("heartbeat_lost") and watch.status.state_index == index
             assert watch.status.phase == "holding"
-            assert watch.until(lambda: not watch.state.holding, 10,
+            assert watch.until(lambda: not watch.state.holding, 60,
                                every=lambda: watch.say("resume")), "resume did not release it"
             out, _ = station.communicate(timeout=120)
         finally:

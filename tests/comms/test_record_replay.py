@@ -39,15 +39,39 @@ def _publish_run(url: str, n: int = 20) -> list[bytes]:
     return sent
 
 
+HANG_S = 60.0
+"""The waits below are for events (a probe recorded, every message written or received); this
+only bounds a hang: a loaded machine starts the recorder and delivers messages late [s]."""
+
+
+def _until(condition, what: str) -> None:
+    deadline = time.monotonic() + HANG_S
+    while not condition():
+        assert time.monotonic() < deadline, f"never: {what}"
+        time.sleep(0.05)
+
+
 def _recorded(url: str, out) -> tuple[list[bytes], list]:
+    before = set(out.parent.glob(out.name + "*"))
     rec = _record(url, out)
+    lc = lcm.LCM(url)
+
+    def new_events() -> list[str]:
+        new = set(out.parent.glob(out.name + "*")) - before
+        return [ch for f in sorted(new) for _u, ch, _d in read_log(f)]
+
+    def listening() -> bool:  # a probe is in the new recording: the logger has subscribed
+        lc.publish("RECORDER_PROBE", b"")
+        return "RECORDER_PROBE" in new_events()
+
     try:
-        time.sleep(1.5)  # the logger has subscribed
+        _until(listening, "the recorder to subscribe")
         sent = _publish_run(url)
-        time.sleep(0.3)
+        _until(lambda: listening() and new_events().count("ROBOT_STATE") >= len(sent),
+               "the run on disk")  # the logger flushes when an event comes: probes come
     finally:
         rec.terminate()
-        rec.wait(timeout=10)
+        rec.wait(timeout=HANG_S)
     return sent, sorted(out.parent.glob(out.name + "*"))
 
 
@@ -68,7 +92,7 @@ def test_a_recording_replays_in_order_and_a_restart_never_overwrites(tmp_path, l
     target = f"udpm://239.255.76.68:{port + 1}?ttl=0"
     got = listen(target)
     report = replay([files[0]], target, speed=4.0)
-    time.sleep(0.5)
+    _until(lambda: len(got.on("ROBOT_STATE")) >= len(sent), "the replay to arrive")
     assert [d for _t, d in got.on("ROBOT_STATE")] == sent
     assert got.on("STOP") == []  # the station's commands stay out of a replay by default
     assert report.events == len(sent) and report.skipped == len(events) - len(sent)
@@ -78,7 +102,7 @@ def test_a_recording_replays_in_order_and_a_restart_never_overwrites(tmp_path, l
     got2 = listen(target)
     assert main(["replay", str(files[0]), "--lcm", target, "--speed", "0",
                  "--all-channels", "--quiet"]) == 0
-    time.sleep(0.5)
+    _until(lambda: len(got2.on("ROBOT_STATE")) >= len(sent), "the second replay to arrive")
     assert len(got2.on("STOP")) == 4 and len(got2.on("ROBOT_STATE")) == len(sent)
 
 
