@@ -8,7 +8,9 @@ failed state (timeout, slip) makes the executor read the symbolic state from the
 replan and continue.
 
 The run itself is :func:`costeer.run.run_task`, the composition the benchmarks use too;
-this command only reads the options into a :class:`~costeer.run.RunSetup`.
+this command only reads the options into a :class:`~costeer.run.RunSetup`. A world whose
+robot is a humanoid runs :func:`costeer.run.run_humanoid_task` instead (walk_to and
+standing reaches; ``--approve`` asks before each supervised walk, ``--png`` draws the end).
 """
 
 from __future__ import annotations
@@ -22,7 +24,11 @@ from costeer.cli import EXIT_FAULT, EXIT_NO_PLAN, EXIT_OK
 from costeer.cli.options import FiniteFloat, InputPath, OutputFile
 
 if TYPE_CHECKING:
-    from costeer.run import Autonomy, Device
+    from costeer.cat import CatLibrary
+    from costeer.humanoid.footsteps import FootstepPlan
+    from costeer.run import Autonomy, Device, RunSetup
+    from costeer.sct import SCTState
+    from costeer.world import Formula, World
 
 __all__ = ["command"]
 
@@ -57,11 +63,17 @@ __all__ = ["command"]
 @click.option("--max-time", "max_time_s", default=600.0, show_default=True,
               type=FiniteFloat(0.0, 86400.0, low_open=True),
               help="Stop after this much simulated time [s], 0 < S <= 86400.")
+@click.option("--png", "png_path", type=OutputFile(),
+              help="Humanoid: draw the robot at the end of the run into this PNG.")
+@click.option("--approve", is_flag=True,
+              help="Humanoid: show each walk's planned footsteps and ask before walking "
+                   "them (default: approve automatically, logged).")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: Autonomy,
             seed: int, randomize_seed: int | None, device: Device, auto_states: str | None,
             log_path: str | None, rate_hz: float, no_recover: bool, cartesian: bool,
-            perceive: bool, max_time_s: float, as_json: bool) -> int:
+            perceive: bool, max_time_s: float, png_path: str | None, approve: bool,
+            as_json: bool) -> int:
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
 
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
@@ -88,6 +100,11 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
                      device=device, seed=seed, rate_hz=rate_hz, max_time_s=max_time_s,
                      realtime=device == "keyboard", recover=not no_recover,
                      plan_motions=not cartesian, perceive=perceive)
+    from costeer.run import humanoid_robot_of
+
+    if humanoid_robot_of(world) is not None:
+        return _run_humanoid(setup, world, library, parsed, log_path, png_path, approve,
+                             as_json)
     try:
         report = run_task(setup, world, library, parsed, log_path=log_path)
     except NoPlan as exc:
@@ -123,3 +140,45 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
         raise ExecutionError(f"execution stopped: {r.fault}"
                              + (f" (log: {log_path})" if log_path else ""))
     return EXIT_OK if r.success else EXIT_FAULT
+
+
+def _run_humanoid(setup: RunSetup, world: World, library: CatLibrary, goal: Formula | None,
+                  log_path: str | None, png_path: str | None, approve: bool,
+                  as_json: bool) -> int:
+    """``costeer run`` with a humanoid (:func:`costeer.run.run_humanoid_task`)."""
+    from costeer.errors import ExecutionError
+    from costeer.run import NoPlan, run_humanoid_task
+
+    try:
+        report = run_humanoid_task(setup, world, library, goal, log_path=log_path,
+                                   approve=prompt_approve if approve else None,
+                                   picture=png_path)
+    except NoPlan as exc:
+        click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
+        return EXIT_NO_PLAN
+    r = report.result
+    if as_json:
+        click.echo(json.dumps(report.to_dict()))
+    else:
+        click.echo(f"plan: {', '.join(report.plan)}")
+        click.echo(f"{'success' if r.success else 'FAILED'}: {r.states} states "
+                   f"({r.steered_states} steered), {r.steps_walked} steps in {r.plans} "
+                   f"footstep plans, {r.sim_time_s:.1f} s simulated; goal "
+                   f"{'satisfied' if r.goal_satisfied else 'NOT satisfied'}; physics "
+                   f"{'agrees' if report.physics_agrees else 'DISAGREES'}")
+        click.echo("final facts: " + " ".join(r.final_facts))
+    if r.fault is not None:
+        raise ExecutionError(f"execution stopped: {r.fault}"
+                             + (f" (log: {log_path})" if log_path else ""))
+    return EXIT_OK if r.success else EXIT_FAULT
+
+
+def prompt_approve(plan: FootstepPlan, state: SCTState) -> bool:
+    """Show the planned footsteps on the terminal and ask the operator."""
+    click.echo(f"state {state.index} ({state.grounded_action}): {plan.n_steps} footsteps")
+    for i, s in enumerate(plan.steps):
+        click.echo(f"  {i + 1:2d} {s.foot:5s} x {s.x_m:6.3f}  y {s.y_m:6.3f}  "
+                   f"yaw {s.yaw_rad:6.3f}")
+    return bool(click.confirm("walk them?", default=True))
+
+

@@ -11,6 +11,8 @@
 - :func:`run_task` -- a whole run in a fresh simulation (plan, perceive, execute, check the
   physics), as ``costeer run`` and the benchmarks do; it raises :class:`NoPlan` without a
   plan and returns a :class:`RunReport`.
+- :func:`run_humanoid_task` -- the same for a world whose robot is a humanoid (its SCT runs
+  on :mod:`costeer.humanoid.task`, not the arms' executor).
 
 This package sits above ``execution``, ``motion``, ``sim`` and ``pipeline``, and below the
 applications (``cli``, ``ui``, ``remote``, ``benchmarks``); it imports the simulator and the
@@ -24,6 +26,7 @@ from costeer.run.compose import (
     sim_estimate,
     sim_recovery,
 )
+from costeer.run.humanoid import HumanoidRunReport, humanoid_robot_of, run_humanoid_task
 from costeer.run.setup import (
     AUTONOMY,
     Autonomy,
@@ -38,13 +41,16 @@ __all__ = [
     "AUTONOMY",
     "Autonomy",
     "Device",
+    "HumanoidRunReport",
     "NoPlan",
     "RunReport",
     "RunSetup",
     "build_executor",
     "check_schedule",
     "default_schedule",
+    "humanoid_robot_of",
     "motion_planner",
+    "run_humanoid_task",
     "run_task",
     "safety_limits",
     "sim_estimate",
