@@ -164,7 +164,9 @@ def test_slip_fails_the_state_and_recovery_replans_from_the_estimated_state() ->
 
     def estimate(believed: WorldState):  # type: ignore[no-untyped-def]
         calls.append(believed.sorted_facts())
-        return frozenset({atom("(free bot)")})  # the cup is on the floor, the hand is free
+        if len(calls) == 1:
+            return frozenset({atom("(free bot)")})  # the cup is on the floor, the hand is free
+        return believed.facts  # later (verifying the press): what the belief says holds
 
     def replan(state: WorldState, exclude=()):  # type: ignore[no-untyped-def]
         assert state.sorted_facts() == ["(free bot)"]
@@ -174,7 +176,7 @@ def test_slip_fails_the_state_and_recovery_replans_from_the_estimated_state() ->
                   recovery=CallbackRecovery(estimate, replan))
     result = ex.run()
     assert result.success and result.recoveries == 1
-    assert calls == [["(grasped cup bot)"]]
+    assert calls[0] == ["(grasped cup bot)"]
     rec = ex.log.of("recovery")[0]
     assert rec["kind"] == "slipped" and "cup moved" in rec["why"] and rec["state"] == 0
     assert ex.log.of("replanned")[0]["states"] == 4
