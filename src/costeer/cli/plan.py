@@ -144,9 +144,12 @@ def _print_check(repair: RepairReport, verbose: bool) -> None:
                 how = "" if s.motion == "-" else f", by {s.motion}"
                 held = f", carrying {', '.join(s.held)}" if s.held else ""
                 relaxed = f", {s.relaxed}" if s.relaxed else ""
+                moved = ", ".join(f"{i}.{j} {v:.3g}" for i, j, v in s.parts if abs(v) > 1e-4)
+                parts = f", with {moved}" if moved else ""
                 click.echo(f"  state {s.index} {s.operation}: {'ok' if s.ok else 'FAIL'} "
                            f"({s.solve_time_s * 1e3:.1f} ms, residual {s.residual:.2g}"
-                           f"{dist}{how}{held}{relaxed}) {'' if s.ok else s.reason}".rstrip())
+                           f"{dist}{how}{held}{relaxed}{parts}) {'' if s.ok else s.reason}"
+                           .rstrip())
     last = repair.attempts[-1]
     if repair.ok and last.report is not None:
         click.echo(f"check: feasible ({len(last.report.states)} states, "

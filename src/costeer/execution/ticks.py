@@ -20,6 +20,7 @@ from costeer.execution.follow import PathFollower
 from costeer.execution.mappings import PathStartStop
 from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
+from costeer.execution.precheck import cartesian_request
 from costeer.execution.transitions import TransitionInputs, check_transition
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlan, MotionRequest
@@ -73,6 +74,8 @@ class Tick:
         self._entry_fault: Fault | None = None
         if ex.motion is not None:
             self.follow = self._plan_motion(snap)
+            if self.follow is None and self._entry_fault is None:
+                self._check_cartesian(snap)
         if self.active.finger_target is not None:
             robot.command_fingers(self.active.finger_target)
         self._prev_fingers = snap.fingers
@@ -227,6 +230,29 @@ class Tick:
                   samples=len(path.time_s), min_distance_m=path.min_distance_m,
                   clearance_m=path.clearance_m, relaxed=plan.relaxed)
         return PathFollower(path, a.mapping.ramp_s)
+
+    def _check_cartesian(self, snap: RobotState) -> None:
+        """Check a Cartesian state's path from the measured arm, as the whole-SCT check does;
+        one that cannot be followed fails now (recovery starts), not at its timeout."""
+        ex, state = self.ex, self.state
+        check = getattr(ex.motion, "check_cartesian", None)
+        request = cartesian_request(state, self.active, snap, ex.robot.info, tuple(self.held),
+                                    ex.config.limits.workspace)
+        if check is None or request is None:
+            return
+        plan = check(request)
+        ex.plan_s.append(plan.plan_time_s)
+        if plan.ok:
+            self._log("path_checked", snap.time_s, plan_ms=round(plan.plan_time_s * 1e3, 1),
+                      relaxed=plan.relaxed)
+            return
+        self._log("motion_not_planned", snap.time_s, reason=plan.reason,
+                  plan_ms=round(plan.plan_time_s * 1e3, 1), blocked=False)
+        if not plan.unsupported:
+            self._entry_fault = Fault(
+                "motion_not_planned", f"{state.operation} cannot be followed: {plan.reason} "
+                f"({state.grounded_action}, block {state.block})", state.index, snap.time_s,
+                recoverable=True)
 
     def _follow(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
         """Advance along the planned path at the rate the command asks for."""

@@ -18,6 +18,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from typing import Any
 
+from costeer.geometry import Pose
 from costeer.motion.model import KinematicModel, Obstacle, _rigid, _shape
 from costeer.motion.scene import instance_of_obstacle
 
@@ -203,6 +204,15 @@ class LooseObjects:
             self.held.remove(a)
             self.resting[instance] = release(self.model, a, q)
             self.fresh.append(self.resting[instance])
+
+    def move(self, instance: str, T_delta_world: Pose) -> None:
+        """A resting ``instance`` moves by ``T_delta_world`` (a drawer carries it in)."""
+        resting = self.resting.pop(instance, None)
+        if resting is None:
+            return
+        detach(self.model, resting)
+        self.resting[instance] = rest(self.model, instance, [
+            replace(s, pose=T_delta_world @ s.pose) for s in resting.shapes])
 
     def clear(self) -> None:
         """Remove every registered shape: the model is as it was built."""

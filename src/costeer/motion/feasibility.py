@@ -31,10 +31,12 @@ from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
 from costeer.motion.motion_check import MotionVerdict, check_motion, closest
 from costeer.motion.online import CLEARANCES_M, LIMIT_MARGIN_RAD, limit_margin, plan_to_pose
+from costeer.motion.parts import MovingParts
 from costeer.motion.scene import obstacles_from_world, scene_shapes
 from costeer.motion.targets import (
     actuated_frame,
     is_planned,
+    may_touch,
     planning_tolerances,
     state_target,
     target_frame_pose,
@@ -44,7 +46,6 @@ from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "check_and_repair",
            "check_sct", "robot_models"]
 
-_CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
 _OPTIONS = TrajectoryOptions(knots=5)
 _GRASPED = "grasped"
 """The predicate whose block effects attach (positive) and release (negative) an object."""
@@ -75,6 +76,10 @@ class StateCheck:
     relaxed: str = ""
     """``relaxed by 0.4 mm, 0.6 deg`` when the target was relaxed (within the state's own
     tolerance, as execution would), else empty."""
+    parts: tuple[tuple[str, str, float], ...] = ()
+    """(instance, joint, value [rad or m]) of the doors' and drawers' joints the state was
+    checked with: where the motions and effects before it leave them
+    (:class:`~costeer.motion.parts.MovingParts`)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,7 +105,8 @@ class FeasibilityReport:
                             "ok": s.ok, "solve_time_ms": 1e3 * s.solve_time_s,
                             "residual": s.residual, "reason": s.reason,
                             "min_distance_m": s.min_distance_m, "motion": s.motion,
-                            "held": list(s.held), "relaxed": s.relaxed}
+                            "held": list(s.held), "relaxed": s.relaxed,
+                            "parts": [list(p) for p in s.parts]}
                            for s in self.states]}
 
 
@@ -178,9 +184,7 @@ def _verdict(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkF
             limit_margin=limit_margin(model, arm, how.limit_margin_rad),
             options=how.options, seed=state.index, relax=relax)
         return verdict
-    anchor = state.target.frame.anchor if state.target.frame else None
-    touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
-    allowed = [anchor] if touching and anchor else []
+    allowed = list(may_touch(state))
     path = waypoints(state, model.fk(q_prev, frame), goal, T_target)
     with model.allow_contact(allowed), allow_support_contact(model, loose.fresh):
         return check_cartesian(model, q_prev, c, path, collisions=how.collisions,
@@ -189,14 +193,15 @@ def _verdict(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkF
 
 
 def _check_state(model: KinematicModel, state: Any, q_prev: np.ndarray, frame: LinkFrame,
-                 goal: Any, T_target: Any, loose: LooseObjects, how: _Settings
+                 goal: Any, T_target: Any, loose: LooseObjects, how: _Settings,
+                 parts: tuple[tuple[str, str, float], ...] = ()
                  ) -> tuple[StateCheck, TrajectoryResult | None]:
     t0 = time.perf_counter()
     v = _verdict(model, state, q_prev, frame, goal, T_target, loose, how)
     q = None if v.q is None else tuple(float(x) for x in v.q)
     return StateCheck(state.index, state.operation, state.robot, v.ok, time.perf_counter() - t0,
                       v.residual, v.reason, v.min_distance_m, q, v.method,
-                      loose.held_names, v.relaxation_text()), v.trajectory
+                      loose.held_names, v.relaxation_text(), parts), v.trajectory
 
 
 def _grasp_effects(state: Any) -> list[tuple[str, str, bool]]:
@@ -237,7 +242,8 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
     trajectories: dict[int, TrajectoryResult] = {}
     loose = {r: LooseObjects(m, shapes) for r, m in models.items()}
     objects = _ObjectPoses(world)
-    moving = _MovingParts(world, collisions)
+    moving = MovingParts(world, collisions)
+    closed = {r: False for r in models}
     link: dict[str, str] = {}
     started: set[str] = set()
     try:
@@ -255,6 +261,8 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
                 checks.append(StateCheck(state.index, state.operation, state.robot, False, 0.0,
                                          0.0, f"no robot model for {state.robot!r}"))
                 break
+            if state.target.kind == "fingers" and state.target.fingers is not None:
+                closed[state.robot] = _closing(world, state.robot, state.target.fingers)
             held = objects.held_frames(state.robot)
             target = state_target(state, model, q[state.robot], held)
             if target is None:
@@ -273,9 +281,13 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
                 link[state.robot] = frame.link
                 T_target = target_frame_pose(state, model, q[state.robot]) or pose
                 parts = [rest(model, inst, shapes) for inst, shapes in moving.shapes().items()]
-                try:
+                try:  # a hand that holds a door's handle or a drawer's moves it along
+                    anchor = state.target.frame.anchor if state.target.frame else None
+                    pinched = (moving.held_link(model, q[state.robot], anchor)
+                               if closed[state.robot] and not is_planned(state) else None)
                     check, traj = _check_state(model, state, q[state.robot], frame, pose,
-                                               T_target, loose[state.robot], how)
+                                               T_target, loose[state.robot], how,
+                                               moving.values())
                 finally:
                     for part in parts:
                         detach(model, part)
@@ -286,8 +298,13 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
                 if traj is not None:
                     trajectories[state.index] = traj
                 if check.q is not None:
-                    q[state.robot] = np.array(check.q)
-            moving.apply(state.block_effect)
+                    q_end = np.array(check.q)
+                    if pinched is not None and anchor is not None:
+                        p0, p1 = (model.fk(x, frame.link).translation_m
+                                  for x in (q[state.robot], q_end))
+                        _ride(moving, moving.carry(anchor, pinched, p0, p1), objects, loose)
+                    q[state.robot] = q_end
+            _ride(moving, moving.apply(state.block_effect), objects, loose)
             for obj, robot, grasped in _grasp_effects(state):
                 if robot not in loose:
                     continue
@@ -304,6 +321,36 @@ def check_sct(sct: Any, world: Any, *, models: Mapping[str, KinematicModel] | No
     return FeasibilityReport(ok, tuple(checks), trajectories, time.perf_counter() - t0)
 
 
+def _closing(world: Any, robot: str, fingers: Any) -> bool:
+    """Whether a finger target closes the hand (nearer the spec's closed than open values)."""
+    from costeer.errors import CosteerError
+    from costeer.robot import robot_spec
+
+    f = np.asarray(fingers, dtype=float)
+    try:
+        spec = robot_spec(world.instances[robot].robot)
+    except (CosteerError, KeyError, AttributeError):
+        return True  # no spec: let the geometry decide (see MovingParts.held_link)
+    if len(spec.finger_open) != len(f) or len(spec.finger_closed) != len(f):
+        return True
+    return bool(np.linalg.norm(f - np.asarray(spec.finger_closed))
+                < np.linalg.norm(f - np.asarray(spec.finger_open)))
+
+
+def _ride(moving: MovingParts, moved: Mapping[str, Pose], objects: _ObjectPoses,
+          loose: Mapping[str, LooseObjects]) -> None:
+    """Loose objects on a support of a moved door or drawer move with it."""
+    if not moved:
+        return
+    at_rest = {n: objects.T_world[n] for a in loose.values() for n in a.resting
+               if n in objects.T_world and n not in objects.held}
+    for obj, T_new in moving.riders(moved, at_rest).items():
+        T_delta = T_new @ objects.T_world[obj].inverse()
+        objects.T_world[obj] = T_new
+        for attached in loose.values():
+            attached.move(obj, T_delta)
+
+
 def _start_in_collision(model: KinematicModel, q: np.ndarray) -> str:
     """Why the robot cannot start at ``q`` (it penetrates the scene), or empty."""
     distance, pair = closest(model, [q])
@@ -311,44 +358,6 @@ def _start_in_collision(model: KinematicModel, q: np.ndarray) -> str:
         return ""
     return (f"the robot starts in collision: {pair} ({distance * 100:.1f} cm) at its start "
             "configuration (home, or the measured one)")
-
-
-class _MovingParts:
-    """Doors and other jointed parts where the symbolic state puts them (a shut door while
-    ``(enclosed m)`` holds, open at the template's open angle once it does not), as
-    obstacles for the states checked under those facts; updated by each block's effect."""
-
-    def __init__(self, world: Any, collisions: bool):
-        from costeer.objects import object_models
-        from costeer.objects.shapes import moving_links
-
-        self.world = world
-        self.facts = set(world.init)
-        self.models = ({n: m for n, m in object_models(world).items()
-                        if not m.is_free and moving_links(m)} if collisions else {})
-        self._shapes: dict[str, list[Any]] | None = None
-
-    def apply(self, effect: Any) -> None:
-        if not effect:
-            return
-        for lit in effect:
-            (self.facts.add if lit.positive else self.facts.discard)(lit.atom)
-        self._shapes = None
-
-    def shapes(self) -> dict[str, list[Any]]:
-        from costeer.motion.scene import shapes_from_states
-        from costeer.objects.state import ObjectState, initial_state
-
-        if self._shapes is None:
-            states = {}
-            for name, m in self.models.items():
-                joints, latched = initial_state(m, self.facts)
-                pose = self.world.instances[name].pose
-                states[name] = ObjectState(pose if pose is not None else Pose.identity(),
-                                           joints, {}, latched)
-            self._shapes = {k: list(v) for k, v in shapes_from_states(
-                self.models, states, sweep=False).moving.items()}
-        return self._shapes
 
 
 class _ObjectPoses:

@@ -16,8 +16,8 @@ Automaton asks for.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping, Sequence
-from contextlib import nullcontext
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
 
@@ -25,6 +25,7 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import allow_start_contact, attach, detach, rest
+from costeer.motion.cartesian import check_cartesian
 from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
@@ -33,8 +34,8 @@ from costeer.motion.program import readonly
 from costeer.motion.scene import SceneShapes
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 
-__all__ = ["CLEARANCES_M", "LIMIT_MARGIN_RAD", "JointPath", "MotionPlan", "MotionPlanner",
-           "MotionRequest", "OnlinePlanner",
+__all__ = ["CLEARANCES_M", "LIMIT_MARGIN_RAD", "CartesianRequest", "JointPath", "MotionPlan",
+           "MotionPlanner", "MotionRequest", "OnlinePlanner",
            "limit_margin", "plan_to_pose"]
 
 _OPTIONS = TrajectoryOptions(knots=5)
@@ -76,6 +77,37 @@ class MotionRequest:
     """How much the position tolerance may widen when the goal is out of reach [m]
     (:func:`~costeer.motion.targets.planning_tolerances`: up to the state's own)."""
     relax_angle_rad: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class CartesianRequest:
+    """Can ``robot`` follow a Cartesian state's path from the measured configuration?
+
+    The executor asks this at the entry of a state its Cartesian controller drives (a push
+    along a line, an axis motion, a turn about a hinge), with the path the check follows
+    (:func:`costeer.motion.cartesian.waypoints`); a path that cannot be followed fails the
+    state at once instead of at its timeout.
+    """
+
+    robot: str
+    link: str
+    """The commanded link (``panda_hand``)."""
+    T_link_actuated: Pose
+    """The actuated frame on ``link`` (a fingertip, a held bottle's tip)."""
+    joint_names: tuple[str, ...]
+    q: np.ndarray
+    path_w: tuple[Pose, ...]
+    """Poses of the actuated frame along the path, the state's goal last."""
+    position_tol_m: float
+    angle_tol_rad: float
+    relax_position_m: float = 0.0
+    relax_angle_rad: float = 0.0
+    finger_names: tuple[str, ...] = ()
+    fingers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    held: tuple[str, ...] = ()
+    allowed: tuple[str, ...] = ()
+    """Instances the motion may touch (:func:`costeer.motion.targets.may_touch`)."""
+    workspace: Box | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,7 +169,11 @@ class MotionPlan:
 
 @runtime_checkable
 class MotionPlanner(Protocol):
-    """What the executor asks for a point-to-point motion (see the module docstring)."""
+    """What the executor asks for a point-to-point motion (see the module docstring).
+
+    A planner may also offer ``check_cartesian(CartesianRequest) -> MotionPlan``
+    (:class:`OnlinePlanner` does): the executor then checks each Cartesian state at its
+    entry as the whole-SCT check does."""
 
     def plan(self, request: MotionRequest) -> MotionPlan:
         ...
@@ -183,20 +219,9 @@ class OnlinePlanner:
         t0 = time.perf_counter()
         model = self.models.get(request.robot)
         if model is None:
-            return MotionPlan(False, f"no motion model for robot {request.robot!r} "
-                              f"(have: {', '.join(sorted(self.models)) or 'none'})",
-                              unsupported=True)
+            return self._no_model(request.robot)
         q0 = _full_q(model, request)
-        scene = self.shapes()
-        registered = []
-        try:
-            for instance, shapes in (*scene.moving.items(), *scene.free.items()):
-                if instance not in request.held:
-                    registered.append(rest(model, instance, shapes))
-            for instance in request.held:
-                if instance in scene.free:
-                    registered.append(attach(model, instance, scene.free[instance],
-                                             request.link, q0))
+        with self._scene(model, request, q0):
             c = PoseConstraint(LinkFrame(request.link), request.T_w_link_goal,
                                position_tol_m=request.position_tol_m,
                                angle_tol_rad=request.angle_tol_rad, name="target")
@@ -210,13 +235,55 @@ class OnlinePlanner:
             if verdict.ok and verdict.trajectory is not None:
                 path = self._timed(model, verdict.trajectory, request, verdict.method,
                                    verdict.min_distance_m, clearance)
-        finally:
-            for a in registered:
-                detach(model, a)
         elapsed = time.perf_counter() - t0
         if path is None:
             return MotionPlan(False, verdict.reason, None, elapsed, blocked=verdict.blocked)
         return MotionPlan(True, "ok", path, elapsed, relaxed=verdict.relaxation_text())
+
+    def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
+        """Follow a Cartesian state's path from the measured configuration, as the check
+        does (:func:`costeer.motion.cartesian.check_cartesian`: IK waypoints, no jumps, the
+        workspace box, collisions with the scene as measured); ``path`` stays None."""
+        t0 = time.perf_counter()
+        model = self.models.get(request.robot)
+        if model is None:
+            return self._no_model(request.robot)
+        q0 = _full_q(model, request)
+        frame = LinkFrame(request.link, request.T_link_actuated)
+        c = PoseConstraint(frame, request.path_w[-1], position_tol_m=request.position_tol_m,
+                           angle_tol_rad=request.angle_tol_rad, name="target")
+        with self._scene(model, request, q0), model.allow_contact(request.allowed), \
+                allow_start_contact(model, q0):
+            verdict = check_cartesian(model, q0, c, request.path_w, collisions=True,
+                                      workspace=request.workspace,
+                                      relax=(request.relax_position_m, request.relax_angle_rad))
+        return MotionPlan(verdict.ok, verdict.reason, None, time.perf_counter() - t0,
+                          relaxed=verdict.relaxation_text())
+
+    def _no_model(self, robot: str) -> MotionPlan:
+        return MotionPlan(False, f"no motion model for robot {robot!r} "
+                          f"(have: {', '.join(sorted(self.models)) or 'none'})",
+                          unsupported=True)
+
+    @contextmanager
+    def _scene(self, model: KinematicModel, request: MotionRequest | CartesianRequest,
+               q0: np.ndarray) -> Iterator[None]:
+        """The live scene in ``model`` for one request: moving parts and loose objects where
+        they are measured, the held ones on the commanded link."""
+        scene = self.shapes()
+        registered = []
+        try:
+            for instance, shapes in (*scene.moving.items(), *scene.free.items()):
+                if instance not in request.held:
+                    registered.append(rest(model, instance, shapes))
+            for instance in request.held:
+                if instance in scene.free:
+                    registered.append(attach(model, instance, scene.free[instance],
+                                             request.link, q0))
+            yield
+        finally:
+            for a in registered:
+                detach(model, a)
 
     def _limit_margin(self, model: KinematicModel, request: MotionRequest) -> list[JointLimits]:
         """The arm's joint limits narrowed by ``limit_margin_rad`` at the goal (not the start:
@@ -289,7 +356,7 @@ def limit_margin(model: KinematicModel, joint_names: Sequence[str], margin_rad: 
     return [JointLimits(lower, upper, name="limit_margin")] if lower else []
 
 
-def _full_q(model: KinematicModel, request: MotionRequest) -> np.ndarray:
+def _full_q(model: KinematicModel, request: MotionRequest | CartesianRequest) -> np.ndarray:
     """The model's configuration for the measured arm joints and fingers."""
     q = np.array(model.nominal_q, dtype=float)
     names: Sequence[str] = (*request.joint_names, *request.finger_names)

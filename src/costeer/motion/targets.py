@@ -24,8 +24,10 @@ import numpy as np
 from costeer.geometry import Pose, rotation_exp
 from costeer.motion.frames import LinkFrame
 
-__all__ = ["PlanningTolerance", "actuated_frame", "is_planned", "planning_tolerances",
-           "state_target", "target_frame_pose"]
+__all__ = ["PlanningTolerance", "actuated_frame", "goal_pose", "is_planned", "may_touch",
+           "planning_tolerances", "state_target", "target_frame_pose"]
+
+_CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
 
 
 @dataclass(frozen=True)
@@ -54,6 +56,15 @@ def is_planned(state: Any) -> bool:
     """Whether execution plans a joint path into this state (a point-to-point motion)."""
     return (state.mapping.kind == "path_start_stop" and state.target.kind == "frame"
             and state.constraint.kind == "none" and state.motion_ref is not None)
+
+
+def may_touch(state: Any) -> tuple[str, ...]:
+    """The instances a Cartesian state may touch: its target's object, when the state is
+    meant to touch it (a push, an axis motion, a force transition); the one rule for the
+    check and for execution's check at the state's entry."""
+    anchor = state.target.frame.anchor if state.target.frame else None
+    touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
+    return (anchor,) if touching and anchor else ()
 
 
 def target_frame_pose(state: Any, model: Any, q: np.ndarray) -> Pose | None:
@@ -98,18 +109,26 @@ def state_target(state: Any, model: Any, q: np.ndarray,
     T_target = target_frame_pose(state, model, q)
     if T_target is None:
         return None
+    goal = goal_pose(state, model.fk(q, frame), T_target)
+    return None if goal is None else (frame, goal)
+
+
+def goal_pose(state: Any, T_w_actuated: Pose, T_w_target: Pose) -> Pose | None:
+    """Where the state takes the actuated frame, from its pose at entry ``T_w_actuated`` and
+    the target frame's ``T_w_target`` (the check passes forward kinematics, execution the
+    measured frames); None for states that move no frame."""
     op, tr = state.operation, state.transition
+    current = T_w_actuated
     if op == "reach_full_pose":
-        return frame, T_target
-    current = model.fk(q, frame)
+        return T_w_target
     if op == "reach_position":  # a translation mapping holds the rotation of the entry pose
-        return frame, Pose(current.rotation, T_target.translation_m)
+        return Pose(current.rotation, T_w_target.translation_m)
     if op == "local_axis_motion" and tr.threshold is not None:
-        axis = T_target.axis(tr.axis or state.mapping.axis or "z")
-        return frame, Pose(current.rotation, current.translation_m + tr.threshold * axis)
+        axis = T_w_target.axis(tr.axis or state.mapping.axis or "z")
+        return Pose(current.rotation, current.translation_m + tr.threshold * axis)
     if op == "rotate_about" and tr.threshold is not None:
-        axis = T_target.axis(tr.axis or state.mapping.axis or "z")
+        axis = T_w_target.axis(tr.axis or state.mapping.axis or "z")
         R = rotation_exp(tr.threshold * axis)
-        p = T_target.translation_m + R @ (current.translation_m - T_target.translation_m)
-        return frame, Pose(R @ current.rotation, p)
+        p = T_w_target.translation_m + R @ (current.translation_m - T_w_target.translation_m)
+        return Pose(R @ current.rotation, p)
     return None
