@@ -71,6 +71,7 @@ def _swap_mugs(world: dict[str, Any]) -> None:
     blue = json.loads(json.dumps(inst["red_mug"]))
     blue["pose"]["xyz"] = [0.66, -0.30, 0.72]
     inst["blue_mug"] = blue
+    world["init"].append("(on blue_mug lab_table)")
 
 
 def _jaco(world: dict[str, Any]) -> None:

@@ -1,0 +1,121 @@
+"""Cartesian states are checked at their entry as ``plan --check`` checks them (issue 10, 4).
+
+The executor asks the planner's ``check_cartesian`` with the check's path from the measured
+pose; one that cannot be followed fails at once with ``motion_not_planned`` (recovery
+starts) instead of driving on until ``not_tracking`` or the timeout. First the executor's
+side with a recording planner on the point robot, then the real planner and simulator on
+demo 1 with the microwave turned -20 deg, where the check rejects the insertion (state 13).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from costeer.execution import Arbiter, Automaton, EventLog, Executor
+from costeer.motion.online import CartesianRequest, MotionPlan, MotionRequest
+
+from .scenario import CONTACT, press_robot, press_sct
+from .test_planned_motion import DetourPlanner
+
+ROOT = Path(__file__).resolve().parents[2]
+KITCHEN = ROOT / "library" / "kitchen"
+
+
+class Checking(DetourPlanner):
+    """Plans point-to-point motions like :class:`DetourPlanner`; refuses one Cartesian state."""
+
+    def __init__(self, robot, refuse: int | None):  # type: ignore[no-untyped-def]
+        super().__init__(robot)
+        self.refuse = refuse
+        self.checks: list[CartesianRequest] = []
+
+    def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
+        self.checks.append(request)
+        if len(self.checks) - 1 == self.refuse:
+            return MotionPlan(False, "waypoint 3 out of reach (fake)", None, 0.02)
+        return MotionPlan(True, "ok", None, 0.02)
+
+
+def _run(refuse: int | None):  # type: ignore[no-untyped-def]
+    robot = press_robot()
+    planner = Checking(robot, refuse)
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner)
+    return ex.run(), ex, planner, robot
+
+
+def test_each_cartesian_state_is_checked_at_entry_along_the_checks_own_path() -> None:
+    result, ex, planner, _robot = _run(refuse=None)
+    assert result.success, result.fault
+    # states 2 (push into the wall) and 3 (back off along z) are Cartesian; 1 is planned
+    assert [e["state"] for e in ex.log.of("path_checked")] == [2, 3]
+    push, back = planner.checks
+    assert isinstance(planner.requests[0], MotionRequest)
+    # the push ends at the contact frame's position, keeping the entry rotation
+    T_contact = press_robot().objects["box"] @ CONTACT.offset
+    assert np.allclose(push.path_w[-1].translation_m, T_contact.translation_m, atol=1e-9)
+    assert np.allclose(push.path_w[-1].rotation, push.path_w[0].rotation, atol=0.05)
+    steps = [np.linalg.norm(b.translation_m - a.translation_m)
+             for a, b in zip(push.path_w, push.path_w[1:], strict=False)]
+    assert max(steps) <= 0.01 + 1e-9  # the check's 1 cm waypoints
+    assert push.allowed == ("box",)  # a push may touch its own object
+    # the back-off goes 5 cm along the contact frame's z from where the push ended
+    d = back.path_w[-1].translation_m - back.path_w[0].translation_m
+    assert np.linalg.norm(d) == pytest.approx(0.05, abs=0.01)
+
+
+def test_a_cartesian_state_that_cannot_be_followed_fails_at_its_entry() -> None:
+    result, ex, planner, robot = _run(refuse=0)
+    assert not result.success
+    assert result.fault.kind == "motion_not_planned" and result.fault.recoverable
+    assert result.fault.state_index == 2
+    assert "waypoint 3 out of reach (fake)" in result.fault.message
+    entered = next(e for e in ex.log.of("state_entered") if e["state"] == 2)
+    refused = next(e for e in ex.log.of("motion_not_planned") if e["state"] == 2)
+    assert refused["t"] == entered["t"]  # at the entry, not at a timeout
+    assert "(pressed box)" not in result.final_facts
+
+
+def test_a_planner_without_the_cartesian_check_drives_as_before() -> None:
+    robot = press_robot()
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=DetourPlanner(robot))
+    result = ex.run()
+    assert result.success and not ex.log.of("path_checked")
+
+
+@pytest.mark.slow
+def test_demo1_turned_minus_20_deg_stops_at_the_insertion_the_check_rejects(tmp_path):
+    old = "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}"
+    text = (KITCHEN / "demo1.yaml").read_text()
+    assert old in text
+    world = tmp_path / "minus20.yaml"
+    world.write_text(text.replace(old, "pose: {xyz: [0.80, 0.05, 0.72], "
+                                       f"rpy: [0, 0, {3.1416 - math.radians(20):.4f}]}}"))
+    log = tmp_path / "log.jsonl"
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "MUJOCO_GL": "egl"}
+    p = subprocess.run([sys.executable, "-m", "costeer", "run", "--world", str(world),
+                        "--autonomy", "auto", "--no-recover", "--json", "--log", str(log)],
+                       env=env, capture_output=True, text=True, timeout=900)
+    assert p.returncode == 5, p.stderr[-2000:]
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    first = out["failures"][0]
+    # the check rejects state 13 (tests/motion/test_check_is_execution.py); the run, which
+    # used to push on until not_tracking, now stops when it enters that state
+    assert first["state"] == 13 and first["kind"] == "motion_not_planned", first
+    assert "straight path" in first["message"] and "lab_table" in first["message"]
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    entered = next(e for e in events if e["event"] == "state_entered" and e["state"] == 13)
+    refused = next(e for e in events if e["event"] == "motion_not_planned"
+                   and e["state"] == 13)
+    assert refused["t"] == entered["t"]
+    checked = {e["state"] for e in events if e["event"] == "path_checked"}
+    assert {3, 4, 9, 11} <= checked  # the Cartesian states before it were checked and ran
