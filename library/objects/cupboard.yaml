@@ -96,9 +96,9 @@ mechanisms:
 facts:
   open:
     holds: door_hinge > radians(60)
-    # Where the shipped _cupboard.open leaves the door (its swing's threshold, 1.2 rad): the
-    # plan check places an opened door here (it does not carry a state's motion into the
-    # joint yet).
+    # Where the shipped _cupboard.open leaves the door (its swing's threshold, 1.2 rad): a world
+    # that starts with it open, or an effect that opens it without a hand on it, puts it here
+    # (the plan check carries a held handle's motion into the joint: docs/motion.md).
     if_true: {joints: {door_hinge: 1.2}}
     if_false: {joints: {door_hinge: 0}}
 

@@ -109,9 +109,9 @@ mechanisms:
 facts:
   open:
     holds: drawer_slide > 0.05
-    # Where the shipped _drawer_unit.open leaves the drawer (its pull's threshold, 0.17 m):
-    # the plan check places an opened drawer here (it does not carry a state's motion into the
-    # joint yet).
+    # Where the shipped _drawer_unit.open leaves the drawer (its pull's threshold, 0.17 m): a world
+    # that starts with it open, or an effect that opens it without a hand on it, puts it here
+    # (the plan check carries a held handle's motion into the joint: docs/motion.md).
     if_true: {joints: {drawer_slide: "min(travel, 0.17)"}}
     if_false: {joints: {drawer_slide: 0}}
 
