@@ -73,8 +73,8 @@ def test_each_cartesian_state_is_checked_at_entry_along_the_checks_own_path() ->
 
 
 def test_a_cartesian_state_that_cannot_be_followed_fails_at_its_entry() -> None:
-    result, ex, planner, robot = _run(refuse=0)
-    assert not result.success
+    result, ex, planner, _robot = _run(refuse=0)
+    assert not result.success and len(planner.checks) == 1
     assert result.fault.kind == "motion_not_planned" and result.fault.recoverable
     assert result.fault.state_index == 2
     assert "waypoint 3 out of reach (fake)" in result.fault.message

@@ -12,6 +12,7 @@ import math
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from costeer.execution import SafetyLimits
@@ -94,7 +95,7 @@ def test_an_effect_moves_only_joints_that_contradict_its_fact():
     opened = Atom("open", ("drawers",))
     # a hand pulled the drawer 0.12 m: (open drawers) holds already, the effect keeps it
     T_unit = parts.pose("drawers")
-    p0 = T_unit.translation_m + [0.0, 0.0, 0.16]
+    p0 = T_unit.translation_m + np.array([0.0, 0.0, 0.16])
     assert parts.carry("drawers", "drawer", p0, p0 + 0.12 * (T_unit.rotation @ [1.0, 0.0, 0.0]))
     assert parts.apply([Literal(opened, True)]) == {}
     assert parts.joints["drawers"]["drawer_slide"] == pytest.approx(0.12)
@@ -108,8 +109,8 @@ def test_a_slide_follows_the_hand_along_its_axis_within_its_range():
     parts = MovingParts(world)
     T_unit = world.instances["drawers"].pose
     out = T_unit.rotation @ [1.0, 0.0, 0.0]  # the drawer slides along the unit's +X
-    p0 = T_unit.translation_m + [0.0, 0.0, 0.16]
-    parts.carry("drawers", "drawer", p0, p0 + 0.13 * out + [0.0, 0.01, 0.0])
+    p0 = T_unit.translation_m + np.array([0.0, 0.0, 0.16])
+    parts.carry("drawers", "drawer", p0, p0 + 0.13 * out + np.array([0.0, 0.01, 0.0]))
     assert parts.joints["drawers"]["drawer_slide"] == pytest.approx(0.13, abs=1e-3)
     parts.carry("drawers", "drawer", p0, p0 + 5.0 * out)  # far beyond the travel: the stop
     travel = parts.models["drawers"].joint("drawer_slide").range[1]
