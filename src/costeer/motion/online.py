@@ -266,8 +266,8 @@ class OnlinePlanner:
         frame = LinkFrame(request.link, request.T_link_actuated)
         c = PoseConstraint(frame, request.path_w[-1], position_tol_m=request.position_tol_m,
                            angle_tol_rad=request.angle_tol_rad, name="target")
-        with self._scene(model, request, q0), model.allow_contact(request.allowed), \
-                allow_start_contact(model, q0):
+        with self._scene(model, request, q0, swept=False), \
+                model.allow_contact(request.allowed), allow_start_contact(model, q0):
             verdict = check_cartesian(model, q0, c, request.path_w, collisions=True,
                                       workspace=request.workspace,
                                       relax=(request.relax_position_m, request.relax_angle_rad))
@@ -281,13 +281,19 @@ class OnlinePlanner:
 
     @contextmanager
     def _scene(self, model: KinematicModel, request: MotionRequest | CartesianRequest,
-               q0: np.ndarray) -> Iterator[None]:
+               q0: np.ndarray, swept: bool = True) -> Iterator[None]:
         """The live scene in ``model`` for one request: moving parts and loose objects where
-        they are measured, the held ones on the commanded link."""
+        they are measured, the held ones on the commanded link. ``swept``: with the copies
+        of a still-moving part along the rest of its travel (a planned motion avoids where
+        a released door will be); a Cartesian state's check, like the whole-SCT check, has
+        the parts where they are (a door the hand has just let go of drifts a little, it
+        does not swing to its stop: its copies stood in the back-off's path)."""
         scene = self.shapes()
         registered = []
         try:
             for instance, shapes in (*scene.moving.items(), *scene.free.items()):
+                if not swept:
+                    shapes = [o for o in shapes if "~" not in o.name]
                 if instance not in request.held:
                     registered.append(rest(model, instance, shapes))
             for instance in request.held:
