@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -52,6 +52,9 @@ class GuardedRobot:
         self.armed = False
         """Executing: a heartbeat loss now latches (idle, the robot just waits for it)."""
         self.shutdown = False
+        self.status: Callable[[], t.sct_status_t] | None = None
+        """The SCT status to republish once a second (a station that connects mid-task, or
+        after the link was down, learns where the robot is; phase ``holding`` while held)."""
         self._bus = Bus(lcm_url)
         self._bus.on("STOP", self._on_stop)
         self._bus.on("STATION_HEARTBEAT", self._on_heartbeat)
@@ -139,12 +142,21 @@ class GuardedRobot:
 
     # -- the rules ---------------------------------------------------------------------------
     def must_hold(self) -> str:
-        """Why the robot must hold now ('' when it may move)."""
+        """Why the robot must hold now ('' when it may move).
+
+        While executing, a heartbeat loss counts only once the link thread has latched it:
+        that thread reads every queued heartbeat before it judges the silence. The executor's
+        thread must not judge it from ``last_heartbeat_s`` itself -- after a motion was planned
+        in a C extension that held the GIL for a second, the link thread had no chance to read
+        the heartbeats that did arrive, and a resume would be demanded for a loss that never
+        happened (found by tests/comms/test_fault_link_down.py under load)."""
         with self._lock:
             if self._unreleased:
                 return "stop"
             if self._latched:
                 return self._latched
+            if self.armed:
+                return ""
             if self.last_heartbeat_s is None or \
                     time.monotonic() - self.last_heartbeat_s > self.heartbeat_timeout_s:
                 return "heartbeat_lost"
@@ -187,7 +199,8 @@ class GuardedRobot:
 
     # -- the link thread ---------------------------------------------------------------------
     def _link(self) -> None:
-        t_state = t_beat = 0.0
+        t_state = t_beat = t_status = 0.0
+        held_shown = state_shown = ""  # the hold the last status / state showed
         while not self._closed.is_set():
             self._bus.poll(0.005)
             wall = time.monotonic()
@@ -196,21 +209,33 @@ class GuardedRobot:
                 hb.utime, hb.seq, hb.sender = now_us(), self._seq, "robot"
                 self._bus.publish("ROBOT_HEARTBEAT", hb)
                 t_beat = wall
+            # Judge the silence only from what was read after the moment judged: this thread
+            # may have been starved (another thread holding the GIL) with heartbeats waiting.
+            t_judged = time.monotonic()
+            self._bus.poll(0.0)
             with self._lock:
                 silent = self.last_heartbeat_s is None or \
-                    wall - self.last_heartbeat_s > self.heartbeat_timeout_s
+                    t_judged - self.last_heartbeat_s > self.heartbeat_timeout_s
                 if self.armed and silent and not self._latched:
                     self.inner.hold()  # at once, even while the executor plans a motion
                     self._latched = "heartbeat_lost"
-            if wall - t_state >= self._state_period_s:
-                self._publish_state()
-                t_state = wall
+                why = self.must_hold() or self.hold_reason
+            # The status (once a second, and at once when a hold begins or ends) goes out
+            # before the state that shows the same hold, so that no one sees them disagree.
+            if self.status is not None and (wall - t_status >= 1.0 or why != held_shown):
+                msg = self.status()
+                if msg.phase == "running" and why:
+                    msg.phase = "holding"
+                self._bus.publish("SCT_STATUS", msg)
+                t_status, held_shown = wall, why
+            if wall - t_state >= self._state_period_s or why != state_shown:
+                self._publish_state(why)
+                t_state, state_shown = wall, why
 
-    def _publish_state(self) -> None:
+    def _publish_state(self, holding: str) -> None:
         info = self.inner.info
         with self._lock:
             snap = self.inner.state([info.hand_frame])
-            holding = self.must_hold() or self.hold_reason
             sim_time_s = self.inner.time_s - self._held_s
         msg = t.robot_state_t()
         msg.utime, msg.seq, msg.sim_time_s = now_us(), self._seq, float(sim_time_s)

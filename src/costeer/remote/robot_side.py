@@ -15,14 +15,14 @@ from __future__ import annotations
 import json
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TextIO
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus
 from costeer.remote.events import PublishingEventLog, SctStatus
 from costeer.remote.guard import GuardedRobot, Shutdown
 
-__all__ = ["RobotSideConfig", "serve_robot"]
+__all__ = ["RobotSideConfig", "open_event_log", "serve_robot"]
 
 
 @dataclass(frozen=True)
@@ -42,7 +42,7 @@ class RobotSideConfig:
 
 def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     """Serve plans until shut down (or one plan with ``once``); return each run's result."""
-    from costeer.run import RunSetup, build_executor
+    from costeer.run import RunSetup, build_executor, motion_planner
     from costeer.sct.export import from_dict
     from costeer.sim import Simulation, build_scene
 
@@ -53,8 +53,13 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     setup = RunSetup(autonomy="auto", rate_hz=config.rate_hz, max_time_s=config.max_time_s,
                      recover=False)
     sim = Simulation(build_scene(world), control_rate_hz=setup.control_rate_hz)
+    # one motion planner for every plan, as the station keeps one: it reads the scene per request
+    motion = motion_planner(world, sim) if setup.plan_motions else None
     robot = GuardedRobot(sim.robot(), config.lcm_url,
-                         heartbeat_timeout_s=config.heartbeat_timeout_s).start()
+                         heartbeat_timeout_s=config.heartbeat_timeout_s)
+    robot.status = status.snapshot
+    robot.start()
+    stream = open_event_log(config.log_path) if config.log_path else None
     results: list[dict[str, Any]] = []
     done_ids: set[str] = set()
     t_wait = time.monotonic()
@@ -68,10 +73,11 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             names = {s.index: f"{s.grounded_action}:{s.operation}" for s in sct.states}
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
                        phase="running", level="supervised")
-            log = PublishingEventLog(bus, status, config.log_path, names)
+            log = PublishingEventLog(bus, status, names=names, stream=stream)
             ex = None
             try:
-                ex = build_executor(setup, sct, world, sim, robot=robot, log=log)
+                ex = build_executor(setup, sct, world, sim, robot=robot, log=log,
+                                    motion=motion)
                 robot.armed = True
                 result = ex.run()
             finally:
@@ -89,6 +95,8 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
         pass
     finally:
         robot.hold()
+        if stream is not None:
+            stream.close()
     for _ in range(3):  # the last status should reach the station even on a lossy link
         status.publish()
         time.sleep(0.2)
@@ -96,10 +104,27 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     return results
 
 
+def open_event_log(path: str) -> TextIO:
+    """The event log, opened to append: a restarted robot side (supervisord restarts it after
+    a crash) and each later plan add to the file instead of truncating the runs before.
+
+    Each record is one ``write`` of a whole line, flushed; should the process have been killed
+    in the middle of one anyway, the torn line is ended first so that the next record starts
+    on a line of its own (and every later line parses)."""
+    stream = open(path, "a+", encoding="utf-8")
+    if stream.tell() > 0:
+        stream.seek(stream.tell() - 1)
+        last = stream.read(1)
+        if last != "\n":
+            stream.write("\n")
+            stream.flush()
+    return stream
+
+
 def _wait_for_plan(robot: GuardedRobot, bus: Bus, status: SctStatus, plans: list,
                    done: set[str], config: RobotSideConfig, t0: float) -> t.plan_t | None:
-    """Hold the arm until a new approved plan arrives (and nothing says hold)."""
-    t_status = 0.0
+    """Hold the arm until a new approved plan arrives (and nothing says hold); the guard
+    publishes the (idle) status meanwhile."""
     while True:
         wall = time.monotonic()
         robot.idle(0.02)
@@ -109,9 +134,6 @@ def _wait_for_plan(robot: GuardedRobot, bus: Bus, status: SctStatus, plans: list
         fresh = [p for p in plans if p.plan_id not in done]
         if fresh and not robot.must_hold():
             return fresh[-1]
-        if wall - t_status > 0.5:
-            status.publish()
-            t_status = wall
         if config.wait_s is not None and wall - t0 > config.wait_s:
             return None
         time.sleep(max(0.0, 0.02 - (time.monotonic() - wall)))
