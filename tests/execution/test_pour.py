@@ -118,6 +118,12 @@ def test_the_tilt_limit_holds_while_the_stick_keeps_pushing(monkeypatch):
         return dataclasses.replace(task, sct=dataclasses.replace(task.sct, states=states))
 
     monkeypatch.setattr(pipeline, "plan_task", endless_pour)
+    # A threshold of 10 rad is out of reach, which the entry check of a Cartesian state
+    # rightly refuses at once; this test is about the limit while the stick pushes, so the
+    # state must run: without the planner's entry check the executor runs it unchecked.
+    from costeer.motion.online import OnlinePlanner
+
+    monkeypatch.delattr(OnlinePlanner, "check_cartesian")
     rows = _record(monkeypatch)
     world, library = _inputs()
     report = run_task(RunSetup(autonomy="auto", recover=False), world, library)
