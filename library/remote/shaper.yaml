@@ -18,6 +18,7 @@ channels:
   ROBOT_STATE:          {from: robot, mode: decimate, hz: 4, priority: 5, coding: zstd}
   SCT_STATUS:           {from: robot, mode: latest, priority: 5}
   SCT_EVENT:            {from: robot, mode: always, priority: 4, queue: 64, coding: zstd, fec: true}
+  SCT_GUIDANCE:         {from: robot, mode: decimate, hz: 10, priority: 5, coding: zstd}  # shared control only
   STOP_ACK:             {from: robot, mode: always, priority: 7, queue: 8}
   ROBOT_HEARTBEAT:      {from: robot, mode: latest, priority: 6}
   AFFORDANCE_UPDATE:    {from: robot, mode: always, priority: 3, queue: 16, coding: zstd}

@@ -28,10 +28,15 @@ __all__ = ["command"]
               help="Say resume this long after the Stop press [s].")
 @click.option("--timeout", "timeout_s", type=float, default=300.0, show_default=True,
               help="Give up after this long [s].")
+@click.option("--level", type=click.Choice(["supervised", "shared"]), default="supervised",
+              show_default=True,
+              help="Who steers: the Automaton (supervised) or a simulated person here (shared).")
+@click.option("--seed", type=int, default=0, show_default=True,
+              help="Seed of the simulated person (with --level shared).")
 @click.option("--quiet", is_flag=True, help="No live status line.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             lcm_url: str | None, stop_at_s: float | None, resume_after_s: float,
-            timeout_s: float, quiet: bool) -> int:
+            timeout_s: float, level: str, seed: int, quiet: bool) -> int:
     """Plan, send the approved plan to the robot side, watch it run."""
     from costeer.comms import DEFAULT_LCM_URLS
     from costeer.pipeline import load_inputs, parse_goal
@@ -44,7 +49,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
         click.echo(f"costeer: warning: {w}", err=True)
     parsed = parse_goal(goal, world, library) if goal else None
     run = StationRun(lcm_url or DEFAULT_LCM_URLS["station"], stop_at_s=stop_at_s,
-                     resume_after_s=resume_after_s, timeout_s=timeout_s)
+                     resume_after_s=resume_after_s, timeout_s=timeout_s, level=level,
+                     user_seed=seed)
     shown = {"line": ""}
 
     def tick(report, status) -> None:

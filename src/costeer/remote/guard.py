@@ -2,7 +2,7 @@
 
 :class:`GuardedRobot` is a :class:`costeer.robot.Robot` that wraps another. A link thread of
 its own reads the robot side's LCM network and publishes the robot state (20 Hz) and the
-heartbeat (4 Hz) whatever the executor is doing (planning a motion, say). On ``STOP`` it holds
+heartbeat (4 Hz) whatever the executor is doing (planning a motion, say). On ``STOP`` (and on an ``OPERATOR_COMMAND`` ``pause``) it holds
 the arm at once -- from that thread, between two physics steps -- and acknowledges on
 ``STOP_ACK`` with the time the arm was holding; it also holds when the station's heartbeat has
 been silent for ``heartbeat_timeout_s``. Only an operator's ``resume`` sent after the hold began
@@ -244,7 +244,11 @@ class GuardedRobot:
             self.last_heartbeat_s = time.monotonic()
 
     def _on_command(self, msg: t.operator_command_t) -> None:
-        if msg.kind == "resume":
+        if msg.kind == "pause":  # the operator's Pause: hold until resume, like a Stop
+            with self._lock:
+                self.inner.hold()
+                self._latched = "paused"
+        elif msg.kind == "resume":
             with self._lock:
                 self._resume_us = max(self._resume_us, now_us())
                 self._unreleased.clear()

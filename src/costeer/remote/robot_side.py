@@ -3,8 +3,9 @@ executor with its monitors and the event log, driven over its own LCM network.
 
 It holds the arm until a plan arrives on ``PLAN`` with ``approved`` set, rebuilds the SCT from
 the plan's JSON (what the operator reviewed is what runs), executes it in real time (the
-guard paces the simulation to the wall clock) in supervised autonomy (the Automaton steers),
-and publishes the robot state, SCT status and events. Stop, heartbeat loss and resume are
+guard paces the simulation to the wall clock) at the plan's level -- ``supervised`` (the
+Automaton steers) or ``shared`` (the station's person steers through ``SHARED_INPUT``, see
+:mod:`costeer.remote.shared_input`; either may hand over to the other) -- and publishes the robot state, SCT status and events. Stop, heartbeat loss and resume are
 :class:`~costeer.remote.guard.GuardedRobot`'s.
 Motions are planned here, on the robot side, because the motion engine still needs the
 simulation's scene (until motion planning without the simulator lands).
@@ -21,6 +22,7 @@ from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus
 from costeer.remote.events import PublishingEventLog, SctStatus
 from costeer.remote.guard import GuardedRobot, Shutdown
+from costeer.remote.shared_input import LEVELS, RemoteOperatorSource
 
 __all__ = ["RobotSideConfig", "serve_robot"]
 
@@ -66,10 +68,14 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             done_ids.add(plan.plan_id)
             sct = from_dict(json.loads(plan.sct_json))
             names = {s.index: f"{s.grounded_action}:{s.operation}" for s in sct.states}
+            level = plan.level if plan.level in LEVELS else "supervised"
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
-                       phase="running", level="supervised")
+                       phase="running", level=level)
             log = PublishingEventLog(bus, status, config.log_path, names)
-            arbiter = Arbiter(None, Automaton(), initial="auto")
+            # the person at the station is always there to take over; who starts is the level
+            person = RemoteOperatorSource(config.lcm_url, plan.plan_id)
+            arbiter = Arbiter(person, Automaton(),
+                              initial="user" if level == "shared" else "auto")
             sim_robot = sim.robot()
             limits = SafetyLimits.for_robot(sim_robot.description.spec,
                                             world.instance(sim_robot.info.instance).pose)

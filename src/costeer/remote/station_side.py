@@ -4,7 +4,9 @@ It plans the goal with Fast Downward here (task planning is the operator's), sen
 an approved plan (``approve``: the operator's approval, given up front), keeps the heartbeat
 going at 4 Hz, and follows the robot's state and SCT status. With ``stop_at_s`` it presses
 Stop that long after the robot started, repeats it every 0.2 s until acknowledged, and says
-``resume`` ``resume_after_s`` later. The viser station (``costeer ui``) is not wired to LCM yet.
+``resume`` ``resume_after_s`` later. With ``level="shared"`` a simulated person at the
+station steers (:mod:`costeer.remote.station_user`). The viser station over LCM is
+:class:`~costeer.ui.remote_session.RemoteSession` (``costeer station --ui``).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from typing import Any
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus, now_us
+from costeer.remote.station_user import StationUser
 
 __all__ = ["StationReport", "StationRun", "run_station"]
 
@@ -28,6 +31,12 @@ class StationRun:
     resume_after_s: float = 2.0
     timeout_s: float = 300.0
     connect_timeout_s: float = 60.0
+    level: str = "supervised"
+    """``supervised`` (the Automaton steers) or ``shared`` (a simulated person at this
+    station steers through the link: :class:`~costeer.remote.station_user.StationUser`)."""
+    user_seed: int = 0
+    input_hz: float = 50.0
+    """How often the person's input is read and sent in shared control."""
 
 
 @dataclass
@@ -91,6 +100,11 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
     plan.num_steps = len(plan.steps)
     plan.sct_json = to_json(task.sct, indent=None)
     plan.approved = True
+    plan.level = run.level
+    user = StationUser(task.sct, plan.plan_id, run.user_seed) if run.level == "shared" else None
+    if user is not None:
+        bus.on("SCT_GUIDANCE", user.on_guidance)
+    t_input = 0.0
     hb = t.heartbeat_t()
     hb.sender = "station"
     t0 = time.monotonic()
@@ -122,6 +136,11 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
             report.success = status.phase == "done"
             report.task_time_s = wall - (t_running or wall)
             break
+        if user is not None and running and wall - t_input >= 1.0 / run.input_hz:
+            sample = user.sample()
+            if sample is not None:
+                bus.publish("SHARED_INPUT", sample)
+            t_input = wall
         if t_running is not None and run.stop_at_s is not None:
             if stop is None and wall - t_running >= run.stop_at_s:
                 stop = t.stop_t()

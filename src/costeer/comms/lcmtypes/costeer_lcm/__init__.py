@@ -16,6 +16,7 @@ from .robot_state_t import robot_state_t as robot_state_t
 from .sct_status_t import sct_status_t as sct_status_t
 from .sct_event_t import sct_event_t as sct_event_t
 from .plan_t import plan_t as plan_t
+from .sct_guidance_t import sct_guidance_t as sct_guidance_t
 from .channel_stats_t import channel_stats_t as channel_stats_t
 from .shaper_stats_t import shaper_stats_t as shaper_stats_t
 from .shaper_request_t import shaper_request_t as shaper_request_t

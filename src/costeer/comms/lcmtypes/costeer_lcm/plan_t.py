@@ -9,11 +9,11 @@ import struct
 
 class plan_t(object):
 
-    __slots__ = ["utime", "plan_id", "goal", "num_steps", "steps", "sct_json", "approved"]
+    __slots__ = ["utime", "plan_id", "goal", "num_steps", "steps", "sct_json", "approved", "level"]
 
-    __typenames__ = ["int64_t", "string", "string", "int32_t", "string", "string", "boolean"]
+    __typenames__ = ["int64_t", "string", "string", "int32_t", "string", "string", "boolean", "string"]
 
-    __dimensions__ = [None, None, None, None, ["num_steps"], None, None]
+    __dimensions__ = [None, None, None, None, ["num_steps"], None, None, None]
 
     def __init__(self):
         self.utime = 0
@@ -40,6 +40,12 @@ class plan_t(object):
         """
         the SCT as costeer.sct.export writes it
         LCM Type: boolean
+        """
+
+        self.level = ""
+        """
+        set by the operator: the robot side may execute it
+        LCM Type: string
         """
 
 
@@ -70,6 +76,10 @@ class plan_t(object):
         buf.write(__sct_json_encoded)
         buf.write(b"\0")
         buf.write(struct.pack(">b", self.approved))
+        __level_encoded = self.level.encode('utf-8')
+        buf.write(struct.pack('>I', len(__level_encoded)+1))
+        buf.write(__level_encoded)
+        buf.write(b"\0")
 
     @staticmethod
     def decode(data: bytes):
@@ -97,12 +107,14 @@ class plan_t(object):
         __sct_json_len = struct.unpack('>I', buf.read(4))[0]
         self.sct_json = buf.read(__sct_json_len)[:-1].decode('utf-8', 'replace')
         self.approved = bool(struct.unpack('b', buf.read(1))[0])
+        __level_len = struct.unpack('>I', buf.read(4))[0]
+        self.level = buf.read(__level_len)[:-1].decode('utf-8', 'replace')
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if plan_t in parents: return 0
-        tmphash = (0x3296b1d61132a7bf) & 0xffffffffffffffff
+        tmphash = (0x55f45fc3650013a3) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
