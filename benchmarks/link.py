@@ -6,8 +6,10 @@ their own LCM networks, joined by two ``costeer shaper`` processes over the link
 the same channels bridged as they come). A stand-in for the perception server publishes a
 16 kB camera image at ``--camera-hz`` on the robot side. The station presses Stop
 ``--stop-at`` seconds after the start and resumes 2 s later. Mode: supervised autonomy (the
-operator's approval is given up front); shared control over the link is not built yet.
+operator's approval is given up front) on both bands, and on the fast band shared control
+(``shared``: a seeded simulated person at the station steers through the link).
 """
+
 
 from __future__ import annotations
 
@@ -25,6 +27,14 @@ import click
 from _common import print_table, summary, write_json
 
 LOCAL = "127.0.0.1"
+
+MODES: dict[str, tuple[str, ...] | None] = {"supervised": None, "shared": ("1mbps-50ms",)}
+"""The modes and the bands each runs on (None: every band)."""
+
+
+def _runs_on(mode: str, band: str) -> bool:
+    bands = MODES[mode]
+    return bands is None or band in bands
 
 
 def _free_port() -> int:
@@ -54,7 +64,8 @@ def _camera(url: str, hz: float, stop: threading.Event) -> None:
 
 
 def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
-         camera_hz: float, timeout_s: float) -> dict[str, Any]:
+         camera_hz: float, timeout_s: float, level: str = "supervised",
+         seed: int = 0) -> dict[str, Any]:
     from costeer.comms.link import LinkEmulator, LinkParams
 
     urls = (f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304",
@@ -79,8 +90,8 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             procs.append(_costeer("robot", "--lcm", urls[0], "--once", "--wait",
                                   str(timeout_s), **quiet))
             station = _costeer("station", "--lcm", urls[1], "--stop-at", str(stop_at_s),
-                               "--timeout", str(timeout_s), "--quiet",
-                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+                               "--timeout", str(timeout_s), "--quiet", "--level", level,
+                               "--seed", str(seed), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
             procs.append(station)
             cam = threading.Thread(target=_camera, args=(urls[0], camera_hz, stop), daemon=True)
             cam.start()
@@ -149,10 +160,12 @@ def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
               help="Camera images (16 kB) per second on the robot side.")
 @click.option("--timeout", "timeout_s", type=float, default=240.0, show_default=True,
               help="Give a run up after this long [s].")
+@click.option("--mode", "modes_", multiple=True, type=click.Choice(sorted(MODES)),
+              help="Only these modes (shared runs on the 1mbps-50ms band only); default both.")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None,
               help="Write the results here.")
 def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: float,
-            timeout_s: float, json_out: str | None) -> int:
+            timeout_s: float, modes_: tuple[str, ...], json_out: str | None) -> int:
     """Demo 1 through the two processes over the emulated link, shaped and unshaped."""
     from rich.progress import Progress
 
@@ -164,27 +177,32 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
             raise InputError(f"--band: unknown band {b!r}; " + format_choices(b, DRC_BANDS,
                                                                               "bands"))
     chosen = {k: v for k, v in DRC_BANDS.items() if not bands or k in bands}
+    levels = [m for m in MODES if not modes_ or m in modes_]
     port = 24000 + (os.getpid() % 300) * 10
     results = []
     with Progress(transient=True) as progress:
-        task = progress.add_task("demo 1 over the link", total=len(chosen) * 2 * runs)
+        cells = [(n, m) for n in chosen for m in levels if _runs_on(m, n)]
+        task = progress.add_task("demo 1 over the link", total=len(cells) * 2 * runs)
         for name, band in chosen.items():
             modes: dict[str, Any] = {}
-            for shaped in (True, False):
-                cell = []
-                for _ in range(runs):
-                    cell.append(_run(band, shaped, port, stop_at_s, camera_hz, timeout_s))
-                    port += 2
-                    progress.advance(task)
-                modes["shaped" if shaped else "unshaped"] = _cell(cell)
+            for level in [m for n, m in cells if n == name]:
+                modes[level] = {}
+                for shaped in (True, False):
+                    cell = []
+                    for i in range(runs):
+                        cell.append(_run(band, shaped, port, stop_at_s, camera_hz, timeout_s,
+                                         level, seed=i))
+                        port += 2
+                        progress.advance(task)
+                    modes[level]["shaped" if shaped else "unshaped"] = _cell(cell)
             results.append({"name": name, "rate_bps": band["rate_bps"],
-                            "delay_s": band["delay_s"], "modes": {"supervised": modes}})
+                            "delay_s": band["delay_s"], "modes": modes})
     keys = ["success_rate", "task_time_s", "link_bps_max", "link_bps_mean", "state_rate_hz",
             "state_latency_p99_s", "stop_latency_p99_s", "router_queue_drops"]
-    print_table(["band", "mode", *keys],
-                [[b["name"], m, *[b["modes"]["supervised"][m][k] for k in keys]]
-                 for b in results for m in ("shaped", "unshaped")],
-                "demo 1, supervised autonomy, over the emulated link")
+    print_table(["band", "mode", "bridge", *keys],
+                [[b["name"], lv, m, *[b["modes"][lv][m][k] for k in keys]]
+                 for b in results for lv in b["modes"] for m in ("shaped", "unshaped")],
+                "demo 1 over the emulated link")
     write_json(json_out, {"bands": results, "runs": runs, "camera_hz": camera_hz,
                           "stop_at_s": stop_at_s})
     return 0

@@ -1,8 +1,11 @@
-"""``costeer station``: a minimal operator side on its LCM network (no UI yet).
+"""``costeer station``: the operator side on its LCM network.
 
-Plans the goal, sends the SCT as an approved plan, keeps the heartbeat, shows the robot's
-progress on a live line, optionally presses Stop (``--stop-at``) and resumes; prints a JSON
-summary (success, task time, robot state rate and latency, Stop latency).
+Headless (the default): plans the goal, sends the SCT as an approved plan, keeps the
+heartbeat, shows the robot's progress on a live line, optionally presses Stop
+(``--stop-at``) and resumes; prints a JSON summary (success, task time, robot state rate and
+latency, Stop latency). With ``--ui``: the viser operator station over the link
+(:class:`~costeer.ui.remote_session.RemoteSession`): plan, review, approve, watch, pause,
+resume, take over, Stop.
 """
 
 from __future__ import annotations
@@ -34,11 +37,26 @@ __all__ = ["command"]
 @click.option("--seed", type=int, default=0, show_default=True,
               help="Seed of the simulated person (with --level shared).")
 @click.option("--quiet", is_flag=True, help="No live status line.")
+@click.option("--ui", is_flag=True,
+              help="Serve the viser operator station over the link instead (see docs/remote.md).")
+@click.option("--host", default="127.0.0.1", show_default=True,
+              help="With --ui: address to bind; anything but loopback needs --token.")
+@click.option("--port", default=8080, show_default=True, type=click.IntRange(0, 65535),
+              help="With --ui: port of the station (0: any free port).")
+@click.option("--token", default=None,
+              help="With --ui: access token a browser must present; 'auto' makes one.")
+@click.option("--duration", "duration_s", type=float, default=None,
+              help="With --ui: serve this long, then exit [s] (default: until Ctrl-C).")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             lcm_url: str | None, stop_at_s: float | None, resume_after_s: float,
-            timeout_s: float, level: str, seed: int, quiet: bool) -> int:
-    """Plan, send the approved plan to the robot side, watch it run."""
+            timeout_s: float, level: str, seed: int, quiet: bool, ui: bool, host: str,
+            port: int, token: str | None, duration_s: float | None) -> int:
+    """Plan, send the approved plan to the robot side, watch it run (--ui: in a browser)."""
     from costeer.comms import DEFAULT_LCM_URLS
+
+    if ui:
+        return _serve(world_path, cats_dir, lcm_url or DEFAULT_LCM_URLS["station"], host,
+                      port, token, duration_s)
     from costeer.pipeline import load_inputs, parse_goal
     from costeer.remote import StationRun, run_station
     from costeer.resources import default_cats, default_world
@@ -69,3 +87,41 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
     report = run_station(world, library, parsed, run, on_tick=tick)
     click.echo(json.dumps(report.to_dict()))
     return 0 if report.success else 5
+
+
+def _serve(world_path: str | None, cats_dir: str | None, lcm_url: str, host: str, port: int,
+           token: str | None, duration_s: float | None) -> int:
+    """The viser station over the link, until Ctrl-C, SIGTERM or ``duration_s``."""
+    import time
+
+    from costeer.cli.ui import is_loopback
+    from costeer.errors import InputError
+    from costeer.pipeline import load_inputs
+    from costeer.resources import default_cats, default_world
+    from costeer.ui import OperatorStation
+    from costeer.ui.control import new_token
+    from costeer.ui.remote_session import RemoteSession
+
+    if not is_loopback(host) and not token:
+        raise InputError(f"--host {host} serves remote operators: give --token TOKEN "
+                         "(or --token auto); no command is accepted without it")
+    world, library, warnings = load_inputs(world_path or default_world(),
+                                           cats_dir or default_cats())
+    for w in warnings:
+        click.echo(f"costeer: warning: {w}", err=True)
+    if token == "auto":
+        token = new_token()
+    station = OperatorStation(RemoteSession(world, library, lcm_url), host=host, port=port,
+                              token=token)
+    try:
+        shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
+        url = f"http://{shown}:{station.port}/" + (f"?token={token}" if token else "")
+        click.echo(f"costeer: operator station (over LCM {lcm_url}) at {url}  (Ctrl-C to stop)")
+        deadline = None if duration_s is None else time.monotonic() + duration_s
+        while deadline is None or time.monotonic() < deadline:
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        click.echo("costeer: stopping the operator station", err=True)
+    finally:
+        station.close()
+    return 0

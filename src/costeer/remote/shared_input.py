@@ -6,7 +6,10 @@ and gives it to the executor stamped with the *robot-time* at which the station 
 device: the station's ``utime`` corrected by the clock offset the robot-side shaper
 estimates (``SHAPER_STATS_ROBOT``), so that the executor's own stale-input rule (200 ms,
 :class:`~costeer.execution.monitors.SafetyLimits`) holds the arm when input arrives late or
-stops arriving. The mapping and the constraint are the executor's as ever: the remote person
+stops arriving, and only in the SCT state the person was shown (input made for a state the
+executor has left is not applied in the next). In a state that ends on a force the speed is
+capped as the embedded station caps a browser's (:mod:`costeer.ui.source`). The mapping and
+the constraint are the executor's as ever: the remote person
 steers through the same SCT state as a local one.
 
 While a person steers, the source publishes ``SCT_GUIDANCE`` (the poses of the running state:
@@ -28,6 +31,7 @@ from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.execution.command import Command
 from costeer.execution.observation import Observation
 from costeer.execution.sources.base import CommandSource
+from costeer.execution.sources.guidance import FORCE_APPROACH_SPEED, cap_speed
 from costeer.geometry import Pose
 from costeer.remote.bus import Bus, now_us
 
@@ -133,8 +137,15 @@ class RemoteOperatorSource(CommandSource):
         if sample is None:  # no input yet: only a panel's hand-over button (the stick is
             # stale, so the executor holds while the arbiter still sees the button)
             return Command(np.zeros(3), latched, obs.time_s - 1e3) if latched else None
+        if sample.state_index >= 0 and sample.state_index != obs.state.index:
+            # made for a state the executor has left: the person has not seen this one yet
+            # (a push at a button would go on pushing after the press); hold meanwhile
+            return Command(np.zeros(3), latched, obs.time_s - 1e3) if latched else None
         axes = np.asarray(list(sample.axes)[:3] + [0.0] * (3 - min(3, sample.num_axes)))
         buttons = buttons_from_bits(sample.buttons) | latched
+        if obs.state.transition.force is not None and obs.steering != "auto":
+            axes = cap_speed(axes, float(obs.mapping.shaping.unshape(
+                np.array([FORCE_APPROACH_SPEED]))[0]))  # as the embedded station does
         # the executor compares this with its clock: its 200 ms rule holds a late sample
         return Command(axes, buttons, obs.time_s - max(0.0, age or 0.0))
 

@@ -75,4 +75,5 @@ class StationUser:
         out.num_axes = 3
         out.axes = [float(v) for v in command.axes]
         out.buttons = buttons_to_bits(command.buttons)
+        out.state_index = obs.state.index
         return out

@@ -144,6 +144,17 @@ class OperatorStation:
         self._require_control(cid)
         self.session.set_mode(mode)
 
+    def remote_command(self, cid: int, kind: str) -> None:
+        """Pause, resume or take over, on a station over the link (control holder only)."""
+        self._require_control(cid)
+        command = getattr(self.session, "command", None)
+        if command is None:
+            raise InputError(f"{kind}: only a station over the link sends commands")
+        if kind == "take_over":
+            self.session.set_mode("shared")
+        else:
+            command(kind)
+
     def reset(self, cid: int) -> None:
         self._require_control(cid)
         self.session.reset()

@@ -58,8 +58,12 @@ class ClientPanel:
             gui.add_button("Plan").on_click(self._guard(
                 lambda: station.plan(self.cid, self.goal.value)))
             self.goal_message = gui.add_markdown("")
+        remote = bool(getattr(station.session, "is_remote", False))
         with gui.add_folder("Execute"):
-            gui.add_button("Execute").on_click(self._guard(lambda: station.execute(self.cid)))
+            self.execute_button = gui.add_button(
+                "Approve and execute" if remote else "Execute",
+                hint="Send the reviewed plan to the robot side" if remote else None)
+            self.execute_button.on_click(self._guard(lambda: station.execute(self.cid)))
             self.mode = gui.add_button_group("Autonomy", ("Shared", "Auto"))
             self.mode.on_click(self._guard_event(
                 lambda ev: station.set_mode(self.cid, ev.target.value.lower())))
@@ -73,6 +77,16 @@ class ClientPanel:
                     station.jog(self.cid, d)
 
                 button.on_hold(self._guard_event(jog), callback_hz=10.0)
+        self.robot_line = self.link = self.channels = None
+        if remote:
+            with gui.add_folder("Robot and link"):
+                self.robot_line = gui.add_markdown("")
+                for label, kind in (("Pause", "pause"), ("Resume", "resume"),
+                                    ("Take over", "take_over")):
+                    gui.add_button(label).on_click(self._guard(
+                        lambda k=kind: station.remote_command(self.cid, k)))
+                self.link = gui.add_markdown("")
+                self.channels = gui.add_html("")
         with gui.add_folder("Plan and SCT"):
             self.plan = gui.add_html("")
         with gui.add_folder("Symbolic state"):
@@ -206,6 +220,12 @@ class ClientPanel:
             self._drawn["goals"] = options
             self.pick.options = options
         self._set(self.plan, "plan", _plan_html(view))
+        if view.remote is not None and self.robot_line is not None:
+            r = view.remote
+            self._set(self.robot_line, "robot", ("" if r.connected else "**") + _md(r.robot)
+                      + ("" if r.connected else "**"))
+            self._set(self.link, "link", f"{r.link}  \n{r.offered}")
+            self._set(self.channels, "channels", _channels_html(r.channels))
         self._set(self.facts, "facts", "\n".join(f"- `{f}`" for f in view.facts) or "(none)")
         self._set(self.log, "log", "  \n".join(_md(m) for m in view.messages[-12:]))
         shown = self.station.overlay.show_frames
@@ -228,6 +248,16 @@ def _md(text: str) -> str:
 
 _TABLE_STYLE = ("font-size:11px;border-collapse:collapse;width:100%;line-height:1.25")
 _CURRENT_STYLE = "background:#ffe08a;font-weight:bold"
+
+
+def _channels_html(rows: tuple[tuple[str, str, float, float, int], ...]) -> str:
+    """The shapers' per-channel use of the last second as a small table."""
+    e = html.escape
+    head = "".join(f"<th style='text-align:left'>{h}</th>"
+                   for h in ("channel", "from", "kbps", "msg/s", "dropped"))
+    body = "".join(f"<tr><td>{e(c)}</td><td>{e(side)}</td><td>{kbps:.1f}</td>"
+                   f"<td>{n:.0f}</td><td>{d}</td></tr>" for c, side, kbps, n, d in rows)
+    return f"<table style='{_TABLE_STYLE}'><tr>{head}</tr>{body}</table>"
 
 
 def _plan_html(view: SessionView) -> str:
@@ -256,4 +286,8 @@ def _plan_html(view: SessionView) -> str:
                 rows.append(f"<tr><td></td><td colspan='3' style='color:#2a7a2a'>"
                             f"&#8627; effect {e(r.effect)}</td></tr>")
         out.append(f"<table style='{_TABLE_STYLE}'><tr>{head}</tr>{''.join(rows)}</table>")
+    if view.remote is not None and view.remote.review:
+        out.append("<div style='font-size:11px;margin-top:4px'><b>Planned motions (for "
+                   "review)</b><br>" + "<br>".join(e(line) for line in view.remote.review)
+                   + "</div>")
     return "".join(out)

@@ -273,6 +273,27 @@ class Session:
         self.source.clear()
         self.note("STOP pressed: the robot holds")
 
+    def running_sct(self) -> Any:
+        """The SCT being executed (None when idle)."""
+        ex = self.executor
+        return ex.sct if ex is not None and self.running else None
+
+    def current_index(self) -> int | None:
+        """Index of the SCT state being executed (from the event log), None when idle."""
+        ex = self.executor
+        if ex is None or not self.running:
+            return None
+        events = ex.log.events
+        for i in range(len(events) - 1, -1, -1):
+            if events[i].get("event") == "state_entered":
+                return int(events[i]["state"])
+        return None
+
+    @property
+    def stopped(self) -> bool:
+        """Stop was pressed and the robot holds."""
+        return self.relay.is_open
+
     def active_mode(self) -> str:
         """Who steers now: the arbiter's choice while running, else the selected mode."""
         ex = self.executor

@@ -32,7 +32,7 @@ import numpy as np
 from costeer.execution.command import Command
 from costeer.execution.observation import Observation
 from costeer.execution.sources.base import CommandSource
-from costeer.execution.sources.guidance import FORCE_APPROACH_SPEED
+from costeer.execution.sources.guidance import FORCE_APPROACH_SPEED, cap_speed
 from costeer.geometry import Pose
 
 __all__ = ["LATCHED", "BrowserSource"]
@@ -55,7 +55,7 @@ class BrowserSource(CommandSource):
         self._held: frozenset[str] = frozenset()
         self._latched: set[str] = set()
         self._stamp = -np.inf
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()
         self.observation: Observation | None = None
         """The observation of the executor's latest tick (None before the first)."""
         self.T_w_entry_measured: Pose | None = None
@@ -91,6 +91,13 @@ class BrowserSource(CommandSource):
             held = self._held if fresh else frozenset()
             return axes, held | frozenset(self._latched)
 
+    def take(self) -> tuple[np.ndarray, frozenset[str]]:
+        """As :meth:`current`, consuming the latched buttons (a remote session sends them on)."""
+        with self._lock:
+            out = self.current()
+            self._latched.clear()
+            return out
+
     def state_entered(self, obs: Observation) -> None:
         self.T_w_entry_measured = obs.T_w_measured
 
@@ -100,12 +107,6 @@ class BrowserSource(CommandSource):
         with self._lock:
             self._latched.clear()
         if obs.state.transition.force is not None and obs.steering != "auto":
-            axes = _cap(axes, float(obs.mapping.shaping.unshape(
+            axes = cap_speed(axes, float(obs.mapping.shaping.unshape(
                 np.array([FORCE_APPROACH_SPEED]))[0]))
         return Command(axes, buttons, obs.time_s)
-
-
-def _cap(axes: np.ndarray, limit: float) -> np.ndarray:
-    """``axes`` shortened to length ``limit`` if longer (the direction is kept)."""
-    n = float(np.linalg.norm(axes))
-    return axes * (limit / n) if n > limit else axes

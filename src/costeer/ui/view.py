@@ -17,7 +17,7 @@ from costeer.ui.guide import guide
 if TYPE_CHECKING:
     from costeer.ui.session import Session
 
-__all__ = ["SCTRow", "SessionView", "current_state", "guide_line", "make_view"]
+__all__ = ["RemoteView", "SCTRow", "SessionView", "current_state", "guide_line", "make_view"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,28 @@ class SessionView:
     """The Stop relay is open."""
     guide: str = ""
     """What the running state asks of the person (:mod:`costeer.ui.guide`); empty when idle."""
+    remote: RemoteView | None = None
+    """The link and the robot side, for a station over LCM (None: the embedded station)."""
+
+
+@dataclass(frozen=True)
+class RemoteView:
+    """What a station over the link shows besides the embedded panels."""
+
+    connected: bool
+    """Robot state or heartbeat arrived within the last few seconds."""
+    robot: str
+    """The robot side's SCT status line (phase, state, level, holding)."""
+    link: str
+    """The link as the shapers measure it: band, latency, rates (markdown)."""
+    channels: tuple[tuple[str, str, float, float, int], ...]
+    """Per channel of the last second: (channel, direction, kbps on the link, msgs/s, dropped)."""
+    offered: str
+    """The autonomy level the link supports and why."""
+    review: tuple[str, ...]
+    """The planned motions for review, one line per SCT state (empty before the check)."""
+    approved: bool
+    """The current plan was approved and sent."""
 
 
 def _rows(sct: SCT) -> tuple[SCTRow, ...]:
@@ -73,17 +95,11 @@ def _rows(sct: SCT) -> tuple[SCTRow, ...]:
 
 
 def current_state(session: Session) -> SCTState | None:
-    """The state the executor is in (from its event log), None when idle."""
-    ex = session.executor
-    if ex is None or not session.running:
+    """The state the executor is in (the session says which), None when idle."""
+    sct, index = session.running_sct(), session.current_index()
+    if sct is None or index is None:
         return None
-    events = ex.log.events
-    for i in range(len(events) - 1, -1, -1):
-        if events[i].get("event") == "state_entered":
-            index = int(events[i]["state"])
-            states = ex.sct.states
-            return states[index] if 0 <= index < len(states) else None
-    return None
+    return sct.states[index] if 0 <= index < len(sct.states) else None
 
 
 def guide_line(session: Session) -> str:
@@ -104,8 +120,8 @@ def make_view(session: Session) -> SessionView:
     sct: SCT | None = None
     plan: tuple[str, ...] = ()
     status = "no plan yet"
-    if running and session.executor is not None:
-        sct = session.executor.sct
+    if running and session.running_sct() is not None:
+        sct = session.running_sct()
         plan = tuple(str(s) for s in sct.plan)
         status = f"executing {session.goal_text}"
     elif session.task is not None:
@@ -127,4 +143,5 @@ def make_view(session: Session) -> SessionView:
         rows=_rows(sct) if sct is not None else (), current=state.index if state else None,
         state=state, running=running, mode=session.active_mode(),
         selected_mode=session.mode, facts=tuple(session.state.sorted_facts()),
-        stopped=session.relay.is_open, guide=guide_line(session))
+        stopped=session.stopped, guide=guide_line(session),
+        remote=session.remote_view() if hasattr(session, "remote_view") else None)

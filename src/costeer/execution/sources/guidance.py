@@ -19,7 +19,7 @@ from costeer.execution.mappings import Axis1D, CoupledRotation, NoMotion, PathSt
 from costeer.execution.observation import Observation
 from costeer.geometry import Pose
 
-__all__ = ["FORCE_OVERSHOOT_M", "Goal", "goal_of", "steer"]
+__all__ = ["FORCE_OVERSHOOT_M", "Goal", "cap_speed", "goal_of", "steer"]
 
 FORCE_OVERSHOOT_M = 0.03
 """How far past the target a force transition pushes [m] (contact stops the frame first)."""
@@ -111,3 +111,10 @@ def steer(obs: Observation, goal: Goal, time_s: float, gain_per_m: float | None 
 
 def _overshoot(goal: Goal, obs: Observation) -> float:
     return float(np.linalg.norm(goal.point_m - obs.T_w_target.translation_m))
+
+
+def cap_speed(axes: np.ndarray, limit: float) -> np.ndarray:
+    """``axes`` shortened to length ``limit`` if longer (the direction is kept): a person's
+    command in a state that ends on a force (see :data:`FORCE_APPROACH_SPEED`)."""
+    n = float(np.linalg.norm(axes))
+    return axes * (limit / n) if n > limit else axes

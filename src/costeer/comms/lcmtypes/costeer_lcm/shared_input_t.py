@@ -9,11 +9,11 @@ import struct
 
 class shared_input_t(object):
 
-    __slots__ = ["utime", "seq", "num_axes", "axes", "buttons"]
+    __slots__ = ["utime", "seq", "num_axes", "axes", "buttons", "state_index"]
 
-    __typenames__ = ["int64_t", "int64_t", "int32_t", "double", "int32_t"]
+    __typenames__ = ["int64_t", "int64_t", "int32_t", "double", "int32_t", "int32_t"]
 
-    __dimensions__ = [None, None, None, ["num_axes"], None]
+    __dimensions__ = [None, None, None, ["num_axes"], None, None]
 
     def __init__(self):
         self.utime = 0
@@ -34,6 +34,12 @@ class shared_input_t(object):
         LCM Type: int32_t
         """
 
+        self.state_index = 0
+        """
+        bit mask
+        LCM Type: int32_t
+        """
+
 
     def encode(self):
         buf = BytesIO()
@@ -44,7 +50,7 @@ class shared_input_t(object):
     def _encode_one(self, buf):
         buf.write(struct.pack(">qqi", self.utime, self.seq, self.num_axes))
         buf.write(struct.pack('>%dd' % self.num_axes, *self.axes[:self.num_axes]))
-        buf.write(struct.pack(">i", self.buttons))
+        buf.write(struct.pack(">ii", self.buttons, self.state_index))
 
     @staticmethod
     def decode(data: bytes):
@@ -61,13 +67,13 @@ class shared_input_t(object):
         self = shared_input_t()
         self.utime, self.seq, self.num_axes = struct.unpack(">qqi", buf.read(20))
         self.axes = struct.unpack('>%dd' % self.num_axes, buf.read(self.num_axes * 8))
-        self.buttons = struct.unpack(">i", buf.read(4))[0]
+        self.buttons, self.state_index = struct.unpack(">ii", buf.read(8))
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if shared_input_t in parents: return 0
-        tmphash = (0x3b70be6cf72cf153) & 0xffffffffffffffff
+        tmphash = (0x53140ee844a97f6c) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None

@@ -1,0 +1,77 @@
+"""What a station over the link shows of the link, and the autonomy level the link supports.
+
+The shapers publish their statistics every second (``SHAPER_STATS_ROBOT`` carried across,
+``SHAPER_STATS_STATION`` from this side's own endpoint). The station endpoint measures the
+one-way latency of what reaches it from the robot; :func:`offered_level` maps it to the
+level a person can work at, as the DRC team did: at 50 ms a person steers a 3-D input in a
+closed loop (shared control), at 500 ms they cannot, and supervised autonomy (the Automaton
+steers, the operator reviews and approves the plan) is what the link supports.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = ["SHARED_MAX_LATENCY_S", "channel_rows", "link_text", "offered_level", "review_lines"]
+
+SHARED_MAX_LATENCY_S = 0.2
+"""Largest one-way latency at which shared control is offered [s] (the robot side's stale
+rule is 200 ms: input older than that holds the arm)."""
+
+
+def offered_level(stats: Any) -> tuple[str, str]:
+    """(``shared`` or ``auto``, why) from this side's shaper statistics (None: not measured)."""
+    if stats is None:
+        return "auto", "no link statistics yet: supervised autonomy"
+    latency = float(stats.latency_s)
+    if latency <= 0.0:
+        return "auto", "latency not measured yet: supervised autonomy"
+    if latency <= SHARED_MAX_LATENCY_S:
+        return "shared", (f"{latency * 1e3:.0f} ms one way ({stats.band}): shared control "
+                          "supported")
+    return "auto", (f"{latency * 1e3:.0f} ms one way ({stats.band}): too slow to steer; "
+                    "supervised autonomy")
+
+
+def link_text(robot: Any, station: Any) -> str:
+    """Both endpoints' band, pacing rate and use of the last second (markdown)."""
+    lines = []
+    for name, st in (("robot -> station", robot), ("station -> robot", station)):
+        if st is None:
+            lines.append(f"{name}: no statistics")
+            continue
+        lines.append(f"{st.side} endpoint: band **{st.band or '-'}**, "
+                     f"{st.latency_s * 1e3:.0f} ms, sends {st.sent_bps / 1e3:.1f} of "
+                     f"{st.target_bps / 1e3:.0f} kbps, receives {st.received_bps / 1e3:.1f} kbps")
+    return "  \n".join(lines)
+
+
+def channel_rows(*stats: Any) -> tuple[tuple[str, str, float, float, int], ...]:
+    """Per channel sent by each endpoint in its last second: (channel, from, link kbps,
+    messages, dropped), busiest first."""
+    rows = []
+    for st in stats:
+        if st is None:
+            continue
+        for c in st.channels:
+            if c.direction == "sent":
+                rows.append((c.channel, st.side, c.link_bytes * 8 / 1e3, float(c.messages),
+                             int(c.dropped)))
+    return tuple(sorted(rows, key=lambda r: -r[2]))
+
+
+def review_lines(report: Any, sct: Any) -> tuple[str, ...]:
+    """The planned motions of a feasibility report, one line per SCT state."""
+    out = []
+    for s in report.states:
+        state = sct.states[s.index]
+        if s.reason == "not a motion":
+            continue
+        traj = report.trajectories.get(s.index)
+        span = f", {float(traj.times_s[-1]):.1f} s" if traj is not None else ""
+        near = f", clearance {s.min_distance_m * 1e3:.0f} mm" if s.min_distance_m else ""
+        verdict = "ok" if s.ok else f"FAILS: {s.reason}"
+        out.append(f"#{s.index} {state.operation} ({s.motion}{span}{near}): {verdict}")
+    if not report.ok and report.failure is not None:
+        out.append(f"motion check failed at state #{report.failure.index}")
+    return tuple(out)

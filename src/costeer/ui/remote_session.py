@@ -1,0 +1,349 @@
+"""The operator station's session when the robot is on the other side of the link (LCM).
+
+:class:`RemoteSession` has the interface of :class:`~costeer.ui.session.Session`, so the
+same viser station (:class:`~costeer.ui.app.OperatorStation`, its panels) serves it; what
+differs is where things happen. Here, on the operator side: the world model, task planning
+(Fast Downward), the motion check of the plan for review (:func:`costeer.motion.feasibility
+.check_sct`: every planned motion from the world model, no simulator) and the operator's
+input. On the robot side (``costeer robot``): execution, the safety rules and the motions
+actually executed, planned at each state's entry from the measured state.
+
+The session's live thread talks to this side's LCM network: it follows ``ROBOT_STATE``
+(mirrored into a kinematic copy of the scene for the 3-D view: the robot's joints are the
+robot's, the objects are the world model's), ``SCT_STATUS``, ``SCT_EVENT``,
+``SCT_GUIDANCE`` (the guide line) and both shapers' statistics; it sends the heartbeat
+(4 Hz), the approved plan (again every 3 s until the robot runs it), Stop (every 0.2 s until
+acknowledged), the operator's commands and, in shared control, the input of whoever holds
+control on ``SHARED_INPUT`` at 50 Hz, time-stamped when read.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from typing import Any
+
+import numpy as np
+
+from costeer.comms.lcmtypes import costeer_lcm as t
+from costeer.errors import InputError
+from costeer.pipeline import PlannedTask, clip
+from costeer.remote.bus import Bus, now_us
+from costeer.remote.station_user import observation_from_guidance
+from costeer.ui.remote_link import channel_rows, link_text, offered_level, review_lines
+from costeer.ui.session import Session
+from costeer.ui.view import RemoteView
+from costeer.world import WorldState
+
+__all__ = ["RemoteSession"]
+
+CONNECTED_S = 3.0
+"""The robot counts as connected while its state or heartbeat arrived this recently [s]."""
+INPUT_HZ = 50.0
+
+
+class RemoteSession(Session):
+    """A station session over LCM (see the module docstring)."""
+
+    is_remote = True
+
+    def __init__(self, world: Any, library: Any, lcm_url: str, *, follow_link: bool = True,
+                 check_motions: bool = True):
+        self._bus = Bus(lcm_url)
+        self._pub = Bus(lcm_url)
+        self._link_lock = threading.RLock()
+        self._robot_state: t.robot_state_t | None = None
+        self._status: t.sct_status_t | None = None
+        self._guidance: t.sct_guidance_t | None = None
+        self._stats: dict[str, Any] = {"robot": None, "station": None}
+        self._t_robot = -np.inf
+        self._plan: t.plan_t | None = None
+        self._sent_sct: Any = None
+        self._stop: t.stop_t | None = None
+        self._acks: set[int] = set()
+        self._reported: set[str] = set()
+        self._check_motions = check_motions
+        self._review: tuple[str, ...] = ()
+        self._qadr: dict[str, int] = {}
+        self._fadr: list[int] = []
+        self.follow_link = follow_link
+        """The mode follows the level the link supports until the operator picks one."""
+        for channel, fn in (("ROBOT_STATE", self._on_state), ("ROBOT_HEARTBEAT", self._on_beat),
+                            ("SCT_STATUS", self._on_status), ("SCT_EVENT", self._on_event),
+                            ("SCT_GUIDANCE", self._on_guidance), ("STOP_ACK", self._on_ack),
+                            ("SHAPER_STATS_ROBOT", self._on_stats),
+                            ("SHAPER_STATS_STATION", self._on_stats)):
+            self._bus.on(channel, fn)
+        super().__init__(world, library, realtime=True)
+        self.message = "Waiting for the robot side; pick or type a goal, then Plan."
+        self.mode = "auto"  # until the link is measured
+        robot = self.sim.scene.robots[self.relay.info.instance]
+        m = self.sim.model
+        self._fadr = [int(m.joint(robot.name(j)).qposadr[0])
+                      for j in robot.description.finger_joints]
+        self._qadr = {j: int(m.joint(robot.name(j)).qposadr[0])
+                      for j in robot.description.arm_joints}
+
+    # -- what arrives -----------------------------------------------------------------------
+    def _on_state(self, msg: t.robot_state_t) -> None:
+        with self._link_lock:
+            self._robot_state, self._t_robot = msg, time.monotonic()
+
+    def _on_beat(self, _msg: t.heartbeat_t) -> None:
+        self._t_robot = time.monotonic()
+
+    def _on_status(self, msg: t.sct_status_t) -> None:
+        with self._link_lock:
+            old, self._status = self._status, msg
+        plan = self._plan
+        if plan is None or msg.sct_id != plan.plan_id:
+            return
+        if msg.phase in ("done", "failed") and plan.plan_id not in self._reported:
+            self._reported.add(plan.plan_id)
+            self._finished(msg.phase == "done")
+        elif old is None or old.state_index != msg.state_index:
+            self.version += 1
+
+    def _on_event(self, msg: t.sct_event_t) -> None:
+        if msg.kind in ("state_entered", "state_left", "block_effect", "stale_command",
+                        "command_fresh", "progress"):
+            return  # the SCT table shows these; the log keeps the rest
+        detail = json.loads(msg.detail_json) if msg.detail_json else {}
+        text = detail.get("message") or detail.get("reason") or ""
+        self.note(f"robot: {msg.kind} {msg.state_name} {clip(str(text), 200)}".rstrip(),
+                  headline=msg.kind in ("fault", "stopped", "replanned"))
+
+    def _on_guidance(self, msg: t.sct_guidance_t) -> None:
+        with self._link_lock:
+            self._guidance = msg
+        sct = self._sent_sct
+        if sct is not None and self._plan is not None and msg.sct_id == self._plan.plan_id:
+            obs = observation_from_guidance(sct, msg)
+            if obs is not None:
+                if self.source.observation is None or \
+                        self.source.observation.state.index != obs.state.index:
+                    self.source.state_entered(obs)
+                self.source.observation = obs
+
+    def _on_ack(self, msg: t.stop_ack_t) -> None:
+        with self._link_lock:
+            if msg.stop_id not in self._acks:
+                self._acks.add(msg.stop_id)
+                if self._stop is not None and msg.stop_id == self._stop.stop_id:
+                    ms = (msg.utime_holding - self._stop.utime) / 1e3
+                    self.note(f"robot holds ({ms:.0f} ms after the press)")
+
+    def _on_stats(self, msg: t.shaper_stats_t) -> None:
+        with self._link_lock:
+            self._stats[msg.side] = msg
+        if msg.side == "station" and self.follow_link and not self.running:
+            level, _why = offered_level(msg)
+            if level != self.mode:
+                self.mode = level
+                self.version += 1
+
+    def _finished(self, success: bool) -> None:
+        with self._lock:
+            sct = self._sent_sct
+            if success and sct is not None:  # the robot side reached the SCT's end
+                state = self.state
+                for s in sct.states:
+                    state = state.apply(s.block_effect)
+                self.state = WorldState(state.facts, self.state.poses)
+            self.task = None
+            self.note("robot: done, the goal reached" if success else "robot: the run failed")
+        # planned, so off the live thread (the heartbeat must go on)
+        threading.Thread(target=self.refresh_goals, daemon=True).start()
+
+    # -- the live loop (the embedded session steps physics here) -----------------------------
+    def _idle_loop(self) -> None:
+        t_beat = t_plan = t_stop = t_input = 0.0
+        hb = t.heartbeat_t()
+        hb.sender = "station"
+        while self._alive:
+            self._bus.poll(0.005)
+            wall = time.monotonic()
+            if wall - t_beat >= 0.25:
+                hb.utime, hb.seq = now_us(), hb.seq + 1
+                self._pub.publish("STATION_HEARTBEAT", hb)
+                t_beat = wall
+            plan, status = self._plan, self._status
+            if plan is not None and plan.plan_id not in self._reported and \
+                    (status is None or status.sct_id != plan.plan_id) and wall - t_plan > 3.0:
+                plan.utime = now_us()
+                self._pub.publish("PLAN", plan)
+                t_plan = wall
+            stop = self._stop
+            if stop is not None and stop.stop_id not in self._acks and wall - t_stop >= 0.2:
+                self._pub.publish("STOP", stop)  # the same id and press time, until acked
+                t_stop = wall
+            if self.running and wall - t_input >= 1.0 / INPUT_HZ and \
+                    "shared" in (self.mode, self.active_mode()):
+                self._send_input()
+                t_input = wall
+            self._mirror()
+
+    def _send_input(self) -> None:
+        from costeer.remote.shared_input import buttons_to_bits
+
+        axes, buttons = self.source.take()
+        msg = t.shared_input_t()
+        msg.utime, msg.num_axes = now_us(), 3
+        msg.axes = [float(v) for v in axes]
+        msg.buttons = buttons_to_bits(buttons)
+        obs = self.source.observation  # the state the person is shown
+        msg.state_index = obs.state.index if obs is not None else -1
+        self._pub.publish("SHARED_INPUT", msg)
+
+    def _mirror(self) -> None:
+        msg = self._robot_state
+        if msg is None or not self._qadr:
+            return
+        with self.sim_lock:
+            d = self.sim.data
+            for name, q in zip(msg.joint_names, msg.q_rad, strict=False):
+                if name in self._qadr:
+                    d.qpos[self._qadr[name]] = q
+            for adr in self._fadr:
+                d.qpos[adr] = msg.gripper_m / max(1, len(self._fadr))
+            d.time = msg.sim_time_s
+            import mujoco
+
+            mujoco.mj_kinematics(self.sim.model, d)
+
+    # -- the Session interface ----------------------------------------------------------------
+    @property
+    def connected(self) -> bool:
+        return time.monotonic() - self._t_robot < CONNECTED_S
+
+    @property
+    def running(self) -> bool:
+        plan, status = self._plan, self._status
+        return plan is not None and status is not None and status.sct_id == plan.plan_id \
+            and status.phase not in ("done", "failed", "idle")
+
+    @property
+    def stopped(self) -> bool:
+        msg = self._robot_state
+        return msg is not None and msg.holding and msg.hold_reason in ("stop", "paused")
+
+    def running_sct(self) -> Any:
+        return self._sent_sct if self.running else None
+
+    def current_index(self) -> int | None:
+        status = self._status
+        if not self.running or status is None or status.state_index < 0:
+            return None
+        return int(status.state_index)
+
+    def active_mode(self) -> str:
+        g, status = self._guidance, self._status
+        if self.running and status is not None:
+            if g is not None and g.sct_id == status.sct_id and now_us() - g.utime < 1e6:
+                return "shared" if g.steering == "user" else "auto"
+            return "shared" if status.level == "shared" else "auto"
+        return self.mode
+
+    def plan(self, goal_text: str) -> PlannedTask:
+        task = super().plan(goal_text)
+        self._review = ()
+        if task.found and task.sct is not None and self._check_motions:
+            threading.Thread(target=self._check, args=(task,), daemon=True).start()
+        return task
+
+    def _check(self, task: PlannedTask) -> None:
+        """Plan every motion of the SCT here, from the world model, for the operator's review."""
+        from costeer.motion.feasibility import check_sct
+
+        self.note("planning the motions for review ...", headline=False)
+        report = check_sct(task.sct, self.world)
+        with self._lock:
+            if self.task is task:
+                self._review = review_lines(report, task.sct)
+                self.note(f"motions planned for review: {'all feasible' if report.ok else 'NOT feasible'}"
+                          f" ({report.time_s:.1f} s)")
+
+    def execute(self) -> None:
+        """Approve the reviewed plan: send it to the robot side to execute at the mode's level."""
+        from costeer.sct.export import to_json
+
+        with self._lock:
+            if not self.connected:
+                raise InputError("robot disconnected: nothing arrives from the robot side")
+            if self.running:
+                raise InputError("already executing; press Stop first")
+            if self.task is None or self.task.sct is None:
+                raise InputError("nothing to approve: plan a goal first")
+            plan = t.plan_t()
+            plan.plan_id = f"plan-{now_us()}"
+            plan.goal, plan.steps = str(self.task.result.goal), [str(s) for s in self.task.sct.plan]
+            plan.num_steps = len(plan.steps)
+            plan.sct_json = to_json(self.task.sct, indent=None)
+            plan.approved = True
+            plan.level = "shared" if self.mode == "shared" else "supervised"
+            self.source.clear()
+            self.source.observation = None
+            self._sent_sct, self._plan = self.task.sct, plan
+            self.note(f"approved {clip(self.goal_text)}: sent to the robot ({plan.level})")
+
+    def command(self, kind: str, argument: str = "") -> None:
+        """An operator command to the robot side: pause, resume, take_over, set_level."""
+        msg = t.operator_command_t()
+        msg.utime, msg.kind, msg.argument = now_us(), kind, argument
+        for _ in range(2):  # OPERATOR_COMMAND has FEC; a second copy costs little
+            self._pub.publish("OPERATOR_COMMAND", msg)
+        self.note(f"{kind} {argument}".strip() + " sent to the robot")
+
+    def set_mode(self, mode: str) -> None:
+        super_modes = ("shared", "auto")
+        if mode not in super_modes:
+            raise InputError(f"unknown mode {mode!r}; valid modes: shared, auto")
+        self.follow_link = False  # the operator overrides what the link offers
+        with self._lock:
+            self.mode = mode
+            self.version += 1
+        if self.running:
+            self.command("set_level", "shared" if mode == "shared" else "supervised")
+        else:
+            self.note(f"mode: {mode} (chosen by the operator)")
+
+    def stop(self) -> None:
+        msg = t.stop_t()
+        msg.utime = msg.stop_id = now_us()
+        msg.reason = "operator"
+        with self._link_lock:
+            self._stop = msg
+        self._pub.publish("STOP", msg)
+        self.source.clear()
+        self.note("STOP pressed: sent to the robot")
+
+    def reset(self) -> None:
+        raise InputError("the robot side is not reset from the station: restart costeer robot")
+
+    def request_view(self, request: Any) -> Any:
+        raise InputError("sensor views through the link are not built yet")
+
+    def fit(self, name: str, origin_m: Any, direction: Any) -> Any:
+        raise InputError("fitting through the link is not built yet")
+
+    def remote_view(self) -> RemoteView:
+        with self._link_lock:
+            status, state = self._status, self._robot_state
+            robot, station = self._stats["robot"], self._stats["station"]
+        line = "robot disconnected" if not self.connected else "robot connected"
+        if status is not None and self.connected:
+            line += (f" · {status.phase} · state {status.state_index + 1}/{status.num_states}"
+                     f" {status.state_name} · {status.level}")
+        if state is not None and state.holding and self.connected:
+            line += f" · HOLDING ({state.hold_reason})"
+        level, why = offered_level(station)
+        return RemoteView(self.connected, line, link_text(robot, station),
+                          channel_rows(robot, station),
+                          f"the link supports: **{'shared control' if level == 'shared' else 'supervised autonomy'}** ({why})"
+                          + ("" if self.follow_link else " · mode chosen by the operator"),
+                          self._review, self._plan is not None and self.running)
+
+    def close(self) -> None:
+        self._alive = False
+        self._idle.join(timeout=2.0)
