@@ -10,7 +10,6 @@ operator's approval is given up front) on both bands, and on the fast band share
 (``shared``: a seeded simulated person at the station steers through the link).
 """
 
-
 from __future__ import annotations
 
 import json
@@ -91,7 +90,8 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
                                   str(timeout_s), **quiet))
             station = _costeer("station", "--lcm", urls[1], "--stop-at", str(stop_at_s),
                                "--timeout", str(timeout_s), "--quiet", "--level", level,
-                               "--seed", str(seed), stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+                               "--seed", str(seed), stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, text=True)
             procs.append(station)
             cam = threading.Thread(target=_camera, args=(urls[0], camera_hz, stop), daemon=True)
             cam.start()

@@ -2,11 +2,12 @@
 
 :class:`GuardedRobot` is a :class:`costeer.robot.Robot` that wraps another. A link thread of
 its own reads the robot side's LCM network and publishes the robot state (20 Hz) and the
-heartbeat (4 Hz) whatever the executor is doing (planning a motion, say). On ``STOP`` (and on an ``OPERATOR_COMMAND`` ``pause``) it holds
-the arm at once -- from that thread, between two physics steps -- and acknowledges on
-``STOP_ACK`` with the time the arm was holding; it also holds when the station's heartbeat has
-been silent for ``heartbeat_timeout_s``. Only an operator's ``resume`` sent after the hold began
-(with the heartbeat back) lets the executor move the arm again. While it holds, the SCT's clock
+heartbeat (4 Hz) whatever the executor is doing (planning a motion, say). On ``STOP`` (and
+on an ``OPERATOR_COMMAND`` ``pause``) it holds the arm at once -- from that thread, between
+two physics steps -- and acknowledges (a Stop) on ``STOP_ACK`` with the time the arm was
+holding; it also holds when the station's heartbeat has been silent for
+``heartbeat_timeout_s``. Only an operator's ``resume`` sent after the hold began (with the
+heartbeat back) lets the executor move the arm again. While it holds, the SCT's clock
 (``time_s``) stands still, so that state timeouts count only time the robot could move.
 """
 

@@ -5,10 +5,11 @@ It holds the arm until a plan arrives on ``PLAN`` with ``approved`` set, rebuild
 the plan's JSON (what the operator reviewed is what runs), executes it in real time (the
 guard paces the simulation to the wall clock) at the plan's level -- ``supervised`` (the
 Automaton steers) or ``shared`` (the station's person steers through ``SHARED_INPUT``, see
-:mod:`costeer.remote.shared_input`; either may hand over to the other) -- and publishes the robot state, SCT status and events. Stop, heartbeat loss and resume are
-:class:`~costeer.remote.guard.GuardedRobot`'s.
-Motions are planned here, on the robot side, because the motion engine still needs the
-simulation's scene (until motion planning without the simulator lands).
+:mod:`costeer.remote.shared_input`; either may hand over to the other) -- and publishes the
+robot state, SCT status and events. Stop, pause, heartbeat loss and resume are
+:class:`~costeer.remote.guard.GuardedRobot`'s. The motions executed are planned here, at each
+state's entry from the measured scene (as ``costeer run`` does); the station plans them
+from its world model for the operator's review before approving.
 """
 
 from __future__ import annotations

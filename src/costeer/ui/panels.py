@@ -83,8 +83,10 @@ class ClientPanel:
                 self.robot_line = gui.add_markdown("")
                 for label, kind in (("Pause", "pause"), ("Resume", "resume"),
                                     ("Take over", "take_over")):
-                    gui.add_button(label).on_click(self._guard(
-                        lambda k=kind: station.remote_command(self.cid, k)))
+                    def send(_ev: Any, k: str = kind) -> None:
+                        station.remote_command(self.cid, k)
+
+                    gui.add_button(label).on_click(self._guard_event(send))
                 self.link = gui.add_markdown("")
                 self.channels = gui.add_html("")
         with gui.add_folder("Plan and SCT"):

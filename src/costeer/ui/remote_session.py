@@ -261,8 +261,8 @@ class RemoteSession(Session):
         with self._lock:
             if self.task is task:
                 self._review = review_lines(report, task.sct)
-                self.note(f"motions planned for review: {'all feasible' if report.ok else 'NOT feasible'}"
-                          f" ({report.time_s:.1f} s)")
+                verdict = "all feasible" if report.ok else "NOT feasible"
+                self.note(f"motions planned for review: {verdict} ({report.time_s:.1f} s)")
 
     def execute(self) -> None:
         """Approve the reviewed plan: send it to the robot side to execute at the mode's level."""
@@ -338,11 +338,12 @@ class RemoteSession(Session):
         if state is not None and state.holding and self.connected:
             line += f" · HOLDING ({state.hold_reason})"
         level, why = offered_level(station)
+        name = "shared control" if level == "shared" else "supervised autonomy"
+        offered = f"the link supports: **{name}** ({why})" + (
+            "" if self.follow_link else " · mode chosen by the operator")
         return RemoteView(self.connected, line, link_text(robot, station),
-                          channel_rows(robot, station),
-                          f"the link supports: **{'shared control' if level == 'shared' else 'supervised autonomy'}** ({why})"
-                          + ("" if self.follow_link else " · mode chosen by the operator"),
-                          self._review, self._plan is not None and self.running)
+                          channel_rows(robot, station), offered, self._review,
+                          self._plan is not None and self.running)
 
     def close(self) -> None:
         self._alive = False
