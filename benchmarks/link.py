@@ -125,7 +125,8 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             "state_rate_hz": report.get("state_rate_hz"),
             "state_latency_p99_s": report.get("state_latency_p99_s"),
             "stop_latency_s": (report.get("stop_latency_s") or [None])[0],
-            "router_queue_drops": drops, "reason": report.get("reason", "")}
+            "router_queue_drops": drops, "heartbeat_holds": report.get("heartbeat_holds"),
+            "reason": report.get("reason", "")}
 
 
 def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:

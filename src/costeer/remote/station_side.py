@@ -54,6 +54,8 @@ class StationReport:
     stop_ack_s: list[float] = field(default_factory=list)
     """From the press to the acknowledgement arriving here [s]."""
     events: int = 0
+    heartbeat_holds: int = 0
+    """Times the robot held for a heartbeat loss and this station said resume."""
     shaper_stats: list[Any] = field(default_factory=list)
     reason: str = ""
 
@@ -63,7 +65,8 @@ class StationReport:
                 "task_time_s": self.task_time_s, "state_rate_hz": self.states_hz,
                 "state_latency_p99_s": lat[int(0.99 * (len(lat) - 1))] if lat else None,
                 "stop_latency_s": self.stop_latency_s, "stop_ack_s": self.stop_ack_s,
-                "events": self.events, "reason": self.reason}
+                "events": self.events, "heartbeat_holds": self.heartbeat_holds,
+                "reason": self.reason}
 
 
 def run_station(world: Any, library: Any, goal: Any, run: StationRun,
@@ -83,6 +86,7 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
 
     def on_state(msg: t.robot_state_t) -> None:
         seen["robot"], seen["holding"] = True, msg.holding
+        seen["reason"] = msg.hold_reason
         states.append(time.time())
         report.state_latency_s.append(time.time() - msg.utime / 1e6)
 
@@ -104,7 +108,8 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
     user = StationUser(task.sct, plan.plan_id, run.user_seed) if run.level == "shared" else None
     if user is not None:
         bus.on("SCT_GUIDANCE", user.on_guidance)
-    t_input = 0.0
+    t_input = t_beat_resume = 0.0
+    beat_hold = False
     hb = t.heartbeat_t()
     hb.sender = "station"
     t0 = time.monotonic()
@@ -136,6 +141,19 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
             report.success = status.phase == "done"
             report.task_time_s = wall - (t_running or wall)
             break
+        if running and seen.get("reason") == "heartbeat_lost":
+            # the robot heard nothing from here for a second (this process or the link
+            # stalled): it holds until told; the scripted operator tells it, and counts
+            if not beat_hold:
+                beat_hold = True
+                report.heartbeat_holds += 1
+            if wall - t_beat_resume >= 1.0:
+                cmd = t.operator_command_t()
+                cmd.utime, cmd.kind = now_us(), "resume"
+                bus.publish("OPERATOR_COMMAND", cmd)
+                t_beat_resume = wall
+        elif seen.get("reason") != "heartbeat_lost":
+            beat_hold = False
         if user is not None and running and wall - t_input >= 1.0 / run.input_hz:
             sample = user.sample()
             if sample is not None:

@@ -107,7 +107,7 @@ class RemoteSession(Session):
 
     def _on_event(self, msg: t.sct_event_t) -> None:
         if msg.kind in ("state_entered", "state_left", "block_effect", "stale_command",
-                        "command_fresh", "progress"):
+                        "command_fresh", "constraint_active", "constraint_released"):
             return  # the SCT table shows these; the log keeps the rest
         detail = json.loads(msg.detail_json) if msg.detail_json else {}
         text = detail.get("message") or detail.get("reason") or ""
