@@ -17,6 +17,7 @@ from typing import Any
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus, now_us
+from costeer.remote.plan_msg import approved_plan
 from costeer.remote.station_user import StationUser
 
 __all__ = ["StationReport", "StationRun", "run_station"]
@@ -73,7 +74,6 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
                 on_tick: Any = None) -> StationReport:
     """Plan, send, watch until the robot reports done or failed (or ``timeout_s``)."""
     from costeer.pipeline import plan_task
-    from costeer.sct.export import to_json
 
     task = plan_task(world, library, goal)
     report = StationReport([str(s) for s in task.sct.plan] if task.sct else [])
@@ -97,14 +97,7 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
     bus.on("STOP_ACK", lambda msg: seen["acks"].setdefault(msg.stop_id, (msg, time.time())))
     bus.on("SHAPER_STATS_ROBOT", report.shaper_stats.append)
 
-    plan = t.plan_t()
-    plan.plan_id = f"plan-{now_us()}"
-    plan.goal = str(task.result.goal)
-    plan.steps = report.plan
-    plan.num_steps = len(plan.steps)
-    plan.sct_json = to_json(task.sct, indent=None)
-    plan.approved = True
-    plan.level = run.level
+    plan = approved_plan(task, run.level)
     user = StationUser(task.sct, plan.plan_id, run.user_seed) if run.level == "shared" else None
     if user is not None:
         bus.on("SCT_GUIDANCE", user.on_guidance)

@@ -1,4 +1,4 @@
-"""What a station over the link shows of the link, and the autonomy level the link supports.
+"""What a station over the link shows: the link, the level it supports, the robot's pose.
 
 The shapers publish their statistics every second (``SHAPER_STATS_ROBOT`` carried across,
 ``SHAPER_STATS_STATION`` from this side's own endpoint). The station endpoint measures the
@@ -12,7 +12,8 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["SHARED_MAX_LATENCY_S", "channel_rows", "link_text", "offered_level", "review_lines"]
+__all__ = ["SHARED_MAX_LATENCY_S", "RobotMirror", "channel_rows", "link_text", "offered_level",
+           "review_lines"]
 
 SHARED_MAX_LATENCY_S = 0.2
 """Largest one-way latency at which shared control is offered [s] (the robot side's stale
@@ -75,3 +76,36 @@ def review_lines(report: Any, sct: Any) -> tuple[str, ...]:
     if not report.ok and report.failure is not None:
         out.append(f"motion check failed at state #{report.failure.index}")
     return tuple(out)
+
+
+class RobotMirror:
+    """The robot's measured joints (``ROBOT_STATE``) in a kinematic copy of the scene.
+
+    The station's 3-D view draws a MuJoCo model of the scene built from its world model;
+    nothing is simulated here: the robot's arm and finger joints are set from the message
+    and the poses follow by forward kinematics. The objects stay where the world model puts
+    them (the robot side does not send the object poses it measures yet).
+    """
+
+    def __init__(self, sim: Any, instance: str):
+        robot = sim.scene.robots[instance]
+        m = sim.model
+        self.sim = sim
+        self._arm = {j: int(m.joint(robot.name(j)).qposadr[0])
+                     for j in robot.description.arm_joints}
+        self._fingers = [int(m.joint(robot.name(j)).qposadr[0])
+                         for j in robot.description.finger_joints]
+
+    def show(self, msg: Any) -> None:
+        """Pose the copy as ``msg`` says (call under the simulation's lock)."""
+        import mujoco
+
+        d = self.sim.data
+        for name, q in zip(msg.joint_names, msg.q_rad, strict=False):
+            if name in self._arm:
+                d.qpos[self._arm[name]] = q
+        for adr in self._fingers:  # the message has the opening: shared by the fingers
+            d.qpos[adr] = msg.gripper_m / max(1, len(self._fingers))
+        d.time = msg.sim_time_s
+        mujoco.mj_kinematics(self.sim.model, d)
+

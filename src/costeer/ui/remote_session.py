@@ -30,8 +30,9 @@ from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.errors import InputError
 from costeer.pipeline import PlannedTask, clip
 from costeer.remote.bus import Bus, now_us
+from costeer.remote.plan_msg import approved_plan
 from costeer.remote.station_user import observation_from_guidance
-from costeer.ui.remote_link import channel_rows, link_text, offered_level, review_lines
+from costeer.ui.remote_link import RobotMirror, channel_rows, link_text, offered_level, review_lines
 from costeer.ui.session import Session
 from costeer.ui.view import RemoteView
 from costeer.world import WorldState
@@ -65,8 +66,7 @@ class RemoteSession(Session):
         self._reported: set[str] = set()
         self._check_motions = check_motions
         self._review: tuple[str, ...] = ()
-        self._qadr: dict[str, int] = {}
-        self._fadr: list[int] = []
+        self._mirror_of: RobotMirror | None = None
         self.follow_link = follow_link
         """The mode follows the level the link supports until the operator picks one."""
         for channel, fn in (("ROBOT_STATE", self._on_state), ("ROBOT_HEARTBEAT", self._on_beat),
@@ -78,12 +78,7 @@ class RemoteSession(Session):
         super().__init__(world, library, realtime=True)
         self.message = "Waiting for the robot side; pick or type a goal, then Plan."
         self.mode = "auto"  # until the link is measured
-        robot = self.sim.scene.robots[self.relay.info.instance]
-        m = self.sim.model
-        self._fadr = [int(m.joint(robot.name(j)).qposadr[0])
-                      for j in robot.description.finger_joints]
-        self._qadr = {j: int(m.joint(robot.name(j)).qposadr[0])
-                      for j in robot.description.arm_joints}
+        self._mirror_of = RobotMirror(self.sim, self.relay.info.instance)
 
     # -- what arrives -----------------------------------------------------------------------
     def _on_state(self, msg: t.robot_state_t) -> None:
@@ -197,20 +192,10 @@ class RemoteSession(Session):
         self._pub.publish("SHARED_INPUT", msg)
 
     def _mirror(self) -> None:
-        msg = self._robot_state
-        if msg is None or not self._qadr:
-            return
-        with self.sim_lock:
-            d = self.sim.data
-            for name, q in zip(msg.joint_names, msg.q_rad, strict=False):
-                if name in self._qadr:
-                    d.qpos[self._qadr[name]] = q
-            for adr in self._fadr:
-                d.qpos[adr] = msg.gripper_m / max(1, len(self._fadr))
-            d.time = msg.sim_time_s
-            import mujoco
-
-            mujoco.mj_kinematics(self.sim.model, d)
+        msg, mirror = self._robot_state, self._mirror_of
+        if msg is not None and mirror is not None:
+            with self.sim_lock:
+                mirror.show(msg)
 
     # -- the Session interface ----------------------------------------------------------------
     @property
@@ -266,8 +251,6 @@ class RemoteSession(Session):
 
     def execute(self) -> None:
         """Approve the reviewed plan: send it to the robot side to execute at the mode's level."""
-        from costeer.sct.export import to_json
-
         with self._lock:
             if not self.connected:
                 raise InputError("robot disconnected: nothing arrives from the robot side")
@@ -275,13 +258,7 @@ class RemoteSession(Session):
                 raise InputError("already executing; press Stop first")
             if self.task is None or self.task.sct is None:
                 raise InputError("nothing to approve: plan a goal first")
-            plan = t.plan_t()
-            plan.plan_id = f"plan-{now_us()}"
-            plan.goal, plan.steps = str(self.task.result.goal), [str(s) for s in self.task.sct.plan]
-            plan.num_steps = len(plan.steps)
-            plan.sct_json = to_json(self.task.sct, indent=None)
-            plan.approved = True
-            plan.level = "shared" if self.mode == "shared" else "supervised"
+            plan = approved_plan(self.task, "shared" if self.mode == "shared" else "supervised")
             self.source.clear()
             self.source.observation = None
             self._sent_sct, self._plan = self.task.sct, plan
