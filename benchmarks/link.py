@@ -55,7 +55,7 @@ def _camera(url: str, hz: float, stop: threading.Event) -> None:
 
 def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
          camera_hz: float, timeout_s: float) -> dict[str, Any]:
-    from costeer.comms.link import LinkEmulator, LinkParams
+    from costeer.comms.link import WINDOW_S, LinkEmulator, LinkParams
 
     urls = (f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304",
             f"udpm://239.255.76.68:{port + 1}?ttl=0&recv_buf_size=4194304")
@@ -103,18 +103,25 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
                     p.wait(timeout=10)
                 except subprocess.TimeoutExpired:
                     p.kill()
-        drops = emu.counters()["a_to_b"].queue_drops
+        counters = emu.counters()
     try:
         report = json.loads(out.strip().splitlines()[-1])
     except (IndexError, ValueError):
         report = {"success": False, "reason": "the station printed no report"}
+    up = counters["a_to_b"]
     return {"success": bool(report.get("success")), "task_time_s": report.get("task_time_s"),
-            "link_bps_max": max(per_second) if per_second else None,
+            # the largest 1 s of wire bytes leaving the bottleneck (exact, sliding window)
+            "link_bps_max": up.max_window_bytes * 8.0 / WINDOW_S,
+            # the same counted when the relay handed packets on, in ~1 s samples
+            "link_bps_max_sampled": max(per_second) if per_second else None,
             "link_bps_mean": sum(per_second) / len(per_second) if per_second else None,
             "state_rate_hz": report.get("state_rate_hz"),
             "state_latency_p99_s": report.get("state_latency_p99_s"),
             "stop_latency_s": (report.get("stop_latency_s") or [None])[0],
-            "router_queue_drops": drops, "reason": report.get("reason", "")}
+            "stop_ack_s": (report.get("stop_ack_s") or [None])[0],
+            "router_queue_drops": up.queue_drops,
+            "router_queue_max_bytes": {k: c.max_queue_bytes for k, c in counters.items()},
+            "reason": report.get("reason", "")}
 
 
 def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -129,12 +136,16 @@ def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "task_time_s": summary(vals("task_time_s"))["median"] if vals("task_time_s")
             else None,
             "link_bps_max": max(vals("link_bps_max")) if vals("link_bps_max") else None,
+            "link_bps_max_sampled": max(vals("link_bps_max_sampled"))
+            if vals("link_bps_max_sampled") else None,
             "link_bps_mean": summary(vals("link_bps_mean"))["mean"] if vals("link_bps_mean")
             else None,
             "state_rate_hz": min(vals("state_rate_hz")) if vals("state_rate_hz") else None,
             "state_latency_p99_s": max(vals("state_latency_p99_s"))
             if vals("state_latency_p99_s") else None,
             "stop_latency_p99_s": p99("stop_latency_s"),
+            "stop_latency_max_s": max(vals("stop_latency_s")) if vals("stop_latency_s")
+            else None,
             "router_queue_drops": sum(vals("router_queue_drops")), "details": runs}
 
 
@@ -179,8 +190,9 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
                 modes["shaped" if shaped else "unshaped"] = _cell(cell)
             results.append({"name": name, "rate_bps": band["rate_bps"],
                             "delay_s": band["delay_s"], "modes": {"supervised": modes}})
-    keys = ["success_rate", "task_time_s", "link_bps_max", "link_bps_mean", "state_rate_hz",
-            "state_latency_p99_s", "stop_latency_p99_s", "router_queue_drops"]
+    keys = ["success_rate", "task_time_s", "link_bps_max", "link_bps_max_sampled",
+            "link_bps_mean", "state_rate_hz", "state_latency_p99_s", "stop_latency_p99_s",
+            "stop_latency_max_s", "router_queue_drops"]
     print_table(["band", "mode", *keys],
                 [[b["name"], m, *[b["modes"]["supervised"][m][k] for k in keys]]
                  for b in results for m in ("shaped", "unshaped")],

@@ -1,6 +1,6 @@
 """The link emulator: a userspace UDP relay with rate, queue, delay, jitter, loss, schedules."""
 
-from costeer.comms.link.direction import Direction, DirectionCounters
+from costeer.comms.link.direction import WINDOW_S, Direction, DirectionCounters
 from costeer.comms.link.emulator import DIRECTIONS, Address, LinkEmulator, parse_address
 from costeer.comms.link.params import IP_UDP_OVERHEAD_BYTES, LinkParams
 from costeer.comms.link.schedule import (
@@ -15,6 +15,7 @@ __all__ = [
     "DIRECTIONS",
     "DRC_BANDS",
     "IP_UDP_OVERHEAD_BYTES",
+    "WINDOW_S",
     "Address",
     "BandStep",
     "Direction",

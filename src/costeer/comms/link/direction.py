@@ -8,12 +8,20 @@ from dataclasses import dataclass
 
 from costeer.comms.link.params import LinkParams
 
-__all__ = ["Direction", "DirectionCounters"]
+__all__ = ["WINDOW_S", "Direction", "DirectionCounters"]
+
+WINDOW_S = 1.0
+"""The window of :attr:`DirectionCounters.max_window_bytes` [s]."""
 
 
 @dataclass
 class DirectionCounters:
-    """Packets and bytes (payload) that entered, were dropped at the queue, lost, delivered."""
+    """Packets and bytes (payload) that entered, were dropped at the queue, lost, delivered.
+
+    ``max_window_bytes`` is the most wire bytes (payload and headers) that left the bottleneck
+    within any window of ``WINDOW_S``, by the exact leave times: the link's own use, not
+    when the relay's thread got round to handing the packets on.
+    """
 
     received: int = 0
     received_bytes: int = 0
@@ -22,6 +30,7 @@ class DirectionCounters:
     delivered: int = 0
     delivered_bytes: int = 0
     max_queue_bytes: int = 0
+    max_window_bytes: int = 0
 
 
 class Direction:
@@ -37,6 +46,8 @@ class Direction:
         self._t_tokens = now_s
         self._line: deque[tuple[float, bytes]] = deque()
         self._last_due_s = 0.0
+        self._window: deque[tuple[float, int]] = deque()  # (leave time, wire bytes)
+        self._window_bytes = 0
 
     def set_params(self, params: LinkParams, now_s: float) -> None:
         """Change the link while it runs: queued packets stay, the new rate applies from now."""
@@ -109,6 +120,7 @@ class Direction:
                 self._t_tokens = t_leave
             data = self._queue.popleft()
             self._queued_bytes -= wire
+            self._count_leave(t_leave, wire)
             if p.loss > 0.0 and self._rng.random() < p.loss:
                 self.counters.lost += 1
                 continue
@@ -118,3 +130,12 @@ class Direction:
             due = max(t_leave + delay, self._last_due_s)  # jitter never reorders
             self._last_due_s = due
             self._line.append((due, data))
+
+    def _count_leave(self, t_leave: float, wire: int) -> None:
+        """Add a packet that crossed the bottleneck to the sliding window of link use."""
+        self._window.append((t_leave, wire))
+        self._window_bytes += wire
+        while self._window[0][0] <= t_leave - WINDOW_S:
+            self._window_bytes -= self._window.popleft()[1]
+        c = self.counters
+        c.max_window_bytes = max(c.max_window_bytes, self._window_bytes)

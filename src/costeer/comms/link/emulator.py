@@ -12,6 +12,8 @@ import json
 import random
 import select
 import socket
+import struct
+import sys
 import threading
 import time
 from dataclasses import dataclass
@@ -25,6 +27,12 @@ __all__ = ["DIRECTIONS", "Address", "LinkEmulator", "parse_address"]
 
 Address = tuple[str, int]
 DIRECTIONS = ("a_to_b", "b_to_a")
+# The kernel's receive time of each datagram (Linux SO_TIMESTAMPNS / SCM_TIMESTAMPNS, not
+# named in Python's socket module): a packet reaches the router when it arrives, not when the
+# relay's thread, late on a loaded machine, reads it; read late and stamped "now", packets
+# that came paced would leave the bottleneck back to back.
+_SO_TIMESTAMPNS = 35 if sys.platform.startswith("linux") else None
+_TIMESPEC = struct.Struct("@qq")
 
 
 def parse_address(text: str, what: str = "address") -> Address:
@@ -59,6 +67,13 @@ class LinkEmulator:
         self._peers: dict[str, Address | None] = {"a": a_peer, "b": b_peer}
         self._fixed = {side: peer is not None for side, peer in self._peers.items()}
         self._socks = {"a": _bind(a_listen), "b": _bind(b_listen)}
+        self._t_arrived = {"a": now, "b": now}
+        for sock in self._socks.values():
+            if _SO_TIMESTAMPNS is not None:
+                try:
+                    sock.setsockopt(socket.SOL_SOCKET, _SO_TIMESTAMPNS, 1)
+                except OSError:
+                    pass  # no kernel time stamps: packets count as arriving when read
         self._control = _bind(control) if control else None
         self._schedule = schedule
         self._step: object = None
@@ -135,15 +150,25 @@ class LinkEmulator:
     def _read(self, side: str, now: float) -> None:
         sock = self._socks[side]
         direction = self.directions["a_to_b" if side == "a" else "b_to_a"]
+        wall_minus_mono = time.time() - now
+        t_last = self._t_arrived[side]
         while True:
             try:
-                data, addr = sock.recvfrom(65535)
+                data, anc, _flags, addr = sock.recvmsg(65535, 64)
             except (BlockingIOError, ConnectionRefusedError):
                 return
+            t_arrived = now
+            for level, kind, value in anc:
+                if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS and \
+                        len(value) >= _TIMESPEC.size:
+                    sec, nsec = _TIMESPEC.unpack_from(value)
+                    t_arrived = sec + nsec * 1e-9 - wall_minus_mono
+            t_last = t_arrived = min(now, max(t_last, t_arrived))  # in order, not ahead
             if not self._fixed[side]:
                 self._peers[side] = addr[:2]  # learned, like a NAT
             with self._lock:
-                direction.offer(data, now)
+                direction.offer(data, t_arrived)
+            self._t_arrived[side] = t_last
 
     def _deliver(self, now: float) -> None:
         for name, direction in self.directions.items():

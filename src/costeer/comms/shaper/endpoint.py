@@ -34,6 +34,7 @@ from costeer.comms.shaper.header import (
     Header,
 )
 from costeer.comms.shaper.outgoing import ChannelCounters, Outgoing
+from costeer.comms.shaper.pacer import Pacer
 from costeer.errors import InputError
 
 __all__ = ["REQUEST_CHANNEL", "ShaperEndpoint"]
@@ -84,7 +85,7 @@ class ShaperEndpoint:
         self._in_counters = {cid: ChannelCounters() for cid in self._incoming}
         self._requests: deque[bytes] = deque()
         self._last_peer: tuple[int, float] | None = None  # (peer send_us, our receive time)
-        self._next_send_s = 0.0
+        self._pacer = Pacer(HEADER_BYTES + config.fragment_bytes + IP_UDP_OVERHEAD_BYTES)
         self._last_sent_s = -1e9
         self._sent_bytes = 0
         self._received_bytes = 0
@@ -159,9 +160,10 @@ class ShaperEndpoint:
         return int((time.time() + self.clock_offset_s) * 1e6)
 
     def _next_wake(self, now: float) -> float:
+        t_next = self._pacer.earliest_s(now, self.rate_bps)
         if self._requests or any(o.has_data() for o in self._out.values()):
-            return self._next_send_s
-        return max(self._next_send_s, self._last_sent_s + self.config.keepalive_s)
+            return t_next
+        return max(t_next, self._last_sent_s + self.config.keepalive_s)
 
     def _pick(self) -> Outgoing | None:
         best = None
@@ -172,7 +174,7 @@ class ShaperEndpoint:
         return best
 
     def _send_due(self, now: float) -> None:
-        while now >= self._next_send_s:
+        while now >= self._pacer.earliest_s(now, self.rate_bps):
             if self._requests:
                 self._send(Header(KIND_REQUEST, self.config.checksum), self._requests.popleft(),
                            now, None)
@@ -205,8 +207,7 @@ class ShaperEndpoint:
         if out is not None:
             out.counters.link_bytes += wire
         self._last_sent_s = now
-        # A late wake-up loses its time rather than saving it up: never above the rate.
-        self._next_send_s = max(self._next_send_s, now) + wire * 8.0 / self.rate_bps
+        self._pacer.sent(wire, now, time.monotonic(), self.rate_bps)
 
     def _on_lcm(self, cid: int) -> Callable[[str, bytes], None]:
         def handler(channel: str, data: bytes) -> None:
