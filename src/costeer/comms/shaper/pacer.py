@@ -29,7 +29,8 @@ class Pacer:
 
     def window_bytes(self, now_s: float) -> int:
         """Wire bytes sent in the window ending now."""
-        while self._sent and self._sent[0][0] <= now_s - self.window_s:
+        # (t + window <= now, the same sum as the wait below: no rounding between the two)
+        while self._sent and self._sent[0][0] + self.window_s <= now_s:
             self._in_window -= self._sent.popleft()[1]
         return self._in_window
 
