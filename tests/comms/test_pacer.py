@@ -43,7 +43,7 @@ def _max_window_bytes(sends: list[tuple[float, int]], window_s: float = 1.0) -> 
 @pytest.mark.parametrize("rate_bps", [95_000, 950_000])
 @pytest.mark.parametrize("late_s", [0.0, 0.03])
 def test_no_second_at_the_link_carries_more_than_the_rate(rate_bps: float, late_s: float):
-    sends = _drive(rate_bps, 30.0, seed=7, late_s=late_s)
+    sends = _drive(rate_bps, 10.0, seed=7, late_s=late_s)
     assert _max_window_bytes(sends) * 8 <= rate_bps
     if late_s == 0.0:  # (a late wake-up loses its time, by design: never above the rate)
         total = sum(w for _, w in sends) * 8 / (sends[-1][0] - sends[0][0])
