@@ -96,6 +96,9 @@ def test_heartbeat_loss_holds_and_only_resume_releases(networks) -> None:
     guard = GuardedRobot(arm, networks[0], heartbeat_timeout_s=0.2, realtime=False).start()
     guard.armed = True  # executing
     guard.last_heartbeat_s = time.monotonic() - 1.0  # the station went silent a second ago
+    deadline = time.monotonic() + 2.0  # the link thread latches it on its next round
+    while guard.must_hold() != "heartbeat_lost" and time.monotonic() < deadline:
+        time.sleep(0.01)
     assert guard.must_hold() == "heartbeat_lost"
     released = threading.Event()
 
@@ -122,3 +125,19 @@ def test_heartbeat_loss_holds_and_only_resume_releases(networks) -> None:
     thread.join(timeout=2.0)
     guard.close()
     assert released.is_set()
+
+
+def test_only_the_link_thread_judges_a_heartbeat_loss_while_executing(networks) -> None:
+    """After the executor held the GIL for a while (a motion planned in a C extension) the
+    heartbeats that came meanwhile are still unread: the executor's thread must not call that
+    a loss (it would demand a resume for nothing); the link thread reads them first."""
+    arm = _Arm()
+    guard = GuardedRobot(arm, networks[0], heartbeat_timeout_s=0.2, realtime=False)
+    guard.armed = True  # executing, and the link thread has not run (not started here)
+    guard.last_heartbeat_s = time.monotonic() - 1.0
+    assert guard.must_hold() == ""
+    guard.step(0.01)  # moves on without waiting for a resume
+    assert not arm.holding
+    guard.armed = False  # idle: silence means no plan may start
+    assert guard.must_hold() == "heartbeat_lost"
+    guard.close()

@@ -140,12 +140,21 @@ class GuardedRobot:
 
     # -- the rules ---------------------------------------------------------------------------
     def must_hold(self) -> str:
-        """Why the robot must hold now ('' when it may move)."""
+        """Why the robot must hold now ('' when it may move).
+
+        While executing, a heartbeat loss counts only once the link thread has latched it:
+        that thread reads every queued heartbeat before it judges the silence. The executor's
+        thread must not judge it from ``last_heartbeat_s`` itself -- after a motion was planned
+        in a C extension that held the GIL for a second, the link thread had no chance to read
+        the heartbeats that did arrive, and a resume would be demanded for a loss that never
+        happened (found by tests/comms/test_fault_link_down.py under load)."""
         with self._lock:
             if self._unreleased:
                 return "stop"
             if self._latched:
                 return self._latched
+            if self.armed:
+                return ""
             if self.last_heartbeat_s is None or \
                     time.monotonic() - self.last_heartbeat_s > self.heartbeat_timeout_s:
                 return "heartbeat_lost"
@@ -197,9 +206,13 @@ class GuardedRobot:
                 hb.utime, hb.seq, hb.sender = now_us(), self._seq, "robot"
                 self._bus.publish("ROBOT_HEARTBEAT", hb)
                 t_beat = wall
+            # Judge the silence only from what was read after the moment judged: this thread
+            # may have been starved (another thread holding the GIL) with heartbeats waiting.
+            t_judged = time.monotonic()
+            self._bus.poll(0.0)
             with self._lock:
                 silent = self.last_heartbeat_s is None or \
-                    wall - self.last_heartbeat_s > self.heartbeat_timeout_s
+                    t_judged - self.last_heartbeat_s > self.heartbeat_timeout_s
                 if self.armed and silent and not self._latched:
                     self.inner.hold()  # at once, even while the executor plans a motion
                     self._latched = "heartbeat_lost"
