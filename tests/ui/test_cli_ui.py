@@ -28,3 +28,18 @@ def test_serves_on_loopback_and_exits(capsys: pytest.CaptureFixture[str]) -> Non
     assert main(["ui", "--port", "0", "--duration", "0.5", "--token", "auto"]) == 0
     out = capsys.readouterr().out
     assert "http://127.0.0.1:" in out and "?token=" in out
+
+
+def test_station_ui_remote_host_without_token_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["station", "--ui", "--host", "0.0.0.0"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--token" in err[0]
+
+
+def test_station_ui_serves_over_lcm_and_exits(capsys: pytest.CaptureFixture[str]) -> None:
+    import os
+
+    url = f"udpm://239.255.76.68:{28000 + os.getpid() % 500}?ttl=0"
+    assert main(["station", "--ui", "--lcm", url, "--port", "0", "--duration", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "operator station (over LCM" in out and "http://127.0.0.1:" in out
