@@ -175,3 +175,69 @@ def test_shared_control_by_the_station_person_runs_demo1_through_two_processes(n
         assert records[-1]["event"] == "finished" and records[-1]["success"]
     finally:
         _end(station, robot)
+
+
+def test_the_operators_input_goes_out_on_shared_input_with_the_state_shown(inputs, networks):
+    """The browser's (or device's) input of the control holder, as the station sends it in
+    shared control: axes, time-stamped now, for the SCT state the robot's guidance shows."""
+    import numpy as np
+
+    from costeer.comms.lcmtypes import costeer_lcm as t
+    from costeer.remote import Bus, now_us
+    from costeer.remote.shared_input import pose_to_msg
+
+    url = networks[1]
+    robot = Bus(url)  # the robot side, played by the test over real LCM
+    got: dict[str, list] = {"PLAN": [], "SHARED_INPUT": []}
+    for channel, box in got.items():
+        robot.on(channel, box.append)
+    session = _session(inputs, url, check_motions=False)
+    try:
+        beat = t.heartbeat_t()
+        beat.sender = "robot"
+
+        def robot_side(status=None, guidance=None) -> None:
+            beat.utime = now_us()
+            robot.publish("ROBOT_HEARTBEAT", beat)
+            for channel, msg in (("SCT_STATUS", status), ("SCT_GUIDANCE", guidance)):
+                if msg is not None:
+                    msg.utime = now_us()
+                    robot.publish(channel, msg)
+            robot.poll(0.05)
+
+        _until(lambda: (robot_side(), session.connected)[1], "the robot's heartbeat", 20)
+        session.plan(session.goal_text)
+        session.set_mode("shared")
+        session.execute()
+        _until(lambda: (robot_side(), bool(got["PLAN"]))[1], "the approved plan", 20)
+        plan = got["PLAN"][-1]
+        assert plan.approved and plan.level == "shared"
+        sct = session.task.sct
+        index = next(s.index for s in sct.states if s.mapping.kind == "translation_3d")
+        status = t.sct_status_t()
+        status.sct_id, status.phase, status.level = plan.plan_id, "running", "shared"
+        status.state_index, status.num_states = index, len(sct.states)
+        g = t.sct_guidance_t()
+        g.sct_id, g.state_index, g.steering = plan.plan_id, index, "user"
+        for name in ("T_world_actuated", "T_world_measured", "T_world_target", "T_world_entry",
+                     "T_world_entry_measured"):
+            setattr(g, name, pose_to_msg(inputs[0].instance("red_mug").pose))
+
+        def pushed() -> bool:
+            session.source.update(np.array([0.3, 0.0, -0.2]), frozenset())
+            robot_side(status, g)
+            return any(abs(m.axes[0] - 0.3) < 1e-9 for m in got["SHARED_INPUT"])
+
+        _until(pushed, "the operator's input on SHARED_INPUT", 20)
+        sent = [m for m in got["SHARED_INPUT"] if abs(m.axes[0] - 0.3) < 1e-9]
+        np.testing.assert_allclose(sent[-1].axes, [0.3, 0.0, -0.2])
+        assert {m.state_index for m in sent} == {index}  # the state the operator was shown
+        sent = sent[-1]
+        assert abs(now_us() - sent.utime) < 5e6  # stamped at reading, on this clock
+        assert session.view().guide  # the guide line, from the robot's guidance
+        n = len(got["SHARED_INPUT"])
+        _until(lambda: (robot_side(status, g), len(got["SHARED_INPUT"]) > n + 20)[1],
+               "more input", 20)  # the hands come off: the station's own 0.3 s rule
+        assert np.allclose(got["SHARED_INPUT"][-1].axes, 0.0)
+    finally:
+        session.close()

@@ -187,8 +187,9 @@ class RemoteSession(Session):
         msg.utime, msg.num_axes = now_us(), 3
         msg.axes = [float(v) for v in axes]
         msg.buttons = buttons_to_bits(buttons)
-        obs = self.source.observation  # the state the person is shown
-        msg.state_index = obs.state.index if obs is not None else -1
+        obs, index = self.source.observation, self.current_index()  # the state shown
+        msg.state_index = obs.state.index if obs is not None else (
+            index if index is not None else -1)
         self._pub.publish("SHARED_INPUT", msg)
 
     def _mirror(self) -> None:
