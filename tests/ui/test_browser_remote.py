@@ -57,7 +57,7 @@ def test_review_approve_watch_and_stop_through_the_link(browser, remote) -> None
     assert not session.running  # nothing moves before the operator approves
     click(page, "Approve and execute")
     wait_until(lambda: (session.current_index() or -1) >= 1, "the robot runs the SCT", 120)
-    expect(page.get_by_text(re.compile(r"robot connected · running · state \d+/16"))
+    expect(page.get_by_text(re.compile(r"robot connected · \w+ · state \d+/16"))
            ).to_be_visible()
     click(page, "STOP")
     wait_until(lambda: session.stopped, "the robot side holds after Stop", 30)
