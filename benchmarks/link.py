@@ -132,7 +132,7 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             "stop_ack_s": (report.get("stop_ack_s") or [None])[0],
             "router_queue_drops": up.queue_drops,
             "router_queue_max_bytes": {k: c.max_queue_bytes for k, c in counters.items()},
-            "heartbeat_holds": report.get("heartbeat_holds"),
+            "holds": report.get("holds"),
             "reason": report.get("reason", "")}
 
 

@@ -3,9 +3,10 @@
 Headless (the default): plans the goal, sends the SCT as an approved plan, keeps the
 heartbeat, shows the robot's progress on a live line, optionally presses Stop
 (``--stop-at``) and resumes; prints a JSON summary (success, task time, robot state rate and
-latency, Stop latency). With ``--ui``: the viser operator station over the link
-(:class:`~costeer.ui.remote_session.RemoteSession`): plan, review, approve, watch, pause,
-resume, take over, Stop.
+latency, Stop latency). Started while the robot executes, it attaches to the running SCT; the
+line says ``robot disconnected`` when the robot side is silent. With ``--ui``: the viser
+operator station over the link (:class:`~costeer.ui.remote_session.RemoteSession`): plan,
+review, approve, watch, pause, resume, take over, Stop.
 """
 
 from __future__ import annotations
@@ -36,6 +37,10 @@ __all__ = ["command"]
               help="Who steers: the Automaton (supervised) or a simulated person here (shared).")
 @click.option("--seed", type=int, default=0, show_default=True,
               help="Seed of the simulated person (with --level shared).")
+@click.option("--resume-held", is_flag=True,
+              help="Say resume when the robot holds after a station or link loss.")
+@click.option("--watch", is_flag=True,
+              help="Only follow an executing SCT (a replay, a second screen); send nothing.")
 @click.option("--quiet", is_flag=True, help="No live status line.")
 @click.option("--ui", is_flag=True,
               help="Serve the viser operator station over the link instead (see docs/remote.md).")
@@ -49,8 +54,9 @@ __all__ = ["command"]
               help="With --ui: serve this long, then exit [s] (default: until Ctrl-C).")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             lcm_url: str | None, stop_at_s: float | None, resume_after_s: float,
-            timeout_s: float, level: str, seed: int, quiet: bool, ui: bool, host: str,
-            port: int, token: str | None, duration_s: float | None) -> int:
+            timeout_s: float, level: str, seed: int, resume_held: bool, watch: bool,
+            quiet: bool, ui: bool, host: str, port: int, token: str | None,
+            duration_s: float | None) -> int:
     """Plan, send the approved plan to the robot side, watch it run (--ui: in a browser)."""
     from costeer.comms import DEFAULT_LCM_URLS
 
@@ -68,15 +74,24 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
     parsed = parse_goal(goal, world, library) if goal else None
     run = StationRun(lcm_url or DEFAULT_LCM_URLS["station"], stop_at_s=stop_at_s,
                      resume_after_s=resume_after_s, timeout_s=timeout_s, level=level,
-                     user_seed=seed)
+                     user_seed=seed, resume_held=resume_held, watch=watch)
     shown = {"line": ""}
 
     def tick(report, status) -> None:
-        if quiet or status is None:
+        if quiet:
             return
-        line = (f"robot: {status.phase} state {status.state_index + 1}/{status.num_states} "
-                f"{status.state_name}")
-        if report.shaper_stats:  # the robot-side shaper's 1 Hz statistics, carried across
+        if not report.connected:
+            if not report.disconnects:
+                return  # not heard from yet
+            line = "robot disconnected: no state or heartbeat"
+        elif status is None:
+            return
+        else:
+            line = (f"robot: {status.phase} state {status.state_index + 1}/"
+                    f"{status.num_states} {status.state_name}"
+                    + (" (attached)" if report.attached else "")
+                    + (f" holding: {report.hold_reason}" if report.hold_reason else ""))
+        if report.connected and report.shaper_stats:  # the robot side's shaper's, carried
             st = report.shaper_stats[-1]
             line += (f"  [link {st.band}: {st.sent_bps / 1e3:.0f} of {st.target_bps / 1e3:.0f}"
                      f" kbps, {st.latency_s * 1e3:.0f} ms]")
@@ -84,6 +99,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             click.echo(line, err=True)
             shown["line"] = line
 
+    if watch and not quiet:
+        click.echo("station: watching for an executing SCT", err=True)
     report = run_station(world, library, parsed, run, on_tick=tick)
     click.echo(json.dumps(report.to_dict()))
     return 0 if report.success else 5

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -53,6 +53,9 @@ class GuardedRobot:
         self.armed = False
         """Executing: a heartbeat loss now latches (idle, the robot just waits for it)."""
         self.shutdown = False
+        self.status: Callable[[], t.sct_status_t] | None = None
+        """The SCT status to republish once a second (a station that connects mid-task, or
+        after the link was down, learns where the robot is; phase ``holding`` while held)."""
         self._bus = Bus(lcm_url)
         self._bus.on("STOP", self._on_stop)
         self._bus.on("STATION_HEARTBEAT", self._on_heartbeat)
@@ -197,7 +200,8 @@ class GuardedRobot:
 
     # -- the link thread ---------------------------------------------------------------------
     def _link(self) -> None:
-        t_state = t_beat = 0.0
+        t_state = t_beat = t_status = 0.0
+        held_shown = state_shown = ""  # the hold the last status / state showed
         while not self._closed.is_set():
             self._bus.poll(0.005)
             wall = time.monotonic()
@@ -216,15 +220,23 @@ class GuardedRobot:
                 if self.armed and silent and not self._latched:
                     self.inner.hold()  # at once, even while the executor plans a motion
                     self._latched = "heartbeat_lost"
-            if wall - t_state >= self._state_period_s:
-                self._publish_state()
-                t_state = wall
+                why = self.must_hold() or self.hold_reason
+            # The status (once a second, and at once when a hold begins or ends) goes out
+            # before the state that shows the same hold, so that no one sees them disagree.
+            if self.status is not None and (wall - t_status >= 1.0 or why != held_shown):
+                msg = self.status()
+                if msg.phase == "running" and why:
+                    msg.phase = "holding"
+                self._bus.publish("SCT_STATUS", msg)
+                t_status, held_shown = wall, why
+            if wall - t_state >= self._state_period_s or why != state_shown:
+                self._publish_state(why)
+                t_state, state_shown = wall, why
 
-    def _publish_state(self) -> None:
+    def _publish_state(self, holding: str) -> None:
         info = self.inner.info
         with self._lock:
             snap = self.inner.state([info.hand_frame])
-            holding = self.must_hold() or self.hold_reason
             sim_time_s = self.inner.time_s - self._held_s
         msg = t.robot_state_t()
         msg.utime, msg.seq, msg.sim_time_s = now_us(), self._seq, float(sim_time_s)

@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, replace
+from typing import Any, TextIO
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus
@@ -25,7 +25,7 @@ from costeer.remote.events import PublishingEventLog, SctStatus
 from costeer.remote.guard import GuardedRobot, Shutdown
 from costeer.remote.shared_input import LEVELS, RemoteOperatorSource
 
-__all__ = ["RobotSideConfig", "serve_robot"]
+__all__ = ["RobotSideConfig", "open_event_log", "serve_robot"]
 
 
 @dataclass(frozen=True)
@@ -45,19 +45,22 @@ class RobotSideConfig:
 
 def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     """Serve plans until shut down (or one plan with ``once``); return each run's result."""
-    from costeer.execution import Arbiter, Automaton, Executor, ExecutorConfig, SafetyLimits
-    from costeer.motion.online import OnlinePlanner
+    from costeer.run import RunSetup, build_executor
     from costeer.sct.export import from_dict
     from costeer.sim import Simulation, build_scene
-    from costeer.world import WorldState
 
     bus = Bus(config.lcm_url)
     status = SctStatus(bus)
     plans: list[t.plan_t] = []
     bus.on("PLAN", lambda msg: plans.append(msg) if msg.approved else None)
-    sim = Simulation(build_scene(world), control_rate_hz=min(config.rate_hz, 100.0))
+    setup = RunSetup(autonomy="auto", rate_hz=config.rate_hz, max_time_s=config.max_time_s,
+                     recover=False)
+    sim = Simulation(build_scene(world), control_rate_hz=setup.control_rate_hz)
     robot = GuardedRobot(sim.robot(), config.lcm_url,
-                         heartbeat_timeout_s=config.heartbeat_timeout_s).start()
+                         heartbeat_timeout_s=config.heartbeat_timeout_s)
+    robot.status = status.snapshot
+    robot.start()
+    stream = open_event_log(config.log_path) if config.log_path else None
     results: list[dict[str, Any]] = []
     done_ids: set[str] = set()
     t_wait = time.monotonic()
@@ -72,26 +75,23 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             level = plan.level if plan.level in LEVELS else "supervised"
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
                        phase="running", level=level)
-            log = PublishingEventLog(bus, status, config.log_path, names)
+            log = PublishingEventLog(bus, status, names=names, stream=stream)
             # the person at the station is always there to take over; who starts is the level
             person = RemoteOperatorSource(config.lcm_url, plan.plan_id)
-            arbiter = Arbiter(person, Automaton(),
-                              initial="user" if level == "shared" else "auto")
-            sim_robot = sim.robot()
-            limits = SafetyLimits.for_robot(sim_robot.description.spec,
-                                            world.instance(sim_robot.info.instance).pose)
-            ex_config = ExecutorConfig(rate_hz=config.rate_hz, limits=limits,
-                                       max_time_s=config.max_time_s)
+            run_setup = replace(setup, autonomy="shared" if level == "shared" else "auto")
+            ex = None
             try:
-                ex = Executor(sct, robot, arbiter, world_state=WorldState.initial(world),
-                              log=log, config=ex_config,
-                              motion=OnlinePlanner.for_simulation(world, sim))
+                ex = build_executor(run_setup, sct, world, sim, robot=robot, user=person,
+                                    log=log)
                 robot.armed = True
                 result = ex.run()
             finally:
                 robot.armed = False
                 robot.hold()
-                arbiter.close()
+                if ex is not None:
+                    ex.arbiter.close()
+                else:
+                    person.close()
                 log.close()
             status.set(phase="done" if result.success else "failed")
             results.append({"plan_id": plan.plan_id, **result.to_dict()})
@@ -102,6 +102,8 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
         pass
     finally:
         robot.hold()
+        if stream is not None:
+            stream.close()
     for _ in range(3):  # the last status should reach the station even on a lossy link
         status.publish()
         time.sleep(0.2)
@@ -109,10 +111,27 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     return results
 
 
+def open_event_log(path: str) -> TextIO:
+    """The event log, opened to append: a restarted robot side (supervisord restarts it after
+    a crash) and each later plan add to the file instead of truncating the runs before.
+
+    Each record is one ``write`` of a whole line, flushed; should the process have been killed
+    in the middle of one anyway, the torn line is ended first so that the next record starts
+    on a line of its own (and every later line parses)."""
+    stream = open(path, "a+", encoding="utf-8")
+    if stream.tell() > 0:
+        stream.seek(stream.tell() - 1)
+        last = stream.read(1)
+        if last != "\n":
+            stream.write("\n")
+            stream.flush()
+    return stream
+
+
 def _wait_for_plan(robot: GuardedRobot, bus: Bus, status: SctStatus, plans: list,
                    done: set[str], config: RobotSideConfig, t0: float) -> t.plan_t | None:
-    """Hold the arm until a new approved plan arrives (and nothing says hold)."""
-    t_status = 0.0
+    """Hold the arm until a new approved plan arrives (and nothing says hold); the guard
+    publishes the (idle) status meanwhile."""
     while True:
         wall = time.monotonic()
         robot.idle(0.02)
@@ -122,9 +141,6 @@ def _wait_for_plan(robot: GuardedRobot, bus: Bus, status: SctStatus, plans: list
         fresh = [p for p in plans if p.plan_id not in done]
         if fresh and not robot.must_hold():
             return fresh[-1]
-        if wall - t_status > 0.5:
-            status.publish()
-            t_status = wall
         if config.wait_s is not None and wall - t0 > config.wait_s:
             return None
         time.sleep(max(0.0, 0.02 - (time.monotonic() - wall)))

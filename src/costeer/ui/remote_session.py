@@ -242,6 +242,7 @@ class RemoteSession(Session):
         """Plan every motion of the SCT here, from the world model, for the operator's review."""
         from costeer.motion.feasibility import check_sct
 
+        assert task.sct is not None
         self.note("planning the motions for review ...", headline=False)
         report = check_sct(task.sct, self.world)
         with self._lock:
