@@ -33,7 +33,8 @@ PUBLISH = """
 import os, sys, time
 import lcm
 from costeer.comms.lcmtypes.costeer_lcm import robot_state_t
-bus, t0, k = lcm.LCM(sys.argv[1]), time.time(), 0
+bus, k = lcm.LCM(sys.argv[1]), 0
+t0 = time.time()
 while time.time() - t0 < float(sys.argv[2]):
     m = robot_state_t()
     m.utime, m.seq, m.num_joints = int(time.time() * 1e6), k, 7
@@ -54,8 +55,14 @@ def on_state(channel, data):
     got["state"].append([time.time(), robot_state_t.decode(data).utime / 1e6])
 def on_camera(channel, data):
     got["camera"] += 1
+ready = []
 bus.subscribe("ROBOT_STATE", on_state)
 bus.subscribe("CAMERA", on_camera)
+bus.subscribe("SHAPER_STATS_ROBOT", lambda channel, data: ready.append(1))
+t_wait = time.time()
+while not ready and time.time() - t_wait < 60:  # both shapers up and carrying across
+    bus.handle_timeout(100)
+print("ready" if ready else "no shaper", flush=True)
 t0 = time.time()
 while time.time() - t0 < float(sys.argv[2]):
     bus.handle_timeout(50)
@@ -123,18 +130,20 @@ def _run(n: dict[str, str], shaped: bool) -> tuple[dict, int, int]:
     """(what the station saw, the robot side's tbf drops, its bytes sent)."""
     url = "udpm://239.255.76.67:7667?ttl=0"  # the same URL: the namespaces keep them apart
     extra = ["--rate-bps", "95000"] if shaped else ["--unshaped"]
-    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.PIPE}
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     procs = [
         _in(n["ns_robot"], "-m", "costeer", "shaper", "--side", "robot", "--lcm", url,
             "--listen", f"{n['addr_robot']}:17001", "--peer", f"{n['addr_station']}:17002",
-            "--quiet", "--duration", str(SECONDS + 6), *extra, **quiet),
+            "--quiet", *extra, **quiet),
         _in(n["ns_station"], "-m", "costeer", "shaper", "--side", "station", "--lcm", url,
             "--listen", f"{n['addr_station']}:17002", "--peer", f"{n['addr_robot']}:17001",
-            "--quiet", "--duration", str(SECONDS + 6), *extra, **quiet)]
+            "--quiet", *extra, **quiet)]
     try:
         listener = _in(n["ns_station"], "-c", LISTEN, url, str(SECONDS + 3),
                        stdout=subprocess.PIPE, text=True)
         procs.append(listener)
+        assert listener.stdout is not None
+        assert listener.stdout.readline().strip() == "ready"
         publisher = _in(n["ns_robot"], "-c", PUBLISH, url, str(SECONDS))
         procs.append(publisher)
         out, _ = listener.communicate(timeout=SECONDS + 60)
@@ -143,7 +152,11 @@ def _run(n: dict[str, str], shaped: bool) -> tuple[dict, int, int]:
         for p in procs:
             if p.poll() is None:
                 p.terminate()
-            p.wait(timeout=10)
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
     stats = _sh("ip", "netns", "exec", n["ns_robot"], "tc", "-s", "qdisc", "show", "dev",
                 n["dev_robot"])
     m = re.search(r"Sent (\d+) bytes \d+ pkt \(dropped (\d+)", stats)
