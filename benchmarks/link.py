@@ -191,7 +191,7 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
     chosen = {k: v for k, v in DRC_BANDS.items() if not bands or k in bands}
     levels = [m for m in MODES if not modes_ or m in modes_]
     port = 24000 + (os.getpid() % 300) * 10
-    results = []
+    results: list[dict[str, Any]] = []
     with Progress(transient=True) as progress:
         cells = [(n, m) for n in chosen for m in levels if _runs_on(m, n)]
         task = progress.add_task("demo 1 over the link", total=len(cells) * 2 * runs)
