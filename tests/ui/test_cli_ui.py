@@ -43,3 +43,23 @@ def test_station_ui_serves_over_lcm_and_exits(capsys: pytest.CaptureFixture[str]
     assert main(["station", "--ui", "--lcm", url, "--port", "0", "--duration", "0.5"]) == 0
     out = capsys.readouterr().out
     assert "operator station (over LCM" in out and "http://127.0.0.1:" in out
+
+
+@pytest.mark.slow
+def test_serves_the_humanoid_station_and_refuses_bad_terrain(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["ui", "--humanoid", "--terrain", "stairs", "--port", "0"]) == 2
+    assert "stairs" in capsys.readouterr().err
+    assert main(["ui", "--humanoid", "--terrain", "step", "--port", "0",
+                 "--duration", "0.5"]) == 0
+    assert "humanoid station at http://127.0.0.1:" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_a_humanoid_world_serves_the_humanoid_station(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from costeer.resources import library_dir
+
+    world = library_dir() / "kitchen" / "humanoid" / "demo1.yaml"
+    assert main(["ui", "--world", str(world), "--port", "0", "--duration", "0.5"]) == 0
+    assert "humanoid station at http://127.0.0.1:" in capsys.readouterr().out

@@ -16,7 +16,7 @@ the class, another object-robot set), until a plan checks out or none is left.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypedDict, Unpack
@@ -402,14 +402,21 @@ class CheckOptions(TypedDict, total=False):
 
 def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | None = None, *,
                      max_attempts: int = 4, timeout_s: float = 30.0,
-                     state: WorldState | None = None, **check: Unpack[CheckOptions]
-                     ) -> RepairReport:
-    """Plan, check, and replan without each failing grounded CAT until a plan checks out."""
+                     state: WorldState | None = None,
+                     checker: Callable[[SCT, World], FeasibilityReport] | None = None,
+                     **check: Unpack[CheckOptions]) -> RepairReport:
+    """Plan, check, and replan without each failing grounded CAT until a plan checks out.
+
+    ``checker`` checks one SCT instead of the arms' :func:`check_sct` (with ``check``'s
+    options): a humanoid's is :func:`costeer.humanoid.check.check_humanoid_sct`.
+    """
     from costeer.pipeline import plan_task
 
-    check["models"] = check.get("models") or robot_models(world, check.get("collisions", True))
-    if check.get("shapes") is None:  # the loose objects' shapes, once for every attempt
-        check["shapes"] = scene_shapes(world)[1] if check.get("collisions", True) else {}
+    if checker is None:
+        check["models"] = check.get("models") or robot_models(world,
+                                                              check.get("collisions", True))
+        if check.get("shapes") is None:  # the loose objects' shapes, once for every attempt
+            check["shapes"] = scene_shapes(world)[1] if check.get("collisions", True) else {}
     excluded: list[GroundedAction] = []
     attempts: list[RepairAttempt] = []
     while len(attempts) < max_attempts:
@@ -421,7 +428,8 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
                                           f"no plan avoiding {', '.join(names) or 'nothing'}: "
                                           f"{task.result.reason}"))
             return RepairReport(False, tuple(attempts))
-        report = check_sct(task.sct, world, **check)
+        report = (checker(task.sct, world) if checker is not None
+                  else check_sct(task.sct, world, **check))
         plan = tuple(str(s) for s in task.result.steps)
         if report.ok:
             attempts.append(RepairAttempt(plan, names, report, "feasible"))

@@ -35,7 +35,7 @@ if TYPE_CHECKING:
     from costeer.sim import Simulation
     from costeer.symbolic import GroundedAction
 
-__all__ = ["build_executor", "motion_planner", "safety_limits", "sim_recovery"]
+__all__ = ["build_executor", "motion_planner", "safety_limits", "sim_estimate", "sim_recovery"]
 
 
 def build_executor(setup: RunSetup, sct: SCT, world: World, sim: Simulation, *,
@@ -70,7 +70,7 @@ def build_executor(setup: RunSetup, sct: SCT, world: World, sim: Simulation, *,
     return Executor(sct, robot, arbiter, world_state=world_state or WorldState.initial(world),
                     log=log or EventLog(),
                     config=setup.config(safety_limits(world, sim, robot.info.instance)),
-                    recovery=recovery, motion=motion)
+                    recovery=recovery, motion=motion, estimate=sim_estimate(sim, lock))
 
 
 def safety_limits(world: World, sim: Simulation, instance: str) -> SafetyLimits:
@@ -90,16 +90,27 @@ def motion_planner(world: World, sim: Simulation,
     return OnlinePlanner.for_simulation(world, sim, lock)
 
 
-def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibrary, sct: SCT,
-                 lock: AbstractContextManager[object] | None = None) -> CallbackRecovery:
-    """A failed state (timeout, slip): read the facts from the simulation's ground truth and
-    replan to ``sct``'s goal on the world ``belief()`` returns then."""
-    from costeer.pipeline import plan_task
+def sim_estimate(sim: Simulation, lock: AbstractContextManager[object] | None = None
+                 ) -> Callable[[WorldState], frozenset[Atom]]:
+    """The facts that hold in ``sim`` now (its ground truth: the templates' fact rules on the
+    measured joints), the believed ones of predicates it does not decide kept: what the
+    recovery and the executor's check of a press read (also without recovery)."""
     from costeer.sim.facts import facts_from_truth
 
     def estimate(believed: WorldState) -> frozenset[Atom]:
         with lock if lock is not None else nullcontext():
             return facts_from_truth(sim, believed.facts)
+
+    return estimate
+
+
+def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibrary, sct: SCT,
+                 lock: AbstractContextManager[object] | None = None) -> CallbackRecovery:
+    """A failed state (timeout, slip): read the facts from the simulation's ground truth and
+    replan to ``sct``'s goal on the world ``belief()`` returns then."""
+    from costeer.pipeline import plan_task
+
+    estimate = sim_estimate(sim, lock)
 
     def replan(state: WorldState, exclude: Sequence[GroundedAction] = ()) -> SCT | None:
         return plan_task(belief(), library, sct.goal, state, exclude=exclude).sct
