@@ -3,24 +3,27 @@ executor with its monitors and the event log, driven over its own LCM network.
 
 It holds the arm until a plan arrives on ``PLAN`` with ``approved`` set, rebuilds the SCT from
 the plan's JSON (what the operator reviewed is what runs), executes it in real time (the
-guard paces the simulation to the wall clock) in supervised autonomy (the Automaton steers),
-and publishes the robot state, SCT status and events. Stop, heartbeat loss and resume are
-:class:`~costeer.remote.guard.GuardedRobot`'s.
-Motions are planned here, on the robot side, because the motion engine still needs the
-simulation's scene (until motion planning without the simulator lands).
+guard paces the simulation to the wall clock) at the plan's level -- ``supervised`` (the
+Automaton steers) or ``shared`` (the station's person steers through ``SHARED_INPUT``, see
+:mod:`costeer.remote.shared_input`; either may hand over to the other) -- and publishes the
+robot state, SCT status and events. Stop, pause, heartbeat loss and resume are
+:class:`~costeer.remote.guard.GuardedRobot`'s. The motions executed are planned here, at each
+state's entry from the measured scene (as ``costeer run`` does); the station plans them
+from its world model for the operator's review before approving.
 """
 
 from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, TextIO
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus
 from costeer.remote.events import PublishingEventLog, SctStatus
 from costeer.remote.guard import GuardedRobot, Shutdown
+from costeer.remote.shared_input import LEVELS, RemoteOperatorSource
 
 __all__ = ["RobotSideConfig", "open_event_log", "serve_robot"]
 
@@ -71,13 +74,17 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             done_ids.add(plan.plan_id)
             sct = from_dict(json.loads(plan.sct_json))
             names = {s.index: f"{s.grounded_action}:{s.operation}" for s in sct.states}
+            level = plan.level if plan.level in LEVELS else "supervised"
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
-                       phase="running", level="supervised")
+                       phase="running", level=level)
             log = PublishingEventLog(bus, status, names=names, stream=stream)
+            # the person at the station is always there to take over; who starts is the level
+            person = RemoteOperatorSource(config.lcm_url, plan.plan_id)
+            run_setup = replace(setup, autonomy="shared" if level == "shared" else "auto")
             ex = None
             try:
-                ex = build_executor(setup, sct, world, sim, robot=robot, log=log,
-                                    motion=motion)
+                ex = build_executor(run_setup, sct, world, sim, robot=robot, user=person,
+                                    log=log, motion=motion)
                 robot.armed = True
                 result = ex.run()
             finally:
@@ -85,6 +92,8 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
                 robot.hold()
                 if ex is not None:
                     ex.arbiter.close()
+                else:
+                    person.close()
                 log.close()
             status.set(phase="done" if result.success else "failed")
             results.append({"plan_id": plan.plan_id, **result.to_dict()})

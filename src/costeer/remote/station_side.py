@@ -4,7 +4,9 @@ It plans the goal with Fast Downward here (task planning is the operator's), sen
 an approved plan (``approve``: the operator's approval, given up front), keeps the heartbeat
 going at 4 Hz, and follows the robot's state and SCT status. With ``stop_at_s`` it presses
 Stop that long after the robot started, repeats it every 0.2 s until acknowledged, and says
-``resume`` ``resume_after_s`` later.
+``resume`` ``resume_after_s`` later. With ``level="shared"`` a simulated person at the
+station steers (:mod:`costeer.remote.station_user`). The viser station over LCM is
+:class:`~costeer.ui.remote_session.RemoteSession` (``costeer station --ui``).
 
 A station started while the robot executes (the operator's machine restarted mid-task)
 attaches to the running SCT instead of planning: it shows where the robot is, and the robot
@@ -22,6 +24,8 @@ from typing import Any
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus, now_us
+from costeer.remote.plan_msg import approved_plan
+from costeer.remote.station_user import StationUser
 
 __all__ = ["StationReport", "StationRun", "run_station"]
 
@@ -45,6 +49,12 @@ class StationRun:
     watch: bool = False
     """Only watch: wait for an executing SCT and follow it; send nothing (no plan, heartbeat,
     Stop or resume) -- for a second operator's screen, or a replay (``costeer replay``)."""
+    level: str = "supervised"
+    """``supervised`` (the Automaton steers) or ``shared`` (a simulated person at this
+    station steers through the link: :class:`~costeer.remote.station_user.StationUser`)."""
+    user_seed: int = 0
+    input_hz: float = 50.0
+    """How often the person's input is read and sent in shared control."""
 
 
 @dataclass
@@ -124,6 +134,7 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         bus.poll(0.05)
     status = seen["status"]
     plan = t.plan_t()
+    user: StationUser | None = None
     if executing():
         plan.plan_id, report.attached = status.sct_id, True  # restarted mid-task: follow it
     elif run.watch:
@@ -131,19 +142,17 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         return report
     else:
         from costeer.pipeline import plan_task
-        from costeer.sct.export import to_json
 
         task = plan_task(world, library, goal)
         report.plan = [str(s) for s in task.sct.plan] if task.sct else []
         if not task.found or task.sct is None:
             report.reason = f"no plan: {task.result.reason}"
             return report
-        plan.plan_id = f"plan-{now_us()}"
-        plan.goal = str(task.result.goal)
-        plan.steps = report.plan
-        plan.num_steps = len(plan.steps)
-        plan.sct_json = to_json(task.sct, indent=None)
-        plan.approved = True
+        plan = approved_plan(task, run.level)
+        if run.level == "shared":
+            user = StationUser(task.sct, plan.plan_id, run.user_seed)
+            bus.on("SCT_GUIDANCE", user.on_guidance)
+    t_input = 0.0
     t0 = time.monotonic()
     t_beat = t_plan = t_held = 0.0
     t_running: float | None = None
@@ -187,6 +196,11 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
                 report.hold_reason == "heartbeat_lost" and wall - t_held >= 1.0:
             _say(bus, "resume")  # the operator's approval to go on, given up front
             t_held = wall
+        if user is not None and running and wall - t_input >= 1.0 / run.input_hz:
+            sample = user.sample()
+            if sample is not None:
+                bus.publish("SHARED_INPUT", sample)
+            t_input = wall
         if t_running is not None and run.stop_at_s is not None and not run.watch:
             if stop is None and wall - t_running >= run.stop_at_s:
                 stop = t.stop_t()
