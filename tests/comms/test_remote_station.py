@@ -234,7 +234,8 @@ def test_the_operators_input_goes_out_on_shared_input_with_the_state_shown(input
         assert {m.state_index for m in sent} == {index}  # the state the operator was shown
         sent = sent[-1]
         assert abs(now_us() - sent.utime) < 5e6  # stamped at reading, on this clock
-        assert session.view().guide  # the guide line, from the robot's guidance
+        # the guide line, from the robot's guidance (its own message: it may come later)
+        _until(lambda: (robot_side(status, g), bool(session.view().guide))[1], "the guide", 20)
         n = len(got["SHARED_INPUT"])
         _until(lambda: (robot_side(status, g), len(got["SHARED_INPUT"]) > n + 20)[1],
                "more input", 20)  # the hands come off: the station's own 0.3 s rule

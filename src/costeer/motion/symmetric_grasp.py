@@ -28,6 +28,8 @@ from costeer.motion.model import KinematicModel
 from costeer.motion.program import SolverOptions
 from costeer.motion.targets import actuated_frame
 from costeer.objects.symmetry import Symmetry, clear_turns, symmetry_of
+from costeer.robot.models import any_robot_spec
+from costeer.robot.spec import RobotSpec
 from costeer.sct.model import SCT, SCTState
 from costeer.sct.turn import set_frame_prefix, turn_set_frames
 
@@ -120,8 +122,8 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
             continue
         if robot not in built:
             r = world.instance(robot)
-            if r.robot is None:
-                continue
+            if r.robot is None or not isinstance(any_robot_spec(r.robot), RobotSpec):
+                continue  # a humanoid's reach is judged by its own standing check
             built[robot] = _arm(r.robot, r.pose or Pose.identity())
         for turn in clear_turns(sym, side):
             candidate = turn_set_frames(chosen, index, prefix, sym.turn(turn)) if turn else chosen
