@@ -77,10 +77,11 @@ def load_inputs(world_path: str | Path, cats_dir: str | Path) -> tuple[World, Ca
     (``costeer.objects.with_templates``); one without a template is an :class:`InputError`.
     """
     from costeer.objects import with_templates
-    from costeer.robot.models import world_robot_specs
+    from costeer.robot.models import check_link_frames, world_robot_specs
 
     world = with_templates(load_world(world_path))
-    world_robot_specs(world)  # an unknown robot or a bad spec file is bad input (exit 2)
+    specs = world_robot_specs(world)  # an unknown robot or a bad spec file is bad input (exit 2)
+    check_link_frames(world, specs)  # so is a frame on a link the robot does not have
     library, _unused = for_world(load_library(cats_dir), world)
     warnings = validate(library, world, known_operations())
     return world, library, warnings

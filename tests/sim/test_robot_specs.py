@@ -115,6 +115,20 @@ def test_unknown_robot_is_bad_input_at_the_world_line(capsys, kitchen, tmp_path,
 
 
 @pytest.mark.parametrize("command", ["plan", "run"])
+def test_a_frame_on_a_link_the_robot_lacks_is_bad_input(capsys, kitchen, tmp_path, command):
+    """Demo 1 written for the Panda (``link: panda_hand``) run with the Jaco: exit 2 at the
+    ``robot:`` line, naming the frame's key and the Jaco's links, before any planning."""
+    path, line = _world_with_robot(kitchen, tmp_path, "jaco_wheelchair")
+    code = main([command, "--world", str(path), "--check"] if command == "plan"
+                else [command, "--world", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert f"{path}:{line}:" in err and ".link: 'panda_hand' is not a link" in err
+    assert "j2s6s200_end_effector" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("command", ["plan", "run"])
 def test_missing_spec_file_is_bad_input(capsys, kitchen, tmp_path, command):
     path, line = _world_with_robot(kitchen, tmp_path, "robots/missing.yaml")
     code = main([command, "--world", str(path)])

@@ -16,8 +16,18 @@ from costeer.robot.humanoid_spec import HumanoidSpec, is_humanoid_file, load_hum
 from costeer.robot.spec import RobotSpec
 from costeer.robot.spec_load import load_robot_spec, read_spec_file
 
-__all__ = ["DEFAULT_ROBOT", "any_robot_spec", "arm_names", "humanoid_spec", "is_spec_path",
-           "robot_names", "robot_spec", "robots_dir", "world_robot_specs"]
+__all__ = [
+    "DEFAULT_ROBOT",
+    "any_robot_spec",
+    "arm_names",
+    "check_link_frames",
+    "humanoid_spec",
+    "is_spec_path",
+    "robot_names",
+    "robot_spec",
+    "robots_dir",
+    "world_robot_specs",
+]
 
 DEFAULT_ROBOT = "panda_wheelchair"
 
@@ -110,3 +120,30 @@ def world_robot_specs(world: Any) -> dict[str, RobotSpec | HumanoidSpec]:
             raise RobotSpecError(f"instances.{inst.name}.robot: {exc.message}",
                                  inst.robot_at) from None
     return out
+
+
+def check_link_frames(world: Any, specs: dict[str, RobotSpec | HumanoidSpec]) -> None:
+    """Every frame an arm instance fixes to a link (``link:``) names a link of its robot.
+
+    A world written for one arm and run with another (``robot: jaco_wheelchair`` under a
+    Panda's ``link: panda_hand``) is bad input, reported at the instance's ``robot:`` line
+    with the robot's links, before any planning (the motion model would fail later, as a
+    planner error). The robot is prepared for its link names (cached after the first time).
+    """
+    import xml.etree.ElementTree as ET
+
+    from costeer.robot.description import prepare
+
+    for inst in world.robots:
+        spec = specs.get(inst.name)
+        linked = {name: f.link for name, f in inst.frames.items() if f.link is not None}
+        if not isinstance(spec, RobotSpec) or not linked:
+            continue
+        root = ET.parse(prepare(spec).urdf_path).getroot()
+        links = {el.get("name") for el in root.iter("link")} | {"base", "world"}
+        for name, link in sorted(linked.items()):
+            if link not in links:
+                raise RobotSpecError(
+                    f"instances.{inst.name}.frames.{name}.link: {link!r} is not a link of robot "
+                    f"{inst.robot!r}; {format_choices(link, sorted(x for x in links if x), 'links')}",
+                    inst.robot_at)
