@@ -143,7 +143,7 @@ def check_link_frames(world: Any, specs: dict[str, RobotSpec | HumanoidSpec]) ->
         links = {el.get("name") for el in root.iter("link")} | {"base", "world"}
         for name, link in sorted(linked.items()):
             if link not in links:
+                valid = format_choices(link, sorted(x for x in links if x), "links")
                 raise RobotSpecError(
                     f"instances.{inst.name}.frames.{name}.link: {link!r} is not a link of robot "
-                    f"{inst.robot!r}; {format_choices(link, sorted(x for x in links if x), 'links')}",
-                    inst.robot_at)
+                    f"{inst.robot!r}; {valid}", inst.robot_at)
