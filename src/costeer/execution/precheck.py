@@ -23,7 +23,15 @@ from costeer.motion.targets import goal_pose, is_planned, may_touch, planning_to
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
 
-__all__ = ["cartesian_request", "prechecked"]
+__all__ = ["ENTRY_CONTACT_ALLOWANCE_M", "cartesian_request", "prechecked"]
+
+ENTRY_CONTACT_ALLOWANCE_M = 0.01
+"""How deep the check's arm posture may graze the scene before the entry check fails a state
+[m]. The check solves one posture per waypoint; the controller moves the same hand path with
+its own redundancy resolution, so a graze of a few millimetres by an elbow link is not a
+prediction (demo 2 with ``--perceive``: link 5 0.3 cm into the table in the check, no contact
+in the run), while a collision of centimetres is (the microwave turned -20 deg: 1.8 cm, then
+``not_tracking``). Contact that does happen is the force and tracking monitors'."""
 
 
 def prechecked(state: SCTState) -> bool:
@@ -51,4 +59,5 @@ def cartesian_request(state: SCTState, active: ActiveState, snap: RobotState, in
         info.instance, active.command_frame[len(prefix):], active.T_link_actuated,
         info.joint_names, snap.q, tuple(waypoints(state, T_start, goal, T_target)),
         tol.position_tol_m, tol.angle_tol_rad, tol.relax_position_m, tol.relax_angle_rad,
-        info.finger_joints, snap.fingers, held, may_touch(state), workspace)
+        info.finger_joints, snap.fingers, held, may_touch(state), workspace,
+        ENTRY_CONTACT_ALLOWANCE_M)

@@ -111,6 +111,10 @@ class CartesianRequest:
     allowed: tuple[str, ...] = ()
     """Instances the motion may touch (:func:`costeer.motion.targets.may_touch`)."""
     workspace: Box | None = None
+    contact_allowance_m: float = 0.0
+    """A collision of the check's arm posture no deeper than this does not fail the path: the
+    check picks one posture per waypoint, the controller resolves the arm's redundancy its
+    own way, and the force and tracking monitors guard real contact."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -269,6 +273,7 @@ class OnlinePlanner:
         with self._scene(model, request, q0, swept=False), \
                 model.allow_contact(request.allowed), allow_start_contact(model, q0):
             verdict = check_cartesian(model, q0, c, request.path_w, collisions=True,
+                                      min_distance_m=-request.contact_allowance_m,
                                       workspace=request.workspace,
                                       relax=(request.relax_position_m, request.relax_angle_rad))
         return MotionPlan(verdict.ok, verdict.reason, None, time.perf_counter() - t0,
