@@ -90,6 +90,24 @@ class ControlLock:
     def holds(self, client: int) -> bool:
         return self._holder is not None and self._holder == client
 
+    def require(self, client: int) -> None:
+        """Raise the station's one-line answer unless ``client`` holds control."""
+        from costeer.errors import InputError
+
+        if not self.is_authorised(client):
+            raise InputError("not authorised: open the page with ?token=... or enter the token")
+        if not self.holds(client):
+            raise InputError("take control first (Control > Take control)")
+
+    def take_or_refuse(self, client: int) -> None:
+        """Give ``client`` control, or raise the one-line answer saying why not."""
+        from costeer.errors import InputError
+
+        if not self.is_authorised(client):
+            raise InputError("not authorised: enter the access token first")
+        if not self.take(client):
+            raise InputError(f"client {self._holder} holds control; they must release it")
+
     @property
     def holder(self) -> int | None:
         return self._holder

@@ -87,16 +87,10 @@ class HumanoidStation:
 
     # -- requests (each checks the lock) ----------------------------------------------------
     def require_control(self, cid: int) -> None:
-        if not self.lock.is_authorised(cid):
-            raise InputError("not authorised: open the page with ?token=... or enter the token")
-        if not self.lock.holds(cid):
-            raise InputError("take control first (Control > Take control)")
+        self.lock.require(cid)
 
     def take(self, cid: int) -> None:
-        if not self.lock.is_authorised(cid):
-            raise InputError("not authorised: enter the access token first")
-        if not self.lock.take(cid):
-            raise InputError(f"client {self.lock.holder} holds control; they must release it")
+        self.lock.take_or_refuse(cid)
         self.session.note(f"client {cid} took control")
 
     def release(self, cid: int) -> None:
