@@ -19,6 +19,7 @@ channels:
   SCT_STATUS:           {from: robot, mode: latest, priority: 5}
   SCT_EVENT:            {from: robot, mode: always, priority: 4, queue: 64, coding: zstd, fec: true}
   SCT_GUIDANCE:         {from: robot, mode: decimate, hz: 10, priority: 5, coding: zstd}  # shared control only
+  SCT_PLAN:             {from: robot, mode: latest, priority: 3, coding: lzma, fec: true}  # the executing plan, when a station asks
   STOP_ACK:             {from: robot, mode: always, priority: 7, queue: 8}
   ROBOT_HEARTBEAT:      {from: robot, mode: latest, priority: 6}
   AFFORDANCE_UPDATE:    {from: robot, mode: always, priority: 3, queue: 16, coding: zstd}

@@ -33,6 +33,7 @@ CHANNELS: dict[str, Channel] = {c.name: c for c in [
     Channel("SCT_STATUS", t.sct_status_t, "robot"),
     Channel("SCT_EVENT", t.sct_event_t, "robot"),
     Channel("SCT_GUIDANCE", t.sct_guidance_t, "robot"),
+    Channel("SCT_PLAN", t.plan_t, "robot"),
     Channel("STOP_ACK", t.stop_ack_t, "robot"),
     Channel("ROBOT_HEARTBEAT", t.heartbeat_t, "robot"),
     Channel("AFFORDANCE_UPDATE", t.affordance_update_t, "robot"),

@@ -21,6 +21,9 @@ class SctStatus:
         self.msg = t.sct_status_t()
         self.msg.state_index, self.msg.phase, self.msg.level = -1, "idle", "supervised"
         self._lock = threading.Lock()  # the guard's link thread republishes it once a second
+        self.plan: t.plan_t | None = None
+        """The plan being executed (or last executed), as approved: what a station that
+        attaches mid-task asks for (``OPERATOR_COMMAND`` ``send_plan``)."""
 
     def set(self, **fields: Any) -> None:
         with self._lock:

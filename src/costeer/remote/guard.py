@@ -56,6 +56,9 @@ class GuardedRobot:
         self.status: Callable[[], t.sct_status_t] | None = None
         """The SCT status to republish once a second (a station that connects mid-task, or
         after the link was down, learns where the robot is; phase ``holding`` while held)."""
+        self.executing_plan: Callable[[], t.plan_t | None] | None = None
+        """The plan being executed, sent on ``SCT_PLAN`` when a station asks for it
+        (``OPERATOR_COMMAND`` ``send_plan``): a station restarted mid-task shows its SCT."""
         self._bus = Bus(lcm_url)
         self._bus.on("STOP", self._on_stop)
         self._bus.on("STATION_HEARTBEAT", self._on_heartbeat)
@@ -279,5 +282,9 @@ class GuardedRobot:
                 self._resume_us = max(self._resume_us, now_us())
                 self._unreleased.clear()
                 self._latched = ""
+        elif msg.kind == "send_plan" and self.executing_plan is not None:
+            plan = self.executing_plan()  # answered from this thread, whatever the executor does
+            if plan is not None and msg.argument in ("", plan.plan_id):
+                self._bus.publish("SCT_PLAN", plan)
         elif msg.kind == "shutdown":
             self.shutdown = True

@@ -61,6 +61,7 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     robot = GuardedRobot(sim.robot(), config.lcm_url,
                          heartbeat_timeout_s=config.heartbeat_timeout_s)
     robot.status = status.snapshot
+    robot.executing_plan = lambda: status.plan
     robot.start()
     stream = open_event_log(config.log_path) if config.log_path else None
     results: list[dict[str, Any]] = []
@@ -75,6 +76,7 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             sct = from_dict(json.loads(plan.sct_json))
             names = {s.index: f"{s.grounded_action}:{s.operation}" for s in sct.states}
             level = plan.level if plan.level in LEVELS else "supervised"
+            status.plan = plan
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
                        phase="running", level=level)
             log = PublishingEventLog(bus, status, names=names, stream=stream)

@@ -15,6 +15,13 @@ robot's, the objects are the world model's), ``SCT_STATUS``, ``SCT_EVENT``,
 (4 Hz), the approved plan (again every 3 s until the robot runs it), Stop (every 0.2 s until
 acknowledged), the operator's commands and, in shared control, the input of whoever holds
 control on ``SHARED_INPUT`` at 50 Hz, time-stamped when read.
+
+A station started while the robot side executes an SCT (the operator's machine restarted
+mid-task) *attaches* to it: it asks for the executing plan (``OPERATOR_COMMAND``
+``send_plan``, again every 2 s until ``SCT_PLAN`` brings it), then shows that SCT, the robot's
+state in it and why it holds, as if it had sent the plan itself; the robot keeps holding
+until the operator says Resume. It never sends a plan again once the robot has run it: a
+robot side that comes back without it (restarted) is reported, not given the task again.
 """
 
 from __future__ import annotations
@@ -27,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from costeer.comms.lcmtypes import costeer_lcm as t
-from costeer.errors import InputError
+from costeer.errors import CosteerError, InputError
 from costeer.pipeline import PlannedTask, clip
 from costeer.remote.bus import Bus, now_us
 from costeer.remote.plan_msg import approved_plan
@@ -42,6 +49,8 @@ __all__ = ["RemoteSession"]
 CONNECTED_S = 3.0
 """The robot counts as connected while its state or heartbeat arrived this recently [s]."""
 INPUT_HZ = 50.0
+EXECUTING = ("running", "holding", "paused")
+"""The robot side's SCT phases while an SCT is under way (a station attaches to it)."""
 
 
 class RemoteSession(Session):
@@ -61,6 +70,8 @@ class RemoteSession(Session):
         self._t_robot = -np.inf
         self._plan: t.plan_t | None = None
         self._sent_sct: Any = None
+        self._seen: set[str] = set()  # plans the robot reported executing
+        self._attach_id = ""  # the robot's executing SCT this station asks for
         self._stop: t.stop_t | None = None
         self._acks: set[int] = set()
         self._reported: set[str] = set()
@@ -72,6 +83,7 @@ class RemoteSession(Session):
         for channel, fn in (("ROBOT_STATE", self._on_state), ("ROBOT_HEARTBEAT", self._on_beat),
                             ("SCT_STATUS", self._on_status), ("SCT_EVENT", self._on_event),
                             ("SCT_GUIDANCE", self._on_guidance), ("STOP_ACK", self._on_ack),
+                            ("SCT_PLAN", self._on_plan),
                             ("SHAPER_STATS_ROBOT", self._on_stats),
                             ("SHAPER_STATS_STATION", self._on_stats)):
             self._bus.on(channel, fn)
@@ -92,8 +104,19 @@ class RemoteSession(Session):
         with self._link_lock:
             old, self._status = self._status, msg
         plan = self._plan
-        if plan is None or msg.sct_id != plan.plan_id:
+        if plan is None and msg.sct_id and msg.phase in EXECUTING:
+            self._attach_id = msg.sct_id  # executing, and not from here: ask for it
+        if plan is None:
             return
+        if msg.sct_id != plan.plan_id:
+            if plan.plan_id in self._seen and plan.plan_id not in self._reported:
+                self._reported.add(plan.plan_id)  # never sent again: the world may have changed
+                with self._lock:
+                    self.task = None
+                self.note(f"robot side restarted: the plan is no longer executing (it reports "
+                          f"{msg.phase!r}); plan and approve again")
+            return
+        self._seen.add(plan.plan_id)
         if msg.phase in ("done", "failed") and plan.plan_id not in self._reported:
             self._reported.add(plan.plan_id)
             self._finished(msg.phase == "done")
@@ -108,6 +131,31 @@ class RemoteSession(Session):
         text = detail.get("message") or detail.get("reason") or ""
         self.note(f"robot: {msg.kind} {msg.state_name} {clip(str(text), 200)}".rstrip(),
                   headline=msg.kind in ("fault", "stopped", "replanned"))
+
+    def _on_plan(self, msg: t.plan_t) -> None:
+        """The robot's executing plan, asked for (attach): follow it as if sent from here."""
+        from costeer.sct.export import from_dict
+
+        if self._plan is not None or not msg.plan_id or msg.plan_id != self._attach_id:
+            return
+        try:
+            sct = from_dict(json.loads(msg.sct_json))
+        except (ValueError, KeyError, CosteerError) as exc:
+            self.note(f"robot: its executing plan could not be read: {clip(str(exc), 200)}")
+            self._attach_id = ""
+            return
+        with self._lock:
+            self.source.clear()
+            self.source.observation = None
+            self._sent_sct, self._plan = sct, msg
+            self._seen.add(msg.plan_id)
+            self.goal_text = msg.goal
+            self.task = None
+            status = self._status
+            where = (f" at state {status.state_index + 1}/{status.num_states}, {status.phase}"
+                     if status is not None and status.sct_id == msg.plan_id else "")
+            self.note(f"attached to the robot's executing plan for {clip(msg.goal)} "
+                      f"({msg.level}){where}; Resume to let it go on if it holds")
 
     def _on_guidance(self, msg: t.sct_guidance_t) -> None:
         with self._link_lock:
@@ -153,7 +201,7 @@ class RemoteSession(Session):
 
     # -- the live loop (the embedded session steps physics here) -----------------------------
     def _idle_loop(self) -> None:
-        t_beat = t_plan = t_stop = t_input = 0.0
+        t_beat = t_plan = t_stop = t_input = t_ask = 0.0
         hb = t.heartbeat_t()
         hb.sender = "station"
         while self._alive:
@@ -164,7 +212,12 @@ class RemoteSession(Session):
                 self._pub.publish("STATION_HEARTBEAT", hb)
                 t_beat = wall
             plan, status = self._plan, self._status
-            if plan is not None and plan.plan_id not in self._reported and \
+            if plan is None and self._attach_id and wall - t_ask >= 2.0:
+                ask = t.operator_command_t()  # again until SCT_PLAN brings it
+                ask.utime, ask.kind, ask.argument = now_us(), "send_plan", self._attach_id
+                self._pub.publish("OPERATOR_COMMAND", ask)
+                t_ask = wall
+            if plan is not None and plan.plan_id not in self._seen | self._reported and \
                     (status is None or status.sct_id != plan.plan_id) and wall - t_plan > 3.0:
                 plan.utime = now_us()
                 self._pub.publish("PLAN", plan)
@@ -258,6 +311,11 @@ class RemoteSession(Session):
                 raise InputError("robot disconnected: nothing arrives from the robot side")
             if self.running:
                 raise InputError("already executing; press Stop first")
+            status = self._status
+            if status is not None and status.sct_id and status.phase in EXECUTING and \
+                    (self._plan is None or status.sct_id != self._plan.plan_id):
+                raise InputError("the robot side executes another plan: this station "
+                                 "attaches to it (wait for it to end)")
             if self.task is None or self.task.sct is None:
                 raise InputError("nothing to approve: plan a goal first")
             plan = approved_plan(self.task, "shared" if self.mode == "shared" else "supervised")
