@@ -63,3 +63,27 @@ def test_a_humanoid_world_serves_the_humanoid_station(
     world = library_dir() / "kitchen" / "humanoid" / "demo1.yaml"
     assert main(["ui", "--world", str(world), "--port", "0", "--duration", "0.5"]) == 0
     assert "humanoid station at http://127.0.0.1:" in capsys.readouterr().out
+
+
+def test_sigterm_stops_the_station_over_lcm_cleanly() -> None:
+    """A real ``costeer station --ui`` process: SIGTERM (supervisord's stop) closes the
+    station and exits 0 with one line, as Ctrl-C does."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    url = f"udpm://239.255.76.68:{28600 + os.getpid() % 500}?ttl=0"
+    proc = subprocess.Popen([sys.executable, "-m", "costeer", "station", "--ui", "--lcm", url,
+                             "--port", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    try:
+        assert proc.stdout is not None
+        assert any(line.startswith("costeer: operator station (over LCM")
+                   for line in proc.stdout)  # serving (after viser's banner)
+        proc.send_signal(signal.SIGTERM)
+        _out, err = proc.communicate(timeout=30)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    assert err.strip().splitlines() == ["costeer: stopping the operator station"], err

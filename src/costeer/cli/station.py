@@ -109,36 +109,18 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
 def _serve(world_path: str | None, cats_dir: str | None, lcm_url: str, host: str, port: int,
            token: str | None, duration_s: float | None) -> int:
     """The viser station over the link, until Ctrl-C, SIGTERM or ``duration_s``."""
-    import time
-
-    from costeer.cli.ui import is_loopback
-    from costeer.errors import InputError
+    from costeer.cli.ui import access_token, serve
     from costeer.pipeline import load_inputs
     from costeer.resources import default_cats, default_world
     from costeer.ui import OperatorStation
-    from costeer.ui.control import new_token
     from costeer.ui.remote_session import RemoteSession
 
-    if not is_loopback(host) and not token:
-        raise InputError(f"--host {host} serves remote operators: give --token TOKEN "
-                         "(or --token auto); no command is accepted without it")
+    token = access_token(host, token)
     world, library, warnings = load_inputs(world_path or default_world(),
                                            cats_dir or default_cats())
     for w in warnings:
         click.echo(f"costeer: warning: {w}", err=True)
-    if token == "auto":
-        token = new_token()
     station = OperatorStation(RemoteSession(world, library, lcm_url), host=host, port=port,
                               token=token)
-    try:
-        shown = "127.0.0.1" if host in ("0.0.0.0", "::") else host
-        url = f"http://{shown}:{station.port}/" + (f"?token={token}" if token else "")
-        click.echo(f"costeer: operator station (over LCM {lcm_url}) at {url}  (Ctrl-C to stop)")
-        deadline = None if duration_s is None else time.monotonic() + duration_s
-        while deadline is None or time.monotonic() < deadline:
-            time.sleep(0.2)
-    except KeyboardInterrupt:
-        click.echo("costeer: stopping the operator station", err=True)
-    finally:
-        station.close()
-    return 0
+    return serve(station, host, token, duration_s=duration_s,
+                 what=f"operator station (over LCM {lcm_url})")

@@ -12,7 +12,7 @@ import click
 from costeer.cli.options import FiniteFloat, InputPath
 from costeer.humanoid.terrain import TERRAINS
 
-__all__ = ["command", "is_loopback"]
+__all__ = ["access_token", "command", "is_loopback", "serve"]
 
 
 def is_loopback(host: str) -> bool:
@@ -23,6 +23,18 @@ def is_loopback(host: str) -> bool:
         return ipaddress.ip_address(host).is_loopback
     except ValueError:
         return False
+
+
+def access_token(host: str, token: str | None) -> str | None:
+    """The token a browser must present: ``token``, a new one for ``auto``; refused without
+    one on anything but loopback (remote operators must not get commands for free)."""
+    from costeer.errors import InputError
+    from costeer.ui.control import new_token
+
+    if not is_loopback(host) and not token:
+        raise InputError(f"--host {host} serves remote operators: give --token TOKEN "
+                         "(or --token auto); no command is accepted without it")
+    return new_token() if token == "auto" else token
 
 
 @click.command(name="ui")
@@ -58,16 +70,10 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
     """
     from costeer.errors import InputError
 
-    if not is_loopback(host) and not token:
-        raise InputError(f"--host {host} serves remote operators: give --token TOKEN "
-                         "(or --token auto); no command is accepted without it")
-    from costeer.ui.control import new_token
-
-    if token == "auto":
-        token = new_token()
+    token = access_token(host, token)
     if humanoid:
-        return _serve(_humanoid_station(terrain_name, host, port, token, device, perturb_seed),
-                      host, token, None, duration_s, "humanoid station")
+        return serve(_humanoid_station(terrain_name, host, port, token, device, perturb_seed),
+                     host, token, duration_s=duration_s, what="humanoid station")
     from costeer.pipeline import load_inputs
     from costeer.resources import default_cats, default_world
     from costeer.ui import OperatorStation, Session
@@ -87,8 +93,8 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
             raise InputError("a humanoid world takes neither --device nor --perturb")
         walking = WalkSession(terrain_of_world(world), name=Path(world.source).name,
                               spec=found[1])
-        return _serve(HumanoidStation(walking, host=host, port=port, token=token), host,
-                      token, None, duration_s, "humanoid station")
+        return serve(HumanoidStation(walking, host=host, port=port, token=token), host,
+                     token, duration_s=duration_s, what="humanoid station")
     sim_world = None
     if perturb_seed is not None:
         from costeer.sim import randomize_world
@@ -96,7 +102,7 @@ def command(world_path: str | None, cats_dir: str | None, host: str, port: int,
         sim_world = randomize_world(world, perturb_seed)
     session = Session(world, library, sim_world=sim_world)
     station = OperatorStation(session, host=host, port=port, token=token)
-    return _serve(station, host, token, device, duration_s)
+    return serve(station, host, token, device=device, duration_s=duration_s)
 
 
 def _humanoid_station(terrain_name: str, host: str, port: int, token: str | None,
@@ -109,9 +115,10 @@ def _humanoid_station(terrain_name: str, host: str, port: int, token: str | None
     return HumanoidStation(WalkSession(terrain_name), host=host, port=port, token=token)
 
 
-def _serve(station: Any, host: str, token: str | None, device: str | None,
-           duration_s: float | None, what: str = "operator station") -> int:
-    """Print the station's address and serve until Ctrl-C, SIGTERM or ``duration_s``."""
+def serve(station: Any, host: str, token: str | None, *, device: str | None = None,
+          duration_s: float | None = None, what: str = "operator station") -> int:
+    """Print the station's address and serve until Ctrl-C, SIGTERM or ``duration_s``; then
+    close it (exit code 0). ``costeer ui`` and ``costeer station --ui`` serve through this."""
     local = None
     try:
         if device is not None:

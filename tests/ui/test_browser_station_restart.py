@@ -1,0 +1,100 @@
+"""Fault: the browser operator station (``costeer station --ui``) killed and restarted mid-task.
+
+Real processes: the split deployment launched under supervisord (link, both shapers, the
+robot side, a recorder) and the ``--ui`` station process, driven in Chromium. The operator
+plans, approves in supervised autonomy and the robot runs; the station process is killed
+(SIGKILL); the robot holds (heartbeat lost). A new ``--ui`` station attaches to the
+executing SCT: its page shows the robot's plan and SCT table with the held state marked,
+the robot's status and why it holds; the robot holds until the operator presses Resume in
+the new page, then the task runs to its end and the page says so.
+"""
+
+from __future__ import annotations
+
+import re
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("playwright.sync_api")
+from playwright.sync_api import expect
+from tests.comms.conftest import _PORTS
+from tests.comms.rig import GOAL, Watch, launched
+from tests.ui.browser import WAIT_S, click, open_station, text_field
+
+pytestmark = pytest.mark.slow
+
+
+def _ui_station(url: str, tmp: Path, name: str) -> tuple[subprocess.Popen, int]:
+    """``costeer station --ui`` on any free port; returns the process and its port."""
+    proc = subprocess.Popen([sys.executable, "-m", "costeer", "station", "--ui", "--lcm", url,
+                             "--port", "0"], stdout=subprocess.PIPE,
+                            stderr=open(tmp / f"{name}.err", "w"), text=True)
+    assert proc.stdout is not None
+    found = None
+    for line in proc.stdout:  # viser's banner, then "costeer: operator station ... at URL"
+        found = re.search(r"^costeer: .* at http://127\.0\.0\.1:(\d+)/", line)
+        if found:
+            break
+    assert found, (tmp / f"{name}.err").read_text()[-500:]
+    return proc, int(found.group(1))
+
+
+def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
+        browser, tmp_path) -> None:
+    with launched(tmp_path, next(_PORTS) + 300) as rig:
+        watch = Watch(rig.station_url)
+        first, port = _ui_station(rig.station_url, tmp_path, "first")
+        try:
+            page = open_station(browser, port)
+            expect(page.get_by_text("robot connected").first).to_be_visible()
+            click(page, "Take control")
+            expect(page.get_by_text("You hold control")).to_be_visible()
+            click(page, "Auto")  # supervised autonomy, whatever the link offers
+            text_field(page, "Goal (PDDL)").fill(GOAL)
+            click(page, "Plan")
+            expect(page.get_by_text("Planned: ")).to_be_visible()
+            click(page, "Approve and execute")
+            assert watch.until(lambda: watch.running_at(1), WAIT_S), "the task never started"
+            page.close()
+            first.send_signal(signal.SIGKILL)  # the operator's machine dies mid-task
+            first.wait()
+        finally:
+            first.kill()
+            first.wait()
+        assert watch.until(lambda: watch.holding("heartbeat_lost"), 10), \
+            "the robot did not hold when the station went silent"
+        held_at = watch.status.state_index
+        moved: list[str] = []  # robot states not holding, before the operator's Resume
+        watch.bus.on("ROBOT_STATE", lambda m: None if m.holding else moved.append("moved"))
+
+        second, port = _ui_station(rig.station_url, tmp_path, "second")
+        try:
+            page = open_station(browser, port)
+            expect(page.get_by_text(re.compile(
+                rf"robot connected · holding · state {held_at + 1}/12 .* HOLDING "
+                r"\(heartbeat_lost\)"))).to_be_visible()
+            expect(page.get_by_text("attached to the robot's executing plan").first
+                   ).to_be_visible()
+            expect(page.get_by_text("executing (and (not (enclosed lab_microwave))")
+                   ).to_be_visible()
+            # the SCT table, the held state marked as the running one
+            marked = page.locator("tr", has_text="\u25b6" + str(held_at))
+            expect(marked).to_have_count(1)
+            expect(marked).to_have_attribute("style", re.compile("ffe08a"))
+            watch.until(lambda: False, 1.0)
+            assert not moved and watch.holding("heartbeat_lost")  # held meanwhile
+            click(page, "Take control")
+            expect(page.get_by_text("You hold control")).to_be_visible()
+            click(page, "Resume")  # the operator's approval to go on
+            expect(page.get_by_text("robot: done, the goal reached").first
+                   ).to_be_visible(timeout=WAIT_S * 1000)
+            assert moved  # it moved again only after the Resume
+            assert watch.until(lambda: watch.status.phase == "done", 10)
+            page.close()
+        finally:
+            second.send_signal(signal.SIGTERM)
+            assert second.wait(timeout=30) == 0  # SIGTERM stops the --ui station cleanly
