@@ -12,6 +12,7 @@ import numpy as np
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.geometry import Pose
 from costeer.remote import Bus, GuardedRobot, now_us
+from costeer.robot import RobotState, Wrench
 
 
 class _Arm:
@@ -25,8 +26,8 @@ class _Arm:
         self.commands = 0
 
     def state(self, frames=()):
-        return SimpleNamespace(joint_names=("j1",), q=np.zeros(1), qd=np.zeros(1),
-                               fingers=np.zeros(2), frames={"hand": Pose.identity()})
+        return RobotState(self.time_s, ("j1",), np.zeros(1), np.zeros(1), np.zeros(2),
+                          Wrench(np.zeros(3), np.zeros(3)), {"hand": Pose.identity()})
 
     def command_pose(self, frame, T, *, track_orientation=True) -> None:
         self.holding = False
@@ -118,6 +119,8 @@ def test_stop_holds_until_resume_and_is_acknowledged_with_the_hold_time(networks
         _until(resumed, "moving again after resume")
         assert arm.commands > 1 and not arm.holding
         assert guard.time_s <= arm.time_s - 0.3 + 1e-9  # the time held does not count
+        # nor on the snapshot's clock, which the executor's state timeouts count by
+        assert guard.state().time_s <= arm.time_s - 0.3 + 1e-9
     finally:
         done.set()
         beats.join()

@@ -16,6 +16,7 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -92,8 +93,11 @@ class GuardedRobot:
             return self.inner.time_s - self._held_s
 
     def state(self, frames: Sequence[str] = ()) -> Any:
+        """The inner robot's snapshot, on this robot's clock (:attr:`time_s`: the time held
+        does not count), so that a state's timeout counts only time the robot could move."""
         with self._lock:
-            return self.inner.state(frames)
+            snap, held_s = self.inner.state(frames), self._held_s
+        return replace(snap, time_s=snap.time_s - held_s) if held_s else snap
 
     def frame_pose(self, name: str) -> Any:
         with self._lock:
