@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import os
-import socket
 import subprocess
 import sys
 import threading
@@ -34,14 +33,6 @@ MODES: dict[str, tuple[str, ...] | None] = {"supervised": None, "shared": ("1mbp
 def _runs_on(mode: str, band: str) -> bool:
     bands = MODES[mode]
     return bands is None or band in bands
-
-
-def _free_port() -> int:
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind((LOCAL, 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def _costeer(*args: str, **kw: Any) -> subprocess.Popen:
@@ -66,11 +57,12 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
          camera_hz: float, timeout_s: float, level: str = "supervised",
          seed: int = 0) -> dict[str, Any]:
     from costeer.comms.link import WINDOW_S, LinkEmulator, LinkParams
+    from costeer.remote.local import end_processes, free_udp_port
 
     urls = (f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304",
             f"udpm://239.255.76.68:{port + 1}?ttl=0&recv_buf_size=4194304")
     params = LinkParams(rate_bps=band["rate_bps"], delay_s=band["delay_s"])
-    pr, ps = _free_port(), _free_port()
+    pr, ps = free_udp_port(LOCAL), free_udp_port(LOCAL)
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     extra = [] if shaped else ["--unshaped"]
     procs: list[subprocess.Popen] = []
@@ -106,14 +98,7 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             out = station.stdout.read() if station.stdout else ""
         finally:
             stop.set()
-            for p in procs:
-                if p.poll() is None:
-                    p.terminate()
-            for p in procs:
-                try:
-                    p.wait(timeout=10)
-                except subprocess.TimeoutExpired:
-                    p.kill()
+            end_processes(*procs)
         counters = emu.counters()
     try:
         report = json.loads(out.strip().splitlines()[-1])

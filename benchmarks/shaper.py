@@ -29,14 +29,6 @@ from _common import print_table, summary, write_json
 LOCAL = "127.0.0.1"
 
 
-def _free_port() -> int:
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind((LOCAL, 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
-
-
 class _Listener:
     def __init__(self, url: str, channels: list[str]):
         import lcm
@@ -116,13 +108,14 @@ def _cell(band: dict[str, float], config: Any, shaped: bool, seconds: float, por
     from costeer.comms.lcmtypes.costeer_lcm import robot_state_t, stop_t
     from costeer.comms.link import LinkEmulator, LinkParams
     from costeer.comms.shaper import ShaperEndpoint
+    from costeer.remote.local import free_udp_port
 
     urls = (f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304",
             f"udpm://239.255.76.68:{port + 1}?ttl=0&recv_buf_size=4194304")
     params = LinkParams(rate_bps=band["rate_bps"], delay_s=band["delay_s"])
     at_station = _Listener(urls[1], ["ROBOT_STATE", "CAMERA"])
     at_robot = _Listener(urls[0], ["STOP"])
-    pr, ps = _free_port(), _free_port()
+    pr, ps = free_udp_port(LOCAL), free_udp_port(LOCAL)
     per_second: list[float] = []
     fixed = None if shaped else 1e9
     with LinkEmulator((LOCAL, 0), (LOCAL, 0), a_peer=(LOCAL, pr), b_peer=(LOCAL, ps),
@@ -221,6 +214,7 @@ def _fec(loss: float, fec: bool, seconds: float, port: int) -> dict[str, Any]:
 
     from costeer.comms.link import LinkEmulator, LinkParams
     from costeer.comms.shaper import ShaperEndpoint, parse_shaper_config
+    from costeer.remote.local import free_udp_port
 
     cfg = parse_shaper_config("expected_loss: 0.05\nchannels:\n  DATA: {from: robot, "
                               f"mode: always, queue: 64, fec: {str(fec).lower()}}}\n")
@@ -229,7 +223,7 @@ def _fec(loss: float, fec: bool, seconds: float, port: int) -> dict[str, Any]:
     params = LinkParams(rate_bps=1e6, delay_s=0.05, loss=loss)
     at_station = _Listener(urls[1], ["DATA"])
     bus = lcm.LCM(urls[0])
-    pr, ps = _free_port(), _free_port()
+    pr, ps = free_udp_port(LOCAL), free_udp_port(LOCAL)
     n = int(seconds * 10)
     with LinkEmulator((LOCAL, 0), (LOCAL, 0), a_peer=(LOCAL, pr), b_peer=(LOCAL, ps),
                       a_to_b=params, b_to_a=params, seed=3) as emu, \

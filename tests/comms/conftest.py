@@ -4,22 +4,38 @@ from __future__ import annotations
 
 import itertools
 import os
-import socket
 import threading
 import time
 from collections.abc import Iterator
 
 import pytest
 
+from costeer.comms.lcmtypes.costeer_lcm import robot_state_t
+from costeer.remote.local import free_udp_port
+
+__all__ = ["BANDS_CONFIG", "Listener", "free_udp_port", "state_bytes"]
+
 _PORTS = itertools.count(21000 + (os.getpid() % 500) * 8, 2)
 
+BANDS_CONFIG = """
+target_bps: 95000
+bands:
+  - {name: fast, latency_s: 0.05, rate_bps: 950000}
+  - {name: slow, latency_s: 0.5, rate_bps: 95000}
+"""
+"""The head of the shaper configurations of these tests: the fallback rate and two bands."""
 
-def free_udp_port() -> int:
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
+
+def state_bytes(seq: int) -> bytes:
+    """An encoded robot state of a 7-joint arm, stamped now, numbered ``seq``."""
+    m = robot_state_t()
+    m.utime, m.seq = int(time.time() * 1e6), seq
+    m.num_joints = 7
+    m.joint_names = [f"panda_joint{i}" for i in range(1, 8)]
+    m.q_rad, m.qd_rad_s = [0.1 * i for i in range(7)], [0.0] * 7
+    return m.encode()
+
+
 
 
 @pytest.fixture

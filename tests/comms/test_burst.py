@@ -22,14 +22,9 @@ from costeer.comms.lcmtypes.costeer_lcm import robot_state_t, stop_t
 from costeer.comms.link import WINDOW_S, LinkEmulator, LinkParams
 from costeer.comms.shaper import ShaperEndpoint, parse_shaper_config
 
-from .conftest import free_udp_port
+from .conftest import BANDS_CONFIG, free_udp_port, state_bytes
 
-CONFIG = """
-target_bps: 95000
-bands:
-  - {name: fast, latency_s: 0.05, rate_bps: 950000}
-  - {name: slow, latency_s: 0.5, rate_bps: 95000}
-channels:
+CONFIG = BANDS_CONFIG + """channels:
   ROBOT_STATE: {from: robot, mode: decimate, hz: 4, priority: 5, coding: zstd}
   CAMERA: {from: robot, mode: latest, priority: 0}
   STOP: {from: station, mode: always, priority: 7, queue: 8}
@@ -37,15 +32,6 @@ channels:
 """
 LOCAL = "127.0.0.1"
 RATE_BPS, DELAY_S, SECONDS = 100_000, 0.5, 6.0
-
-
-def _state(seq: int) -> bytes:
-    m = robot_state_t()
-    m.utime, m.seq = int(time.time() * 1e6), seq
-    m.num_joints = 7
-    m.joint_names = [f"panda_joint{i}" for i in range(1, 8)]
-    m.q_rad, m.qd_rad_s = [0.1 * i for i in range(7)], [0.0] * 7
-    return m.encode()
 
 
 def _burst(networks, listen, shaped: bool):
@@ -68,7 +54,7 @@ def _burst(networks, listen, shaped: bool):
         t0 = time.time()
         k = 0
         while time.time() - t0 < SECONDS:
-            robot_bus.publish("ROBOT_STATE", _state(k))
+            robot_bus.publish("ROBOT_STATE", state_bytes(k))
             robot_bus.publish("CAMERA", os.urandom(16_000))  # a JPEG: incompressible
             station_bus.publish("PLAN", os.urandom(16_000))
             if k % 10 == 5:

@@ -9,7 +9,6 @@ supports; shared control by the station's simulated person runs demo 1 through t
 from __future__ import annotations
 
 import json
-import socket
 import subprocess
 import sys
 import time
@@ -19,6 +18,8 @@ from pathlib import Path
 import pytest
 
 from costeer.errors import InputError
+from costeer.remote.local import end_processes as _end
+from costeer.remote.local import free_udp_port
 
 
 def _costeer(*args: str, **kw) -> subprocess.Popen:
@@ -34,25 +35,6 @@ def _until(cond: Callable[[], bool], what: str, timeout_s: float = 60.0) -> None
             return
         time.sleep(0.1)
     raise AssertionError(f"timed out after {timeout_s:.0f} s waiting for: {what}")
-
-
-def free_udp_port() -> int:
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = int(s.getsockname()[1])
-    s.close()
-    return port
-
-
-def _end(*procs: subprocess.Popen) -> None:
-    for p in procs:
-        if p.poll() is None:
-            p.terminate()
-    for p in procs:
-        try:
-            p.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            p.kill()
 
 
 @pytest.fixture(scope="module")

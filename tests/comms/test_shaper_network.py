@@ -12,29 +12,15 @@ from costeer.comms.lcmtypes.costeer_lcm import robot_state_t, shaper_stats_t, st
 from costeer.comms.link import LinkEmulator, LinkParams
 from costeer.comms.shaper import ShaperEndpoint, parse_shaper_config
 
-from .conftest import free_udp_port
+from .conftest import BANDS_CONFIG, free_udp_port, state_bytes
 
-CONFIG = """
-target_bps: 95000
-bands:
-  - {name: fast, latency_s: 0.05, rate_bps: 950000}
-  - {name: slow, latency_s: 0.5, rate_bps: 95000}
-channels:
+CONFIG = BANDS_CONFIG + """channels:
   ROBOT_STATE: {from: robot, mode: decimate, hz: 4, priority: 5, coding: zstd}
   CAMERA: {from: robot, mode: latest, priority: 0, fec: true}
   SHAPER_STATS_ROBOT: {from: robot, mode: latest, priority: 1, coding: zstd}
   STOP: {from: station, priority: 7}
 """
 LOCAL = "127.0.0.1"
-
-
-def _state(seq: int) -> bytes:
-    m = robot_state_t()
-    m.utime, m.seq = int(time.time() * 1e6), seq
-    m.num_joints = 7
-    m.joint_names = [f"panda_joint{i}" for i in range(1, 8)]
-    m.q_rad, m.qd_rad_s = [0.1 * i for i in range(7)], [0.0] * 7
-    return m.encode()
 
 
 def _wait(predicate, timeout_s: float = 30.0) -> bool:
@@ -54,7 +40,7 @@ def test_nothing_crosses_between_the_networks_except_through_the_shaper(networks
     stop = stop_t()
     stop.stop_id = 1
 
-    robot_bus.publish("ROBOT_STATE", _state(0))
+    robot_bus.publish("ROBOT_STATE", state_bytes(0))
     station_bus.publish("STOP", stop.encode())
     assert _wait(lambda: on_robot.on("ROBOT_STATE") and on_station.on("STOP"))
     time.sleep(0.5)
@@ -66,7 +52,7 @@ def test_nothing_crosses_between_the_networks_except_through_the_shaper(networks
             ShaperEndpoint(config, "station", station_url, (LOCAL, ps), (LOCAL, pr),
                            rate_bps=1e6):
         time.sleep(0.2)
-        robot_bus.publish("ROBOT_STATE", _state(1))
+        robot_bus.publish("ROBOT_STATE", state_bytes(1))
         robot_bus.publish("SECRET", b"not configured")
         robot_bus.publish("STOP", stop.encode())  # a station channel, published robot-side
         station_bus.publish("STOP", stop.encode())
@@ -94,7 +80,7 @@ def _run_over_link(networks, listen, link: LinkParams, seconds: float, offset_s:
             t0 = time.time()
             k = 0
             while time.time() - t0 < seconds:
-                robot_bus.publish("ROBOT_STATE", _state(k))
+                robot_bus.publish("ROBOT_STATE", state_bytes(k))
                 if camera_every and k % camera_every == 0:
                     robot_bus.publish("CAMERA", os.urandom(16_000))  # a JPEG: incompressible
                 k += 1

@@ -39,7 +39,10 @@ def _ui_station(url: str, tmp: Path, name: str) -> tuple[subprocess.Popen, int]:
         found = re.search(r"^costeer: .* at http://127\.0\.0\.1:(\d+)/", line)
         if found:
             break
-    assert found, (tmp / f"{name}.err").read_text()[-500:]
+    if not found:
+        proc.kill()
+        proc.wait()
+        raise AssertionError((tmp / f"{name}.err").read_text()[-500:])
     return proc, int(found.group(1))
 
 
@@ -90,9 +93,9 @@ def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
             click(page, "Take control")
             expect(page.get_by_text("You hold control")).to_be_visible()
             click(page, "Resume")  # the operator's approval to go on
+            assert watch.until(lambda: bool(moved), 30), "the robot did not go on after Resume"
             expect(page.get_by_text("robot: done, the goal reached").first
                    ).to_be_visible(timeout=WAIT_S * 1000)
-            assert moved  # it moved again only after the Resume
             assert watch.until(lambda: watch.status.phase == "done", 10)
             page.close()
         finally:

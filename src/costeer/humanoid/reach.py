@@ -17,7 +17,7 @@ from typing import Any, Literal
 import numpy as np
 
 from costeer.humanoid.g1 import G1, HumanoidSpec
-from costeer.humanoid.standing import StandingProgram, positions_from_mujoco
+from costeer.humanoid.standing import StandingProgram, WholeBodyPosture, positions_from_mujoco
 
 __all__ = ["HANDS", "ReachPlan", "hand_point", "hand_program", "plan_reach"]
 
@@ -27,19 +27,12 @@ HANDS = {name: (hand.link, hand.palm_point_m) for name, hand in G1.hands}
 
 
 @dataclass(frozen=True)
-class ReachPlan:
-    """A whole-body posture that puts a hand on a point while standing."""
+class ReachPlan(WholeBodyPosture):
+    """A whole-body posture that puts a hand on a point while standing (the standing
+    program's posture, and where the hand ends)."""
 
-    ok: bool
-    status: str
-    joints: dict[str, float]
-    """Joint angles of the posture [rad], by joint name."""
-    base_pos_m: tuple[float, float, float]
-    base_quat_wxyz: tuple[float, float, float, float]
-    com_m: tuple[float, float, float]
     hand_m: tuple[float, float, float]
     """Where the palm point ends [m] (world)."""
-    solve_ms: float
 
 
 def hand_point(spec: HumanoidSpec, hand: str,
@@ -83,5 +76,4 @@ def plan_reach(model: Any, qpos: np.ndarray, hand: Literal["left", "right"],
     hand_m = program.point_m(link, point)
     target = np.asarray(target_m, float)
     ok = posture.ok and float(np.linalg.norm(hand_m - target)) <= 2 * tolerance_m
-    return ReachPlan(ok, posture.status, posture.joints, posture.base_pos_m,
-                     posture.base_quat_wxyz, posture.com_m, tuple(hand_m), posture.solve_ms)
+    return ReachPlan(**{**vars(posture), "ok": ok, "hand_m": tuple(hand_m)})

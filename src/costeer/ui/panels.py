@@ -4,19 +4,20 @@ Each client gets its own panel (so it can say "you hold control" to one browser 
 holds control" to the others); the 3-D scene is shared. Every callback is guarded: a bad
 goal or a refused action shows a message in that panel and never reaches the server's loop.
 What a panel may do is decided by the station (:class:`~costeer.ui.app.OperatorStation`):
-Stop for any authorised client, everything else only for the control holder.
+Stop for any authorised client, everything else only for the control holder. The guarded
+callbacks and the Control folder are :class:`~costeer.ui.panel_base.StationPanel`'s.
 """
 
 from __future__ import annotations
 
-import functools
 import html
-from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from costeer.errors import CosteerError, InputError
+from costeer.errors import InputError
 from costeer.geometry import Pose
 from costeer.ui.input import keys_help
+from costeer.ui.panel_base import StationPanel
+from costeer.ui.panel_base import md as _md
 from costeer.ui.view import SessionView
 
 if TYPE_CHECKING:
@@ -28,29 +29,21 @@ JOG = {"+X ahead": (1, 0, 0), "-X back": (-1, 0, 0), "+Y left": (0, 1, 0),
        "-Y right": (0, -1, 0), "+Z up": (0, 0, 1), "-Z down": (0, 0, -1)}
 
 
-class ClientPanel:
+class ClientPanel(StationPanel):
     """The GUI of one connected browser."""
 
+    station: OperatorStation
+    holder_text = "You **hold control**: keys, gamepad and jog move the robot."
+
     def __init__(self, station: OperatorStation, client: Any):
-        self.station = station
-        self.client = client
-        self.cid: int = client.client_id
-        self._drawn: dict[str, Any] = {}
+        super().__init__(station, client)
         self._adjusters: list[Any] = []
         gui = client.gui
         self.stop_button = gui.add_button("STOP", color="red", hint="Stop the robot now (X, Esc)")
         self.stop_button.on_click(self._guard(lambda: station.stop(self.cid)))
         self.status = gui.add_markdown("")
         self.guide = gui.add_markdown("")
-        with gui.add_folder("Control"):
-            self.token = None
-            if station.lock.token_required:
-                self.token = gui.add_text("Access token", initial_value="")
-                gui.add_button("Unlock").on_click(self._guard(self._unlock))
-            gui.add_button("Take control").on_click(self._guard(self._take))
-            gui.add_button("Release control").on_click(
-                self._guard(lambda: station.release(self.cid)))
-            self.control = gui.add_markdown("")
+        self.add_control(gui)
         with gui.add_folder("Goal"):
             self.pick = gui.add_dropdown("Reachable goals", ("(choose)",), initial_value="(choose)")
             self.pick.on_update(self._guard(self._picked))
@@ -111,35 +104,7 @@ class ClientPanel:
         """A message under the goal entry (markdown; ``_md`` escapes what people typed)."""
         self._set(self.goal_message, "goal_message", text)
 
-    def _guard(self, fn: Callable[[], Any]) -> Callable[[Any], None]:
-        @functools.wraps(fn)
-        def run(_event: Any = None) -> None:
-            self._call(fn)
-        return run
-
-    def _guard_event(self, fn: Callable[[Any], Any]) -> Callable[[Any], None]:
-        def run(event: Any) -> None:
-            self._call(lambda: fn(event))
-        return run
-
-    def _call(self, fn: Callable[[], Any]) -> None:
-        try:
-            fn()
-        except CosteerError as exc:
-            self.say(f"**Error:** {_md(str(exc))}")
-        except Exception as exc:  # a bug: show it, keep serving
-            self.say(f"**Internal error:** {type(exc).__name__}: {_md(str(exc))}")
-            self.station.session.note(f"internal error in a panel: {type(exc).__name__}: {exc}")
-
-    def _unlock(self) -> None:
-        assert self.token is not None
-        if self.station.lock.authorise(self.cid, self.token.value.strip()):
-            self.say("Token accepted: you may take control.")
-        else:
-            self.say("**Error:** wrong access token")
-
-    def _take(self) -> None:
-        self.station.take(self.cid)
+    def control_changed(self) -> None:
         self._sync_adjusters()
 
     def _frames_changed(self) -> None:
@@ -189,34 +154,19 @@ class ClientPanel:
         self.say(f"{name} corrected; the next plan uses the new pose.")
 
     # -- redraw -----------------------------------------------------------------------------
-    def _set(self, handle: Any, key: str, content: str) -> None:
-        if self._drawn.get(key) != content:
-            self._drawn[key] = content
-            handle.content = content
-
     def set_guide(self, line: str) -> None:
         """The guide line (:mod:`costeer.ui.guide`), redrawn at the scene's rate."""
         self._set(self.guide, "guide", _md(line))
 
     def refresh(self, view: SessionView) -> None:
         """Redraw what changed since the last call."""
-        lock = self.station.lock
-        status = lock.status(self.cid)
+        status = self.refresh_control()
         mode = "**AUTO** (the Automaton steers)" if view.mode == "auto" else "**SHARED**"
         run = "running" if view.running else ("STOPPED" if view.stopped else "idle")
         self._set(self.status, "status", f"Mode: {mode} · {run}"
                   + (f" · state #{view.current}" if view.current is not None else "")
                   + f"  \n{_md(view.message)}")
         self.set_guide(view.guide)
-        if status.is_holder:
-            control = "You **hold control**: keys, gamepad and jog move the robot."
-        elif status.holder is not None:
-            control = f"Client {status.holder} holds control; you are watching."
-        else:
-            control = "Nobody holds control."
-        if not status.authorised:
-            control += "  \nEnter the access token to take control or press Stop."
-        self._set(self.control, "control", control)
         options = ("(choose)", *view.goals)
         if self._drawn.get("goals") != options:
             self._drawn["goals"] = options
@@ -238,14 +188,6 @@ class ClientPanel:
         if self._drawn.get("adjust_holder") != status.is_holder:
             self._drawn["adjust_holder"] = status.is_holder
             self._sync_adjusters()
-
-
-def _md(text: str) -> str:
-    """Text shown literally in markdown: HTML escaped, markdown punctuation backslashed."""
-    out = html.escape(text, quote=False)
-    for ch in "\\`*_[]#|~":
-        out = out.replace(ch, "\\" + ch)
-    return out
 
 
 _TABLE_STYLE = ("font-size:11px;border-collapse:collapse;width:100%;line-height:1.25")

@@ -2,23 +2,21 @@
 Approve / Cancel, the planned steps, the event log; and, for the control holder, the goal's
 transform control on the floor (drag it: the footsteps replan as it moves).
 
-Every callback is guarded as in :class:`~costeer.ui.panels.ClientPanel`: a refused action or
+Every callback is guarded (:class:`~costeer.ui.panel_base.StationPanel`): a refused action or
 a bad goal shows a message in this panel only. What a panel may do is decided by the station.
 """
 
 from __future__ import annotations
 
-import functools
 import time
-from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from costeer.errors import CosteerError
 from costeer.ui.humanoid.drawing import yaw_quat
 from costeer.ui.humanoid.session import WalkView
-from costeer.ui.panels import _md
+from costeer.ui.panel_base import StationPanel
+from costeer.ui.panel_base import md as _md
 
 if TYPE_CHECKING:
     from costeer.ui.humanoid.station import HumanoidStation
@@ -30,28 +28,21 @@ PREVIEW_PERIOD_S = 0.1
 """While the goal is dragged, replan at most this often [s] (and at the drag's end)."""
 
 
-class HumanoidPanel:
+class HumanoidPanel(StationPanel):
     """The GUI of one connected browser."""
 
+    station: HumanoidStation
+    holder_text = "You **hold control**: drag the green goal on the floor."
+
     def __init__(self, station: HumanoidStation, client: Any):
-        self.station = station
-        self.client = client
-        self.cid: int = client.client_id
-        self._drawn: dict[str, Any] = {}
+        super().__init__(station, client)
         self._handle: Any = None
         self._last_preview = 0.0
         gui = client.gui
         gui.add_button("STOP", color="red", hint="Stop walking at the next stand").on_click(
             self._guard(lambda: station.stop(self.cid)))
         self.status = gui.add_markdown("")
-        with gui.add_folder("Control"):
-            self.token = None
-            if station.lock.token_required:
-                self.token = gui.add_text("Access token", initial_value="")
-                gui.add_button("Unlock").on_click(self._guard(self._unlock))
-            gui.add_button("Take control").on_click(self._guard(self._take))
-            gui.add_button("Release control").on_click(self._guard(self._release))
-            self.control = gui.add_markdown("")
+        self.add_control(gui)
         with gui.add_folder("Walking goal"):
             x, y, yaw = station.session.goal
             self.x = gui.add_number("x [m]", x, step=0.05)
@@ -72,31 +63,7 @@ class HumanoidPanel:
     def say(self, text: str) -> None:
         self._set(self.message, "message", text)
 
-    def _guard(self, fn: Callable[[], Any]) -> Callable[[Any], None]:
-        @functools.wraps(fn)
-        def run(_event: Any = None) -> None:
-            try:
-                fn()
-            except CosteerError as exc:
-                self.say(f"**Error:** {_md(str(exc))}")
-            except Exception as exc:  # a bug: show it, keep serving
-                self.say(f"**Internal error:** {type(exc).__name__}: {_md(str(exc))}")
-                self.station.session.note(f"internal error in a panel: {exc}")
-        return run
-
-    def _unlock(self) -> None:
-        assert self.token is not None
-        if self.station.lock.authorise(self.cid, self.token.value.strip()):
-            self.say("Token accepted: you may take control.")
-        else:
-            self.say("**Error:** wrong access token")
-
-    def _take(self) -> None:
-        self.station.take(self.cid)
-        self._sync_goal_control()
-
-    def _release(self) -> None:
-        self.station.release(self.cid)
+    def control_changed(self) -> None:
         self._sync_goal_control()
 
     # -- the walking goal -------------------------------------------------------------------
@@ -161,26 +128,12 @@ class HumanoidPanel:
             self._handle.wxyz = yaw_quat(yaw)
 
     # -- redraw -----------------------------------------------------------------------------
-    def _set(self, handle: Any, key: str, content: str) -> None:
-        if self._drawn.get(key) != content:
-            self._drawn[key] = content
-            handle.content = content
-
     def refresh(self, view: WalkView) -> None:
         """Redraw what changed since the last call."""
-        status = self.station.lock.status(self.cid)
+        status = self.refresh_control()
         run = ("**walking**" if view.walking else ("**FALLEN**" if view.fell else "standing"))
         self._set(self.status, "status", f"Humanoid ({_md(self.station.session.terrain_name)})"
                   f" · {run}  \n{_md(view.message)}")
-        if status.is_holder:
-            control = "You **hold control**: drag the green goal on the floor."
-        elif status.holder is not None:
-            control = f"Client {status.holder} holds control; you are watching."
-        else:
-            control = "Nobody holds control."
-        if not status.authorised:
-            control += "  \nEnter the access token to take control or press Stop."
-        self._set(self.control, "control", control)
         self._set(self.steps, "steps", _steps_text(view))
         self._set(self.log, "log", "  \n".join(_md(m) for m in view.messages[-10:]))
         if self._drawn.get("holder") != status.is_holder:
