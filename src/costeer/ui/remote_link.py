@@ -10,10 +10,11 @@ steers, the operator reviews and approves the plan) is what the link supports.
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from typing import Any
 
-__all__ = ["SHARED_MAX_LATENCY_S", "RobotMirror", "channel_rows", "link_text", "offered_level",
-           "review_lines"]
+__all__ = ["SHARED_MAX_LATENCY_S", "RobotMirror", "channel_rows", "held_objects", "link_text",
+           "offered_level", "review_lines"]
 
 SHARED_MAX_LATENCY_S = 0.2
 """Largest one-way latency at which shared control is offered [s] (the robot side's stale
@@ -84,20 +85,35 @@ class RobotMirror:
     The station's 3-D view draws a MuJoCo model of the scene built from its world model;
     nothing is simulated here: the robot's arm and finger joints are set from the message
     and the poses follow by forward kinematics. The objects stay where the world model puts
-    them (the robot side does not send the object poses it measures yet).
+    them (the robot side does not send the object poses it measures yet), except an object
+    the robot carries: from the moment the SCT's block effects say it is grasped (see
+    :func:`held_objects`) it rides on the hand at its pose relative to the hand then, and
+    stays where it is put down. An object already held when this station first saw the SCT
+    (a station restarted mid-carry) is not carried: where it sits in the hand is not known.
     """
 
-    def __init__(self, sim: Any, instance: str):
+    def __init__(self, sim: Any, instance: str, hand_frame: str):
+        import mujoco
+
         robot = sim.scene.robots[instance]
         m = sim.model
         self.sim = sim
+        self.hand_frame = hand_frame
         self._arm = {j: int(m.joint(robot.name(j)).qposadr[0])
                      for j in robot.description.arm_joints}
         self._fingers = [int(m.joint(robot.name(j)).qposadr[0])
                          for j in robot.description.finger_joints]
+        self._free: dict[str, int] = {}  # loose object -> qpos address of its free joint
+        for name in sim.scene.objects:
+            j = int(m.body(name).jntadr[0])
+            if j >= 0 and int(m.jnt_type[j]) == mujoco.mjtJoint.mjJNT_FREE:
+                self._free[name] = int(m.jnt_qposadr[j])
+        self._seen_free: set[str] = set()
+        self._carried: dict[str, Any] = {}  # object -> T_hand_object at the grasp
 
-    def show(self, msg: Any) -> None:
-        """Pose the copy as ``msg`` says (call under the simulation's lock)."""
+    def show(self, msg: Any, held: Collection[str] = ()) -> None:
+        """Pose the copy as ``msg`` says, the objects in ``held`` in the hand (call under the
+        simulation's lock)."""
         import mujoco
 
         d = self.sim.data
@@ -108,4 +124,37 @@ class RobotMirror:
             d.qpos[adr] = msg.gripper_m / max(1, len(self._fingers))
         d.time = msg.sim_time_s
         mujoco.mj_kinematics(self.sim.model, d)
+        if self._carry(held):
+            mujoco.mj_kinematics(self.sim.model, d)
 
+    def _carry(self, held: Collection[str]) -> bool:
+        """Put each carried object on the hand; True when one moved."""
+        d, T_world_hand, moved = self.sim.data, None, False
+        for name, adr in self._free.items():
+            if name not in held:
+                self._carried.pop(name, None)  # put down: it stays where it is
+                self._seen_free.add(name)
+                continue
+            if name not in self._seen_free:
+                continue  # held before this station saw it free
+            T_world_hand = T_world_hand or self.sim.frame_pose(self.hand_frame)
+            if name not in self._carried:
+                self._carried[name] = T_world_hand.inverse() @ self.sim.body_pose(name)
+            T = T_world_hand @ self._carried[name]
+            d.qpos[adr:adr + 3] = T.translation_m
+            d.qpos[adr + 3:adr + 7] = T.quat_wxyz
+            moved = True
+        return moved
+
+
+def held_objects(sct: Any, left: int) -> frozenset[str]:
+    """The objects grasped once the first ``left`` states of ``sct`` were left: the
+    ``(grasped ?object ?robot)`` block effects, applied in order (as the motion check
+    attaches and releases them)."""
+    held: set[str] = set()
+    for state in sct.states[:max(0, left)]:
+        for lit in state.block_effect:
+            atom = lit.atom
+            if atom.predicate == "grasped" and len(atom.args) == 2:
+                (held.add if lit.positive else held.discard)(atom.args[0])
+    return frozenset(held)

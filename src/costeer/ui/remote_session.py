@@ -39,7 +39,14 @@ from costeer.pipeline import PlannedTask, clip
 from costeer.remote.bus import Bus, now_us
 from costeer.remote.plan_msg import approved_plan
 from costeer.remote.station_user import observation_from_guidance
-from costeer.ui.remote_link import RobotMirror, channel_rows, link_text, offered_level, review_lines
+from costeer.ui.remote_link import (
+    RobotMirror,
+    channel_rows,
+    held_objects,
+    link_text,
+    offered_level,
+    review_lines,
+)
 from costeer.ui.session import Session
 from costeer.ui.view import RemoteView
 from costeer.world import WorldState
@@ -78,6 +85,7 @@ class RemoteSession(Session):
         self._check_motions = check_motions
         self._review: tuple[str, ...] = ()
         self._mirror_of: RobotMirror | None = None
+        self._held_now: tuple[Any, frozenset[str]] = (None, frozenset())
         self.follow_link = follow_link
         """The mode follows the level the link supports until the operator picks one."""
         for channel, fn in (("ROBOT_STATE", self._on_state), ("ROBOT_HEARTBEAT", self._on_beat),
@@ -90,7 +98,8 @@ class RemoteSession(Session):
         super().__init__(world, library, realtime=True)
         self.message = "Waiting for the robot side; pick or type a goal, then Plan."
         self.mode = "auto"  # until the link is measured
-        self._mirror_of = RobotMirror(self.sim, self.relay.info.instance)
+        self._mirror_of = RobotMirror(self.sim, self.relay.info.instance,
+                                      self.relay.info.hand_frame)
 
     # -- what arrives -----------------------------------------------------------------------
     def _on_state(self, msg: t.robot_state_t) -> None:
@@ -248,8 +257,22 @@ class RemoteSession(Session):
     def _mirror(self) -> None:
         msg, mirror = self._robot_state, self._mirror_of
         if msg is not None and mirror is not None:
+            held = self._held()
             with self.sim_lock:
-                mirror.show(msg)
+                mirror.show(msg, held)
+
+    def _held(self) -> frozenset[str]:
+        """The objects the robot carries, from the executing SCT's progress (the effects of
+        the states left); after the end, of all its states; else as last known."""
+        sct, plan, status = self._sent_sct, self._plan, self._status
+        if sct is None or plan is None or status is None or status.sct_id != plan.plan_id:
+            return self._held_now[1]
+        left = len(sct.states) if status.phase == "done" else (
+            status.state_index if status.phase in EXECUTING else -1)
+        key = (plan.plan_id, left)
+        if left >= 0 and key != self._held_now[0]:
+            self._held_now = (key, held_objects(sct, left))
+        return self._held_now[1]
 
     # -- the Session interface ----------------------------------------------------------------
     @property
