@@ -1,6 +1,7 @@
 """A station's session started while the robot side executes (the operator's machine restarted
-mid-task) attaches to the running SCT: real ``costeer robot`` and ``costeer station``
-processes; the first station is killed mid-task, then
+mid-task) attaches to the running SCT: real processes launched under supervisord (link, both
+shapers, ``costeer robot``, a recorder) and a ``costeer station``; the first station is
+killed mid-task, then
 :class:`~costeer.ui.remote_session.RemoteSession` (what ``costeer station --ui`` serves) is
 started and its view is checked: the robot's plan and SCT, the state it holds in and why,
 the robot held until the operator's Resume, and the run followed to its end.
@@ -10,32 +11,33 @@ from __future__ import annotations
 
 import json
 import signal
-import subprocess
-import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from costeer.errors import InputError
 
-from .rig import GOAL, Watch
-from .test_remote_station import _end, _until
+from .conftest import _PORTS
+from .rig import Watch, launched
+from .test_remote_station import _until
 
 
 @pytest.mark.slow
 def test_a_restarted_station_session_shows_the_held_sct_and_follows_it_to_the_end(
-        kitchen: Path, cats_dir: Path, networks, tmp_path) -> None:
+        kitchen: Path, cats_dir: Path, tmp_path) -> None:
+    with launched(tmp_path, next(_PORTS) + 200) as rig:
+        _attach(rig, kitchen, cats_dir)
+    records = [json.loads(line) for line in (rig.logs / "robot.jsonl").read_text().splitlines()]
+    assert records[-1]["event"] == "finished" and records[-1]["success"]
+
+
+def _attach(rig, kitchen: Path, cats_dir: Path) -> None:
     from costeer.pipeline import load_inputs
     from costeer.ui.remote_session import RemoteSession
 
-    url = networks[0]  # one network: the processes, not the shaper (see the browser test)
-    log = tmp_path / "robot.jsonl"
-    robot = subprocess.Popen([sys.executable, "-m", "costeer", "robot", "--lcm", url, "--once",
-                              "--wait", "300", "--log", str(log)], stdout=subprocess.DEVNULL,
-                             stderr=subprocess.DEVNULL)
-    first = subprocess.Popen([sys.executable, "-m", "costeer", "station", "--lcm", url,
-                              "--goal", GOAL, "--quiet", "--timeout", "200"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    url = rig.station_url  # the station's network: everything crosses the shapers and link
+    first, _err = rig.station("--quiet", "--timeout", "200", name="first")
     watch = Watch(url)
     session = None
     try:
@@ -74,10 +76,15 @@ def test_a_restarted_station_session_shows_the_held_sct_and_follows_it_to_the_en
         _until(lambda: (watch.bus.poll(0.0), not session.running)[1], "the run ends", 120)
         assert any("robot: done, the goal reached" in m for m in session.messages)
         assert "(grasped red_mug edan_arm)" in session.view().facts
-        robot.wait(timeout=30)
-        records = [json.loads(line) for line in log.read_text().splitlines()]
-        assert records[-1]["event"] == "finished" and records[-1]["success"]
+        assert watch.status.phase == "done"
+        # the 3-D view: the mug, grasped after the attach, lifted in the hand (by 6 cm)
+        with session.sim_lock:
+            p_mug = session.sim.body_pose("red_mug").translation_m
+            p_hand = session.sim.frame_pose(session.relay.info.hand_frame).translation_m
+        assert p_mug[2] > world.instance("red_mug").pose.translation_m[2] + 0.03
+        assert np.linalg.norm(p_mug - p_hand) < 0.2
     finally:
         if session is not None:
             session.close()
-        _end(first, robot)
+        first.kill()
+        first.wait()

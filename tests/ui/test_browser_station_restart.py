@@ -1,7 +1,7 @@
 """Fault: the browser operator station (``costeer station --ui``) killed and restarted mid-task.
 
-Real processes: the split deployment launched under supervisord (link, both shapers, the
-robot side, a recorder) and the ``--ui`` station process, driven in Chromium. The operator
+Real processes: ``costeer robot`` and the ``--ui`` station process on one LCM network (the
+shapers and the link are ``tests/comms/test_station_attach.py``'s), driven in Chromium. The operator
 plans, approves in supervised autonomy and the robot runs; the station process is killed
 (SIGKILL); the robot holds (heartbeat lost). A new ``--ui`` station attaches to the
 executing SCT: its page shows the robot's plan and SCT table with the held state marked,
@@ -22,8 +22,10 @@ import pytest
 pytest.importorskip("playwright.sync_api")
 from playwright.sync_api import expect
 from tests.comms.conftest import _PORTS
-from tests.comms.rig import GOAL, Watch, launched
+from tests.comms.rig import GOAL, Watch
 from tests.ui.browser import WAIT_S, click, open_station, text_field
+
+from costeer.remote.local import end_processes
 
 pytestmark = pytest.mark.slow
 
@@ -48,9 +50,13 @@ def _ui_station(url: str, tmp: Path, name: str) -> tuple[subprocess.Popen, int]:
 
 def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
         browser, tmp_path) -> None:
-    with launched(tmp_path, next(_PORTS) + 300) as rig:
-        watch = Watch(rig.station_url)
-        first, port = _ui_station(rig.station_url, tmp_path, "first")
+    url = f"udpm://239.255.76.68:{next(_PORTS) + 300}?ttl=0&recv_buf_size=4194304"
+    robot = subprocess.Popen([sys.executable, "-m", "costeer", "robot", "--lcm", url, "--once",
+                              "--wait", "600"], stdout=subprocess.DEVNULL,
+                             stderr=open(tmp_path / "robot.err", "w"))
+    try:
+        watch = Watch(url)
+        first, port = _ui_station(url, tmp_path, "first")
         try:
             page = open_station(browser, port)
             expect(page.get_by_text("robot connected").first).to_be_visible()
@@ -74,7 +80,7 @@ def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
         moved: list[str] = []  # robot states not holding, before the operator's Resume
         watch.bus.on("ROBOT_STATE", lambda m: None if m.holding else moved.append("moved"))
 
-        second, port = _ui_station(rig.station_url, tmp_path, "second")
+        second, port = _ui_station(url, tmp_path, "second")
         try:
             page = open_station(browser, port)
             expect(page.get_by_text(re.compile(
@@ -101,3 +107,5 @@ def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
         finally:
             second.send_signal(signal.SIGTERM)
             assert second.wait(timeout=30) == 0  # SIGTERM stops the --ui station cleanly
+    finally:
+        end_processes(robot)

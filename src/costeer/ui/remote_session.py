@@ -113,7 +113,8 @@ class RemoteSession(Session):
         with self._link_lock:
             old, self._status = self._status, msg
         plan = self._plan
-        if plan is None and msg.sct_id and msg.phase in EXECUTING:
+        if self._free(plan) and msg.sct_id and msg.phase in EXECUTING and \
+                (plan is None or msg.sct_id != plan.plan_id):
             self._attach_id = msg.sct_id  # executing, and not from here: ask for it
         if plan is None:
             return
@@ -132,6 +133,10 @@ class RemoteSession(Session):
         elif old is None or old.state_index != msg.state_index:
             self.version += 1
 
+    def _free(self, plan: t.plan_t | None) -> bool:
+        """Following no plan: none sent or attached yet, or the last one has ended."""
+        return plan is None or plan.plan_id in self._reported
+
     def _on_event(self, msg: t.sct_event_t) -> None:
         if msg.kind in ("state_entered", "state_left", "block_effect", "stale_command",
                         "command_fresh", "constraint_active", "constraint_released"):
@@ -145,7 +150,7 @@ class RemoteSession(Session):
         """The robot's executing plan, asked for (attach): follow it as if sent from here."""
         from costeer.sct.export import from_dict
 
-        if self._plan is not None or not msg.plan_id or msg.plan_id != self._attach_id:
+        if not self._free(self._plan) or not msg.plan_id or msg.plan_id != self._attach_id:
             return
         try:
             sct = from_dict(json.loads(msg.sct_json))
@@ -221,7 +226,8 @@ class RemoteSession(Session):
                 self._pub.publish("STATION_HEARTBEAT", hb)
                 t_beat = wall
             plan, status = self._plan, self._status
-            if plan is None and self._attach_id and wall - t_ask >= 2.0:
+            if self._free(plan) and self._attach_id and wall - t_ask >= 2.0 and \
+                    (plan is None or plan.plan_id != self._attach_id):
                 ask = t.operator_command_t()  # again until SCT_PLAN brings it
                 ask.utime, ask.kind, ask.argument = now_us(), "send_plan", self._attach_id
                 self._pub.publish("OPERATOR_COMMAND", ask)
