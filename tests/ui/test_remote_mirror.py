@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from costeer.comms.lcmtypes import costeer_lcm as t
-from costeer.ui.remote_link import RobotMirror, held_objects
+from costeer.ui.remote_link import RobotMirror, grasped_by, held_objects
 
 
 @pytest.fixture(scope="module")
@@ -78,3 +78,21 @@ def test_an_object_held_before_the_station_saw_it_is_not_carried(scene) -> None:
     before = sim.body_pose("red_mug").translation_m
     mirror.show(_state(sim, home + 0.2), {"red_mug"})
     assert np.allclose(sim.body_pose("red_mug").translation_m, before)
+
+
+def test_the_grip_is_taken_in_the_state_that_grasps_not_when_the_next_status_arrives(
+        scene) -> None:
+    """The robot state and the SCT status arrive separately: by the first state seen with
+    the object held the hand may have lifted it already; the grip is where it was while the
+    fingers closed."""
+    sim, sct = scene
+    mirror = _mirror(sim)
+    desc = next(iter(sim.scene.robots.values())).description
+    home = np.array(desc.home, float)
+    lifted = home + np.array([0.0, -0.15, 0.0, 0.15, 0.0, 0.0, 0.0])[:len(home)]
+    grasp = next(i for i in range(len(sct.states)) if "red_mug" in grasped_by(sct, i))
+    mirror.show(_state(sim, home), held_objects(sct, grasp), grasped_by(sct, grasp))
+    T_grip = sim.frame_pose(mirror.hand_frame).inverse() @ sim.body_pose("red_mug")
+    mirror.show(_state(sim, lifted), held_objects(sct, grasp + 1), grasped_by(sct, grasp + 1))
+    T_now = sim.frame_pose(mirror.hand_frame).inverse() @ sim.body_pose("red_mug")
+    assert np.allclose(T_now.translation_m, T_grip.translation_m, atol=1e-6)

@@ -13,8 +13,8 @@ from __future__ import annotations
 from collections.abc import Collection
 from typing import Any
 
-__all__ = ["SHARED_MAX_LATENCY_S", "RobotMirror", "channel_rows", "held_objects", "link_text",
-           "offered_level", "review_lines"]
+__all__ = ["SHARED_MAX_LATENCY_S", "RobotMirror", "channel_rows", "grasped_by", "held_objects",
+           "link_text", "offered_level", "review_lines"]
 
 SHARED_MAX_LATENCY_S = 0.2
 """Largest one-way latency at which shared control is offered [s] (the robot side's stale
@@ -87,9 +87,11 @@ class RobotMirror:
     and the poses follow by forward kinematics. The objects stay where the world model puts
     them (the robot side does not send the object poses it measures yet), except an object
     the robot carries: from the moment the SCT's block effects say it is grasped (see
-    :func:`held_objects`) it rides on the hand at its pose relative to the hand then, and
-    stays where it is put down. An object already held when this station first saw the SCT
-    (a station restarted mid-carry) is not carried: where it sits in the hand is not known.
+    :func:`held_objects`) it rides on the hand at its pose relative to the hand in the state
+    that grasps it (the fingers close, the hand stands still; else at the first sight of it
+    held), and stays where it is put down. An object already held when this station first
+    saw the SCT (a station restarted mid-carry) is not carried: where it sits in the hand is
+    not known.
     """
 
     def __init__(self, sim: Any, instance: str, hand_frame: str):
@@ -111,9 +113,10 @@ class RobotMirror:
         self._seen_free: set[str] = set()
         self._carried: dict[str, Any] = {}  # object -> T_hand_object at the grasp
 
-    def show(self, msg: Any, held: Collection[str] = ()) -> None:
-        """Pose the copy as ``msg`` says, the objects in ``held`` in the hand (call under the
-        simulation's lock)."""
+    def show(self, msg: Any, held: Collection[str] = (), grasping: Collection[str] = ()
+             ) -> None:
+        """Pose the copy as ``msg`` says, the objects in ``held`` in the hand; ``grasping``:
+        the objects the running state grasps (call under the simulation's lock)."""
         import mujoco
 
         d = self.sim.data
@@ -124,16 +127,19 @@ class RobotMirror:
             d.qpos[adr] = msg.gripper_m / max(1, len(self._fingers))
         d.time = msg.sim_time_s
         mujoco.mj_kinematics(self.sim.model, d)
-        if self._carry(held):
+        if self._carry(held, grasping):
             mujoco.mj_kinematics(self.sim.model, d)
 
-    def _carry(self, held: Collection[str]) -> bool:
+    def _carry(self, held: Collection[str], grasping: Collection[str]) -> bool:
         """Put each carried object on the hand; True when one moved."""
         d, T_world_hand, moved = self.sim.data, None, False
         for name, adr in self._free.items():
             if name not in held:
                 self._carried.pop(name, None)  # put down: it stays where it is
                 self._seen_free.add(name)
+                if name in grasping:  # the fingers close on it here: where it sits
+                    T_world_hand = T_world_hand or self.sim.frame_pose(self.hand_frame)
+                    self._carried[name] = T_world_hand.inverse() @ self.sim.body_pose(name)
                 continue
             if name not in self._seen_free:
                 continue  # held before this station saw it free
@@ -153,8 +159,22 @@ def held_objects(sct: Any, left: int) -> frozenset[str]:
     attaches and releases them)."""
     held: set[str] = set()
     for state in sct.states[:max(0, left)]:
-        for lit in state.block_effect:
-            atom = lit.atom
-            if atom.predicate == "grasped" and len(atom.args) == 2:
-                (held.add if lit.positive else held.discard)(atom.args[0])
+        for name, grasped in _grasps(state):
+            (held.add if grasped else held.discard)(name)
     return frozenset(held)
+
+
+def grasped_by(sct: Any, index: int) -> frozenset[str]:
+    """The objects state ``index`` of ``sct`` grasps (its block effect), none out of range."""
+    if not 0 <= index < len(sct.states):
+        return frozenset()
+    return frozenset(name for name, grasped in _grasps(sct.states[index]) if grasped)
+
+
+def _grasps(state: Any) -> list[tuple[str, bool]]:
+    out = []
+    for lit in state.block_effect:
+        atom = lit.atom
+        if atom.predicate == "grasped" and len(atom.args) == 2:
+            out.append((atom.args[0], lit.positive))
+    return out

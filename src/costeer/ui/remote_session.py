@@ -42,6 +42,7 @@ from costeer.remote.station_user import observation_from_guidance
 from costeer.ui.remote_link import (
     RobotMirror,
     channel_rows,
+    grasped_by,
     held_objects,
     link_text,
     offered_level,
@@ -85,7 +86,8 @@ class RemoteSession(Session):
         self._check_motions = check_motions
         self._review: tuple[str, ...] = ()
         self._mirror_of: RobotMirror | None = None
-        self._held_now: tuple[Any, frozenset[str]] = (None, frozenset())
+        self._held_now: tuple[Any, tuple[frozenset[str], frozenset[str]]] = (
+            None, (frozenset(), frozenset()))
         self.follow_link = follow_link
         """The mode follows the level the link supports until the operator picks one."""
         for channel, fn in (("ROBOT_STATE", self._on_state), ("ROBOT_HEARTBEAT", self._on_beat),
@@ -263,13 +265,14 @@ class RemoteSession(Session):
     def _mirror(self) -> None:
         msg, mirror = self._robot_state, self._mirror_of
         if msg is not None and mirror is not None:
-            held = self._held()
+            held, grasping = self._held()
             with self.sim_lock:
-                mirror.show(msg, held)
+                mirror.show(msg, held, grasping)
 
-    def _held(self) -> frozenset[str]:
-        """The objects the robot carries, from the executing SCT's progress (the effects of
-        the states left); after the end, of all its states; else as last known."""
+    def _held(self) -> tuple[frozenset[str], frozenset[str]]:
+        """The objects the robot carries and those the running state grasps, from the
+        executing SCT's progress (the effects of the states left); after the end, of all its
+        states; else as last known."""
         sct, plan, status = self._sent_sct, self._plan, self._status
         if sct is None or plan is None or status is None or status.sct_id != plan.plan_id:
             return self._held_now[1]
@@ -277,7 +280,7 @@ class RemoteSession(Session):
             status.state_index if status.phase in EXECUTING else -1)
         key = (plan.plan_id, left)
         if left >= 0 and key != self._held_now[0]:
-            self._held_now = (key, held_objects(sct, left))
+            self._held_now = (key, (held_objects(sct, left), grasped_by(sct, left)))
         return self._held_now[1]
 
     # -- the Session interface ----------------------------------------------------------------
