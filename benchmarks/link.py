@@ -62,9 +62,75 @@ def _camera(url: str, hz: float, stop: threading.Event) -> None:
         bus.publish("CAMERA", img.encode())
 
 
+STAGES = ("publish_to_shaper", "shaper_queue", "fragments", "link", "reassembly")
+"""Where a robot state's time goes, in order (``--trace``): from its ``utime`` to the robot
+endpoint reading it off LCM; waiting there for a slot; between its first and last datagram;
+from its last datagram sent to its first received (the link's delay, transmission and router
+queue); to its publication on the station's network."""
+
+
+def _read_trace(path: str) -> list[dict[str, Any]]:
+    try:
+        with open(path, encoding="utf-8") as f:
+            return [json.loads(line) for line in f if line.strip()]
+    except (OSError, ValueError):
+        return []
+
+
+def _breakdown(robot_trace: str, station_trace: str,
+               channel: str = "ROBOT_STATE") -> dict[str, Any]:
+    """Per stage, the median, p99 and max of a channel's messages (seconds), joined on the
+    message number; ``total`` is utime to publication at the station."""
+    sent = {r["no"]: r for r in _read_trace(robot_trace) if r["ch"] == channel}
+    rows = []
+    for r in _read_trace(station_trace):
+        o = sent.get(r["no"]) if r["ch"] == channel else None
+        if o is None or o.get("utime") is None:
+            continue
+        rows.append({"publish_to_shaper": o["offer"] - o["utime"],
+                     "shaper_queue": o["first"] - o["offer"],
+                     "fragments": o["last"] - o["first"], "link": r["first"] - o["last"],
+                     "reassembly": r["done"] - r["first"], "total": r["done"] - o["utime"]})
+    out: dict[str, Any] = {"messages": len(rows)}
+    for key in (*STAGES, "total"):
+        v = [row[key] for row in rows]
+        out[key] = {k: summary(v)[k] for k in ("median", "p99", "max")} if v else None
+    # the stages of the slowest messages: what made them slow
+    worst = sorted(rows, key=lambda row: -row["total"])[:3]
+    out["slowest"] = [{k: round(v, 4) for k, v in row.items()} for row in worst]
+    return out
+
+
+def _state_gaps(url: str, stop: threading.Event, gaps: list[float],
+                latency_s: list[float] | None = None) -> None:
+    """Record the gaps between consecutive ``ROBOT_STATE`` time stamps on a network (the
+    robot's: how long the robot side published nothing), and with ``latency_s`` each one's
+    arrival minus its time stamp (the station's: the latency before the station process)."""
+    import select
+
+    import lcm
+
+    from costeer.comms.lcmtypes.costeer_lcm import robot_state_t
+
+    bus, last = lcm.LCM(url), [None]
+
+    def on_state(_channel: str, data: bytes) -> None:
+        utime = robot_state_t.decode(data).utime / 1e6
+        if latency_s is not None:
+            latency_s.append(time.time() - utime)
+        if last[0] is not None:
+            gaps.append(utime - last[0])
+        last[0] = utime
+
+    bus.subscribe("^ROBOT_STATE$", on_state)
+    while not stop.is_set():
+        if select.select([bus.fileno()], [], [], 0.1)[0]:
+            bus.handle_timeout(0)
+
+
 def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
          camera_hz: float, timeout_s: float, level: str = "supervised",
-         seed: int = 0) -> dict[str, Any]:
+         seed: int = 0, trace_dir: str | None = None) -> dict[str, Any]:
     from costeer.comms.link import WINDOW_S, LinkEmulator, LinkParams
 
     urls = (f"udpm://239.255.76.67:{port}?ttl=0&recv_buf_size=4194304",
@@ -73,6 +139,11 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
     pr, ps = _free_port(), _free_port()
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     extra = [] if shaped else ["--unshaped"]
+    traces = {}
+    if trace_dir is not None:
+        os.makedirs(trace_dir, exist_ok=True)
+        stem = os.path.join(trace_dir, f"{'shaped' if shaped else 'unshaped'}-{port}")
+        traces = {side: f"{stem}-{side}.jsonl" for side in ("robot", "station")}
     procs: list[subprocess.Popen] = []
     per_second: list[float] = []
     stop = threading.Event()
@@ -82,10 +153,10 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
         try:
             procs.append(_costeer("shaper", "--side", "robot", "--lcm", urls[0], "--listen",
                                   f"{LOCAL}:{pr}", "--peer", f"{a[0]}:{a[1]}", "--quiet",
-                                  *extra, **quiet))
+                                  *extra, *_trace_arg(traces, "robot"), **quiet))
             procs.append(_costeer("shaper", "--side", "station", "--lcm", urls[1], "--listen",
                                   f"{LOCAL}:{ps}", "--peer", f"{b[0]}:{b[1]}", "--quiet",
-                                  *extra, **quiet))
+                                  *extra, *_trace_arg(traces, "station"), **quiet))
             procs.append(_costeer("robot", "--lcm", urls[0], "--once", "--wait",
                                   str(timeout_s), **quiet))
             station = _costeer("station", "--lcm", urls[1], "--stop-at", str(stop_at_s),
@@ -95,6 +166,11 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             procs.append(station)
             cam = threading.Thread(target=_camera, args=(urls[0], camera_hz, stop), daemon=True)
             cam.start()
+            gaps: list[float] = []
+            threading.Thread(target=_state_gaps, args=(urls[0], stop, gaps), daemon=True).start()
+            at_station: list[float] = []
+            threading.Thread(target=_state_gaps, args=(urls[1], stop, [], at_station),
+                             daemon=True).start()
             last = None
             while station.poll() is None:
                 time.sleep(1.0)
@@ -128,12 +204,22 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             "link_bps_mean": sum(per_second) / len(per_second) if per_second else None,
             "state_rate_hz": report.get("state_rate_hz"),
             "state_latency_p99_s": report.get("state_latency_p99_s"),
+            # the same on the station's network, read by this process (not the station's)
+            "state_latency_p99_network_s": summary(at_station)["p99"] if at_station else None,
             "stop_latency_s": (report.get("stop_latency_s") or [None])[0],
             "stop_ack_s": (report.get("stop_ack_s") or [None])[0],
             "router_queue_drops": up.queue_drops,
+            # the robot side's longest silence on ROBOT_STATE (it publishes at 20 Hz)
+            "robot_state_max_gap_s": max(gaps) if gaps else None,
             "router_queue_max_bytes": {k: c.max_queue_bytes for k, c in counters.items()},
             "holds": report.get("holds"),
-            "reason": report.get("reason", "")}
+            "reason": report.get("reason", ""),
+            **({"state_latency_breakdown": _breakdown(traces["robot"], traces["station"])}
+               if traces else {})}
+
+
+def _trace_arg(traces: dict[str, str], side: str) -> list[str]:
+    return ["--trace", traces[side]] if side in traces else []
 
 
 def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:

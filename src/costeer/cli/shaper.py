@@ -35,16 +35,19 @@ _PORTS = {"robot": (17001, 17100), "station": (17002, 17200)}  # (listen, the li
 @click.option("--unshaped", is_flag=True,
               help="A plain bridge for comparison: every configured channel sent as it comes "
                    "(no decimation, coding, FEC or pacing).")
+@click.option("--trace", "trace_path", type=click.Path(dir_okay=False), default=None,
+              help="Write one JSON line per message sent or received (where its time went).")
 @click.option("--duration", "duration_s", type=float, default=None,
               help="Run this long, then exit [s] (default: until Ctrl-C).")
 @click.option("--quiet", is_flag=True, help="No live status line.")
 def command(side: str, config_path: str | None, lcm_url: str | None, listen: str | None,
             peer: str | None, rate_bps: float | None, clock_offset_s: float, unshaped: bool,
-            duration_s: float | None, quiet: bool) -> int:
+            trace_path: str | None, duration_s: float | None, quiet: bool) -> int:
     """Bridge this side's LCM network to the far shaper endpoint over a restricted link."""
     from costeer.comms import DEFAULT_LCM_URLS
     from costeer.comms.link import parse_address
     from costeer.comms.shaper import ShaperEndpoint, default_shaper_config, load_shaper_config
+    from costeer.comms.shaper.trace import MessageTrace
 
     config = load_shaper_config(config_path or default_shaper_config())
     if unshaped:
@@ -54,7 +57,8 @@ def command(side: str, config_path: str | None, lcm_url: str | None, listen: str
         config, side, lcm_url or DEFAULT_LCM_URLS[side],
         parse_address(listen or f"127.0.0.1:{listen_port}", "--listen"),
         parse_address(peer or f"127.0.0.1:{link_port}", "--peer"),
-        clock_offset_s=clock_offset_s, rate_bps=rate_bps)
+        clock_offset_s=clock_offset_s, rate_bps=rate_bps,
+        trace=MessageTrace(open(trace_path, "w", encoding="utf-8")) if trace_path else None)
     host, port = endpoint.address
     click.echo(f"shaper {side}: {len(config.outgoing(side))} channels out, listening on "
                f"{host}:{port}, sending to {endpoint.peer[0]}:{endpoint.peer[1]}")

@@ -18,7 +18,9 @@ run as ``lost`` -- the station does not start the task again by itself.
 
 from __future__ import annotations
 
+import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -143,7 +145,7 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
     else:
         from costeer.pipeline import plan_task
 
-        task = plan_task(world, library, goal)
+        task = _while_polling(bus, lambda: plan_task(world, library, goal))
         report.plan = [str(s) for s in task.sct.plan] if task.sct else []
         if not task.found or task.sct is None:
             report.reason = f"no plan: {task.result.reason}"
@@ -229,6 +231,29 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         window = [s for s in states if s >= states[0]]
         report.states_hz = (len(window) - 1) / max(1e-9, window[-1] - window[0])
     return report
+
+
+def _while_polling(bus: Bus, work: Callable[[], Any]) -> Any:
+    """Run ``work`` (planning: seconds) in a thread while this one keeps reading the bus, so
+    that what the robot sends meanwhile is taken when it arrives, not seconds later (the
+    robot state read after planning counted as a second late: docs/remote.md, "Where a
+    robot state's time goes")."""
+    result: dict[str, Any] = {}
+
+    def target() -> None:
+        try:
+            result["value"] = work()
+        except BaseException as exc:  # re-raised in the caller's thread
+            result["error"] = exc
+
+    worker = threading.Thread(target=target, name="station-planning", daemon=True)
+    worker.start()
+    while worker.is_alive():
+        bus.poll(0.02)
+        worker.join(0.0)
+    if "error" in result:
+        raise result["error"]
+    return result["value"]
 
 
 def _say(bus: Bus, kind: str) -> None:

@@ -35,6 +35,7 @@ from costeer.comms.shaper.header import (
 )
 from costeer.comms.shaper.outgoing import ChannelCounters, Outgoing
 from costeer.comms.shaper.pacer import Pacer
+from costeer.comms.shaper.trace import MessageTrace
 from costeer.errors import InputError
 
 __all__ = ["REQUEST_CHANNEL", "ShaperEndpoint"]
@@ -50,7 +51,8 @@ class ShaperEndpoint:
 
     def __init__(self, config: ShaperConfig, side: str, lcm_url: str,
                  listen: tuple[str, int], peer: tuple[str, int], *,
-                 clock_offset_s: float = 0.0, rate_bps: float | None = None):
+                 clock_offset_s: float = 0.0, rate_bps: float | None = None,
+                 trace: MessageTrace | None = None):
         import lcm
 
         if side not in ("robot", "station"):
@@ -93,6 +95,7 @@ class ShaperEndpoint:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self.last_stats: Any = None
+        self._trace = trace
 
     # -- running -----------------------------------------------------------------------------
 
@@ -181,9 +184,12 @@ class ShaperEndpoint:
                 continue
             out = self._pick()
             if out is not None:
-                no, i, k, n, size, block = out.next_fragment()
+                no, i, k, n, size, block = out.next_fragment(now)
                 self._send(Header(KIND_DATA, self.config.checksum, out.cid, no, i, k, n, size),
                            block, now, out)
+                if self._trace is not None and out.message_done:
+                    self._trace.sent(out.channel.name, no, out.head_data, out.t_head_s,
+                                     out.t_first_sent_s, time.monotonic(), n)
             elif now - self._last_sent_s >= self.config.keepalive_s:
                 self._send(Header(KIND_KEEPALIVE, self.config.checksum), b"", now, None)
             else:
@@ -290,6 +296,8 @@ class ShaperEndpoint:
         counters.messages += 1
         counters.lcm_bytes += len(message)
         self._lc.publish(ch.name, message)
+        if self._trace is not None:
+            self._trace.received(ch.name, h.msg_no, message, asm.t_first_s, time.monotonic())
 
     def _collect(self, now: float) -> None:
         for key in [k for k, a in self._assemblies.items()

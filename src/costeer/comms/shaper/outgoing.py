@@ -38,6 +38,10 @@ class Outgoing:
         self._fragments: deque[tuple[int, int, int, int, bytes]] = deque()  # (no, i, k, n, b)
         self._coded_size = 0
         self.t_head_s = float("inf")
+        self.head_data = b""
+        """The message now going out (LCM-encoded, before coding)."""
+        self.t_first_sent_s = 0.0
+        """When its first datagram was taken (``time.monotonic()``)."""
         self.counters = ChannelCounters()
 
     @property
@@ -78,10 +82,16 @@ class Outgoing:
         return self.t_head_s if self._fragments else (
             self._queue[0][0] if self._queue else float("inf"))
 
-    def next_fragment(self) -> tuple[int, int, int, int, int, bytes]:
+    @property
+    def message_done(self) -> bool:
+        """The message last started has no fragment left to send."""
+        return not self._fragments
+
+    def next_fragment(self, now_s: float = 0.0) -> tuple[int, int, int, int, int, bytes]:
         """(message number, index, k, n, coded size, block) of the next datagram to send."""
         if not self._fragments:
             self._start_message()
+            self.t_first_sent_s = now_s
         no, i, k, n, block = self._fragments.popleft()
         return no, i, k, n, self._coded_size, block
 
@@ -97,6 +107,6 @@ class Outgoing:
                              expected_loss=cfg.expected_loss, min_fragments=cfg.min_fragments)
         self._msg_no = (self._msg_no + 1) % 65536
         self._coded_size = len(coded)
-        self.t_head_s = t
+        self.t_head_s, self.head_data = t, data
         self._fragments.extend((self._msg_no, i, k, len(blocks), b)
                                for i, b in enumerate(blocks))
