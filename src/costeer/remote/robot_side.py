@@ -23,6 +23,7 @@ from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus
 from costeer.remote.events import PublishingEventLog, SctStatus
 from costeer.remote.guard import GuardedRobot, Shutdown
+from costeer.remote.planner_process import PlannerProcess
 from costeer.remote.shared_input import LEVELS, RemoteOperatorSource
 
 __all__ = ["RobotSideConfig", "open_event_log", "serve_robot"]
@@ -45,7 +46,7 @@ class RobotSideConfig:
 
 def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     """Serve plans until shut down (or one plan with ``once``); return each run's result."""
-    from costeer.run import RunSetup, build_executor, motion_planner
+    from costeer.run import RunSetup, build_executor
     from costeer.sct.export import from_dict
     from costeer.sim import Simulation, build_scene
 
@@ -56,8 +57,9 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
     setup = RunSetup(autonomy="auto", rate_hz=config.rate_hz, max_time_s=config.max_time_s,
                      recover=False)
     sim = Simulation(build_scene(world), control_rate_hz=setup.control_rate_hz)
-    # one motion planner for every plan, as the station keeps one: it reads the scene per request
-    motion = motion_planner(world, sim) if setup.plan_motions else None
+    # one motion planner for every plan, as the station keeps one, in a process of its own so
+    # that planning does not starve the link thread (the state publisher, Stop)
+    motion = PlannerProcess(world, sim) if setup.plan_motions else None
     robot = GuardedRobot(sim.robot(), config.lcm_url,
                          heartbeat_timeout_s=config.heartbeat_timeout_s)
     robot.status = status.snapshot
@@ -104,6 +106,8 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
         pass
     finally:
         robot.hold()
+        if motion is not None:
+            motion.close()
         if stream is not None:
             stream.close()
     for _ in range(3):  # the last status should reach the station even on a lossy link

@@ -12,8 +12,6 @@ import json
 import random
 import select
 import socket
-import struct
-import sys
 import threading
 import time
 from dataclasses import dataclass
@@ -21,18 +19,16 @@ from dataclasses import dataclass
 from costeer.comms.link.direction import Direction, DirectionCounters
 from costeer.comms.link.params import LinkParams
 from costeer.comms.link.schedule import Schedule
+from costeer.comms.link.stamps import ANCILLARY_BYTES, enable_kernel_stamps, kernel_stamp_s
 from costeer.errors import InputError
 
 __all__ = ["DIRECTIONS", "Address", "LinkEmulator", "parse_address"]
 
 Address = tuple[str, int]
 DIRECTIONS = ("a_to_b", "b_to_a")
-# The kernel's receive time of each datagram (Linux SO_TIMESTAMPNS / SCM_TIMESTAMPNS, not
-# named in Python's socket module): a packet reaches the router when it arrives, not when the
-# relay's thread, late on a loaded machine, reads it; read late and stamped "now", packets
-# that came paced would leave the bottleneck back to back.
-_SO_TIMESTAMPNS = 35 if sys.platform.startswith("linux") else None
-_TIMESPEC = struct.Struct("@qq")
+# A packet reaches the router when it arrives (the kernel's time stamp), not when the relay's
+# thread, late on a loaded machine, reads it; read late and stamped "now", packets that came
+# paced would leave the bottleneck back to back.
 
 
 def parse_address(text: str, what: str = "address") -> Address:
@@ -69,11 +65,7 @@ class LinkEmulator:
         self._socks = {"a": _bind(a_listen), "b": _bind(b_listen)}
         self._t_arrived = {"a": now, "b": now}
         for sock in self._socks.values():
-            if _SO_TIMESTAMPNS is not None:
-                try:
-                    sock.setsockopt(socket.SOL_SOCKET, _SO_TIMESTAMPNS, 1)
-                except OSError:
-                    pass  # no kernel time stamps: packets count as arriving when read
+            enable_kernel_stamps(sock)  # where it cannot: packets arrive when read
         self._control = _bind(control) if control else None
         self._schedule = schedule
         self._step: object = None
@@ -154,15 +146,10 @@ class LinkEmulator:
         t_last = self._t_arrived[side]
         while True:
             try:
-                data, anc, _flags, addr = sock.recvmsg(65535, 64)
+                data, anc, _flags, addr = sock.recvmsg(65535, ANCILLARY_BYTES)
             except (BlockingIOError, ConnectionRefusedError):
                 return
-            t_arrived = now
-            for level, kind, value in anc:
-                if level == socket.SOL_SOCKET and kind == _SO_TIMESTAMPNS and \
-                        len(value) >= _TIMESPEC.size:
-                    sec, nsec = _TIMESPEC.unpack_from(value)
-                    t_arrived = sec + nsec * 1e-9 - wall_minus_mono
+            t_arrived = kernel_stamp_s(anc, wall_minus_mono, now)
             t_last = t_arrived = min(now, max(t_last, t_arrived))  # in order, not ahead
             if not self._fixed[side]:
                 self._peers[side] = addr[:2]  # learned, like a NAT

@@ -22,6 +22,7 @@ from collections.abc import Callable
 from typing import Any
 
 from costeer.comms.link.params import IP_UDP_OVERHEAD_BYTES
+from costeer.comms.link.stamps import ANCILLARY_BYTES, enable_kernel_stamps, kernel_stamp_s
 from costeer.comms.shaper.band import BandDetector, ClockEstimator
 from costeer.comms.shaper.coding import Assembly, decompress
 from costeer.comms.shaper.config import ShaperConfig
@@ -67,6 +68,7 @@ class ShaperEndpoint:
         except OSError as exc:
             raise InputError(f"cannot bind {listen[0]}:{listen[1]}: {exc.strerror}") from None
         self._sock.setblocking(False)
+        enable_kernel_stamps(self._sock)  # the trace tells the link from reading late
         self._peer = peer
         self._out: dict[int, Outgoing] = {}
         self._incoming: dict[int, Any] = {}
@@ -235,12 +237,14 @@ class ShaperEndpoint:
     # -- receiving ---------------------------------------------------------------------------
 
     def _receive(self) -> None:
+        wall_minus_mono = time.time() - time.monotonic()
         for _ in range(1024):
             try:
-                data, _addr = self._sock.recvfrom(65535)
+                data, anc, _flags, _addr = self._sock.recvmsg(65535, ANCILLARY_BYTES)
             except (BlockingIOError, ConnectionRefusedError):
                 return
             now = time.monotonic()
+            t_arrived = min(now, kernel_stamp_s(anc, wall_minus_mono, now))
             try:
                 h = Header.unpack(data)
             except ValueError:
@@ -259,7 +263,7 @@ class ShaperEndpoint:
             self._last_peer = (h.send_us, now)
             payload = data[HEADER_BYTES:]
             if h.kind == KIND_DATA:
-                self._on_fragment(h, payload, len(data) + IP_UDP_OVERHEAD_BYTES, now)
+                self._on_fragment(h, payload, len(data) + IP_UDP_OVERHEAD_BYTES, t_arrived)
             elif h.kind == KIND_REQUEST and len(payload) >= _REQUEST.size:
                 cid, count = _REQUEST.unpack_from(payload)
                 if cid in self._out:

@@ -1,0 +1,162 @@
+"""The robot side's motion planner in a process of its own.
+
+Planning a motion at a state's entry takes up to seconds of Python and C extensions that hold
+the interpreter lock; in the robot side's process that starved its link thread (the robot
+state, the heartbeat judge, Stop): gaps of 3 s in ``ROBOT_STATE`` under load
+(docs/remote.md, "The robot side's processes"). :class:`PlannerProcess` is the
+:class:`~costeer.motion.online.MotionPlanner` the executor calls, but the planning runs in a
+worker process (spawned: no fork of a process with threads and an open GL context) with its
+own :class:`~costeer.motion.online.OnlinePlanner`; each request carries the objects as
+measured now (``object_states()``: poses and joints, small), from which the worker builds the
+scene as the in-process planner would. The executor's thread waits on a pipe meanwhile,
+without the lock, so the link thread runs.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import threading
+from collections.abc import Mapping
+from contextlib import AbstractContextManager, nullcontext
+from multiprocessing.reduction import ForkingPickler
+from types import MappingProxyType
+from typing import Any
+
+from costeer.motion.online import CartesianRequest, MotionPlan, MotionRequest
+from costeer.motion.scene import MeasurementSource
+
+__all__ = ["PlannerProcess"]
+
+
+def _mapping_proxy(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
+    return MappingProxyType(items)
+
+
+# The frozen world and templates keep read-only mappings; the pipe carries them as copies.
+ForkingPickler.register(MappingProxyType,
+                        lambda m: (_mapping_proxy, (dict(m),)))  # type: ignore[arg-type]
+
+
+class PlannerProcess:
+    """A motion planner (``plan``, ``check_cartesian``) served by a worker process."""
+
+    def __init__(self, world: Any, source: MeasurementSource,
+                 lock: AbstractContextManager[object] | None = None):
+        self._source, self._lock = source, lock
+        ctx = multiprocessing.get_context("spawn")
+        self._conn, child = ctx.Pipe()
+        with self._locked():
+            models, states = dict(source.object_models()), dict(source.object_states())
+        self._proc = ctx.Process(target=_serve, args=(child, world, models, states),
+                                 name="costeer-motion-planner", daemon=True)
+        self._proc.start()
+        child.close()
+        self._calls = threading.Lock()
+        self._ready = False  # the worker builds its models meanwhile (seconds)
+        self.last_cpu_s = 0.0
+        """The worker's processor time for the last request [s] (evidence where it ran)."""
+
+    @property
+    def pid(self) -> int | None:
+        """The worker's process id."""
+        return self._proc.pid
+
+    def plan(self, request: MotionRequest) -> MotionPlan:
+        return self._call("plan", request)
+
+    def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
+        return self._call("check_cartesian", request)
+
+    def close(self) -> None:
+        try:
+            self._conn.send(None)
+        except (OSError, ValueError):
+            pass
+        self._proc.join(timeout=5.0)
+        if self._proc.is_alive():
+            self._proc.terminate()
+            self._proc.join(timeout=5.0)
+        self._conn.close()
+
+    def __enter__(self) -> PlannerProcess:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _locked(self) -> AbstractContextManager[object]:
+        return self._lock if self._lock is not None else nullcontext()
+
+    def wait_ready(self) -> None:
+        """Wait until the worker has built its planner (the first request waits anyway)."""
+        with self._calls:
+            self._wait_ready()
+
+    def _wait_ready(self) -> None:
+        if not self._ready:
+            kind, value = self._receive()
+            if kind != "ready":
+                raise RuntimeError(f"the motion planner process did not start: {value}")
+            self._ready = True
+
+    def _call(self, op: str, request: Any) -> MotionPlan:
+        with self._calls:
+            self._wait_ready()
+            with self._locked():
+                states = dict(self._source.object_states())
+            self._conn.send((op, request, states))
+            kind, value = self._receive()
+        if kind == "error":
+            raise RuntimeError(f"motion planner process: {value}")
+        answer, self.last_cpu_s = value
+        return answer
+
+    def _receive(self) -> tuple[str, Any]:
+        try:
+            return self._conn.recv()
+        except EOFError:
+            return "error", f"the worker exited (code {self._proc.exitcode})"
+
+
+class _Measured:
+    """The objects as the robot side last measured them (a MeasurementSource)."""
+
+    def __init__(self, models: Mapping[str, Any], states: Mapping[str, Any]):
+        self.models, self.states = models, states
+
+    def object_models(self) -> Mapping[str, Any]:
+        return self.models
+
+    def object_states(self) -> Mapping[str, Any]:
+        return self.states
+
+
+def _serve(conn: Any, world: Any, models: Mapping[str, Any],
+           states: Mapping[str, Any]) -> None:
+    """The worker: build the planner once, then answer requests until told to stop."""
+    import time
+    import traceback
+
+    from costeer.motion.online import OnlinePlanner
+
+    measured = _Measured(models, states)
+    try:
+        planner = OnlinePlanner.for_simulation(world, measured)
+    except Exception as exc:
+        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+        return
+    conn.send(("ready", None))
+    while True:
+        try:
+            item = conn.recv()
+        except (EOFError, KeyboardInterrupt):
+            return
+        if item is None:
+            return
+        op, request, measured.states = item
+        try:
+            cpu0 = time.process_time()
+            answer = getattr(planner, op)(request)
+            conn.send(("ok", (answer, time.process_time() - cpu0)))
+        except Exception:
+            conn.send(("error", traceback.format_exc(limit=3)))
