@@ -244,6 +244,10 @@ def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "stop_latency_p99_s": p99("stop_latency_s"),
             "stop_latency_max_s": max(vals("stop_latency_s")) if vals("stop_latency_s")
             else None,
+            "state_latency_p99_network_s": max(vals("state_latency_p99_network_s"))
+            if vals("state_latency_p99_network_s") else None,
+            "robot_state_max_gap_s": max(vals("robot_state_max_gap_s"))
+            if vals("robot_state_max_gap_s") else None,
             "router_queue_drops": sum(vals("router_queue_drops")), "details": runs}
 
 
@@ -260,10 +264,14 @@ def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
               help="Give a run up after this long [s].")
 @click.option("--mode", "modes_", multiple=True, type=click.Choice(sorted(MODES)),
               help="Only these modes (shared runs on the 1mbps-50ms band only); default both.")
+@click.option("--trace", "trace_dir", type=click.Path(file_okay=False), default=None,
+              help="Keep each shaper's message trace here and report where a robot state's "
+                   "latency goes (state_latency_breakdown per run).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None,
               help="Write the results here.")
 def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: float,
-            timeout_s: float, modes_: tuple[str, ...], json_out: str | None) -> int:
+            timeout_s: float, modes_: tuple[str, ...], trace_dir: str | None,
+            json_out: str | None) -> int:
     """Demo 1 through the two processes over the emulated link, shaped and unshaped."""
     from rich.progress import Progress
 
@@ -289,7 +297,7 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
                     cell = []
                     for i in range(runs):
                         cell.append(_run(band, shaped, port, stop_at_s, camera_hz, timeout_s,
-                                         level, seed=i))
+                                         level, seed=i, trace_dir=trace_dir))
                         port += 2
                         progress.advance(task)
                     modes[level]["shaped" if shaped else "unshaped"] = _cell(cell)
@@ -297,7 +305,8 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
                             "delay_s": band["delay_s"], "modes": modes})
     keys = ["success_rate", "task_time_s", "link_bps_max", "link_bps_max_sampled",
             "link_bps_mean", "state_rate_hz", "state_latency_p99_s", "stop_latency_p99_s",
-            "stop_latency_max_s", "router_queue_drops"]
+            "stop_latency_max_s", "state_latency_p99_network_s", "robot_state_max_gap_s",
+            "router_queue_drops"]
     print_table(["band", "mode", "bridge", *keys],
                 [[b["name"], lv, m, *[b["modes"][lv][m][k] for k in keys]]
                  for b in results for lv in b["modes"] for m in ("shaped", "unshaped")],

@@ -78,7 +78,7 @@ def test_plans_in_the_other_process_while_the_state_goes_on(demo2, networks, lis
     _set_door(sim, -1.6)
     request = _pre_grasp(sct, sim)
     states = listen(networks[0], "^ROBOT_STATE$")
-    with GuardedRobot(sim.robot(), networks[0]) as robot:
+    with GuardedRobot(sim.robot(), networks[0]):
         while not states.on("ROBOT_STATE"):  # (bounded by the test's own timeout)
             time.sleep(0.01)
         cpu0, t0 = time.process_time(), time.time()

@@ -34,7 +34,7 @@ def _mapping_proxy(items: dict[Any, Any]) -> MappingProxyType[Any, Any]:
 
 # The frozen world and templates keep read-only mappings; the pipe carries them as copies.
 ForkingPickler.register(MappingProxyType,
-                        lambda m: (_mapping_proxy, (dict(m),)))  # type: ignore[arg-type]
+                        lambda m: (_mapping_proxy, (dict(m),)))
 
 
 class PlannerProcess:
