@@ -128,6 +128,27 @@ def _state_gaps(url: str, stop: threading.Event, gaps: list[float],
             bus.handle_timeout(0)
 
 
+EMULATOR_NICE = -10
+"""The emulator's thread runs at this nice value where the process may raise its priority
+(root): it stands for the network, which shares no processor with the two sides; on a loaded
+machine a relay thread scheduled late adds its lag to every packet (measured: up to 0.8 s at
+a load average of 20, the "link" stage of ``--trace``), which no link has."""
+
+
+def _raise_emulator_priority() -> bool:
+    """Give the emulator's relay thread (``costeer-link``) ``EMULATOR_NICE``; False if not
+    permitted (the run then says so in its JSON)."""
+    raised = False
+    for thread in threading.enumerate():
+        if thread.name == "costeer-link" and thread.native_id is not None:
+            try:
+                os.setpriority(os.PRIO_PROCESS, thread.native_id, EMULATOR_NICE)
+                raised = True
+            except OSError:
+                return False
+    return raised
+
+
 def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
          camera_hz: float, timeout_s: float, level: str = "supervised",
          seed: int = 0, trace_dir: str | None = None) -> dict[str, Any]:
@@ -150,6 +171,7 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
     with LinkEmulator((LOCAL, 0), (LOCAL, 0), a_peer=(LOCAL, pr), b_peer=(LOCAL, ps),
                       a_to_b=params, b_to_a=params, seed=port) as emu:
         a, b = emu.addresses["a"], emu.addresses["b"]
+        emulator_raised = _raise_emulator_priority()
         try:
             procs.append(_costeer("shaper", "--side", "robot", "--lcm", urls[0], "--listen",
                                   f"{LOCAL}:{pr}", "--peer", f"{a[0]}:{a[1]}", "--quiet",
@@ -209,6 +231,7 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             "stop_latency_s": (report.get("stop_latency_s") or [None])[0],
             "stop_ack_s": (report.get("stop_ack_s") or [None])[0],
             "router_queue_drops": up.queue_drops,
+            "emulator_priority_raised": emulator_raised,
             # the robot side's longest silence on ROBOT_STATE (it publishes at 20 Hz)
             "robot_state_max_gap_s": max(gaps) if gaps else None,
             "router_queue_max_bytes": {k: c.max_queue_bytes for k, c in counters.items()},
