@@ -45,6 +45,7 @@ REQUEST_CHANNEL = "SHAPER_REQUEST"
 """Operators publish ``shaper_request_t`` here to pull an on-request channel of the far side."""
 _ASSEMBLY_TIMEOUT_S = 10.0
 _REQUEST = struct.Struct("!BH")
+_KEEPALIVE_WIRE_BYTES = HEADER_BYTES + IP_UDP_OVERHEAD_BYTES
 
 
 class ShaperEndpoint:
@@ -98,6 +99,8 @@ class ShaperEndpoint:
         self._thread: threading.Thread | None = None
         self.last_stats: Any = None
         self._trace = trace
+        self._clock = time.monotonic
+        """When a send returned (a test may drive the endpoint on a clock of its own)."""
 
     # -- running -----------------------------------------------------------------------------
 
@@ -165,9 +168,10 @@ class ShaperEndpoint:
         return int((time.time() + self.clock_offset_s) * 1e6)
 
     def _next_wake(self, now: float) -> float:
-        t_next = self._pacer.earliest_s(now, self.rate_bps)
-        if self._requests or any(o.has_data() for o in self._out.values()):
-            return t_next
+        size = self._next_wire_bytes()
+        if size is not None:
+            return self._pacer.earliest_s(now, self.rate_bps, size)
+        t_next = self._pacer.earliest_s(now, self.rate_bps, _KEEPALIVE_WIRE_BYTES)
         return max(t_next, self._last_sent_s + self.config.keepalive_s)
 
     def _pick(self) -> Outgoing | None:
@@ -178,8 +182,21 @@ class ShaperEndpoint:
                 best = o
         return best
 
+    def _next_wire_bytes(self) -> int | None:
+        """The wire size of the datagram to send next (None: only a keepalive is due)."""
+        if self._requests:
+            return HEADER_BYTES + len(self._requests[0]) + IP_UDP_OVERHEAD_BYTES
+        out = self._pick()
+        if out is None:
+            return None
+        return HEADER_BYTES + out.next_payload_bytes() + IP_UDP_OVERHEAD_BYTES
+
     def _send_due(self, now: float) -> None:
-        while now >= self._pacer.earliest_s(now, self.rate_bps):
+        while True:
+            size = self._next_wire_bytes()
+            if now < self._pacer.earliest_s(now, self.rate_bps,
+                                            size if size is not None else _KEEPALIVE_WIRE_BYTES):
+                return
             if self._requests:
                 self._send(Header(KIND_REQUEST, self.config.checksum), self._requests.popleft(),
                            now, None)
@@ -191,7 +208,7 @@ class ShaperEndpoint:
                            block, now, out)
                 if self._trace is not None and out.message_done:
                     self._trace.sent(out.channel.name, no, out.head_data, out.t_head_s,
-                                     out.t_first_sent_s, time.monotonic(), n)
+                                     out.t_first_sent_s, self._clock(), n)
             elif now - self._last_sent_s >= self.config.keepalive_s:
                 self._send(Header(KIND_KEEPALIVE, self.config.checksum), b"", now, None)
             else:
@@ -215,7 +232,7 @@ class ShaperEndpoint:
         if out is not None:
             out.counters.link_bytes += wire
         self._last_sent_s = now
-        self._pacer.sent(wire, now, time.monotonic(), self.rate_bps)
+        self._pacer.sent(wire, now, self._clock(), self.rate_bps)
 
     def _on_lcm(self, cid: int) -> Callable[[str, bytes], None]:
         def handler(channel: str, data: bytes) -> None:

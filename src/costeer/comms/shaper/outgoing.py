@@ -87,12 +87,19 @@ class Outgoing:
         """The message last started has no fragment left to send."""
         return not self._fragments
 
+    def next_payload_bytes(self) -> int:
+        """The size of the next datagram's payload (starting the next message if needed)."""
+        if not self._fragments:
+            self._start_message()
+        return len(self._fragments[0][4])
+
     def next_fragment(self, now_s: float = 0.0) -> tuple[int, int, int, int, int, bytes]:
         """(message number, index, k, n, coded size, block) of the next datagram to send."""
         if not self._fragments:
             self._start_message()
-            self.t_first_sent_s = now_s
         no, i, k, n, block = self._fragments.popleft()
+        if i == 0:
+            self.t_first_sent_s = now_s
         return no, i, k, n, self._coded_size, block
 
     def _start_message(self) -> None:

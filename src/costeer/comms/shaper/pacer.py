@@ -3,8 +3,11 @@
 Slots alone (the next datagram ``(B + 28) x 8 / rate`` after one of B bytes) keep the mean at
 the rate, but a window of ``window_s`` can still hold one datagram more than the rate's bytes
 (on the slow band one 1,050-byte datagram is 8 % of a second at 100 kbps). The window budget
-closes that: a datagram goes only if the wire bytes sent in the last ``window_s``, plus a
-datagram of the largest size, stay within ``rate x window_s``. Every datagram counts (data,
+closes that: a datagram goes only if the wire bytes sent in the last ``window_s``, plus its
+own, stay within ``rate x window_s``. Its own size, not the largest: while a camera image
+keeps the window full, a small robot state or Stop fits into the room the next expiring
+bytes leave instead of waiting for a whole fragment's room (``tests/comms/
+test_shaper_priority_room.py``). Every datagram counts (data,
 parity, keepalive, request). A send is recorded at the time it returned, which is no earlier
 than the datagram reached the link, so a sender preempted between deciding and sending cannot
 put more than the budget into any window at the link either.
@@ -34,10 +37,12 @@ class Pacer:
             self._in_window -= self._sent.popleft()[1]
         return self._in_window
 
-    def earliest_s(self, now_s: float, rate_bps: float) -> float:
-        """The earliest time the next datagram (of any size) may go."""
+    def earliest_s(self, now_s: float, rate_bps: float, wire_bytes: int | None = None) -> float:
+        """The earliest time the next datagram may go: one of ``wire_bytes`` (default: of
+        the largest size)."""
         budget = rate_bps * self.window_s / 8.0
-        excess = self.window_bytes(now_s) + self.max_datagram_bytes - budget
+        size = self.max_datagram_bytes if wire_bytes is None else wire_bytes
+        excess = self.window_bytes(now_s) + size - budget
         t = self._next_slot_s
         if excess > 0:
             freed = 0
