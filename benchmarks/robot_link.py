@@ -83,7 +83,7 @@ def command(repeats: int, json_out: str | None) -> int:
     sct = plan_task(world, library).sct
     sim = Simulation(build_scene(world))
     hinge = sim.model.joint("lab_microwave/door_hinge")
-    sim.data.qpos[hinge.qposadr[0]] = -1.6  # open: the pre-grasp can be planned
+    sim.data.qpos[hinge.qposadr[0]] = 1.6  # open: the pre-grasp can be planned
     mujoco.mj_forward(sim.model, sim.data)
     state = next(s for s in sct.states if s.operation == "reach_full_pose"
                  and "grasp" in s.grounded_action)

@@ -62,7 +62,7 @@ def test_answers_from_the_scene_measured_at_each_request(demo2) -> None:
     _set_door(sim, 0.0)  # the worker was started with the door shut, as the scene begins
     shut = remote.plan(_pre_grasp(sct, sim))
     assert not shut.ok and shut.blocked  # the pre-grasp is inside the shut microwave
-    _set_door(sim, -1.6)  # opened after the worker started: it must see it open
+    _set_door(sim, 1.6)  # opened after the worker started: it must see it open
     request = _pre_grasp(sct, sim)
     opened = remote.plan(request)
     local = OnlinePlanner.for_simulation(world, sim).plan(request)
@@ -75,7 +75,7 @@ def test_answers_from_the_scene_measured_at_each_request(demo2) -> None:
 
 def test_plans_in_the_other_process_while_the_state_goes_on(demo2, networks, listen) -> None:
     _world, sct, sim, remote = demo2
-    _set_door(sim, -1.6)
+    _set_door(sim, 1.6)
     request = _pre_grasp(sct, sim)
     states = listen(networks[0], "^ROBOT_STATE$")
     with GuardedRobot(sim.robot(), networks[0]):
