@@ -83,8 +83,15 @@ def command(repeats: int, json_out: str | None) -> int:
     sct = plan_task(world, library).sct
     sim = Simulation(build_scene(world))
     hinge = sim.model.joint("lab_microwave/door_hinge")
-    sim.data.qpos[hinge.qposadr[0]] = 1.6  # open: the pre-grasp can be planned
-    mujoco.mj_forward(sim.model, sim.data)
+
+    def open_door() -> None:
+        """Open and still (the door swings shut once the physics runs: a moving door sweeps
+        its travel, and the pre-grasp inside the microwave is then blocked)."""
+        sim.data.qpos[hinge.qposadr[0]] = 1.6
+        sim.data.qvel[hinge.dofadr[0]] = 0.0
+        mujoco.mj_forward(sim.model, sim.data)
+
+    open_door()
     state = next(s for s in sct.states if s.operation == "reach_full_pose"
                  and "grasp" in s.grounded_action)
     robot = sim.robot()
@@ -122,6 +129,7 @@ def command(repeats: int, json_out: str | None) -> int:
             time.sleep(0.01)
         for i in range(repeats):
             for name, planner in planners.items():
+                open_door()  # (the guard's thread reads only the arm meanwhile)
                 rows[name].append(_plan_once(planner, request(i), url, acks, states))
                 guard.idle(0.01)
         loads.append(os.getloadavg()[0])
