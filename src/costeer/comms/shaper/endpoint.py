@@ -193,9 +193,9 @@ class ShaperEndpoint:
 
     def _send_due(self, now: float) -> None:
         while True:
-            size = self._next_wire_bytes()
+            wire = self._next_wire_bytes()  # each datagram is counted at its own size
             if now < self._pacer.earliest_s(now, self.rate_bps,
-                                            size if size is not None else _KEEPALIVE_WIRE_BYTES):
+                                            wire if wire is not None else _KEEPALIVE_WIRE_BYTES):
                 return
             if self._requests:
                 self._send(Header(KIND_REQUEST, self.config.checksum), self._requests.popleft(),
