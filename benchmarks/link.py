@@ -53,9 +53,96 @@ def _camera(url: str, hz: float, stop: threading.Event) -> None:
         bus.publish("CAMERA", img.encode())
 
 
+STAGES = ("publish_to_shaper", "shaper_queue", "fragments", "link", "reassembly")
+"""Where a robot state's time goes, in order (``--trace``): from its ``utime`` to the robot
+endpoint reading it off LCM; waiting there for a slot; between its first and last datagram;
+from its last datagram sent to its first received (the link's delay, transmission and router
+queue); to its publication on the station's network."""
+
+
+def _read_trace(path: str) -> list[dict[str, Any]]:
+    try:
+        with open(path, encoding="utf-8") as f:
+            return [json.loads(line) for line in f if line.strip()]
+    except (OSError, ValueError):
+        return []
+
+
+def _breakdown(robot_trace: str, station_trace: str,
+               channel: str = "ROBOT_STATE") -> dict[str, Any]:
+    """Per stage, the median, p99 and max of a channel's messages (seconds), joined on the
+    message number; ``total`` is utime to publication at the station."""
+    sent = {r["no"]: r for r in _read_trace(robot_trace) if r["ch"] == channel}
+    rows = []
+    for r in _read_trace(station_trace):
+        o = sent.get(r["no"]) if r["ch"] == channel else None
+        if o is None or o.get("utime") is None:
+            continue
+        rows.append({"publish_to_shaper": o["offer"] - o["utime"],
+                     "shaper_queue": o["first"] - o["offer"],
+                     "fragments": o["last"] - o["first"], "link": r["first"] - o["last"],
+                     "reassembly": r["done"] - r["first"], "total": r["done"] - o["utime"]})
+    out: dict[str, Any] = {"messages": len(rows)}
+    for key in (*STAGES, "total"):
+        v = [row[key] for row in rows]
+        out[key] = {k: summary(v)[k] for k in ("median", "p99", "max")} if v else None
+    # the stages of the slowest messages: what made them slow
+    worst = sorted(rows, key=lambda row: -row["total"])[:3]
+    out["slowest"] = [{k: round(v, 4) for k, v in row.items()} for row in worst]
+    return out
+
+
+def _state_gaps(url: str, stop: threading.Event, gaps: list[float],
+                latency_s: list[float] | None = None) -> None:
+    """Record the gaps between consecutive ``ROBOT_STATE`` time stamps on a network (the
+    robot's: how long the robot side published nothing), and with ``latency_s`` each one's
+    arrival minus its time stamp (the station's: the latency before the station process)."""
+    import select
+
+    import lcm
+
+    from costeer.comms.lcmtypes.costeer_lcm import robot_state_t
+
+    bus, last = lcm.LCM(url), [None]
+
+    def on_state(_channel: str, data: bytes) -> None:
+        utime = robot_state_t.decode(data).utime / 1e6
+        if latency_s is not None:
+            latency_s.append(time.time() - utime)
+        if last[0] is not None:
+            gaps.append(utime - last[0])
+        last[0] = utime
+
+    bus.subscribe("^ROBOT_STATE$", on_state)
+    while not stop.is_set():
+        if select.select([bus.fileno()], [], [], 0.1)[0]:
+            bus.handle_timeout(0)
+
+
+EMULATOR_NICE = -10
+"""The emulator's thread runs at this nice value where the process may raise its priority
+(root): it stands for the network, which shares no processor with the two sides; on a loaded
+machine a relay thread scheduled late adds its lag to every packet (measured: up to 0.8 s at
+a load average of 20, the "link" stage of ``--trace``), which no link has."""
+
+
+def _raise_emulator_priority() -> bool:
+    """Give the emulator's relay thread (``costeer-link``) ``EMULATOR_NICE``; False if not
+    permitted (the run then says so in its JSON)."""
+    raised = False
+    for thread in threading.enumerate():
+        if thread.name == "costeer-link" and thread.native_id is not None:
+            try:
+                os.setpriority(os.PRIO_PROCESS, thread.native_id, EMULATOR_NICE)
+                raised = True
+            except OSError:
+                return False
+    return raised
+
+
 def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
          camera_hz: float, timeout_s: float, level: str = "supervised",
-         seed: int = 0) -> dict[str, Any]:
+         seed: int = 0, trace_dir: str | None = None) -> dict[str, Any]:
     from costeer.comms.link import WINDOW_S, LinkEmulator, LinkParams
     from costeer.remote.local import end_processes, free_udp_port
 
@@ -65,19 +152,25 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
     pr, ps = free_udp_port(LOCAL), free_udp_port(LOCAL)
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     extra = [] if shaped else ["--unshaped"]
+    traces = {}
+    if trace_dir is not None:
+        os.makedirs(trace_dir, exist_ok=True)
+        stem = os.path.join(trace_dir, f"{'shaped' if shaped else 'unshaped'}-{port}")
+        traces = {side: f"{stem}-{side}.jsonl" for side in ("robot", "station")}
     procs: list[subprocess.Popen] = []
     per_second: list[float] = []
     stop = threading.Event()
     with LinkEmulator((LOCAL, 0), (LOCAL, 0), a_peer=(LOCAL, pr), b_peer=(LOCAL, ps),
                       a_to_b=params, b_to_a=params, seed=port) as emu:
         a, b = emu.addresses["a"], emu.addresses["b"]
+        emulator_raised = _raise_emulator_priority()
         try:
             procs.append(_costeer("shaper", "--side", "robot", "--lcm", urls[0], "--listen",
                                   f"{LOCAL}:{pr}", "--peer", f"{a[0]}:{a[1]}", "--quiet",
-                                  *extra, **quiet))
+                                  *extra, *_trace_arg(traces, "robot"), **quiet))
             procs.append(_costeer("shaper", "--side", "station", "--lcm", urls[1], "--listen",
                                   f"{LOCAL}:{ps}", "--peer", f"{b[0]}:{b[1]}", "--quiet",
-                                  *extra, **quiet))
+                                  *extra, *_trace_arg(traces, "station"), **quiet))
             procs.append(_costeer("robot", "--lcm", urls[0], "--once", "--wait",
                                   str(timeout_s), **quiet))
             station = _costeer("station", "--lcm", urls[1], "--stop-at", str(stop_at_s),
@@ -87,6 +180,11 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             procs.append(station)
             cam = threading.Thread(target=_camera, args=(urls[0], camera_hz, stop), daemon=True)
             cam.start()
+            gaps: list[float] = []
+            threading.Thread(target=_state_gaps, args=(urls[0], stop, gaps), daemon=True).start()
+            at_station: list[float] = []
+            threading.Thread(target=_state_gaps, args=(urls[1], stop, [], at_station),
+                             daemon=True).start()
             last = None
             while station.poll() is None:
                 time.sleep(1.0)
@@ -113,12 +211,23 @@ def _run(band: dict[str, float], shaped: bool, port: int, stop_at_s: float,
             "link_bps_mean": sum(per_second) / len(per_second) if per_second else None,
             "state_rate_hz": report.get("state_rate_hz"),
             "state_latency_p99_s": report.get("state_latency_p99_s"),
+            # the same on the station's network, read by this process (not the station's)
+            "state_latency_p99_network_s": summary(at_station)["p99"] if at_station else None,
             "stop_latency_s": (report.get("stop_latency_s") or [None])[0],
             "stop_ack_s": (report.get("stop_ack_s") or [None])[0],
             "router_queue_drops": up.queue_drops,
+            "emulator_priority_raised": emulator_raised,
+            # the robot side's longest silence on ROBOT_STATE (it publishes at 20 Hz)
+            "robot_state_max_gap_s": max(gaps) if gaps else None,
             "router_queue_max_bytes": {k: c.max_queue_bytes for k, c in counters.items()},
             "holds": report.get("holds"),
-            "reason": report.get("reason", "")}
+            "reason": report.get("reason", ""),
+            **({"state_latency_breakdown": _breakdown(traces["robot"], traces["station"])}
+               if traces else {})}
+
+
+def _trace_arg(traces: dict[str, str], side: str) -> list[str]:
+    return ["--trace", traces[side]] if side in traces else []
 
 
 def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -143,6 +252,10 @@ def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
             "stop_latency_p99_s": p99("stop_latency_s"),
             "stop_latency_max_s": max(vals("stop_latency_s")) if vals("stop_latency_s")
             else None,
+            "state_latency_p99_network_s": max(vals("state_latency_p99_network_s"))
+            if vals("state_latency_p99_network_s") else None,
+            "robot_state_max_gap_s": max(vals("robot_state_max_gap_s"))
+            if vals("robot_state_max_gap_s") else None,
             "router_queue_drops": sum(vals("router_queue_drops")), "details": runs}
 
 
@@ -159,10 +272,14 @@ def _cell(runs: list[dict[str, Any]]) -> dict[str, Any]:
               help="Give a run up after this long [s].")
 @click.option("--mode", "modes_", multiple=True, type=click.Choice(sorted(MODES)),
               help="Only these modes (shared runs on the 1mbps-50ms band only); default both.")
+@click.option("--trace", "trace_dir", type=click.Path(file_okay=False), default=None,
+              help="Keep each shaper's message trace here and report where a robot state's "
+                   "latency goes (state_latency_breakdown per run).")
 @click.option("--json", "json_out", type=click.Path(dir_okay=False), default=None,
               help="Write the results here.")
 def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: float,
-            timeout_s: float, modes_: tuple[str, ...], json_out: str | None) -> int:
+            timeout_s: float, modes_: tuple[str, ...], trace_dir: str | None,
+            json_out: str | None) -> int:
     """Demo 1 through the two processes over the emulated link, shaped and unshaped."""
     from rich.progress import Progress
 
@@ -188,7 +305,7 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
                     cell = []
                     for i in range(runs):
                         cell.append(_run(band, shaped, port, stop_at_s, camera_hz, timeout_s,
-                                         level, seed=i))
+                                         level, seed=i, trace_dir=trace_dir))
                         port += 2
                         progress.advance(task)
                     modes[level]["shaped" if shaped else "unshaped"] = _cell(cell)
@@ -196,7 +313,8 @@ def command(runs: int, bands: tuple[str, ...], stop_at_s: float, camera_hz: floa
                             "delay_s": band["delay_s"], "modes": modes})
     keys = ["success_rate", "task_time_s", "link_bps_max", "link_bps_max_sampled",
             "link_bps_mean", "state_rate_hz", "state_latency_p99_s", "stop_latency_p99_s",
-            "stop_latency_max_s", "router_queue_drops"]
+            "stop_latency_max_s", "state_latency_p99_network_s", "robot_state_max_gap_s",
+            "router_queue_drops"]
     print_table(["band", "mode", "bridge", *keys],
                 [[b["name"], lv, m, *[b["modes"][lv][m][k] for k in keys]]
                  for b in results for lv in b["modes"] for m in ("shaped", "unshaped")],

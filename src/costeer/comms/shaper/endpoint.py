@@ -22,6 +22,7 @@ from collections.abc import Callable
 from typing import Any
 
 from costeer.comms.link.params import IP_UDP_OVERHEAD_BYTES
+from costeer.comms.link.stamps import ANCILLARY_BYTES, enable_kernel_stamps, kernel_stamp_s
 from costeer.comms.shaper.band import BandDetector, ClockEstimator
 from costeer.comms.shaper.coding import Assembly, decompress
 from costeer.comms.shaper.config import ShaperConfig
@@ -35,6 +36,7 @@ from costeer.comms.shaper.header import (
 )
 from costeer.comms.shaper.outgoing import ChannelCounters, Outgoing
 from costeer.comms.shaper.pacer import Pacer
+from costeer.comms.shaper.trace import MessageTrace
 from costeer.errors import InputError
 
 __all__ = ["REQUEST_CHANNEL", "ShaperEndpoint"]
@@ -43,6 +45,7 @@ REQUEST_CHANNEL = "SHAPER_REQUEST"
 """Operators publish ``shaper_request_t`` here to pull an on-request channel of the far side."""
 _ASSEMBLY_TIMEOUT_S = 10.0
 _REQUEST = struct.Struct("!BH")
+_KEEPALIVE_WIRE_BYTES = HEADER_BYTES + IP_UDP_OVERHEAD_BYTES
 
 
 class ShaperEndpoint:
@@ -50,7 +53,8 @@ class ShaperEndpoint:
 
     def __init__(self, config: ShaperConfig, side: str, lcm_url: str,
                  listen: tuple[str, int], peer: tuple[str, int], *,
-                 clock_offset_s: float = 0.0, rate_bps: float | None = None):
+                 clock_offset_s: float = 0.0, rate_bps: float | None = None,
+                 trace: MessageTrace | None = None):
         import lcm
 
         if side not in ("robot", "station"):
@@ -65,6 +69,7 @@ class ShaperEndpoint:
         except OSError as exc:
             raise InputError(f"cannot bind {listen[0]}:{listen[1]}: {exc.strerror}") from None
         self._sock.setblocking(False)
+        enable_kernel_stamps(self._sock)  # the trace tells the link from reading late
         self._peer = peer
         self._out: dict[int, Outgoing] = {}
         self._incoming: dict[int, Any] = {}
@@ -93,6 +98,9 @@ class ShaperEndpoint:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self.last_stats: Any = None
+        self._trace = trace
+        self._clock = time.monotonic
+        """When a send returned (a test may drive the endpoint on a clock of its own)."""
 
     # -- running -----------------------------------------------------------------------------
 
@@ -160,9 +168,10 @@ class ShaperEndpoint:
         return int((time.time() + self.clock_offset_s) * 1e6)
 
     def _next_wake(self, now: float) -> float:
-        t_next = self._pacer.earliest_s(now, self.rate_bps)
-        if self._requests or any(o.has_data() for o in self._out.values()):
-            return t_next
+        size = self._next_wire_bytes()
+        if size is not None:
+            return self._pacer.earliest_s(now, self.rate_bps, size)
+        t_next = self._pacer.earliest_s(now, self.rate_bps, _KEEPALIVE_WIRE_BYTES)
         return max(t_next, self._last_sent_s + self.config.keepalive_s)
 
     def _pick(self) -> Outgoing | None:
@@ -173,17 +182,33 @@ class ShaperEndpoint:
                 best = o
         return best
 
+    def _next_wire_bytes(self) -> int | None:
+        """The wire size of the datagram to send next (None: only a keepalive is due)."""
+        if self._requests:
+            return HEADER_BYTES + len(self._requests[0]) + IP_UDP_OVERHEAD_BYTES
+        out = self._pick()
+        if out is None:
+            return None
+        return HEADER_BYTES + out.next_payload_bytes() + IP_UDP_OVERHEAD_BYTES
+
     def _send_due(self, now: float) -> None:
-        while now >= self._pacer.earliest_s(now, self.rate_bps):
+        while True:
+            wire = self._next_wire_bytes()  # each datagram is counted at its own size
+            if now < self._pacer.earliest_s(now, self.rate_bps,
+                                            wire if wire is not None else _KEEPALIVE_WIRE_BYTES):
+                return
             if self._requests:
                 self._send(Header(KIND_REQUEST, self.config.checksum), self._requests.popleft(),
                            now, None)
                 continue
             out = self._pick()
             if out is not None:
-                no, i, k, n, size, block = out.next_fragment()
+                no, i, k, n, size, block = out.next_fragment(now)
                 self._send(Header(KIND_DATA, self.config.checksum, out.cid, no, i, k, n, size),
                            block, now, out)
+                if self._trace is not None and out.message_done:
+                    self._trace.sent(out.channel.name, no, out.head_data, out.t_head_s,
+                                     out.t_first_sent_s, self._clock(), n)
             elif now - self._last_sent_s >= self.config.keepalive_s:
                 self._send(Header(KIND_KEEPALIVE, self.config.checksum), b"", now, None)
             else:
@@ -207,7 +232,7 @@ class ShaperEndpoint:
         if out is not None:
             out.counters.link_bytes += wire
         self._last_sent_s = now
-        self._pacer.sent(wire, now, time.monotonic(), self.rate_bps)
+        self._pacer.sent(wire, now, self._clock(), self.rate_bps)
 
     def _on_lcm(self, cid: int) -> Callable[[str, bytes], None]:
         def handler(channel: str, data: bytes) -> None:
@@ -229,12 +254,14 @@ class ShaperEndpoint:
     # -- receiving ---------------------------------------------------------------------------
 
     def _receive(self) -> None:
+        wall_minus_mono = time.time() - time.monotonic()
         for _ in range(1024):
             try:
-                data, _addr = self._sock.recvfrom(65535)
+                data, anc, _flags, _addr = self._sock.recvmsg(65535, ANCILLARY_BYTES)
             except (BlockingIOError, ConnectionRefusedError):
                 return
             now = time.monotonic()
+            t_arrived = min(now, kernel_stamp_s(anc, wall_minus_mono, now))
             try:
                 h = Header.unpack(data)
             except ValueError:
@@ -253,7 +280,7 @@ class ShaperEndpoint:
             self._last_peer = (h.send_us, now)
             payload = data[HEADER_BYTES:]
             if h.kind == KIND_DATA:
-                self._on_fragment(h, payload, len(data) + IP_UDP_OVERHEAD_BYTES, now)
+                self._on_fragment(h, payload, len(data) + IP_UDP_OVERHEAD_BYTES, t_arrived)
             elif h.kind == KIND_REQUEST and len(payload) >= _REQUEST.size:
                 cid, count = _REQUEST.unpack_from(payload)
                 if cid in self._out:
@@ -290,6 +317,8 @@ class ShaperEndpoint:
         counters.messages += 1
         counters.lcm_bytes += len(message)
         self._lc.publish(ch.name, message)
+        if self._trace is not None:
+            self._trace.received(ch.name, h.msg_no, message, asm.t_first_s, time.monotonic())
 
     def _collect(self, now: float) -> None:
         for key in [k for k, a in self._assemblies.items()
