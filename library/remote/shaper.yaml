@@ -25,6 +25,7 @@ channels:
   PROCESS_STATUS:       {from: robot, mode: always, priority: 2, queue: 8, coding: zstd}  # each host's agent, 1 Hz
   SHAPER_STATS_ROBOT:   {from: robot, mode: latest, priority: 1, coding: zstd}
   CAMERA:               {from: robot, mode: latest, priority: 0}  # JPEG: coding gains nothing
+  MOTION_REQUEST:       {from: robot, mode: latest, priority: 4, coding: zstd, fec: true}  # repeated until decided
   # station -> robot
   STOP:                 {from: station, mode: always, priority: 7, queue: 8}
   STATION_HEARTBEAT:    {from: station, mode: latest, priority: 6}

@@ -41,6 +41,14 @@ __all__ = ["command"]
               help="Say resume when the robot holds after a station or link loss.")
 @click.option("--watch", is_flag=True,
               help="Only follow an executing SCT (a replay, a second screen); send nothing.")
+@click.option("--replans", type=click.Choice(["hold", "ask", "approve", "reject", "local"]),
+              default="hold", show_default=True,
+              help="A motion the robot must plan anew: leave it holding, ask here, approve or "
+                   "reject each, or allow local replanning.")
+@click.option("--approve", "ask", is_flag=True,
+              help="Ask at the terminal for each replanned motion (--replans ask).")
+@click.option("--no-review", is_flag=True,
+              help="Send the plan without its reviewed motions (each then waits for approval).")
 @click.option("--quiet", is_flag=True, help="No live status line.")
 @click.option("--ui", is_flag=True,
               help="Serve the viser operator station over the link instead (see docs/remote.md).")
@@ -55,7 +63,8 @@ __all__ = ["command"]
 def command(world_path: str | None, cats_dir: str | None, goal: str | None,
             lcm_url: str | None, stop_at_s: float | None, resume_after_s: float,
             timeout_s: float, level: str, seed: int, resume_held: bool, watch: bool,
-            quiet: bool, ui: bool, host: str, port: int, token: str | None,
+            replans: str, ask: bool, no_review: bool, quiet: bool, ui: bool, host: str,
+            port: int, token: str | None,
             duration_s: float | None) -> int:
     """Plan, send the approved plan to the robot side, watch it run (--ui: in a browser)."""
     from costeer.comms import DEFAULT_LCM_URLS
@@ -74,7 +83,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
     parsed = parse_goal(goal, world, library) if goal else None
     run = StationRun(lcm_url or DEFAULT_LCM_URLS["station"], stop_at_s=stop_at_s,
                      resume_after_s=resume_after_s, timeout_s=timeout_s, level=level,
-                     user_seed=seed, resume_held=resume_held, watch=watch)
+                     user_seed=seed, resume_held=resume_held, watch=watch,
+                     replans="ask" if ask else replans, review_motions=not no_review)
     shown = {"line": ""}
 
     def tick(report, status) -> None:
@@ -101,7 +111,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
 
     if watch and not quiet:
         click.echo("station: watching for an executing SCT", err=True)
-    report = run_station(world, library, parsed, run, on_tick=tick)
+    report = run_station(world, library, parsed, run, on_tick=tick,
+                         say=lambda text: click.echo(text, err=True))
     click.echo(json.dumps(report.to_dict()))
     return 0 if report.success else 5
 

@@ -39,6 +39,7 @@ CHANNELS: dict[str, Channel] = {c.name: c for c in [
     Channel("PROCESS_STATUS", t.process_list_t, "robot"),
     Channel("SHAPER_STATS_ROBOT", t.shaper_stats_t, "robot"),
     Channel("CAMERA", t.image_t, "robot"),
+    Channel("MOTION_REQUEST", t.motion_request_t, "robot"),
     Channel("OPERATOR_COMMAND", t.operator_command_t, "station"),
     Channel("SHARED_INPUT", t.shared_input_t, "station"),
     Channel("STOP", t.stop_t, "station"),

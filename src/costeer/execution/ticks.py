@@ -205,7 +205,7 @@ class Tick:
             fingers=snap.fingers, held=tuple(self.held), workspace=ex.config.limits.workspace,
             max_speed_m_s=a.mapping.shaping.max_speed_m_s,
             max_rate_rad_s=a.mapping.shaping.max_rate_rad_s,
-            seed=state.index)
+            seed=state.index, state_index=state.index)
         try:
             plan = ex.motion.plan(request)
         except CosteerError as exc:  # no model of this arm: go on with the Cartesian controller

@@ -80,6 +80,9 @@ class MotionRequest:
     """How much the position tolerance may widen when the goal is out of reach [m]
     (:func:`~costeer.motion.targets.planning_tolerances`: up to the state's own)."""
     relax_angle_rad: float = 0.0
+    state_index: int = -1
+    """The SCT state whose entry asks (-1: not said): a planner that executes approved
+    motions (:mod:`costeer.remote.approval`) looks its approved motion up by it."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -257,6 +260,25 @@ class OnlinePlanner:
         if path is None:
             return MotionPlan(False, verdict.reason, None, elapsed, blocked=verdict.blocked)
         return MotionPlan(True, "ok", path, elapsed, relaxed=verdict.relaxation_text())
+
+    def path_from_knots(self, request: MotionRequest, names: Sequence[str],
+                        times_s: np.ndarray, knots_q: np.ndarray,
+                        method: str = "approved") -> JointPath | None:
+        """A motion planned elsewhere (the knots of a spline the motion check planned, over
+        the model positions ``names``) as the path :meth:`plan` would give for it: sampled
+        along the spline and timed at ``request``'s top speeds (None: no model of the robot)."""
+        from costeer.motion.trajectory import TrajectoryResult
+
+        model = self.models.get(request.robot)
+        if model is None:
+            return None
+        full = np.tile(np.asarray(model.nominal_q, float), (len(knots_q), 1))
+        for j, name in enumerate(names):
+            if name in model.position_names:
+                full[:, model.index(name)] = np.asarray(knots_q, float)[:, j]
+        traj = TrajectoryResult(True, readonly(np.asarray(times_s, float)), readonly(full), {},
+                                0, 0.0, method)
+        return self._timed(model, traj, request, method, None, 0.0)
 
     def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
         """Follow a Cartesian state's path from the measured configuration, as the check

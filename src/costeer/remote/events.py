@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import threading
+from collections.abc import Callable
 from typing import IO, Any
 
 from costeer.comms.lcmtypes import costeer_lcm as t
@@ -48,6 +49,8 @@ class PublishingEventLog(EventLog):
         self.bus, self.status = bus, status
         self.state_names = names or {}
         self._seq = 0
+        self.listener: Callable[[str, dict[str, Any]], None] | None = None
+        """Told of every record (the approval gate learns of a recovery's replan)."""
 
     def write(self, event: str, t_s: float, tick: int = 0, **fields: Any) -> dict[str, Any]:
         record = super().write(event, t_s, tick, **fields)
@@ -58,6 +61,8 @@ class PublishingEventLog(EventLog):
         msg.state_name = self.state_names.get(index, "") if isinstance(index, int) else ""
         msg.detail_json = json.dumps(record)
         self.bus.publish("SCT_EVENT", msg)
+        if self.listener is not None:
+            self.listener(event, record)
         if event == "state_entered" and isinstance(index, int):
             self.status.set(state_index=index, state_name=msg.state_name, phase="running")
         elif event == "fault":

@@ -53,6 +53,10 @@ class GuardedRobot:
         self.armed = False
         """Executing: a heartbeat loss now latches (idle, the robot just waits for it)."""
         self.shutdown = False
+        self.awaiting = ""
+        """Why the executor holds the arm itself ('' when it does not): shown in the state
+        and status like the guard's own holds (``awaiting_approval``: a replanned motion
+        waits for the operator, :mod:`costeer.remote.approval`)."""
         self.status: Callable[[], t.sct_status_t] | None = None
         """The SCT status to republish once a second (a station that connects mid-task, or
         after the link was down, learns where the robot is; phase ``holding`` while held)."""
@@ -220,7 +224,7 @@ class GuardedRobot:
                 if self.armed and silent and not self._latched:
                     self.inner.hold()  # at once, even while the executor plans a motion
                     self._latched = "heartbeat_lost"
-                why = self.must_hold() or self.hold_reason
+                why = self.must_hold() or self.hold_reason or self.awaiting
             # The status (once a second, and at once when a hold begins or ends) goes out
             # before the state that shows the same hold, so that no one sees them disagree.
             if self.status is not None and (wall - t_status >= 1.0 or why != held_shown):

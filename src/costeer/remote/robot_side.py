@@ -7,9 +7,12 @@ guard paces the simulation to the wall clock) at the plan's level -- ``supervise
 Automaton steers) or ``shared`` (the station's person steers through ``SHARED_INPUT``, see
 :mod:`costeer.remote.shared_input`; either may hand over to the other) -- and publishes the
 robot state, SCT status and events. Stop, pause, heartbeat loss and resume are
-:class:`~costeer.remote.guard.GuardedRobot`'s. The motions executed are planned here, at each
-state's entry from the measured scene (as ``costeer run`` does); the station plans them
-from its world model for the operator's review before approving.
+:class:`~costeer.remote.guard.GuardedRobot`'s. The station plans the point-to-point motions
+from its world model for the operator's review and sends them with the plan; in supervised
+autonomy each runs as approved while the measured state is the one it was planned from, and
+a motion that must be planned anew here waits for the operator's approval unless local
+replanning is allowed (:mod:`costeer.remote.approval`). In shared control the motions are
+planned here at each state's entry from the measured scene (as ``costeer run`` does).
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from dataclasses import dataclass, replace
 from typing import Any, TextIO
 
 from costeer.comms.lcmtypes import costeer_lcm as t
+from costeer.remote.approval import ApprovalGate, ApprovingPlanner
 from costeer.remote.bus import Bus
 from costeer.remote.events import PublishingEventLog, SctStatus
 from costeer.remote.guard import GuardedRobot, Shutdown
@@ -78,13 +82,17 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
             status.set(sct_id=plan.plan_id, num_states=len(sct.states), state_index=-1,
                        phase="running", level=level)
             log = PublishingEventLog(bus, status, names=names, stream=stream)
+            gate = ApprovalGate(config.lcm_url, robot, log, plan)
+            gate.level = level
+            log.listener = gate.observe
+            planner = ApprovingPlanner(motion, gate, names) if motion is not None else None
             # the person at the station is always there to take over; who starts is the level
             person = RemoteOperatorSource(config.lcm_url, plan.plan_id)
             run_setup = replace(setup, autonomy="shared" if level == "shared" else "auto")
             ex = None
             try:
                 ex = build_executor(run_setup, sct, world, sim, robot=robot, user=person,
-                                    log=log, motion=motion)
+                                    log=log, motion=planner)
                 robot.armed = True
                 result = ex.run()
             finally:
@@ -94,6 +102,7 @@ def serve_robot(world: Any, config: RobotSideConfig) -> list[dict[str, Any]]:
                     ex.arbiter.close()
                 else:
                     person.close()
+                gate.close()
                 log.close()
             status.set(phase="done" if result.success else "failed")
             results.append({"plan_id": plan.plan_id, **result.to_dict()})

@@ -1,9 +1,13 @@
 """A minimal operator side without a UI: plan, send for execution, watch, press Stop.
 
-It plans the goal with Fast Downward here (task planning is the operator's), sends the SCT as
-an approved plan (``approve``: the operator's approval, given up front), keeps the heartbeat
-going at 4 Hz, and follows the robot's state and SCT status. With ``stop_at_s`` it presses
-Stop that long after the robot started, repeats it every 0.2 s until acknowledged, and says
+It plans the goal with Fast Downward here (task planning is the operator's) and its motions
+for review (the motion check, from the world model), sends the SCT and those motions as an
+approved plan (``approve``: the operator's approval, given up front), answers a motion the
+robot must replan as ``replans`` says (:class:`~costeer.remote.station_approval
+.ReplanAnswers`: hold, ask at the terminal, approve, reject, or allow local replanning),
+keeps the heartbeat going at 4 Hz, and follows the robot's state and SCT status. With
+``stop_at_s`` it presses Stop that long after the robot started, repeats it every 0.2 s
+until acknowledged, and says
 ``resume`` ``resume_after_s`` later. With ``level="shared"`` a simulated person at the
 station steers (:mod:`costeer.remote.station_user`). The viser station over LCM is
 :class:`~costeer.ui.remote_session.RemoteSession` (``costeer station --ui``).
@@ -25,6 +29,7 @@ from typing import Any
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus, now_us
 from costeer.remote.plan_msg import approved_plan
+from costeer.remote.station_approval import ReplanAnswers
 from costeer.remote.station_user import StationUser
 
 __all__ = ["StationReport", "StationRun", "run_station"]
@@ -55,6 +60,13 @@ class StationRun:
     user_seed: int = 0
     input_hz: float = 50.0
     """How often the person's input is read and sent in shared control."""
+    replans: str = "hold"
+    """A motion the robot must plan anew (:mod:`costeer.remote.approval`): ``hold`` (say
+    so, answer nothing: the robot holds), ``ask`` at the terminal, ``approve`` or ``reject``
+    each, or ``local`` (allow local replanning: the robot does not ask)."""
+    review_motions: bool = True
+    """Plan the SCT's motions here for review and send them with the plan (the robot side
+    executes them as approved; without them every motion waits for approval)."""
 
 
 @dataclass
@@ -83,6 +95,10 @@ class StationReport:
     """Why the robot holds now ('' when it moves), from its state."""
     holds: list[str] = field(default_factory=list)
     """Each hold seen, in order (stop, heartbeat_lost, ...)."""
+    motion_requests: list[dict[str, Any]] = field(default_factory=list)
+    """Each replanned motion the robot asked to approve, and the answer."""
+    reviewed_motions: int = 0
+    """Planned motions sent with the plan for the robot to execute as approved."""
 
     def to_dict(self) -> dict[str, Any]:
         lat = sorted(self.state_latency_s)
@@ -91,13 +107,17 @@ class StationReport:
                 "state_latency_p99_s": lat[int(0.99 * (len(lat) - 1))] if lat else None,
                 "stop_latency_s": self.stop_latency_s, "stop_ack_s": self.stop_ack_s,
                 "events": self.events, "reason": self.reason, "attached": self.attached,
-                "disconnects": self.disconnects, "holds": self.holds}
+                "disconnects": self.disconnects, "holds": self.holds,
+                "reviewed_motions": self.reviewed_motions,
+                "motion_requests": self.motion_requests}
 
 
 def run_station(world: Any, library: Any, goal: Any, run: StationRun,
-                on_tick: Any = None) -> StationReport:
-    """Plan (or attach), send, watch until the robot reports done or failed (or timeout)."""
+                on_tick: Any = None, say: Any = None) -> StationReport:
+    """Plan (or attach), send, watch until the robot reports done or failed (or timeout);
+    ``say`` prints a line for the operator (the replanning requests)."""
     bus = Bus(run.lcm_url)
+    answers = None if run.watch else ReplanAnswers(bus, run.replans, say or (lambda _s: None))
     seen: dict[str, Any] = {"status": None, "robot_s": None, "acks": {}, "holding": False}
     states: list[float] = []
     report = StationReport([])
@@ -148,7 +168,14 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         if not task.found or task.sct is None:
             report.reason = f"no plan: {task.result.reason}"
             return report
-        plan = approved_plan(task, run.level)
+        motions: list[Any] = []
+        if run.review_motions:
+            from costeer.motion.feasibility import check_sct
+            from costeer.remote.motion_msg import reviewed_motions
+
+            motions = reviewed_motions(check_sct(task.sct, world), task.sct, world)
+        report.reviewed_motions = len(motions)
+        plan = approved_plan(task, run.level, motions, local_replan=run.replans == "local")
         if run.level == "shared":
             user = StationUser(task.sct, plan.plan_id, run.user_seed)
             bus.on("SCT_GUIDANCE", user.on_guidance)
@@ -221,10 +248,15 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
                     _say(bus, "resume")  # again until the robot moves
                     t_resume_sent = wall
                     seen["holding"] = True
+        if answers is not None:
+            answers.tick()
+            report.motion_requests = answers.to_list()
         if on_tick is not None:
             on_tick(report, seen["status"])
     else:
         report.reason = f"timed out after {run.timeout_s:g} s"
+    if answers is not None:
+        report.motion_requests = answers.to_list()
     if t_running is not None and len(states) > 1:
         window = [s for s in states if s >= states[0]]
         report.states_hz = (len(window) - 1) / max(1e-9, window[-1] - window[0])

@@ -6,6 +6,8 @@ lcm-gen 1.5.3
 
 from .affordance_update_t import affordance_update_t as affordance_update_t
 from .pose_t import pose_t as pose_t
+from .motion_path_t import motion_path_t as motion_path_t
+from .motion_request_t import motion_request_t as motion_request_t
 from .operator_command_t import operator_command_t as operator_command_t
 from .shared_input_t import shared_input_t as shared_input_t
 from .stop_t import stop_t as stop_t

@@ -7,13 +7,15 @@ DO NOT MODIFY BY HAND!!!!
 from io import BytesIO
 import struct
 
+import costeer.comms.lcmtypes.costeer_lcm
+
 class plan_t(object):
 
-    __slots__ = ["utime", "plan_id", "goal", "num_steps", "steps", "sct_json", "approved", "level"]
+    __slots__ = ["utime", "plan_id", "goal", "num_steps", "steps", "sct_json", "approved", "level", "num_motions", "motions", "local_replan"]
 
-    __typenames__ = ["int64_t", "string", "string", "int32_t", "string", "string", "boolean", "string"]
+    __typenames__ = ["int64_t", "string", "string", "int32_t", "string", "string", "boolean", "string", "int32_t", "costeer.comms.lcmtypes.costeer_lcm.motion_path_t", "boolean"]
 
-    __dimensions__ = [None, None, None, None, ["num_steps"], None, None, None]
+    __dimensions__ = [None, None, None, None, ["num_steps"], None, None, None, None, ["num_motions"], None]
 
     def __init__(self):
         self.utime = 0
@@ -48,6 +50,20 @@ class plan_t(object):
         LCM Type: string
         """
 
+        self.num_motions = 0
+        """
+        who steers: supervised (the Automaton) or shared (a person)
+        LCM Type: int32_t
+        """
+
+        self.motions = []
+        """ LCM Type: costeer.comms.lcmtypes.costeer_lcm.motion_path_t[num_motions] """
+        self.local_replan = False
+        """
+        the planned motions the operator reviewed
+        LCM Type: boolean
+        """
+
 
     def encode(self):
         buf = BytesIO()
@@ -80,6 +96,11 @@ class plan_t(object):
         buf.write(struct.pack('>I', len(__level_encoded)+1))
         buf.write(__level_encoded)
         buf.write(b"\0")
+        buf.write(struct.pack(">i", self.num_motions))
+        for i0 in range(self.num_motions):
+            assert self.motions[i0]._get_packed_fingerprint() == costeer.comms.lcmtypes.costeer_lcm.motion_path_t._get_packed_fingerprint()
+            self.motions[i0]._encode_one(buf)
+        buf.write(struct.pack(">b", self.local_replan))
 
     @staticmethod
     def decode(data: bytes):
@@ -109,12 +130,18 @@ class plan_t(object):
         self.approved = bool(struct.unpack('b', buf.read(1))[0])
         __level_len = struct.unpack('>I', buf.read(4))[0]
         self.level = buf.read(__level_len)[:-1].decode('utf-8', 'replace')
+        self.num_motions = struct.unpack(">i", buf.read(4))[0]
+        self.motions = []
+        for i0 in range(self.num_motions):
+            self.motions.append(costeer.comms.lcmtypes.costeer_lcm.motion_path_t._decode_one(buf))
+        self.local_replan = bool(struct.unpack('b', buf.read(1))[0])
         return self
 
     @staticmethod
     def _get_hash_recursive(parents):
         if plan_t in parents: return 0
-        tmphash = (0x55f45fc3650013a3) & 0xffffffffffffffff
+        newparents = parents + [plan_t]
+        tmphash = (0x161f57d4e448873c+ costeer.comms.lcmtypes.costeer_lcm.motion_path_t._get_hash_recursive(newparents)) & 0xffffffffffffffff
         tmphash  = (((tmphash<<1)&0xffffffffffffffff) + (tmphash>>63)) & 0xffffffffffffffff
         return tmphash
     _packed_fingerprint = None
