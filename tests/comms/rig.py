@@ -26,7 +26,8 @@ half: long enough to break in the middle, short enough for a test)."""
 class Rig:
     """Ports, URLs and files of one launched deployment."""
 
-    def __init__(self, tmp: Path, lcm_port: int, band: str = "1mbps-50ms"):
+    def __init__(self, tmp: Path, lcm_port: int, band: str = "1mbps-50ms",
+                 robot_args: str = ""):
         self.tmp = tmp
         self.lcm_port = lcm_port
         self.robot_url = f"udpm://239.255.76.67:{lcm_port}?ttl=0&recv_buf_size=4194304"
@@ -48,7 +49,8 @@ sides:
               --quiet", host: r, group: comms, restart: always}}
       shaper: {{command: "costeer shaper --side robot --lcm {{lcm}} --listen 127.0.0.1:{sr}
                 --peer 127.0.0.1:{a} --quiet", host: r, group: comms, restart: always}}
-      robot: {{command: "costeer robot --lcm {{lcm}} --log {{log_dir}}/robot.jsonl", host: r,
+      robot: {{command: "costeer robot --lcm {{lcm}} --log {{log_dir}}/robot.jsonl {robot_args}",
+               host: r,
                restart: on-failure}}
       recorder: {{command: "costeer record --lcm {{lcm}} --out {{log_dir}}/robot.lcmlog",
                   host: r, group: logging, restart: always}}
@@ -70,11 +72,12 @@ sides:
         s.close()
         assert reply["ok"], reply
 
-    def station(self, *args: str, name: str = "station") -> tuple[subprocess.Popen, Path]:
+    def station(self, *args: str, name: str = "station",
+                stdin: Any = None) -> tuple[subprocess.Popen, Path]:
         """``costeer station`` on the station network; its stderr (the live lines) to a file."""
         err = self.tmp / f"{name}.err"
         proc = subprocess.Popen([sys.executable, "-m", "costeer", "station", "--lcm",
-                                 self.station_url, "--goal", GOAL, *args],
+                                 self.station_url, "--goal", GOAL, *args], stdin=stdin,
                                 stdout=subprocess.PIPE, stderr=open(err, "w"), text=True)
         return proc, err
 

@@ -97,7 +97,7 @@ def reviewed_motions(report: Any, sct: Any, world: Any) -> list[t.motion_path_t]
         knots = np.asarray(traj.knots_q, float)
         poses = [model.fk(q, frame.link) for q in knots]
         out.append(path_msg(index, state.robot, frame.link, model.position_names,
-                            np.asarray(traj.times_s, float), knots, poses))
+                            [float(v) for v in traj.times_s], knots, poses))
     return out
 
 

@@ -149,6 +149,22 @@ class OperatorStation:
         else:
             command(kind)
 
+    def decide_motion(self, cid: int, approve: bool) -> None:
+        """Approve or reject the motion the robot replanned (control holder only)."""
+        self._require_control(cid)
+        decide = getattr(self.session, "decide_motion", None)
+        if decide is None:
+            raise InputError("only a station over the link approves replanned motions")
+        decide(approve)
+
+    def set_local_replan(self, cid: int, allowed: bool) -> None:
+        """Let the robot side replan without asking, or not (control holder only)."""
+        self._require_control(cid)
+        setter = getattr(self.session, "set_local_replan", None)
+        if setter is None:
+            raise InputError("only a station over the link sets local replanning")
+        setter(allowed)
+
     def reset(self, cid: int) -> None:
         self._require_control(cid)
         self.session.reset()
@@ -260,6 +276,8 @@ class OperatorStation:
                     self.overlay.set_world(session.world)
                     self.overlay.set_state(view.state, self._target_pose(view.state))
                     self.overlay.draw_trail()
+                    self.overlay.set_replan(view.remote.replan_path_m
+                                            if view.remote is not None else ())
                     for panel in panels:
                         panel.refresh(view)
             except Exception as exc:  # keep the station alive; the log shows what happened

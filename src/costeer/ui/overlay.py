@@ -7,6 +7,8 @@
 - **The SCT overlay** (``/sct``): the current state's target frame and its active constraint
   as geometry (:mod:`costeer.ui.shapes`): a cone, a line, a plane, a box or a sphere.
 - **The end-effector trail** (``/trail``): where the hand has been.
+- **A replanned motion** (``/replan``): the path of the hand the robot side planned anew and
+  holds for the operator's approval (over the link, supervised autonomy).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ __all__ = ["Overlay", "instance_extents"]
 _CONSTRAINT_RGB = (255, 140, 0)
 _TARGET_RGB = (255, 60, 200)
 _TRAIL_RGB = (20, 160, 255)
+_REPLAN_RGB = (230, 30, 30)
 
 
 def instance_extents(props: Any) -> tuple[float, float, float] | None:
@@ -60,6 +63,8 @@ class Overlay:
         self._trail_added = 0
         self._trail: deque[np.ndarray] = deque(maxlen=trail_points)
         self._trail_sent = 0
+        self._replan: tuple[tuple[float, float, float], ...] = ()
+        self._replan_nodes: list[Any] = []
 
     # -- affordances ----------------------------------------------------------------------
     def set_world(self, world: World) -> None:
@@ -127,6 +132,24 @@ class Overlay:
             self._sct_nodes.append(scene.add_line_segments(
                 "/sct/constraint_edges", shape.segments, colors=_CONSTRAINT_RGB,
                 thickness=0.006))
+
+    # -- a replanned motion -----------------------------------------------------------------
+    def set_replan(self, path_m: tuple[tuple[float, float, float], ...]) -> None:
+        """Draw the link's path of the motion waiting for approval (empty: clear it)."""
+        if path_m == self._replan:
+            return
+        self._replan = path_m
+        for node in self._replan_nodes:
+            node.remove()
+        self._replan_nodes = []
+        if len(path_m) < 2:
+            return
+        scene, pts = self.server.scene, np.array(path_m)
+        self._replan_nodes.append(scene.add_line_segments(
+            "/replan/path", np.stack([pts[:-1], pts[1:]], axis=1), colors=_REPLAN_RGB,
+            thickness=0.01))
+        self._replan_nodes.append(scene.add_label(
+            "/replan/label", "replanned: approve?", position=tuple(pts[-1] + [0.0, 0.0, 0.05])))
 
     # -- trail ------------------------------------------------------------------------------
     def add_trail_point(self, p_w: np.ndarray) -> None:

@@ -77,7 +77,8 @@ class ClientPanel:
                     station.jog(self.cid, d)
 
                 button.on_hold(self._guard_event(jog), callback_hz=10.0)
-        self.robot_line = self.link = self.channels = None
+        self.robot_line = self.link = self.channels = self.replan = None
+        self.local_replan: Any = None
         if remote:
             with gui.add_folder("Robot and link"):
                 self.robot_line = gui.add_markdown("")
@@ -87,6 +88,15 @@ class ClientPanel:
                         station.remote_command(self.cid, k)
 
                     gui.add_button(label).on_click(self._guard_event(send))
+                self.replan = gui.add_markdown("")
+                gui.add_button("Approve motion", hint="Run the motion the robot replanned"
+                               ).on_click(self._guard(lambda: station.decide_motion(self.cid,
+                                                                                    True)))
+                gui.add_button("Reject motion", hint="Refuse it: the run stops").on_click(
+                    self._guard(lambda: station.decide_motion(self.cid, False)))
+                self.local_replan = gui.add_checkbox("Allow local replanning",
+                                                     initial_value=False)
+                self.local_replan.on_update(self._guard(self._local_replan_changed))
                 self.link = gui.add_markdown("")
                 self.channels = gui.add_html("")
         with gui.add_folder("Plan and SCT"):
@@ -152,6 +162,17 @@ class ClientPanel:
             self.station.set_frames_visible(self.cid, bool(self.frames.value))
         finally:
             self.frames.value = self.station.overlay.show_frames
+
+    def _local_replan_changed(self) -> None:
+        """The checkbox: only the control holder changes it; anyone else's box goes back."""
+        session: Any = self.station.session  # a RemoteSession: only it has the checkbox
+        review = session.replan
+        if bool(self.local_replan.value) == review.local_replan:
+            return
+        try:
+            self.station.set_local_replan(self.cid, bool(self.local_replan.value))
+        finally:
+            self.local_replan.value = review.local_replan
 
     def _picked(self) -> None:
         if self.pick.value != "(choose)":
@@ -227,6 +248,12 @@ class ClientPanel:
             self._set(self.robot_line, "robot", ("" if r.connected else "**") + _md(r.robot)
                       + ("" if r.connected else "**"))
             self._set(self.link, "link", f"{r.link}  \n{r.offered}")
+            self._set(self.replan, "replan", "**Replanned motion:** " + "  \n".join(
+                _md(line) for line in r.replan) if r.replan else "")
+            if self._drawn.get("local_replan") != r.local_replan:  # another holder changed it
+                self._drawn["local_replan"] = r.local_replan
+                if bool(self.local_replan.value) != r.local_replan:
+                    self.local_replan.value = r.local_replan
             self._set(self.channels, "channels", _channels_html(r.channels))
         self._set(self.facts, "facts", "\n".join(f"- `{f}`" for f in view.facts) or "(none)")
         self._set(self.log, "log", "  \n".join(_md(m) for m in view.messages[-12:]))

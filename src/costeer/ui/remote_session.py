@@ -8,6 +8,10 @@ differs is where things happen. Here, on the operator side: the world model, tas
 input. On the robot side (``costeer robot``): execution, the safety rules and the motions
 actually executed, planned at each state's entry from the measured state.
 
+The approved plan carries the motions planned for review; a motion the robot side must plan
+anew (the measured state differs) comes back on ``MOTION_REQUEST`` for the control holder to
+approve or reject, unless local replanning is allowed (:mod:`costeer.ui.remote_replan`).
+
 The session's live thread talks to this side's LCM network: it follows ``ROBOT_STATE``
 (mirrored into a kinematic copy of the scene for the 3-D view: the robot's joints are the
 robot's, the objects are the world model's), ``SCT_STATUS``, ``SCT_EVENT``,
@@ -33,6 +37,7 @@ from costeer.remote.bus import Bus, now_us
 from costeer.remote.plan_msg import approved_plan
 from costeer.remote.station_user import observation_from_guidance
 from costeer.ui.remote_link import RobotMirror, channel_rows, link_text, offered_level, review_lines
+from costeer.ui.remote_replan import ReplanReview
 from costeer.ui.session import Session
 from costeer.ui.view import RemoteView
 from costeer.world import WorldState
@@ -66,6 +71,9 @@ class RemoteSession(Session):
         self._reported: set[str] = set()
         self._check_motions = check_motions
         self._review: tuple[str, ...] = ()
+        self._motions: list[t.motion_path_t] = []
+        self._checking = False
+        self.replan = ReplanReview(self._pub, lambda text: self.note(text))
         self._mirror_of: RobotMirror | None = None
         self.follow_link = follow_link
         """The mode follows the level the link supports until the operator picks one."""
@@ -73,6 +81,7 @@ class RemoteSession(Session):
                             ("SCT_STATUS", self._on_status), ("SCT_EVENT", self._on_event),
                             ("SCT_GUIDANCE", self._on_guidance), ("STOP_ACK", self._on_ack),
                             ("SHAPER_STATS_ROBOT", self._on_stats),
+                            ("MOTION_REQUEST", self._on_motion_request),
                             ("SHAPER_STATS_STATION", self._on_stats)):
             self._bus.on(channel, fn)
         super().__init__(world, library, realtime=True)
@@ -120,6 +129,10 @@ class RemoteSession(Session):
                         self.source.observation.state.index != obs.state.index:
                     self.source.state_entered(obs)
                 self.source.observation = obs
+
+    def _on_motion_request(self, msg: t.motion_request_t) -> None:
+        plan = self._plan
+        self.replan.on_request(msg, plan.plan_id if plan is not None else None)
 
     def _on_ack(self, msg: t.stop_ack_t) -> None:
         with self._link_lock:
@@ -177,6 +190,7 @@ class RemoteSession(Session):
                     "shared" in (self.mode, self.active_mode()):
                 self._send_input()
                 t_input = wall
+            self.replan.resend()
             self._mirror()
 
     def _send_input(self) -> None:
@@ -233,21 +247,28 @@ class RemoteSession(Session):
 
     def plan(self, goal_text: str) -> PlannedTask:
         task = super().plan(goal_text)
-        self._review = ()
+        self._review, self._motions = (), []
         if task.found and task.sct is not None and self._check_motions:
+            self._checking = True
             threading.Thread(target=self._check, args=(task,), daemon=True).start()
         return task
 
     def _check(self, task: PlannedTask) -> None:
         """Plan every motion of the SCT here, from the world model, for the operator's review."""
         from costeer.motion.feasibility import check_sct
+        from costeer.remote.motion_msg import reviewed_motions
 
         assert task.sct is not None
         self.note("planning the motions for review ...", headline=False)
-        report = check_sct(task.sct, self.world)
+        try:
+            report = check_sct(task.sct, self.world)
+            motions = reviewed_motions(report, task.sct, self.world)
+        finally:
+            if self.task is task:
+                self._checking = False
         with self._lock:
             if self.task is task:
-                self._review = review_lines(report, task.sct)
+                self._review, self._motions = review_lines(report, task.sct), motions
                 verdict = "all feasible" if report.ok else "NOT feasible"
                 self.note(f"motions planned for review: {verdict} ({report.time_s:.1f} s)")
 
@@ -260,11 +281,24 @@ class RemoteSession(Session):
                 raise InputError("already executing; press Stop first")
             if self.task is None or self.task.sct is None:
                 raise InputError("nothing to approve: plan a goal first")
-            plan = approved_plan(self.task, "shared" if self.mode == "shared" else "supervised")
+            if self._checking:
+                raise InputError("the motions are still being planned for review: approve "
+                                 "when they are shown")
+            plan = approved_plan(self.task, "shared" if self.mode == "shared" else "supervised",
+                                 self._motions, local_replan=self.replan.local_replan)
+            self.replan.clear()
             self.source.clear()
             self.source.observation = None
             self._sent_sct, self._plan = self.task.sct, plan
             self.note(f"approved {clip(self.goal_text)}: sent to the robot ({plan.level})")
+
+    def decide_motion(self, approve: bool) -> None:
+        """Approve or reject the replanned motion the robot holds for."""
+        self.replan.decide(approve)
+
+    def set_local_replan(self, allowed: bool) -> None:
+        """Allow the robot side to replan motions without asking (default off)."""
+        self.replan.set_local_replan(allowed, self.running)
 
     def command(self, kind: str, argument: str = "") -> None:
         """An operator command to the robot side: pause, resume, take_over, set_level."""
@@ -322,7 +356,8 @@ class RemoteSession(Session):
             "" if self.follow_link else " · mode chosen by the operator")
         return RemoteView(self.connected, line, link_text(robot, station),
                           channel_rows(robot, station), offered, self._review,
-                          self._plan is not None and self.running)
+                          self._plan is not None and self.running, self.replan.lines(),
+                          self.replan.path_m(), self.replan.local_replan)
 
     def close(self) -> None:
         self._alive = False

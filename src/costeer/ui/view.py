@@ -83,6 +83,12 @@ class RemoteView:
     """The planned motions for review, one line per SCT state (empty before the check)."""
     approved: bool
     """The current plan was approved and sent."""
+    replan: tuple[str, ...] = ()
+    """The replanned motion the robot holds for (its review line, the answer); empty: none."""
+    replan_path_m: tuple[tuple[float, float, float], ...] = ()
+    """That motion's commanded link positions in the world [m], for the 3-D view."""
+    local_replan: bool = False
+    """The robot side may replan motions without asking."""
 
 
 def _rows(sct: SCT) -> tuple[SCTRow, ...]:
