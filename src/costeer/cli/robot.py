@@ -3,7 +3,9 @@
 It waits for an approved plan on ``PLAN``, executes it in supervised autonomy in real time,
 publishes ``ROBOT_STATE``, ``SCT_STATUS`` and ``SCT_EVENT``, obeys ``STOP`` (acknowledged on
 ``STOP_ACK``), holds when ``STATION_HEARTBEAT`` is silent for a second, and resumes on an
-``OPERATOR_COMMAND`` ``resume``.
+``OPERATOR_COMMAND`` ``resume``. The plan's reviewed motions run as approved; a motion it
+must plan anew holds for the operator's approval on ``MOTION_REQUEST`` unless local
+replanning is allowed (:mod:`costeer.remote.approval`).
 """
 
 from __future__ import annotations

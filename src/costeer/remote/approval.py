@@ -177,16 +177,15 @@ class ApprovingPlanner:
         motion, why = gate.approved_for(request.state_index)
         if motion is not None:
             differs = self._differs(motion, request)
-            if not differs:
-                path = self.inner.path_from_knots(request, motion.names, motion.times_s,
-                                                  motion.starting_at(request))
+            follow = getattr(self.inner, "path_from_knots", None)
+            if not differs and follow is not None:
+                path = follow(request, motion.names, motion.times_s, motion.starting_at(request))
                 if path is not None:
                     gate.log.write("motion_as_approved", gate.robot.time_s,
                                    state=request.state_index,
                                    duration_s=round(path.duration_s, 3))
                     return MotionPlan(True, "as approved", path, time.perf_counter() - t0)
-                differs = "the robot side has no model to follow it"
-            why = differs
+            why = differs or "the robot side's planner cannot follow an approved motion"
         plan = self.inner.plan(request)
         if not plan.ok or plan.path is None:
             return plan  # nothing to approve: the state fails as without approval
