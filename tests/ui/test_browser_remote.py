@@ -20,7 +20,7 @@ import pytest
 
 pytest.importorskip("playwright.sync_api")
 from playwright.sync_api import expect
-from tests.ui.browser import click, open_station, wait_until
+from tests.ui.browser import click, open_station, text_field, wait_until
 
 pytestmark = pytest.mark.slow
 PORT = 27400 + (os.getpid() % 400) * 2
@@ -63,3 +63,44 @@ def test_review_approve_watch_and_stop_through_the_link(browser, remote) -> None
     wait_until(lambda: session.stopped, "the robot side holds after Stop", 30)
     expect(page.get_by_text("HOLDING (stop)")).to_be_visible()
     page.close()
+
+
+def test_a_replanned_motion_is_shown_and_approved_in_the_browser(browser, kitchen, cats_dir,
+                                                                 tmp_path) -> None:
+    """The robot side's mug stands 4 cm from where the station's world model has it: the
+    motion to it is replanned there, held, shown here with Approve / Reject; Approve runs it."""
+    from costeer.pipeline import load_inputs
+    from costeer.ui import OperatorStation
+    from costeer.ui.remote_session import RemoteSession
+
+    url = f"udpm://239.255.76.67:{PORT + 1}?ttl=0&recv_buf_size=4194304"
+    moved = tmp_path / "moved.yaml"
+    moved.write_text((kitchen / "demo1.yaml").read_text(encoding="utf-8").replace(
+        "pose: {xyz: [0.72, -0.40, 0.72]", "pose: {xyz: [0.68, -0.40, 0.72]"), encoding="utf-8")
+    robot = subprocess.Popen([sys.executable, "-m", "costeer", "robot", "--lcm", url,
+                              "--world", str(moved), "--once", "--wait", "300"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    world, library, _ = load_inputs(kitchen / "demo1.yaml", cats_dir)
+    station = OperatorStation(RemoteSession(world, library, url), host="127.0.0.1", port=0,
+                              shadows=False)
+    session = station.session
+    try:
+        page = open_station(browser, station.port)
+        expect(page.get_by_text("robot connected").first).to_be_visible(timeout=120_000)
+        click(page, "Take control")
+        text_field(page, "Goal (PDDL)").fill("(grasped red_mug edan_arm)")
+        click(page, "Plan")
+        expect(page.get_by_text("Planned motions (for review)")).to_be_visible(timeout=120_000)
+        click(page, "Approve and execute")
+        expect(page.get_by_text(re.compile(r"replanned because the goal as measured"))
+               ).to_be_visible(timeout=120_000)
+        expect(page.get_by_text("HOLDING (awaiting_approval)")).to_be_visible()
+        click(page, "Approve motion")
+        wait_until(lambda: session.task is None and not session.running, "the run ends", 150)
+        assert any("done, the goal reached" in m for m in session.messages)
+        page.close()
+    finally:
+        station.close()
+        if robot.poll() is None:
+            robot.terminate()
+        robot.wait(timeout=30)
