@@ -92,9 +92,10 @@ def test_a_replanned_motion_is_shown_and_approved_in_the_browser(browser, kitche
         click(page, "Plan")
         expect(page.get_by_text("Planned motions (for review)")).to_be_visible(timeout=120_000)
         click(page, "Approve and execute")
-        expect(page.get_by_text(re.compile(r"replanned because the goal as measured"))
-               ).to_be_visible(timeout=120_000)
-        expect(page.get_by_text("HOLDING (awaiting_approval)")).to_be_visible()
+        expect(page.get_by_text(re.compile(
+            r"Replanned motion: #\d+ .*replanned because the goal as measured"))
+        ).to_be_visible(timeout=120_000)
+        expect(page.get_by_text("HOLDING (awaiting_approval)").first).to_be_visible()
         click(page, "Approve motion")
         wait_until(lambda: session.task is None and not session.running, "the run ends", 150)
         assert any("done, the goal reached" in m for m in session.messages)
