@@ -7,10 +7,10 @@ robot must replan as ``replans`` says (:class:`~costeer.remote.station_approval
 .ReplanAnswers`: hold, ask at the terminal, approve, reject, or allow local replanning),
 keeps the heartbeat going at 4 Hz, and follows the robot's state and SCT status. With
 ``stop_at_s`` it presses Stop that long after the robot started, repeats it every 0.2 s
-until acknowledged, and says
-``resume`` ``resume_after_s`` later. With ``level="shared"`` a simulated person at the
-station steers (:mod:`costeer.remote.station_user`). The viser station over LCM is
-:class:`~costeer.ui.remote_session.RemoteSession` (``costeer station --ui``).
+until acknowledged, and says ``resume`` ``resume_after_s`` later. With ``level="shared"`` a
+simulated person at the station steers (:mod:`costeer.remote.station_user`). The viser
+station over LCM is :class:`~costeer.ui.remote_session.RemoteSession` (``costeer station
+--ui``).
 
 A station started while the robot executes (the operator's machine restarted mid-task)
 attaches to the running SCT instead of planning: it shows where the robot is, and the robot

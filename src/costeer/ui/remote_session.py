@@ -5,8 +5,9 @@ same viser station (:class:`~costeer.ui.app.OperatorStation`, its panels) serves
 differs is where things happen. Here, on the operator side: the world model, task planning
 (Fast Downward), the motion check of the plan for review (:func:`costeer.motion.feasibility
 .check_sct`: every planned motion from the world model, no simulator) and the operator's
-input. On the robot side (``costeer robot``): execution, the safety rules and the motions
-actually executed, planned at each state's entry from the measured state.
+input. On the robot side (``costeer robot``): execution, the safety rules, and the motions
+actually executed -- the reviewed ones as approved, or new ones planned at a state's entry
+from the measured state.
 
 The approved plan carries the motions planned for review; a motion the robot side must plan
 anew (the measured state differs) comes back on ``MOTION_REQUEST`` for the control holder to
