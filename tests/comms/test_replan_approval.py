@@ -174,7 +174,7 @@ def test_the_viser_station_shows_the_replanned_motion_and_only_the_holder_answer
         assert "replanned because the goal as measured" in view.replan[0]
         assert "waiting for the control holder" in view.replan[1]
         assert len(view.replan_path_m) >= 2  # drawn in the 3-D view
-        until(lambda: station.overlay._replan == view.replan_path_m, "the path drawn", 10)
+        until(lambda: station.overlay.replan_m == view.replan_path_m, "the path drawn", 10)
         assert watch.holding("awaiting_approval")
         with pytest.raises(InputError):
             station.decide_motion(4, True)  # a watcher may not answer
@@ -187,6 +187,7 @@ def test_the_viser_station_shows_the_replanned_motion_and_only_the_holder_answer
         until(lambda: session.task is None and not session.running, "the run ends", 150)
         assert any("done, the goal reached" in m for m in session.messages)
         assert not session.remote_view().replan_path_m  # cleared once decided
+        until(lambda: not station.overlay.replan_m, "the drawn path removed", 10)
     finally:
         station.close()
         if robot.poll() is None:

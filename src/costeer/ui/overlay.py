@@ -134,6 +134,11 @@ class Overlay:
                 thickness=0.006))
 
     # -- a replanned motion -----------------------------------------------------------------
+    @property
+    def replan_m(self) -> tuple[tuple[float, float, float], ...]:
+        """The replanned motion's path drawn now (empty: none)."""
+        return self._replan if self._replan_nodes else ()
+
     def set_replan(self, path_m: tuple[tuple[float, float, float], ...]) -> None:
         """Draw the link's path of the motion waiting for approval (empty: clear it)."""
         if path_m == self._replan:

@@ -56,6 +56,14 @@ class ReplanReview:
         if text:
             self._note(text)
 
+    def on_status(self, msg: t.sct_status_t) -> None:
+        """The robot went on (entered the request's state) or ended: nothing is pending any
+        more, even when the request's last copy was lost on the link."""
+        req = self.pending
+        if req is not None and msg.sct_id == req.sct_id and (
+                msg.state_index >= req.state_index or msg.phase in ("done", "failed")):
+            self.clear()
+
     def decide(self, approve: bool) -> None:
         """The control holder's answer to the pending motion."""
         with self._lock:

@@ -101,6 +101,7 @@ class RemoteSession(Session):
     def _on_status(self, msg: t.sct_status_t) -> None:
         with self._link_lock:
             old, self._status = self._status, msg
+        self.replan.on_status(msg)
         plan = self._plan
         if plan is None or msg.sct_id != plan.plan_id:
             return
