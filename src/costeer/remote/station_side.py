@@ -22,7 +22,9 @@ run as ``lost`` -- the station does not start the task again by itself.
 
 from __future__ import annotations
 
+import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -128,7 +130,8 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
             report.holds.append(msg.hold_reason)
         report.hold_reason = msg.hold_reason if msg.holding else ""
         states.append(time.time())
-        report.state_latency_s.append(time.time() - msg.utime / 1e6)
+        if not seen.get("busy"):  # a wait in this process's queue is the station's
+            report.state_latency_s.append(time.time() - msg.utime / 1e6)
 
     bus.on("ROBOT_STATE", on_state)
     bus.on("ROBOT_HEARTBEAT", lambda msg: seen.__setitem__("robot_s", time.monotonic()))
@@ -161,19 +164,12 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         report.reason = f"no SCT executing within {wait_s:g} s"
         return report
     else:
-        from costeer.pipeline import plan_task
-
-        task = plan_task(world, library, goal)
+        task, motions = _while_listening(bus, beat, seen,
+                                         lambda: _plan_and_review(world, library, goal, run))
         report.plan = [str(s) for s in task.sct.plan] if task.sct else []
         if not task.found or task.sct is None:
             report.reason = f"no plan: {task.result.reason}"
             return report
-        motions: list[Any] = []
-        if run.review_motions:
-            from costeer.motion.feasibility import check_sct
-            from costeer.remote.motion_msg import reviewed_motions
-
-            motions = reviewed_motions(check_sct(task.sct, world), task.sct, world)
         report.reviewed_motions = len(motions)
         plan = approved_plan(task, run.level, motions, local_replan=run.replans == "local")
         if run.level == "shared":
@@ -261,6 +257,54 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         window = [s for s in states if s >= states[0]]
         report.states_hz = (len(window) - 1) / max(1e-9, window[-1] - window[0])
     return report
+
+
+def _plan_and_review(world: Any, library: Any, goal: Any, run: StationRun
+                     ) -> tuple[Any, list[t.motion_path_t]]:
+    """The task plan (Fast Downward) and, with ``review_motions``, its motions planned for
+    review from the world model (the motion check), as the plan carries them."""
+    from costeer.pipeline import plan_task
+
+    task = plan_task(world, library, goal)
+    if not (task.found and task.sct is not None and run.review_motions):
+        return task, []
+    from costeer.motion.feasibility import check_sct
+    from costeer.remote.motion_msg import reviewed_motions
+
+    return task, reviewed_motions(check_sct(task.sct, world), task.sct, world)
+
+
+def _while_listening(bus: Bus, beat: Callable[[], None], seen: dict[str, Any],
+                     fn: Callable[[], Any]) -> Any:
+    """Run ``fn`` (planning: seconds, tens of them on a loaded machine) in a thread while
+    this one reads the bus and keeps the heartbeat going. Robot states read meanwhile count
+    no latency: this process, busy planning, reads them late (with the task plan and the
+    motion check run in this thread, at a load average of 27, a run's state latency p99 was
+    44 s, and the idle robot reported the heartbeat lost)."""
+    out: dict[str, Any] = {}
+
+    def work() -> None:
+        try:
+            out["value"] = fn()
+        except BaseException as exc:  # raised again in the caller's thread
+            out["error"] = exc
+
+    worker = threading.Thread(target=work, name="station-planning", daemon=True)
+    seen["busy"] = True
+    worker.start()
+    t_beat = 0.0
+    try:
+        while worker.is_alive():
+            bus.poll(0.05)
+            if time.monotonic() - t_beat >= 0.25:
+                beat()
+                t_beat = time.monotonic()
+        bus.poll(0.0)  # what queued up meanwhile
+    finally:
+        seen["busy"] = False
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
 
 
 def _say(bus: Bus, kind: str) -> None:
