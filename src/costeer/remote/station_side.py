@@ -268,17 +268,52 @@ def _plan_and_review(world: Any, library: Any, goal: Any, run: StationRun
     task = plan_task(world, library, goal)
     if not (task.found and task.sct is not None and run.review_motions):
         return task, []
+    return task, _review_in_child(task.sct, world)
+
+
+def _review_in_child(sct: Any, world: Any) -> list[t.motion_path_t]:
+    """The motion check in a forked process: in a thread of this one, its solvers held the
+    interpreter lock for up to 1.7 s at a time (at a load average of 30), and the heartbeat
+    and the robot's messages waited; without ``fork`` (not Linux) it runs here."""
+    import multiprocessing as mp
+
     from costeer.motion.feasibility import check_sct
     from costeer.remote.motion_msg import reviewed_motions
 
-    return task, reviewed_motions(check_sct(task.sct, world), task.sct, world)
+    def review() -> list[t.motion_path_t]:
+        return reviewed_motions(check_sct(sct, world), sct, world)
+
+    try:
+        ctx = mp.get_context("fork")
+    except ValueError:
+        return review()
+    receive, send = ctx.Pipe(duplex=False)
+
+    def child() -> None:
+        try:
+            send.send(("ok", [m.encode() for m in review()]))
+        except BaseException as exc:  # reported in the station's process
+            send.send(("error", f"{type(exc).__name__}: {exc}"))
+
+    proc = ctx.Process(target=child, name="station-motion-check", daemon=True)
+    proc.start()
+    send.close()
+    try:
+        kind, value = receive.recv()
+    except EOFError:
+        kind, value = "error", f"the motion check's process ended (exit code {proc.exitcode})"
+    finally:
+        proc.join(timeout=5.0)
+    if kind == "error":
+        raise RuntimeError(f"the motion check for review failed: {value}")
+    return [t.motion_path_t.decode(b) for b in value]
 
 
 def _while_listening(bus: Bus, beat: Callable[[], None], seen: dict[str, Any],
                      fn: Callable[[], Any]) -> Any:
     """Run ``fn`` (planning: seconds, tens of them on a loaded machine) in a thread while
     this one reads the bus and keeps the heartbeat going. Robot states read meanwhile count
-    no latency: this process, busy planning, reads them late (with the task plan and the
+    no latency: this process, busy planning, may read them late (with the task plan and the
     motion check run in this thread, at a load average of 27, a run's state latency p99 was
     44 s, and the idle robot reported the heartbeat lost)."""
     out: dict[str, Any] = {}
