@@ -16,13 +16,15 @@ from __future__ import annotations
 
 import multiprocessing
 import threading
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from contextlib import AbstractContextManager, nullcontext
 from multiprocessing.reduction import ForkingPickler
 from types import MappingProxyType
 from typing import Any
 
-from costeer.motion.online import CartesianRequest, MotionPlan, MotionRequest
+import numpy as np
+
+from costeer.motion.online import CartesianRequest, JointPath, MotionPlan, MotionRequest
 from costeer.motion.scene import MeasurementSource
 
 __all__ = ["PlannerProcess"]
@@ -67,6 +69,17 @@ class PlannerProcess:
     def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
         return self._call("check_cartesian", request)
 
+    def path_from_knots(self, request: MotionRequest, names: Sequence[str],
+                        times_s: np.ndarray, knots_q: np.ndarray) -> JointPath | None:
+        """An approved motion timed as the worker's planner would (OnlinePlanner's)."""
+        return self._call("path_from_knots", request, list(names), np.asarray(times_s),
+                          np.asarray(knots_q))
+
+    def goal_distance(self, request: MotionRequest, names: Sequence[str],
+                      q_end: np.ndarray) -> tuple[float, float] | None:
+        """How far an approved motion's end is from the goal as measured (OnlinePlanner's)."""
+        return self._call("goal_distance", request, list(names), np.asarray(q_end))
+
     def close(self) -> None:
         try:
             self._conn.send(None)
@@ -99,12 +112,12 @@ class PlannerProcess:
                 raise RuntimeError(f"the motion planner process did not start: {value}")
             self._ready = True
 
-    def _call(self, op: str, request: Any) -> MotionPlan:
+    def _call(self, op: str, *args: Any) -> Any:
         with self._calls:
             self._wait_ready()
             with self._locked():
                 states = dict(self._source.object_states())
-            self._conn.send((op, request, states))
+            self._conn.send((op, args, states))
             kind, value = self._receive()
         if kind == "error":
             raise RuntimeError(f"motion planner process: {value}")
@@ -153,10 +166,10 @@ def _serve(conn: Any, world: Any, models: Mapping[str, Any],
             return
         if item is None:
             return
-        op, request, measured.states = item
+        op, args, measured.states = item
         try:
             cpu0 = time.process_time()
-            answer = getattr(planner, op)(request)
+            answer = getattr(planner, op)(*args)
             conn.send(("ok", (answer, time.process_time() - cpu0)))
         except Exception:
             conn.send(("error", traceback.format_exc(limit=3)))

@@ -1,12 +1,16 @@
 """A minimal operator side without a UI: plan, send for execution, watch, press Stop.
 
-It plans the goal with Fast Downward here (task planning is the operator's), sends the SCT as
-an approved plan (``approve``: the operator's approval, given up front), keeps the heartbeat
-going at 4 Hz, and follows the robot's state and SCT status. With ``stop_at_s`` it presses
-Stop that long after the robot started, repeats it every 0.2 s until acknowledged, and says
-``resume`` ``resume_after_s`` later. With ``level="shared"`` a simulated person at the
-station steers (:mod:`costeer.remote.station_user`). The viser station over LCM is
-:class:`~costeer.ui.remote_session.RemoteSession` (``costeer station --ui``).
+It plans the goal with Fast Downward here (task planning is the operator's) and its motions
+for review (the motion check, from the world model), sends the SCT and those motions as an
+approved plan (``approve``: the operator's approval, given up front), answers a motion the
+robot must replan as ``replans`` says (:class:`~costeer.remote.station_approval
+.ReplanAnswers`: hold, ask at the terminal, approve, reject, or allow local replanning),
+keeps the heartbeat going at 4 Hz, and follows the robot's state and SCT status. With
+``stop_at_s`` it presses Stop that long after the robot started, repeats it every 0.2 s
+until acknowledged, and says ``resume`` ``resume_after_s`` later. With ``level="shared"`` a
+simulated person at the station steers (:mod:`costeer.remote.station_user`). The viser
+station over LCM is :class:`~costeer.ui.remote_session.RemoteSession` (``costeer station
+--ui``).
 
 A station started while the robot executes (the operator's machine restarted mid-task)
 attaches to the running SCT instead of planning: it shows where the robot is, and the robot
@@ -27,6 +31,7 @@ from typing import Any
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus, now_us
 from costeer.remote.plan_msg import approved_plan
+from costeer.remote.station_approval import ReplanAnswers
 from costeer.remote.station_user import StationUser
 
 __all__ = ["StationReport", "StationRun", "run_station"]
@@ -57,6 +62,13 @@ class StationRun:
     user_seed: int = 0
     input_hz: float = 50.0
     """How often the person's input is read and sent in shared control."""
+    replans: str = "hold"
+    """A motion the robot must plan anew (:mod:`costeer.remote.approval`): ``hold`` (say
+    so, answer nothing: the robot holds), ``ask`` at the terminal, ``approve`` or ``reject``
+    each, or ``local`` (allow local replanning: the robot does not ask)."""
+    review_motions: bool = True
+    """Plan the SCT's motions here for review and send them with the plan (the robot side
+    executes them as approved; without them every motion waits for approval)."""
 
 
 @dataclass
@@ -85,6 +97,10 @@ class StationReport:
     """Why the robot holds now ('' when it moves), from its state."""
     holds: list[str] = field(default_factory=list)
     """Each hold seen, in order (stop, heartbeat_lost, ...)."""
+    motion_requests: list[dict[str, Any]] = field(default_factory=list)
+    """Each replanned motion the robot asked to approve, and the answer."""
+    reviewed_motions: int = 0
+    """Planned motions sent with the plan for the robot to execute as approved."""
 
     def to_dict(self) -> dict[str, Any]:
         lat = sorted(self.state_latency_s)
@@ -93,13 +109,17 @@ class StationReport:
                 "state_latency_p99_s": lat[int(0.99 * (len(lat) - 1))] if lat else None,
                 "stop_latency_s": self.stop_latency_s, "stop_ack_s": self.stop_ack_s,
                 "events": self.events, "reason": self.reason, "attached": self.attached,
-                "disconnects": self.disconnects, "holds": self.holds}
+                "disconnects": self.disconnects, "holds": self.holds,
+                "reviewed_motions": self.reviewed_motions,
+                "motion_requests": self.motion_requests}
 
 
 def run_station(world: Any, library: Any, goal: Any, run: StationRun,
-                on_tick: Any = None) -> StationReport:
-    """Plan (or attach), send, watch until the robot reports done or failed (or timeout)."""
+                on_tick: Any = None, say: Any = None) -> StationReport:
+    """Plan (or attach), send, watch until the robot reports done or failed (or timeout);
+    ``say`` prints a line for the operator (the replanning requests)."""
     bus = Bus(run.lcm_url)
+    answers = None if run.watch else ReplanAnswers(bus, run.replans, say or (lambda _s: None))
     seen: dict[str, Any] = {"status": None, "robot_s": None, "acks": {}, "holding": False}
     states: list[float] = []
     report = StationReport([])
@@ -110,7 +130,8 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
             report.holds.append(msg.hold_reason)
         report.hold_reason = msg.hold_reason if msg.holding else ""
         states.append(time.time())
-        report.state_latency_s.append(time.time() - msg.utime / 1e6)
+        if not seen.get("busy"):  # a wait in this process's queue is the station's
+            report.state_latency_s.append(time.time() - msg.utime / 1e6)
 
     bus.on("ROBOT_STATE", on_state)
     bus.on("ROBOT_HEARTBEAT", lambda msg: seen.__setitem__("robot_s", time.monotonic()))
@@ -143,14 +164,14 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         report.reason = f"no SCT executing within {wait_s:g} s"
         return report
     else:
-        from costeer.pipeline import plan_task
-
-        task = _while_polling(bus, lambda: plan_task(world, library, goal))
+        task, motions = _while_listening(bus, beat, seen,
+                                         lambda: _plan_and_review(world, library, goal, run))
         report.plan = [str(s) for s in task.sct.plan] if task.sct else []
         if not task.found or task.sct is None:
             report.reason = f"no plan: {task.result.reason}"
             return report
-        plan = approved_plan(task, run.level)
+        report.reviewed_motions = len(motions)
+        plan = approved_plan(task, run.level, motions, local_replan=run.replans == "local")
         if run.level == "shared":
             user = StationUser(task.sct, plan.plan_id, run.user_seed)
             bus.on("SCT_GUIDANCE", user.on_guidance)
@@ -223,37 +244,102 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
                     _say(bus, "resume")  # again until the robot moves
                     t_resume_sent = wall
                     seen["holding"] = True
+        if answers is not None:
+            answers.tick()
+            report.motion_requests = answers.to_list()
         if on_tick is not None:
             on_tick(report, seen["status"])
     else:
         report.reason = f"timed out after {run.timeout_s:g} s"
+    if answers is not None:
+        report.motion_requests = answers.to_list()
     if t_running is not None and len(states) > 1:
         window = [s for s in states if s >= states[0]]
         report.states_hz = (len(window) - 1) / max(1e-9, window[-1] - window[0])
     return report
 
 
-def _while_polling(bus: Bus, work: Callable[[], Any]) -> Any:
-    """Run ``work`` (planning: seconds) in a thread while this one keeps reading the bus, so
-    that what the robot sends meanwhile is taken when it arrives, not seconds later (the
-    robot state read after planning counted as a second late: docs/remote.md, "Where a
-    robot state's time goes")."""
-    result: dict[str, Any] = {}
+def _plan_and_review(world: Any, library: Any, goal: Any, run: StationRun
+                     ) -> tuple[Any, list[t.motion_path_t]]:
+    """The task plan (Fast Downward) and, with ``review_motions``, its motions planned for
+    review from the world model (the motion check), as the plan carries them."""
+    from costeer.pipeline import plan_task
 
-    def target() -> None:
+    task = plan_task(world, library, goal)
+    if not (task.found and task.sct is not None and run.review_motions):
+        return task, []
+    return task, _review_in_child(task.sct, world)
+
+
+def _review_in_child(sct: Any, world: Any) -> list[t.motion_path_t]:
+    """The motion check in a forked process: in a thread of this one, its solvers held the
+    interpreter lock for up to 1.7 s at a time (at a load average of 30), and the heartbeat
+    and the robot's messages waited; without ``fork`` (not Linux) it runs here."""
+    import multiprocessing as mp
+
+    from costeer.motion.feasibility import check_sct
+    from costeer.remote.motion_msg import reviewed_motions
+
+    def review() -> list[t.motion_path_t]:
+        return reviewed_motions(check_sct(sct, world), sct, world)
+
+    try:
+        ctx = mp.get_context("fork")
+    except ValueError:
+        return review()
+    receive, send = ctx.Pipe(duplex=False)
+
+    def child() -> None:
         try:
-            result["value"] = work()
-        except BaseException as exc:  # re-raised in the caller's thread
-            result["error"] = exc
+            send.send(("ok", [m.encode() for m in review()]))
+        except BaseException as exc:  # reported in the station's process
+            send.send(("error", f"{type(exc).__name__}: {exc}"))
 
-    worker = threading.Thread(target=target, name="station-planning", daemon=True)
+    proc = ctx.Process(target=child, name="station-motion-check", daemon=True)
+    proc.start()
+    send.close()
+    try:
+        kind, value = receive.recv()
+    except EOFError:
+        kind, value = "error", f"the motion check's process ended (exit code {proc.exitcode})"
+    finally:
+        proc.join(timeout=5.0)
+    if kind == "error":
+        raise RuntimeError(f"the motion check for review failed: {value}")
+    return [t.motion_path_t.decode(b) for b in value]
+
+
+def _while_listening(bus: Bus, beat: Callable[[], None], seen: dict[str, Any],
+                     fn: Callable[[], Any]) -> Any:
+    """Run ``fn`` (planning: seconds, tens of them on a loaded machine) in a thread while
+    this one reads the bus and keeps the heartbeat going. Robot states read meanwhile count
+    no latency: this process, busy planning, may read them late (with the task plan and the
+    motion check run in this thread, at a load average of 27, a run's state latency p99 was
+    44 s, and the idle robot reported the heartbeat lost)."""
+    out: dict[str, Any] = {}
+
+    def work() -> None:
+        try:
+            out["value"] = fn()
+        except BaseException as exc:  # raised again in the caller's thread
+            out["error"] = exc
+
+    worker = threading.Thread(target=work, name="station-planning", daemon=True)
+    seen["busy"] = True
     worker.start()
-    while worker.is_alive():
-        bus.poll(0.02)
-        worker.join(0.0)
-    if "error" in result:
-        raise result["error"]
-    return result["value"]
+    t_beat = 0.0
+    try:
+        while worker.is_alive():
+            bus.poll(0.05)
+            if time.monotonic() - t_beat >= 0.25:
+                beat()
+                t_beat = time.monotonic()
+        bus.poll(0.0)  # what queued up meanwhile
+    finally:
+        seen["busy"] = False
+    if "error" in out:
+        raise out["error"]
+    return out["value"]
 
 
 def _say(bus: Bus, kind: str) -> None:
