@@ -134,11 +134,11 @@ def test_a_force_transition_hands_on_the_measured_pose_not_the_push() -> None:
     handed = {}
     original = ticks.Tick.__init__
 
-    def spy(self, ex, state, T_w_link_set):  # type: ignore[no-untyped-def]
+    def spy(self, ex, state, T_w_link_set, press=False):  # type: ignore[no-untyped-def]
         if state.index == 3:
             handed["set"] = T_w_link_set
             handed["measured"] = ex.robot.frame_pose(ex.hand_frame)
-        original(self, ex, state, T_w_link_set)
+        original(self, ex, state, T_w_link_set, press)
 
     ticks.Tick.__init__ = spy  # type: ignore[method-assign]
     try:
@@ -149,6 +149,41 @@ def test_a_force_transition_hands_on_the_measured_pose_not_the_push() -> None:
     d_m, _ = handed["set"].distance_to(handed["measured"])
     assert d_m < 1e-9
     assert handed["measured"].translation_m[0] > WALL_X - 0.01  # in contact with the wall
+
+
+def test_a_threshold_motion_stops_where_its_transition_fired() -> None:
+    """A 1-D motion's threshold (the back-off's 5 cm) hands the measured pose on, not the
+    set-point leading the arm (which would carry a swung door past the checked angle)."""
+    from dataclasses import replace
+
+    from costeer.execution import ticks
+    from costeer.sct import SCT
+
+    from .fakes import fingers
+
+    base = press_sct()
+    sct = SCT((*base.states, fingers(4, [0.0, 0.0], block="back")), base.blocks, base.plan,
+              base.initial_facts, base.goal)
+    sct = replace(sct, blocks=tuple(replace(b, last=4) if b.name == "back" else b
+                                    for b in sct.blocks))
+    handed = {}
+    original = ticks.Tick.__init__
+
+    def spy(self, ex, state, T_w_link_set, press=False):  # type: ignore[no-untyped-def]
+        if state.index == 4:
+            handed["set"] = T_w_link_set
+            handed["measured"] = ex.robot.frame_pose(ex.hand_frame)
+        original(self, ex, state, T_w_link_set, press)
+
+    ticks.Tick.__init__ = spy  # type: ignore[method-assign]
+    try:
+        ex = Executor(sct, press_robot(), Arbiter(None, Automaton(), initial="auto"))
+        result = ex.run()
+    finally:
+        ticks.Tick.__init__ = original  # type: ignore[method-assign]
+    assert result.success, result.fault
+    d_m, _ = handed["set"].distance_to(handed["measured"])
+    assert d_m < 1e-9
 
 
 def test_a_force_transition_holds_the_robot_before_the_measured_pose() -> None:

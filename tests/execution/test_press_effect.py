@@ -1,6 +1,8 @@
-"""A stiffer button than the world file says (model error): execution measures that the door
-did not open, presses again harder, and fails the state with a clear reason when even that
-does not open it. Real simulator, real planner."""
+"""A stiffer button than the world file says (model error): the press goes on to the
+button's stop, so the latch lets go at the first press within the benchmark's +-25%;
+beyond that execution measures that the door did not open, presses again harder, and fails
+the state with a clear reason when even that does not open it. Real simulator, real
+planner."""
 
 from __future__ import annotations
 
@@ -31,8 +33,21 @@ def _events(path, name):  # type: ignore[no-untyped-def]
     return [e for e in map(json.loads, path.read_text().splitlines()) if e["event"] == name]
 
 
-def test_a_stiff_button_is_pressed_again_until_the_door_opens(tmp_path):
-    world, truth, library = _worlds(1.25)  # the latch needs ~97% of 5 N; the file says 4 N
+def test_a_button_25_percent_stiffer_opens_at_the_first_press(tmp_path):
+    # the file's 4 N is reached at ~70% of the stroke; the latch lets go at 95%: the press
+    # goes on until the button is home
+    world, truth, library = _worlds(1.25)
+    log = tmp_path / "run.jsonl"
+    report = run_task(RunSetup(autonomy="auto", recover=False), world, library,
+                      sim_world=truth, log_path=str(log))
+    assert report.result.success and report.physics_agrees, report.result.fault
+    assert not _events(log, "press_again")
+    assert _events(log, "effect_observed")[0]["presses"] == 1
+
+
+def test_a_much_stiffer_button_is_pressed_again_until_the_door_opens(tmp_path):
+    # 7.2 N at full stroke: the first press stops at 1.5 x 4 N, short of the latch's point
+    world, truth, library = _worlds(1.8)
     log = tmp_path / "run.jsonl"
     report = run_task(RunSetup(autonomy="auto"), world, library, sim_world=truth,
                       log_path=str(log))

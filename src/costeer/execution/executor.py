@@ -291,11 +291,12 @@ class Executor:
                  t_start: float) -> tuple[Fault | None, Pose]:
         block_ends = {b.last: b for b in sct.blocks}
         for state in sct.states:
-            outcome, T_w_hand_set = self._run_state(state, T_w_hand_set, t_start)
+            block = block_ends.get(state.index)
+            press = block is not None and bool(pressed_effect(state, block))
+            outcome, T_w_hand_set = self._run_state(state, T_w_hand_set, t_start, press)
             if outcome.fault is not None:
                 return outcome.fault, T_w_hand_set
             self.states_done += 1
-            block = block_ends.get(state.index)
             if block is not None:
                 self.world_state = self.world_state.apply(block.effect)
                 self.log.write("block_effect", self.robot.time_s, self.tick,
@@ -307,10 +308,11 @@ class Executor:
                     return fault, T_w_hand_set
         return None, T_w_hand_set
 
-    def _run_state(self, state: SCTState, T_w_hand_set: Pose,
-                   t_start: float) -> tuple[TickOutcome, Pose]:
-        """Tick ``state`` until it is left or fails."""
-        runner = Tick(self, state, T_w_hand_set)
+    def _run_state(self, state: SCTState, T_w_hand_set: Pose, t_start: float,
+                   press: bool = False) -> tuple[TickOutcome, Pose]:
+        """Tick ``state`` until it is left or fails; ``press``: it is a press (its force
+        transition waits for the button to be home)."""
+        runner = Tick(self, state, T_w_hand_set, press)
         self.log.write("state_entered", self.robot.time_s, self.tick, state=state.index,
                        action=state.grounded_action, block=state.block,
                        operation=state.operation, source=self.arbiter.active,
@@ -367,7 +369,7 @@ class Executor:
             self.log.write("press_again", self.robot.time_s, self.tick, state=state.index,
                            missing=[str(lit) for lit in absent],
                            force_n=again.transition.force.value_n)
-            outcome, T_w_hand_set = self._run_state(again, T_w_hand_set, t_start)
+            outcome, T_w_hand_set = self._run_state(again, T_w_hand_set, t_start, True)
             if outcome.fault is not None:
                 return outcome.fault, T_w_hand_set
         strongest = harder(state, PRESS_RETRIES).transition.force

@@ -21,7 +21,7 @@ from costeer.execution.mappings import PathStartStop
 from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
 from costeer.execution.precheck import cartesian_request
-from costeer.execution.transitions import TransitionInputs, check_transition
+from costeer.execution.transitions import PressWatch, TransitionInputs, check_transition
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlan, MotionRequest
 from costeer.motion.targets import planning_tolerances
@@ -38,6 +38,11 @@ VIOLATION_M = 0.005
 ACTIVE_M = 1e-4
 """A projection that moves the set-point more than this makes the constraint "active" [m]."""
 _FINGER_STILL_MPS = 0.002
+STOP_AT_THRESHOLD = ("displacement", "angle_reached")
+"""Transitions on a measured 1-D threshold: the motion stops where the transition fired
+(the set-point goes to the measured pose), as the force transitions' do and as ``plan
+--check`` predicts it: a door swung to ``threshold`` is left at ``threshold``, not where the
+set-point leading the arm was (1.255 rad for the cupboard's 1.2)."""
 FOLLOW_SETTLE_S = 1.0
 """After a planned path ends, the transition has this long [s] before the state goes on
 with a straight Cartesian motion to the target (the target moved, or tracking fell short)."""
@@ -55,9 +60,12 @@ class TickOutcome:
 class Tick:
     """The per-tick work of one running state (see the module docstring)."""
 
-    def __init__(self, ex: Executor, state: SCTState, T_w_link_set: Pose):
+    def __init__(self, ex: Executor, state: SCTState, T_w_link_set: Pose, press: bool = False):
+        """``press``: the state is a press, which ends with the button home
+        (:mod:`costeer.execution.transitions`)."""
         self.ex = ex
         self.state = state
+        self.press = PressWatch() if press and state.transition.force is not None else None
         robot = ex.robot
         held = ex.grasps.held_objects(ex.world_state.facts, state.robot)
         needed = ActiveState.frames_needed(state, ex.hand_frame)
@@ -159,7 +167,8 @@ class Tick:
         fault = self._monitor(snap, obs, measured, force_w, now)
         cause = None
         if fault is None:
-            cause = check_transition(self.state.transition, self._inputs(snap, obs, measured))
+            cause = check_transition(self.state.transition, self._inputs(snap, obs, measured),
+                                     press=self.press is not None)
             if cause is None and obs.state_time_s > self.state.transition.timeout_s:
                 fault = Fault("timeout", f"{self.state.operation} not done after "
                               f"{self.state.transition.timeout_s:g} s "
@@ -169,13 +178,16 @@ class Tick:
         if fault is not None:
             return TickOutcome(fault=fault)
         if cause is not None:
-            if self.state.transition.force is not None:
+            if self.state.transition.force is not None or cause in STOP_AT_THRESHOLD:
                 # Contact reached: stop pushing. In contact the set-point leads the measured
                 # pose (up to max_lead_m); handing it on would press on, and a latch that
                 # gives way then spikes the force. Continue from where the link really is;
                 # hold first, so that a controller which eases its own set-point towards a
                 # new target does not keep pressing while it eases back (a person's key
                 # push, 5 cm ahead, took 0.5 s to retract and hit the 60 N stop).
+                # A 1-D motion's threshold stops there too (STOP_AT_THRESHOLD): the
+                # set-point that leads the arm would carry a swung door 3 degrees past the
+                # angle the check predicts.
                 self.T_w_link_set = snap.frames[a.command_frame]
                 robot.hold()
                 robot.command_pose(a.command_frame, self.T_w_link_set)
@@ -355,6 +367,11 @@ class Tick:
         else:
             self._finger_still_s = 0.0
         self._prev_fingers = fingers
+        advance = None
+        force = self.state.transition.force
+        if self.press is not None and force is not None:
+            push_w = -obs.T_w_target.axis(force.axis)  # the reaction is along +axis
+            advance = self.press.advance_mps(snap.time_s, measured.translation_m, push_w)
         return TransitionInputs(measured, obs.T_w_target, self.active.T_w_entry_measured,
                                 fingers, self.active.finger_target, self._finger_still_s,
-                                obs.state_time_s, obs.force_n)
+                                obs.state_time_s, obs.force_n, advance)
