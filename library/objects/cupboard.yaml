@@ -96,10 +96,10 @@ mechanisms:
 facts:
   open:
     holds: door_hinge > radians(60)
-    # Where the shipped _cupboard.open leaves the door (its swing's threshold, 1.2 rad): a world
+    # Where the shipped _cupboard.open leaves the door (its swing's threshold, 1.35 rad): a world
     # that starts with it open, or an effect that opens it without a hand on it, puts it here
     # (the plan check carries a held handle's motion into the joint: docs/motion.md).
-    if_true: {joints: {door_hinge: 1.2}}
+    if_true: {joints: {door_hinge: 1.35}}
     if_false: {joints: {door_hinge: 0}}
 
 supports:

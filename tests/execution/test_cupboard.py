@@ -21,7 +21,7 @@ from .furniture import inputs, record_objects
 PLAN = ["_cupboard.open(cupboard, edan_arm)",
         "_container.grasp(lab_table, red_mug, edan_arm)",
         "_cupboard.place(cupboard, red_mug, edan_arm)"]
-SWING_RAD = 1.2
+SWING_RAD = 1.35
 """The ``threshold`` of ``_cupboard.open``'s swing."""
 
 
@@ -54,6 +54,29 @@ def test_the_check_accepts_the_plan_that_runs():
 
 
 @pytest.mark.slow
+def test_the_check_accepts_the_cupboard_moved_where_the_door_is_left_at_the_threshold():
+    # moved 3 cm towards the arm's side and turned 0.05 rad: with a 1.2 rad swing the check
+    # rejected the mug's pre-place (link 6 in the door) while the run brushed the door aside
+    from dataclasses import replace
+
+    from costeer.geometry import Pose
+
+    world, library = inputs("cupboard")
+    inst = world.instances["cupboard"]
+    moved = Pose.from_xyz_rpy([0.03, -0.03, 0.0], [0.0, 0.0, 0.05])
+    T = Pose(inst.pose.rotation @ moved.rotation, inst.pose.translation_m + moved.translation_m)
+    world = replace(world, instances={**world.instances, "cupboard": replace(inst, pose=T)})
+    report = check_and_repair(world, library)
+    assert report.ok, report.attempts[-1].reason
+    checked = report.attempts[-1].report
+    assert checked is not None
+    swing = next(s for s in checked.states if s.operation == "rotate_about")
+    after = [s for s in checked.states if s.index > swing.index and s.parts]
+    assert after and all(abs(v - SWING_RAD) < 1e-3 for s in after for (_, j, v) in s.parts
+                         if j == "door_hinge")
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("autonomy", ["auto", "shared", "mixed"])
 def test_the_mug_ends_on_the_shelf_behind_the_open_door(monkeypatch, autonomy):
     rows = record_objects(monkeypatch)
@@ -66,6 +89,9 @@ def test_the_mug_ends_on_the_shelf_behind_the_open_door(monkeypatch, autonomy):
     assert abs(door[0]) < 0.01  # the magnetic catch held it shut at the start
     assert door.max() >= SWING_RAD - 0.1  # swung open by the hand
     assert door[-1] >= np.radians(60)  # and it stays open
+    # the swing stops where its threshold fired, where the check has the door, and the
+    # place does not push it (a set-point handed on carried it 3 deg further)
+    assert abs(door[-1] - SWING_RAD) < 0.04, np.degrees(door[-1])
     model = object_models(world)["cupboard"]
     end = rows[-1]
     T_cupboard = end["cupboard"].T_world_object

@@ -57,8 +57,8 @@ def _after(task, report, block: str) -> list:  # type: ignore[no-untyped-def]
 
 @pytest.mark.slow
 def test_a_door_swung_further_is_checked_where_the_swing_leaves_it(tmp_path):
-    # the template's fact rule puts an opened door at 1.2 rad; this swing turns it 1.1 rad
-    cats = _cats(tmp_path, "_cupboard.open.cat", "threshold = 1.2,", "threshold = 1.1,")
+    # the template's fact rule puts an opened door at 1.35 rad; this swing turns it 1.1 rad
+    cats = _cats(tmp_path, "_cupboard.open.cat", "threshold = 1.35,", "threshold = 1.1,")
     task, report = _check("cupboard.yaml", cats)
     swing = next(s for s in task.sct.states if s.operation == "rotate_about")
     # (whether the shelf is still reachable past a door 6 deg less open is not the point)
