@@ -104,6 +104,8 @@ SCENES = [
     Scene("cupboard (+3 cm, -3 cm, +0.05 rad)", "cupboard.yaml",
           _move("cupboard", 0.03, -0.03, 0.05)),
     Scene("cupboard (0, +5 cm, +0.10 rad)", "cupboard.yaml", _move("cupboard", 0.0, 0.05, 0.10)),
+    Scene("cupboard (-3 cm, +3 cm, -0.05 rad)", "cupboard.yaml",
+          _move("cupboard", -0.03, 0.03, -0.05)),
     Scene("drawer (+3 cm, -3 cm, +0.05 rad)", "drawer.yaml",
           _move("drawers", 0.03, -0.03, 0.05)),
     Scene("drawer (-3 cm, +3 cm, -0.05 rad)", "drawer.yaml",
