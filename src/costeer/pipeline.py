@@ -128,6 +128,16 @@ def _symmetric(sct: SCT, world: World) -> SCT:
     return choose_symmetric_grasps(sct, world)
 
 
+def _shortfall(sct: SCT, world: World) -> SCT:
+    """The SCT with each insertion that may stop short stopped where the arm reaches
+    (:mod:`costeer.motion.shortfall`); imported only when a state allows it."""
+    if not any(s.keywords.get("shortfall") for s in sct.states):
+        return sct
+    from costeer.motion.shortfall import choose_shortfalls
+
+    return choose_shortfalls(sct, world)
+
+
 def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = None,
               state: WorldState | None = None, timeout_s: float = 30.0,
               exclude: Iterable[GroundedAction] = ()) -> PlannedTask:
@@ -143,6 +153,7 @@ def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = No
         t0 = time.perf_counter()
         sct = generate(result.steps, library, world, state, goal=result.goal)
         sct = _symmetric(sct, world)
+        sct = _shortfall(sct, world)
         sct_s = time.perf_counter() - t0
     timings = Timings(result.timings.domain_s, result.timings.search_s, sct_s)
     return PlannedTask(world, library, result, sct, timings)

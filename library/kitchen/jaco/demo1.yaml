@@ -71,6 +71,10 @@ instances:
         edan_arm:
           pre_place: {xyz: [0.37, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}
           place: {xyz: [0.12, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}
+          # The mug may stop up to 6 cm short of `place` on the line from pre_place when the
+          # arm cannot reach that deep (a microwave further away or turned): its centre
+          # 8 cm inside the opening at most, clear of the door (docs/motion.md).
+          place_shortfall: 0.06
           open_hand: {fingers: [0.0, 0.0]}
       close:
         edan_arm:

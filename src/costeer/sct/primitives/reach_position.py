@@ -13,7 +13,7 @@ CONSTRAINTS = ("none", "cone", "line", "plane", "box", "sphere")
 class ReachPosition(Primitive):
     name = "reach_position"
     keywords = frozenset({"use_constraint", "axis", "cone_angle", "tolerance",
-                          "angle_tolerance", "speed", "radius", "half_extents"})
+                          "angle_tolerance", "speed", "radius", "half_extents", "shortfall"})
 
     def mapping(self, op: GroundedOperation) -> MappingSpec:
         return MappingSpec("translation_3d", speed_mps=op.number("speed", 0.10, positive=True))
@@ -33,6 +33,12 @@ class ReachPosition(Primitive):
                 raise op.fail("a box constraint needs half_extents = [hx, hy, hz] in metres",
                               "half_extents")
             params.update(hx_m=float(extents[0]), hy_m=float(extents[1]), hz_m=float(extents[2]))
+        if "shortfall" in op.keywords:  # checked here; chosen by costeer.motion.shortfall
+            shortfall = op.number("shortfall", 0.0)
+            if shortfall < 0 or kind != "line":
+                raise op.fail("shortfall (how far short of the target the line may stop, "
+                              f"in metres) must be >= 0 on a line, got {shortfall!r} on a "
+                              f"{kind!r} constraint", "shortfall")
         return ConstraintSpec(kind, axis, params)  # type: ignore[arg-type]
 
     def transition(self, op: GroundedOperation) -> TransitionSpec:

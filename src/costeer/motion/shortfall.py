@@ -1,0 +1,128 @@
+"""Stop a straight insertion short of its target when the arm cannot reach that deep.
+
+A place set authored in the object's frame puts a mug deep in a microwave's cavity; with the
+microwave 10 cm further away or turned 25 degrees, that point can lie beyond the arm's reach
+while most of the cavity does not (the Panda stretched its elbow straight and stopped 3-5 cm
+behind the set-point: ``not_tracking``). A ``reach_position`` whose CAT gives ``shortfall = d``
+(metres, usually a value of the set: ``pset.place_shortfall``) may stop up to ``d`` short of
+its target, back along the line towards the previous pose target of the same set (the
+pre-place): the author says how much of the approach still counts as placed.
+:func:`choose_shortfalls` keeps the authored target when the arm reaches it, and otherwise
+moves it back by the smallest reachable step plus :data:`MARGIN_M` (off the stretched arm,
+whose line motion jumps or drops an elbow into the table), never beyond ``d``. It runs inside
+:func:`costeer.pipeline.plan_task` like the symmetric grasp, so ``plan --check``, execution and
+every replan read the same moved frame. Reachability is IK from the arm's nominal posture
+(the posture library) without obstacles, within the state's planning tolerances; the check
+then judges the motions themselves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from costeer.geometry import Pose
+from costeer.motion.constraints import PoseConstraint
+from costeer.motion.ik import solve_ik
+from costeer.motion.model import KinematicModel
+from costeer.motion.program import SolverOptions
+from costeer.motion.targets import actuated_frame, planning_tolerances
+from costeer.robot.models import any_robot_spec
+from costeer.robot.spec import RobotSpec
+from costeer.sct.model import SCT, FrameRef, SCTState
+
+__all__ = ["MARGIN_M", "STEP_M", "choose_shortfalls", "shortfall_of"]
+
+STEP_M = 0.01
+"""Spacing of the candidate stops along the line [m]."""
+MARGIN_M = 0.02
+"""How much further back than the first reachable stop the target goes [m]: at the first
+one the arm is stretched, and the line into it flips a joint or lowers the elbow."""
+_SCREEN = SolverOptions(restarts=6)
+
+
+def shortfall_of(state: SCTState) -> float:
+    """The state's ``shortfall`` keyword [m] (0 when absent or not a number)."""
+    value = state.keywords.get("shortfall", 0.0)
+    return float(value) if isinstance(value, int | float) and not isinstance(value, bool) else 0.0
+
+
+@lru_cache(maxsize=8)
+def _arm(robot: str, T_world_robot: Pose) -> KinematicModel:
+    """The arm's kinematics without obstacles, kept per process (its seed library is built
+    once; every plan and replan asks again)."""
+    return KinematicModel.for_robot(robot, T_world_robot=T_world_robot, obstacles=[])
+
+
+def _previous_pose(sct: SCT, i: int) -> FrameRef | None:
+    """The target of the last ``reach_full_pose`` of the same grounded CAT before state
+    ``i``."""
+    state = sct.states[i]
+    before = [s for s in sct.states[:i]
+              if s.action_index == state.action_index and s.operation == "reach_full_pose"
+              and s.target.kind == "frame" and s.target.frame is not None
+              and s.target.frame.pose_world is not None]
+    return before[-1].target.frame if before else None
+
+
+def _moved(ref: FrameRef, d_world_m: np.ndarray) -> FrameRef:
+    """``ref`` moved by ``d_world_m`` in the world (its offset moves in its anchor's frame)."""
+    assert ref.pose_world is not None
+    T_world_anchor = ref.pose_world @ ref.offset.inverse()
+    pose = Pose(ref.pose_world.rotation, ref.pose_world.translation_m + d_world_m)
+    return replace(ref, offset=T_world_anchor.inverse() @ pose, pose_world=pose)
+
+
+def _reaches(model: KinematicModel, state: SCTState, goal: Pose) -> bool:
+    frame = actuated_frame(state)
+    if frame is None:
+        return True
+    tol = planning_tolerances(state.transition)
+    c = PoseConstraint(frame, goal, position_tol_m=tol.position_tol_m,
+                       angle_tol_rad=tol.angle_tol_rad, name="target")
+    return solve_ik(model, [c], nominal_q=model.nominal_q, options=_SCREEN).ok
+
+
+def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
+          ) -> np.ndarray | None:
+    """The world offset of the chosen stop (None: keep the authored target)."""
+    ref = state.target.frame
+    assert ref is not None and ref.pose_world is not None
+    line = start.translation_m - ref.pose_world.translation_m
+    length = float(np.linalg.norm(line))
+    if length < 1e-6:
+        return None
+    back = line / length
+    limit = min(limit_m, length)
+    for k in range(int(np.floor(limit / STEP_M + 1e-9)) + 1):
+        s = k * STEP_M
+        goal = Pose(start.rotation, ref.pose_world.translation_m + s * back)
+        if _reaches(model, state, goal):
+            return None if k == 0 else min(s + MARGIN_M, limit) * back
+    return None  # nothing on the line is reached: the check names the authored target
+
+
+def choose_shortfalls(sct: SCT, world: Any) -> SCT:
+    """``sct`` with each ``reach_position`` that allows a ``shortfall`` stopped where the arm
+    reaches (the authored target when it does; see the module docstring)."""
+    states = list(sct.states)
+    for i, state in enumerate(sct.states):
+        limit = shortfall_of(state)
+        ref = state.target.frame if state.target.kind == "frame" else None
+        if (limit <= 0 or state.operation != "reach_position" or ref is None
+                or ref.pose_world is None):
+            continue
+        start = _previous_pose(sct, i)
+        inst = world.instance(state.robot)
+        if start is None or start.pose_world is None or inst.robot is None:
+            continue
+        if not isinstance(any_robot_spec(inst.robot), RobotSpec):
+            continue  # a humanoid's reach is judged by its own standing check
+        model = _arm(inst.robot, inst.pose or Pose.identity())
+        d = _stop(model, state, start.pose_world, limit)
+        if d is not None:
+            states[i] = replace(state, target=replace(state.target, frame=_moved(ref, d)))
+    return replace(sct, states=tuple(states))
