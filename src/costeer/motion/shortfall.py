@@ -8,8 +8,10 @@ behind the set-point: ``not_tracking``). A ``reach_position`` whose CAT gives ``
 its target, back along the line towards the previous pose target of the same set (the
 pre-place): the author says how much of the approach still counts as placed.
 :func:`choose_shortfalls` keeps the authored target when the arm reaches it, and otherwise
-moves it back by the smallest reachable step plus :data:`MARGIN_M` (off the stretched arm,
-whose line motion jumps or drops an elbow into the table), never beyond ``d``. It runs inside
+moves it back by the smallest reachable step plus a margin (off the stretched arm,
+whose line motion jumps or drops an elbow into the table), never beyond ``d``: the stop is
+:data:`MARGIN_M` behind the deepest point of the line (extended past the target) that the arm
+reaches, the authored target when that point lies beyond it. It runs inside
 :func:`costeer.pipeline.plan_task` like the symmetric grasp, so ``plan --check``, execution and
 every replan read the same moved frame. Reachability is IK from the arm's nominal posture
 (the posture library) without obstacles, within the state's planning tolerances; the check
@@ -97,11 +99,13 @@ def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
         return None
     back = line / length
     limit = min(limit_m, length)
-    for k in range(int(np.floor(limit / STEP_M + 1e-9)) + 1):
-        s = k * STEP_M
+    steps = int(np.floor((limit + MARGIN_M) / STEP_M + 1e-9)) + 1
+    for k in range(steps):  # from MARGIN_M beyond the target (the line extended) back
+        s = k * STEP_M - MARGIN_M
         goal = Pose(start.rotation, ref.pose_world.translation_m + s * back)
         if _reaches(model, state, goal):
-            return None if k == 0 else min(s + MARGIN_M, limit) * back
+            stop = min(s + MARGIN_M, limit)
+            return None if stop < 1e-9 else stop * back
     return None  # nothing on the line is reached: the check names the authored target
 
 
