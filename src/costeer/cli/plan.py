@@ -160,6 +160,7 @@ def _print_check(repair: RepairReport, verbose: bool) -> None:
                 how = "" if s.motion == "-" else f", by {s.motion}"
                 held = f", carrying {', '.join(s.held)}" if s.held else ""
                 relaxed = f", {s.relaxed}" if s.relaxed else ""
+                relaxed += f", {s.adapted}" if s.adapted else ""
                 moved = ", ".join(f"{i}.{j} {v:.3g}" for i, j, v in s.parts if abs(v) > 1e-4)
                 parts = f", with {moved}" if moved else ""
                 click.echo(f"  state {s.index} {s.operation}: {'ok' if s.ok else 'FAIL'} "

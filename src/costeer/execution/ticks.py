@@ -229,7 +229,7 @@ class Tick:
         self._log("motion_planned", snap.time_s, method=path.method,
                   plan_ms=round(plan.plan_time_s * 1e3, 1), duration_s=round(path.duration_s, 3),
                   samples=len(path.time_s), min_distance_m=path.min_distance_m,
-                  clearance_m=path.clearance_m, relaxed=plan.relaxed)
+                  clearance_m=path.clearance_m, relaxed=plan.relaxed, posture=plan.posture)
         return PathFollower(path, a.mapping.ramp_s)
 
     def _line_ahead(self) -> LineAhead | None:

@@ -27,8 +27,11 @@ from costeer.motion.seeds import ranked_seeds
 
 __all__ = ["CANDIDATES", "line_postures"]
 
-CANDIDATES = 24
+CANDIDATES = 16
 """Posture-library configurations nearest the target tried as goal seeds."""
+_LINES = 6
+"""Of their distinct postures, how many (nearest the start first) follow the line: each is
+a line check (~26 waypoint solves), and a posture far down the list is a long way round."""
 _DISTINCT_RAD = 0.3
 """Two goal postures closer than this (largest joint difference) count as one."""
 _ONE = SolverOptions(restarts=0)
@@ -49,7 +52,7 @@ def line_postures(model: KinematicModel, c: PoseConstraint, extra: Sequence[Cons
         seen.append(q)
         found.append(q)
     found.sort(key=lambda q: float(np.max(np.abs((q - q0) * model.active))))
-    for q in found:
+    for q in found[:_LINES]:
         if model.in_collision(q, 0.0):
             continue
         if ahead.check(model, q).ok:

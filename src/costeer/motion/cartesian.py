@@ -24,7 +24,7 @@ import numpy as np
 from costeer.geometry import Box, Pose, rotation_exp
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
-from costeer.motion.ik import solve_ik
+from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.motion_check import MotionVerdict, closest, miss_text
 from costeer.motion.program import SolverOptions
@@ -33,7 +33,7 @@ from costeer.motion.targets import goal_pose, planning_tolerances
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["AHEAD_CLEARANCE_M", "LineAhead", "check_cartesian", "waypoints"]
+__all__ = ["AHEAD_CLEARANCE_M", "LineAhead", "advance", "check_cartesian", "waypoints"]
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
@@ -43,6 +43,8 @@ _TRACK_M = 0.002
 _TRACK_RAD = 0.03
 """Tolerance of the intermediate waypoints (the controller's tracking, not the target)."""
 _NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
+_HALVINGS = 2
+"""How often a waypoint that is missed or jumps to is tried again in two half steps."""
 
 
 AHEAD_CLEARANCE_M = 0.0
@@ -107,6 +109,56 @@ def _jump(model: KinematicModel, a: np.ndarray, b: np.ndarray) -> tuple[float, s
     return float(d[i]), model.position_names[i]
 
 
+def _unwrapped(model: KinematicModel, q_prev: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """``q`` with each joint whose range spans more than a turn (the Jaco's) taken by whole
+    turns nearest ``q_prev``: the same posture, not a jump of 2 pi."""
+    q = np.array(q, dtype=float)
+    turn = 2.0 * math.pi
+    wide = model.active & (model.upper - model.lower > turn)
+    k = np.round((q_prev - q) / turn) * wide
+    moved = q + k * turn
+    inside = (moved >= model.lower) & (moved <= model.upper)
+    return np.where(inside, moved, q)
+
+
+def _solve(model: KinematicModel, q: np.ndarray, c: PoseConstraint,
+           relax: tuple[float, float]) -> tuple[IkResult, bool]:
+    """IK of one waypoint seeded with and staying near ``q``, else relaxed by at most
+    ``relax``: (answer with its turns unwrapped, whether it was relaxed)."""
+    ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
+    wide = False
+    if not ik.ok and any(r > 0 for r in relax):  # a fraction beyond: relax, at most
+        ik_wide = solve_ik(model, [c.relaxed(*relax)], nominal_q=q, seed_q=ik.q,
+                           options=_NEAR)       # by the state's own tolerance
+        if ik_wide.ok:
+            ik, wide = ik_wide, True
+    return replace(ik, q=_unwrapped(model, q, np.asarray(ik.q))), wide
+
+
+def advance(model: KinematicModel, q: np.ndarray, T_from: Pose, c: PoseConstraint,
+             relax: tuple[float, float], depth: int = _HALVINGS
+             ) -> tuple[IkResult, list[np.ndarray], bool]:
+    """Move from ``q`` (the frame at ``T_from``) to the waypoint ``c``: (answer, the
+    configurations on the way, relaxed). A miss or a jump is tried again in two half steps
+    (``depth`` times), as a controller moves continuously: a joint that moves fast near a
+    singularity passes, a change of arm posture stays a jump at any step. On failure the
+    answer is the first attempt's (its miss or jump is the reason)."""
+    ik, wide = _solve(model, q, c, relax)
+    if ik.ok and _jump(model, q, np.asarray(ik.q))[0] <= _MAX_JUMP_RAD:
+        return ik, [np.asarray(ik.q)], wide
+    if depth <= 0:
+        return ik, [], wide
+    T_mid = T_from.interpolate(c.target, 0.5)
+    c_mid = replace(c, target=T_mid, position_tol_m=_TRACK_M, angle_tol_rad=_TRACK_RAD)
+    _, on_way, _ = advance(model, q, T_from, c_mid, relax, depth - 1)
+    if not on_way:
+        return ik, [], wide
+    end, rest, wide_end = advance(model, on_way[-1], T_mid, c, relax, depth - 1)
+    if not rest:
+        return ik, [], wide
+    return end, on_way + rest, wide_end
+
+
 def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
                     path: Sequence[Pose], *, collisions: bool, min_distance_m: float = 0.0,
                     workspace: Box | None = None, relax: tuple[float, float] = (0.0, 0.0)
@@ -115,33 +167,30 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     q = np.array(q_prev, dtype=float)
     qs = [q]
     relaxed = None
+    T_from = model.fk(q, c_goal.frame)
     for k, T in enumerate(path):
         last = k == len(path) - 1
         c = c_goal if last else replace(c_goal, target=T, position_tol_m=_TRACK_M,
                                          angle_tol_rad=_TRACK_RAD)
-        ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
-        if not ik.ok and any(r > 0 for r in relax):  # a fraction beyond: relax, at most
-            wide = c.relaxed(*relax)                  # by the state's own tolerance
-            ik_wide = solve_ik(model, [wide], nominal_q=q, seed_q=ik.q, options=_NEAR)
-            if ik_wide.ok:
-                if last:
-                    v = c.violations(model, np.array(ik_wide.q))
-                    relaxed = (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
-                ik = ik_wide
+        ik, on_way, wide = advance(model, q, T_from, c, relax)
+        if on_way and wide and last:
+            v = c.violations(model, np.array(ik.q))
+            relaxed = (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
         if not ik.ok:
             where = "the target" if last else f"waypoint {k + 1} of {len(path)}"
             text = miss_text(model, c, ik).replace("the target", where, 1)
             return MotionVerdict(False, f"on the straight path: {text}",
                                  max(ik.violations["target"].values()), None, None, "-",
                                  np.array(ik.q))
-        jump, joint = _jump(model, q, np.array(ik.q))
-        if jump > _MAX_JUMP_RAD:
+        if not on_way:
+            jump, joint = _jump(model, q, np.array(ik.q))
             return MotionVerdict(False, f"on the straight path: {joint} would jump "
                                  f"{jump:.2f} rad at waypoint {k + 1} of {len(path)} (a joint "
                                  "limit or a change of arm posture on the way)", 0.0, None,
                                  None, "-", q)
-        q = np.array(ik.q)
-        qs.append(q)
+        q = on_way[-1]
+        qs.extend(on_way)
+        T_from = T
     if workspace is not None:  # the set-point is clamped into the box: the goal must be in it
         outside = workspace.distance(model.fk(q, c_goal.frame.link))
         if outside > 1e-6:

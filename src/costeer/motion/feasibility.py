@@ -33,6 +33,7 @@ from costeer.motion.motion_check import MotionVerdict, check_motion, closest
 from costeer.motion.online import CLEARANCES_M, LIMIT_MARGIN_RAD, limit_margin, plan_to_pose
 from costeer.motion.parts import MovingParts
 from costeer.motion.scene import obstacles_from_world, scene_shapes
+from costeer.motion.shortfall import stopped_short
 from costeer.motion.targets import (
     actuated_frame,
     is_planned,
@@ -90,6 +91,10 @@ class StateCheck:
     """(instance, joint, value [rad or m]) of the doors' and drawers' joints the state was
     checked with: where the motions and effects before it leave them
     (:class:`~costeer.motion.parts.MovingParts`)."""
+    adapted: str = ""
+    """How the state was adapted to the arm, as execution will do it, else empty: ``goal
+    posture for the line after it`` (:mod:`~costeer.motion.ahead`), ``stops 3.0 cm short
+    of its target`` (:mod:`~costeer.motion.shortfall`)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,7 +121,7 @@ class FeasibilityReport:
                             "residual": s.residual, "reason": s.reason,
                             "min_distance_m": s.min_distance_m, "motion": s.motion,
                             "held": list(s.held), "relaxed": s.relaxed,
-                            "parts": [list(p) for p in s.parts]}
+                            "parts": [list(p) for p in s.parts], "adapted": s.adapted}
                            for s in self.states]}
 
 
@@ -211,9 +216,13 @@ def _check_state(model: KinematicModel, state: SCTState, q_prev: np.ndarray, fra
     t0 = time.perf_counter()
     v = _verdict(model, state, q_prev, frame, goal, T_target, loose, how, then)
     q = None if v.q is None else tuple(float(x) for x in v.q)
+    short = stopped_short(state)
+    adapted = ", ".join(a for a in (
+        f"goal posture {v.posture}" if v.posture else "",
+        f"stops {short * 100:.1f} cm short of its target" if short > 0 else "") if a)
     return StateCheck(state.index, state.operation, state.robot, v.ok, time.perf_counter() - t0,
                       v.residual, v.reason, v.min_distance_m, q, v.method,
-                      loose.held_names, v.relaxation_text(), parts), v.trajectory
+                      loose.held_names, v.relaxation_text(), parts, adapted), v.trajectory
 
 
 def _ahead(sct: SCT, state: SCTState, model: KinematicModel, q: np.ndarray, how: _Settings

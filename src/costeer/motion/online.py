@@ -174,6 +174,9 @@ class MotionPlan:
     relaxed: str = ""
     """``relaxed by 0.4 mm, 0.6 deg`` when the goal was relaxed (within the state's own
     tolerance), else empty."""
+    posture: str = ""
+    """Why the goal's arm posture is not the IK's nearest (``for the line after it``), else
+    empty."""
     unsupported: bool = False
     """The planner has no model of this robot: the executor drives the state with its
     Cartesian controller instead (any other failure fails the state)."""
@@ -262,7 +265,8 @@ class OnlinePlanner:
         elapsed = time.perf_counter() - t0
         if path is None:
             return MotionPlan(False, verdict.reason, None, elapsed, blocked=verdict.blocked)
-        return MotionPlan(True, "ok", path, elapsed, relaxed=verdict.relaxation_text())
+        return MotionPlan(True, "ok", path, elapsed, relaxed=verdict.relaxation_text(),
+                          posture=verdict.posture)
 
     def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
         """Follow a Cartesian state's path from the measured configuration, as the check

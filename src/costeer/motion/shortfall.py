@@ -13,13 +13,15 @@ whose line motion jumps or drops an elbow into the table), never beyond ``d``: t
 :data:`MARGIN_M` behind the deepest point of the line (extended past the target) that the arm
 reaches, the authored target when that point lies beyond it. It runs inside
 :func:`costeer.pipeline.plan_task` like the symmetric grasp, so ``plan --check``, execution and
-every replan read the same moved frame. Reachability is IK from the arm's nominal posture
-(the posture library) without obstacles, within the state's planning tolerances; the check
-then judges the motions themselves.
+every replan read the same moved frame. How deep the arm gets is the line followed as the check
+follows it (:func:`costeer.motion.cartesian.advance`), from the best of a few postures at the
+line's start (the posture library's), without obstacles; the check then judges the motions
+themselves, with the scene.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from functools import lru_cache
 from typing import Any
@@ -27,23 +29,38 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Pose
+from costeer.motion.cartesian import advance
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.program import SolverOptions
+from costeer.motion.seeds import ranked_seeds
 from costeer.motion.targets import actuated_frame, planning_tolerances
 from costeer.robot.models import any_robot_spec
 from costeer.robot.spec import RobotSpec
 from costeer.sct.model import SCT, FrameRef, SCTState
 
-__all__ = ["MARGIN_M", "STEP_M", "choose_shortfalls", "shortfall_of"]
+__all__ = ["MARGIN_M", "STEP_M", "STOPPED_SHORT", "choose_shortfalls", "shortfall_of",
+           "stopped_short"]
 
 STEP_M = 0.01
 """Spacing of the candidate stops along the line [m]."""
 MARGIN_M = 0.02
 """How much further back than the first reachable stop the target goes [m]: at the first
 one the arm is stretched, and the line into it flips a joint or lowers the elbow."""
-_SCREEN = SolverOptions(restarts=6)
+_SCREEN = SolverOptions(restarts=0)
+_POSTURES = 12
+"""Posture-library configurations at the line's start whose lines are followed."""
+
+
+STOPPED_SHORT = "stopped_short_m"
+"""The keyword :func:`choose_shortfalls` adds to a moved state: how far short it stops [m]."""
+
+
+def stopped_short(state: SCTState) -> float:
+    """How far short of its authored target the state stops [m] (0: it does not)."""
+    value = state.keywords.get(STOPPED_SHORT, 0.0)
+    return float(value) if isinstance(value, int | float) else 0.0
 
 
 def shortfall_of(state: SCTState) -> float:
@@ -78,14 +95,45 @@ def _moved(ref: FrameRef, d_world_m: np.ndarray) -> FrameRef:
     return replace(ref, offset=T_world_anchor.inverse() @ pose, pose_world=pose)
 
 
-def _reaches(model: KinematicModel, state: SCTState, goal: Pose) -> bool:
+def _depth(model: KinematicModel, state: SCTState, start: Pose, back: np.ndarray,
+           target_m: np.ndarray, length_m: float) -> float:
+    """How far along the line from ``start`` (extended :data:`MARGIN_M` past the target) the
+    arm follows it from its best posture at ``start`` [m]: waypoints every :data:`STEP_M`,
+    each from the last, no jumps, as the check follows them (without obstacles)."""
     frame = actuated_frame(state)
     if frame is None:
-        return True
+        return math.inf
     tol = planning_tolerances(state.transition)
-    c = PoseConstraint(frame, goal, position_tol_m=tol.position_tol_m,
-                       angle_tol_rad=tol.angle_tol_rad, name="target")
-    return solve_ik(model, [c], nominal_q=model.nominal_q, options=_SCREEN).ok
+    c0 = PoseConstraint(frame, start, position_tol_m=tol.position_tol_m,
+                        angle_tol_rad=tol.angle_tol_rad, name="target")
+    n = int(np.floor((length_m + MARGIN_M) / STEP_M + 1e-9))
+    line = [Pose(start.rotation, target_m + (length_m - k * STEP_M) * back)
+            for k in range(1, n + 1)]
+    best = 0.0
+    for q in _postures(model, c0):
+        reached = 0.0
+        T_from = start
+        for k, T in enumerate(line, start=1):
+            c = replace(c0, target=T)
+            _, on_way, _ = advance(model, q, T_from, c, (0.0, 0.0))
+            if not on_way:
+                break
+            q, T_from, reached = on_way[-1], T, k * STEP_M
+        best = max(best, reached)
+        if best >= n * STEP_M - 1e-9:
+            break
+    return best
+
+
+def _postures(model: KinematicModel, c: PoseConstraint) -> list[np.ndarray]:
+    """Distinct arm postures at ``c``, from the posture library's nearest."""
+    out: list[np.ndarray] = []
+    for seed in ranked_seeds(model, [c], _SCREEN.seed_library_size, _POSTURES):
+        ik = solve_ik(model, [c], nominal_q=seed, seed_q=seed, options=_SCREEN)
+        q = np.asarray(ik.q)
+        if ik.ok and all(np.max(np.abs((q - p) * model.active)) > 0.3 for p in out):
+            out.append(q)
+    return out
 
 
 def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
@@ -98,15 +146,11 @@ def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
     if length < 1e-6:
         return None
     back = line / length
-    limit = min(limit_m, length)
-    steps = int(np.floor((limit + MARGIN_M) / STEP_M + 1e-9)) + 1
-    for k in range(steps):  # from MARGIN_M beyond the target (the line extended) back
-        s = k * STEP_M - MARGIN_M
-        goal = Pose(start.rotation, ref.pose_world.translation_m + s * back)
-        if _reaches(model, state, goal):
-            stop = min(s + MARGIN_M, limit)
-            return None if stop < 1e-9 else stop * back
-    return None  # nothing on the line is reached: the check names the authored target
+    reached = _depth(model, state, start, back, ref.pose_world.translation_m, length)
+    stop = min(length + MARGIN_M - reached, limit_m, length)
+    if reached <= 0.0 or stop < STEP_M / 2:
+        return None  # nothing of the line is followed, or all of it: the authored target
+    return stop * back
 
 
 def choose_shortfalls(sct: SCT, world: Any) -> SCT:
@@ -128,5 +172,7 @@ def choose_shortfalls(sct: SCT, world: Any) -> SCT:
         model = _arm(inst.robot, inst.pose or Pose.identity())
         d = _stop(model, state, start.pose_world, limit)
         if d is not None:
-            states[i] = replace(state, target=replace(state.target, frame=_moved(ref, d)))
+            keywords = {**state.keywords, STOPPED_SHORT: round(float(np.linalg.norm(d)), 4)}
+            states[i] = replace(state, target=replace(state.target, frame=_moved(ref, d)),
+                                keywords=keywords)
     return replace(sct, states=tuple(states))
