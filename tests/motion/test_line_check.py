@@ -1,0 +1,132 @@
+"""The line check follows a straight path as the Cartesian controller does (issue 10, item 4).
+
+A waypoint that one solve reaches only with a jump is followed in half steps; a target a
+fraction of a degree beyond its aim passes relaxed within the state's own tolerance, and
+says so; a line that truly leaves the arm's reach still fails, naming the waypoint and the
+miss. The scenes of demo 1 with the microwave moved are the wide benchmark's
+(``bench execute --spread wide``, demo 1): the place stops short where the arm cannot reach
+the authored depth, the pre-place takes a posture the insertion can follow.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from costeer.geometry import Pose
+from costeer.motion import KinematicModel, LinkFrame
+from costeer.motion.cartesian import check_cartesian
+from costeer.motion.constraints import PoseConstraint
+from costeer.motion.feasibility import check_sct
+from costeer.motion.ik import solve_ik
+from costeer.motion.program import SolverOptions
+from costeer.motion.shortfall import stopped_short
+from costeer.pipeline import load_inputs, plan_task
+
+KITCHEN = Path(__file__).resolve().parents[2] / "library" / "kitchen"
+MICROWAVE = "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}"
+MUG = "pose: {xyz: [0.72, -0.40, 0.72], rpy: [0, 0, 0]}"
+SHORTFALL = "place_shortfall: 0.06"
+
+
+def _moved(hand: LinkFrame, T: Pose, d_m: list[float], tol_m: float = 0.003,
+           tol_rad: float = 0.05) -> PoseConstraint:
+    T1 = Pose(T.rotation, T.translation_m + np.array(d_m))
+    return PoseConstraint(hand, T1, position_tol_m=tol_m, angle_tol_rad=tol_rad, name="target")
+
+
+def test_a_waypoint_one_solve_reaches_only_by_a_jump_is_followed_in_half_steps(panda, hand):
+    q0 = np.array(panda.nominal_q)
+    c = _moved(hand, panda.fk(q0, hand), [0.0, 0.0, -0.10])  # 10 cm down in one waypoint
+    naive = solve_ik(panda, [c], nominal_q=q0, seed_q=q0,
+                     options=SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05))
+    assert naive.ok and np.max(np.abs(naive.q - q0) * panda.active) > 0.35  # a "jump"
+    verdict = check_cartesian(panda, q0, c, [c.target], collisions=False)
+    assert verdict.ok, verdict.reason
+    assert verdict.relaxed is None
+    d_m, _ = panda.fk(verdict.q, hand).distance_to(c.target)
+    assert d_m <= np.sqrt(3) * c.position_tol_m + 1e-4
+
+
+def _past_joint_5(jaco: KinematicModel, beyond_rad: float) -> tuple[np.ndarray, PoseConstraint,
+                                                                    list[Pose]]:
+    """A short line from the Jaco's home with joint 5 near its limit to a pose that needs it
+    ``beyond_rad`` past the limit (6 joints: no other posture nearby reaches it)."""
+    hand = LinkFrame("j2s6s200_end_effector")
+    i = jaco.index("j2s6s200_joint_5")
+    qa = np.array(jaco.nominal_q)
+    qa[i] = jaco.lower[i] + 0.05
+    qb = qa.copy()
+    qb[i] = jaco.lower[i] - beyond_rad
+    Ta, Tb = jaco.fk(qa, hand), jaco.fk(qb, hand)
+    path = [Ta.interpolate(Tb, float(s)) for s in np.linspace(0.0, 1.0, 6)[1:]]
+    return qa, PoseConstraint(hand, Tb, position_tol_m=0.001, angle_tol_rad=0.01,
+                              name="target"), path
+
+
+def test_a_target_a_fraction_of_a_degree_beyond_passes_relaxed_and_says_so(jaco):
+    qa, c, path = _past_joint_5(jaco, 0.02)
+    strict = check_cartesian(jaco, qa, c, path, collisions=False)
+    assert not strict.ok
+    assert "the target" in strict.reason and "beyond the tolerance" in strict.reason
+    relaxed = check_cartesian(jaco, qa, c, path, collisions=False, relax=(0.003, 0.05))
+    assert relaxed.ok, relaxed.reason
+    assert relaxed.relaxed is not None and relaxed.relaxation_text().startswith("relaxed by")
+    d_m, d_rad = jaco.fk(relaxed.q, c.frame).distance_to(c.target)
+    assert d_rad <= c.angle_tol_rad + 0.05 + 2e-4  # within the aim plus the relaxation
+    assert d_m <= np.sqrt(3) * (c.position_tol_m + 0.003) + 1e-4
+
+
+def test_a_line_out_of_reach_still_fails_with_the_waypoint_and_the_miss(panda, hand):
+    q0 = np.array(panda.nominal_q)
+    T0 = panda.fk(q0, hand)
+    c = _moved(hand, T0, [0.6, 0.0, 0.0])  # 60 cm further ahead: beyond the Panda's reach
+    path = [T0.interpolate(c.target, float(s)) for s in np.linspace(0.0, 1.0, 61)[1:]]
+    verdict = check_cartesian(panda, q0, c, path, collisions=False, relax=(0.003, 0.05))
+    assert not verdict.ok
+    assert "on the straight path: target out of reach" in verdict.reason
+    assert "waypoint" in verdict.reason and "beyond the tolerance" in verdict.reason
+
+
+def _scene(tmp_path: Path, microwave: str, mug: str, shortfall: str = SHORTFALL
+           ):  # type: ignore[no-untyped-def]
+    text = (KITCHEN / "demo1.yaml").read_text()
+    assert MICROWAVE in text and MUG in text and SHORTFALL in text
+    text = text.replace(MICROWAVE, microwave).replace(MUG, mug).replace(SHORTFALL, shortfall)
+    path = tmp_path / "scene.yaml"
+    path.write_text(text)
+    world, library, _ = load_inputs(path, KITCHEN / "cats")
+    task = plan_task(world, library)
+    return world, task
+
+
+# the wide benchmark's seed 5 (Panda): the microwave 6 cm further, 6 cm left, turned 0.8 deg
+FAR = "pose: {xyz: [0.861, 0.1116, 0.72], rpy: [0, 0, -3.1282]}"
+FAR_MUG = "pose: {xyz: [0.6772, -0.4892, 0.72], rpy: [0, 0, -0.7328]}"
+
+
+@pytest.mark.slow
+def test_the_place_stops_short_where_the_arm_cannot_reach_the_authored_depth(tmp_path):
+    world, task = _scene(tmp_path, FAR, FAR_MUG)
+    insert = task.sct.states[13]
+    assert insert.operation == "reach_position" and 0.0 < stopped_short(insert) <= 0.06
+    report = check_sct(task.sct, world)
+    assert report.ok, report.failure
+    assert "short of its target" in report.states[13].adapted
+    # without the allowance the authored depth is out of reach, and the check says so
+    world0, task0 = _scene(tmp_path, FAR, FAR_MUG, "place_shortfall: 0.0")
+    assert stopped_short(task0.sct.states[13]) == 0.0
+    failure = check_sct(task0.sct, world0).failure
+    assert failure is not None and failure.index == 13
+    assert "out of reach" in failure.reason or "lab_table" in failure.reason
+
+
+@pytest.mark.slow
+def test_the_nominal_place_is_kept(tmp_path):
+    _world, task = _scene(tmp_path, MICROWAVE, MUG)
+    _world0, authored = _scene(tmp_path, MICROWAVE, MUG, "place_shortfall: 0.0")
+    assert stopped_short(task.sct.states[13]) == 0.0
+    assert task.sct.states[13].target.frame.offset.isclose(
+        authored.sct.states[13].target.frame.offset)
