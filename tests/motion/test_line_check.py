@@ -5,7 +5,7 @@ fraction of a degree beyond its aim passes relaxed within the state's own tolera
 says so; a line that truly leaves the arm's reach still fails, naming the waypoint and the
 miss. The scenes of demo 1 with the microwave moved are the wide benchmark's
 (``bench execute --spread wide``, demo 1): the place stops short where the arm cannot reach
-the authored depth, the pre-place takes a posture the insertion can follow.
+the authored depth.
 """
 
 from __future__ import annotations
@@ -90,9 +90,9 @@ def test_a_line_out_of_reach_still_fails_with_the_waypoint_and_the_miss(panda, h
     assert "waypoint" in verdict.reason and "beyond the tolerance" in verdict.reason
 
 
-def _scene(tmp_path: Path, microwave: str, mug: str, shortfall: str = SHORTFALL
-           ):  # type: ignore[no-untyped-def]
-    text = (KITCHEN / "demo1.yaml").read_text()
+def _scene(tmp_path: Path, microwave: str, mug: str, shortfall: str = SHORTFALL,
+           world: str = "demo1.yaml"):  # type: ignore[no-untyped-def]
+    text = (KITCHEN / world).read_text()
     assert MICROWAVE in text and MUG in text and SHORTFALL in text
     text = text.replace(MICROWAVE, microwave).replace(MUG, mug).replace(SHORTFALL, shortfall)
     path = tmp_path / "scene.yaml"
@@ -102,25 +102,25 @@ def _scene(tmp_path: Path, microwave: str, mug: str, shortfall: str = SHORTFALL
     return world, task
 
 
-# the wide benchmark's seed 5 (Panda): the microwave 6 cm further, 6 cm left, turned 0.8 deg
+# the wide benchmark's seed 5: the microwave 6 cm further, 6 cm left, turned 0.8 deg
 FAR = "pose: {xyz: [0.861, 0.1116, 0.72], rpy: [0, 0, -3.1282]}"
 FAR_MUG = "pose: {xyz: [0.6772, -0.4892, 0.72], rpy: [0, 0, -0.7328]}"
 
 
 @pytest.mark.slow
 def test_the_place_stops_short_where_the_arm_cannot_reach_the_authored_depth(tmp_path):
-    world, task = _scene(tmp_path, FAR, FAR_MUG)
+    world, task = _scene(tmp_path, FAR, FAR_MUG, world="jaco/demo1.yaml")
     insert = task.sct.states[13]
     assert insert.operation == "reach_position" and 0.0 < stopped_short(insert) <= 0.06
     report = check_sct(task.sct, world)
     assert report.ok, report.failure
     assert "short of its target" in report.states[13].adapted
     # without the allowance the authored depth is out of reach, and the check says so
-    world0, task0 = _scene(tmp_path, FAR, FAR_MUG, "place_shortfall: 0.0")
+    world0, task0 = _scene(tmp_path, FAR, FAR_MUG, "place_shortfall: 0.0", "jaco/demo1.yaml")
     assert stopped_short(task0.sct.states[13]) == 0.0
     failure = check_sct(task0.sct, world0).failure
     assert failure is not None and failure.index == 13
-    assert "out of reach" in failure.reason or "lab_table" in failure.reason
+    assert "out of reach" in failure.reason
 
 
 @pytest.mark.slow

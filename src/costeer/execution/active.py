@@ -30,7 +30,7 @@ from costeer.geometry import (
 )
 from costeer.sct.model import ConstraintSpec, FrameRef, SCTState
 
-__all__ = ["CONSTRAINT_KINDS", "ActiveState", "anchor_frame", "frame_pose", "make_constraint"]
+__all__ = ["CONSTRAINT_KINDS", "ActiveState", "anchor_frame", "make_constraint"]
 
 CONSTRAINT_KINDS = ("box", "cone", "line", "none", "orientation_limit", "plane", "sphere")
 _FROZEN_TARGET_MAPPINGS = {"axis_1d", "coupled_rotation"}
@@ -99,8 +99,7 @@ def anchor_frame(ref: FrameRef) -> str:
     return ref.anchor
 
 
-def frame_pose(ref: FrameRef, frames: Mapping[str, Pose]) -> Pose:
-    """A grounded frame's world pose from the measured ``frames`` (its anchor's)."""
+def _pose_of(ref: FrameRef, frames: Mapping[str, Pose]) -> Pose:
     if ref.link is None and ref.anchor == "world":
         return ref.offset
     return frames[anchor_frame(ref)] @ ref.offset
@@ -143,7 +142,7 @@ class ActiveState:
             command_frame, T_link_act = anchor_frame(ref), ref.offset
         else:  # a frame of a held object (a bottle's tip): rigid with the hand while held
             command_frame = hand_frame
-            T_link_act = frames[hand_frame].inverse() @ frame_pose(ref, frames)
+            T_link_act = frames[hand_frame].inverse() @ _pose_of(ref, frames)
         if command_frame not in frames:
             raise ExecutionError(f"state {state.index}: frame {command_frame!r} was not read")
         T_w_link_set = T_w_hand_set if command_frame == hand_frame else frames[command_frame]
@@ -155,13 +154,13 @@ class ActiveState:
         target_frame = state.target.frame if state.target.kind == "frame" else None
         frozen = None
         if target_frame is not None and spec.kind in _FROZEN_TARGET_MAPPINGS:
-            frozen = frame_pose(target_frame, frames)
+            frozen = _pose_of(target_frame, frames)
         fingers = None
         if state.target.kind == "fingers" and state.target.fingers is not None:
             fingers = np.asarray(state.target.fingers, dtype=float)
         entry_set = T_w_link_set @ T_link_act
         if isinstance(mapping, PathStartStop) and path is not None and target_frame is not None:
-            path.shape(mapping, entry_set, frame_pose(target_frame, frames), workspace)
+            path.shape(mapping, entry_set, _pose_of(target_frame, frames), workspace)
         return cls(state, mapping, command_frame, T_link_act, time_s, entry_set,
                    frames[command_frame] @ T_link_act, frozen, fingers,
                    np.asarray(force_w, dtype=float).copy())
@@ -181,7 +180,7 @@ class ActiveState:
         if self.frozen_target is not None:
             return self.frozen_target
         ref = self.state.target.frame if self.state.target.kind == "frame" else None
-        return fallback if ref is None else frame_pose(ref, frames)
+        return fallback if ref is None else _pose_of(ref, frames)
 
     def actuated(self, T_w_link: Pose) -> Pose:
         """The actuated frame's pose for a pose of the commanded link."""

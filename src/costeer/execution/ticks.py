@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from costeer.errors import CosteerError
-from costeer.execution.active import ActiveState, anchor_frame, frame_pose
+from costeer.execution.active import ActiveState
 from costeer.execution.command import Command
 from costeer.execution.follow import PathFollower
 from costeer.execution.mappings import PathStartStop
@@ -23,9 +23,8 @@ from costeer.execution.observation import Observation
 from costeer.execution.precheck import cartesian_request
 from costeer.execution.transitions import TransitionInputs, check_transition
 from costeer.geometry import Pose
-from costeer.motion.cartesian import LineAhead
 from costeer.motion.online import MotionPlan, MotionRequest
-from costeer.motion.targets import actuated_frame, line_after, may_touch, planning_tolerances
+from costeer.motion.targets import planning_tolerances
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
 
@@ -206,7 +205,7 @@ class Tick:
             fingers=snap.fingers, held=tuple(self.held), workspace=ex.config.limits.workspace,
             max_speed_m_s=a.mapping.shaping.max_speed_m_s,
             max_rate_rad_s=a.mapping.shaping.max_rate_rad_s,
-            seed=state.index, then=self._line_ahead())
+            seed=state.index)
         try:
             plan = ex.motion.plan(request)
         except CosteerError as exc:  # no model of this arm: go on with the Cartesian controller
@@ -229,24 +228,8 @@ class Tick:
         self._log("motion_planned", snap.time_s, method=path.method,
                   plan_ms=round(plan.plan_time_s * 1e3, 1), duration_s=round(path.duration_s, 3),
                   samples=len(path.time_s), min_distance_m=path.min_distance_m,
-                  clearance_m=path.clearance_m, relaxed=plan.relaxed, posture=plan.posture)
+                  clearance_m=path.clearance_m, relaxed=plan.relaxed)
         return PathFollower(path, a.mapping.ramp_s)
-
-    def _line_ahead(self) -> LineAhead | None:
-        """The Cartesian state after this planned one (the check's rule,
-        :func:`~costeer.motion.targets.line_after`), with its target as measured now."""
-        ex = self.ex
-        states = ex.sct.states
-        if self.state not in states:
-            return None
-        after = line_after(states, states.index(self.state))
-        frame = actuated_frame(after) if after is not None else None
-        ref = after.target.frame if after is not None else None
-        if after is None or frame is None or ref is None or ref.link is not None:
-            return None
-        names = () if ref.anchor == "world" else (anchor_frame(ref),)
-        T_target = frame_pose(ref, ex.robot.state(names).frames)
-        return LineAhead(after, frame, T_target, may_touch(after), ex.config.limits.workspace)
 
     def _check_cartesian(self, snap: RobotState) -> None:
         """Check a Cartesian state's path from the measured arm, as the whole-SCT check does;

@@ -16,24 +16,22 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from costeer.geometry import Box, Pose, rotation_exp
 from costeer.motion.constraints import PoseConstraint
-from costeer.motion.frames import LinkFrame
 from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.motion_check import MotionVerdict, closest, miss_text
 from costeer.motion.program import SolverOptions
-from costeer.motion.targets import goal_pose, planning_tolerances
 
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["AHEAD_CLEARANCE_M", "LineAhead", "advance", "check_cartesian", "waypoints"]
+__all__ = ["advance", "check_cartesian", "waypoints"]
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
@@ -45,43 +43,6 @@ _TRACK_RAD = 0.03
 _NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
 _HALVINGS = 2
 """How often a waypoint that is missed or jumps to is tried again in two half steps."""
-
-
-AHEAD_CLEARANCE_M = 0.0
-"""Clearance of the line a planned goal posture must be able to follow (:class:`LineAhead`),
-the same for the check and for execution so that both choose the same posture."""
-
-
-@dataclass(frozen=True, eq=False)
-class LineAhead:
-    """The Cartesian state that follows a planned one: a goal posture of the planned motion
-    must be able to follow its path (the arm's redundancy: the Panda's elbow low, and the
-    straight insertion after the pre-place drove link 5 into the table).
-
-    ``frame``: the next state's actuated frame; ``T_target``: its target frame in the world
-    (the check's from the world, execution's as measured); ``allowed``: what it may touch.
-    """
-
-    state: SCTState
-    frame: LinkFrame
-    T_target: Pose
-    allowed: tuple[str, ...] = ()
-    workspace: Box | None = None
-
-    def check(self, model: KinematicModel, q: np.ndarray) -> MotionVerdict:
-        """Follow the next state's path from ``q`` (the scene already in ``model``)."""
-        T_start = model.fk(q, self.frame)
-        goal = goal_pose(self.state, T_start, self.T_target)
-        if goal is None:
-            return MotionVerdict(True, "ok", 0.0, None, None, "-", q)
-        tol = planning_tolerances(self.state.transition)
-        c = PoseConstraint(self.frame, goal, position_tol_m=tol.position_tol_m,
-                           angle_tol_rad=tol.angle_tol_rad, name="target")
-        path = waypoints(self.state, T_start, goal, self.T_target)
-        with model.allow_contact(list(self.allowed)):
-            return check_cartesian(model, q, c, path, collisions=True,
-                                   min_distance_m=AHEAD_CLEARANCE_M, workspace=self.workspace,
-                                   relax=(tol.relax_position_m, tol.relax_angle_rad))
 
 
 def waypoints(state: SCTState, T_start: Pose, T_goal: Pose, T_target: Pose) -> list[Pose]:

@@ -25,7 +25,7 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
-from costeer.motion.cartesian import LineAhead, check_cartesian, waypoints
+from costeer.motion.cartesian import check_cartesian, waypoints
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel, Obstacle
@@ -37,7 +37,6 @@ from costeer.motion.shortfall import stopped_short
 from costeer.motion.targets import (
     actuated_frame,
     is_planned,
-    line_after,
     may_touch,
     planning_tolerances,
     state_target,
@@ -92,9 +91,8 @@ class StateCheck:
     checked with: where the motions and effects before it leave them
     (:class:`~costeer.motion.parts.MovingParts`)."""
     adapted: str = ""
-    """How the state was adapted to the arm, as execution will do it, else empty: ``goal
-    posture for the line after it`` (:mod:`~costeer.motion.ahead`), ``stops 3.0 cm short
-    of its target`` (:mod:`~costeer.motion.shortfall`)."""
+    """How the state was adapted to the arm, as execution does it too, else empty:
+    ``stops 3.0 cm short of its target`` (:mod:`~costeer.motion.shortfall`)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -184,8 +182,7 @@ class _Settings:
 
 
 def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: LinkFrame,
-             goal: Pose, T_target: Pose, loose: LooseObjects, how: _Settings,
-             then: LineAhead | None = None) -> MotionVerdict:
+             goal: Pose, T_target: Pose, loose: LooseObjects, how: _Settings) -> MotionVerdict:
     tol = planning_tolerances(state.transition)
     relax = (tol.relax_position_m, tol.relax_angle_rad)
     c = PoseConstraint(frame, goal, position_tol_m=tol.position_tol_m,
@@ -198,7 +195,7 @@ def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: 
         verdict, _clearance = plan_to_pose(
             model, q_prev, c, workspace=how.workspace, clearances_m=how.clearances_m,
             limit_margin=limit_margin(model, arm, how.limit_margin_rad),
-            options=how.options, seed=state.index, relax=relax, then=then)
+            options=how.options, seed=state.index, relax=relax)
         return verdict
     allowed = list(may_touch(state))
     path = waypoints(state, model.fk(q_prev, frame), goal, T_target)
@@ -210,33 +207,16 @@ def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: 
 
 def _check_state(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: LinkFrame,
                  goal: Pose, T_target: Pose, loose: LooseObjects, how: _Settings,
-                 parts: tuple[tuple[str, str, float], ...] = (),
-                 then: LineAhead | None = None
+                 parts: tuple[tuple[str, str, float], ...] = ()
                  ) -> tuple[StateCheck, TrajectoryResult | None]:
     t0 = time.perf_counter()
-    v = _verdict(model, state, q_prev, frame, goal, T_target, loose, how, then)
+    v = _verdict(model, state, q_prev, frame, goal, T_target, loose, how)
     q = None if v.q is None else tuple(float(x) for x in v.q)
     short = stopped_short(state)
-    adapted = ", ".join(a for a in (
-        f"goal posture {v.posture}" if v.posture else "",
-        f"stops {short * 100:.1f} cm short of its target" if short > 0 else "") if a)
+    adapted = f"stops {short * 100:.1f} cm short of its target" if short > 0 else ""
     return StateCheck(state.index, state.operation, state.robot, v.ok, time.perf_counter() - t0,
                       v.residual, v.reason, v.min_distance_m, q, v.method,
                       loose.held_names, v.relaxation_text(), parts, adapted), v.trajectory
-
-
-def _ahead(sct: SCT, state: SCTState, model: KinematicModel, q: np.ndarray, how: _Settings
-           ) -> LineAhead | None:
-    """The line after a planned state, which its goal posture must be able to follow."""
-    if not is_planned(state) or not how.collisions:
-        return None
-    position = sct.states.index(state)
-    after = line_after(sct.states, position)
-    frame = actuated_frame(after) if after is not None else None
-    T_target = target_frame_pose(after, model, q) if after is not None else None
-    if after is None or frame is None or T_target is None:
-        return None
-    return LineAhead(after, frame, T_target, may_touch(after), how.workspace)
 
 
 def _grasp_effects(state: SCTState) -> list[tuple[str, str, bool]]:
@@ -324,8 +304,7 @@ def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | 
                                if closed[state.robot] and not is_planned(state) else None)
                     check, traj = _check_state(model, state, q[state.robot], frame, pose,
                                                T_target, loose[state.robot], how,
-                                               moving.values(),
-                                               _ahead(sct, state, model, q[state.robot], how))
+                                               moving.values())
                 finally:
                     for part in parts:
                         detach(model, part)

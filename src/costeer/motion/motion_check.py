@@ -59,9 +59,6 @@ class MotionVerdict:
     relaxed: tuple[float, float] | None = None
     """(position [m], angle [rad]) the answer lies beyond the aimed tolerance, when the
     target was relaxed (by at most the ``relax`` given); None when it was met."""
-    posture: str = ""
-    """Why the goal's arm posture is not the IK's nearest one (``for the line after it``:
-    :mod:`costeer.motion.ahead`), else empty."""
 
     def relaxation_text(self) -> str:
         """``relaxed by 0.4 mm, 0.6 deg`` or empty."""
@@ -89,12 +86,7 @@ def closest(model: KinematicModel, qs: Iterable[np.ndarray]) -> tuple[float, str
 
 
 def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
-        extra: Sequence[Constraint] = (), goal_seed: np.ndarray | None = None) -> IkResult:
-    if goal_seed is not None:  # a chosen posture (see costeer.motion.ahead): stay in it
-        ik = solve_ik(model, [c, *extra], nominal_q=goal_seed, seed_q=goal_seed,
-                      options=SolverOptions(restarts=0))
-        if ik.ok:
-            return ik
+        extra: Sequence[Constraint] = ()) -> IkResult:
     ik = solve_ik(model, [c, *extra], nominal_q=q_prev, seed_q=q_prev,
                   options=SolverOptions(restarts=0))
     if not ik.ok:  # the home posture is a natural second seed, then restarts around it
@@ -106,11 +98,10 @@ def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
 
 
 def _reach(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
-           extra: Sequence[Constraint], relax: tuple[float, float],
-           goal_seed: np.ndarray | None = None
+           extra: Sequence[Constraint], relax: tuple[float, float]
            ) -> tuple[IkResult, PoseConstraint, tuple[float, float] | None]:
     """IK of ``c``, else of ``c`` relaxed by at most ``relax``: (answer, constraint, excess)."""
-    ik = _ik(model, q_prev, c, extra, goal_seed)
+    ik = _ik(model, q_prev, c, extra)
     if ik.ok or not any(r > 0 for r in relax):
         return ik, c, None
     wide = c.relaxed(*relax)
@@ -182,17 +173,15 @@ def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
 def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *,
                  options: TrajectoryOptions, collisions: bool, min_distance_m: float = 0.0,
                  seed: int = 0, goal_constraints: Sequence[Constraint] = (),
-                 relax: tuple[float, float] = (0.0, 0.0),
-                 goal_seed: np.ndarray | None = None) -> MotionVerdict:
+                 relax: tuple[float, float] = (0.0, 0.0)) -> MotionVerdict:
     """Reach ``c`` from ``q_prev`` (contact filters already applied by the caller).
 
     ``goal_constraints`` hold at the goal configuration only (a margin from the joint
     limits, so that the motions after this one have room). ``relax``: by how much
     (position [m], angle [rad]) ``c`` may widen when it is out of reach (reported in
-    :attr:`MotionVerdict.relaxed`). ``goal_seed``: a goal posture to stay in (the goal IK
-    starts there and stays near it), else the IK starts from ``q_prev``.
+    :attr:`MotionVerdict.relaxed`).
     """
-    ik, c_goal, relaxed = _reach(model, q_prev, c, goal_constraints, relax, goal_seed)
+    ik, c_goal, relaxed = _reach(model, q_prev, c, goal_constraints, relax)
     residual = max(ik.violations["target"].values())
     if not ik.ok:
         return MotionVerdict(False, miss_text(model, c, ik), residual, None, None, "-",

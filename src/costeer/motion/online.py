@@ -18,16 +18,14 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager, contextmanager, nullcontext
-from dataclasses import dataclass, field, replace
-from itertools import islice
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol, TypedDict, Unpack, runtime_checkable
 
 import numpy as np
 
 from costeer.geometry import Box, Pose
-from costeer.motion.ahead import line_postures
 from costeer.motion.attached import allow_start_contact, attach, detach, rest
-from costeer.motion.cartesian import LineAhead, check_cartesian
+from costeer.motion.cartesian import check_cartesian
 from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
@@ -82,9 +80,6 @@ class MotionRequest:
     """How much the position tolerance may widen when the goal is out of reach [m]
     (:func:`~costeer.motion.targets.planning_tolerances`: up to the state's own)."""
     relax_angle_rad: float = 0.0
-    then: LineAhead | None = None
-    """The Cartesian state that follows, whose path the goal posture must be able to follow
-    (the check passes the same: :func:`plan_to_pose`)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -174,9 +169,6 @@ class MotionPlan:
     relaxed: str = ""
     """``relaxed by 0.4 mm, 0.6 deg`` when the goal was relaxed (within the state's own
     tolerance), else empty."""
-    posture: str = ""
-    """Why the goal's arm posture is not the IK's nearest (``for the line after it``), else
-    empty."""
     unsupported: bool = False
     """The planner has no model of this robot: the executor drives the state with its
     Cartesian controller instead (any other failure fails the state)."""
@@ -256,8 +248,7 @@ class OnlinePlanner:
                     model, q0, c, workspace=request.workspace,
                     clearances_m=self.clearances_m,
                     limit_margin=self._limit_margin(model, request), options=self.options,
-                    seed=request.seed, relax=(request.relax_position_m, request.relax_angle_rad),
-                    then=request.then)
+                    seed=request.seed, relax=(request.relax_position_m, request.relax_angle_rad))
             path = None
             if verdict.ok and verdict.trajectory is not None:
                 path = self._timed(model, verdict.trajectory, request, verdict.method,
@@ -265,8 +256,7 @@ class OnlinePlanner:
         elapsed = time.perf_counter() - t0
         if path is None:
             return MotionPlan(False, verdict.reason, None, elapsed, blocked=verdict.blocked)
-        return MotionPlan(True, "ok", path, elapsed, relaxed=verdict.relaxation_text(),
-                          posture=verdict.posture)
+        return MotionPlan(True, "ok", path, elapsed, relaxed=verdict.relaxation_text())
 
     def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
         """Follow a Cartesian state's path from the measured configuration, as the check
@@ -346,42 +336,15 @@ class OnlinePlanner:
 def plan_to_pose(model: KinematicModel, q0: np.ndarray, c: PoseConstraint, *,
                  workspace: Box | None, clearances_m: Sequence[float],
                  limit_margin: Sequence[JointLimits], options: TrajectoryOptions = _OPTIONS,
-                 seed: int = 0, relax: tuple[float, float] = (0.0, 0.0),
-                 then: LineAhead | None = None) -> tuple[MotionVerdict, float]:
+                 seed: int = 0, relax: tuple[float, float] = (0.0, 0.0)
+                 ) -> tuple[MotionVerdict, float]:
     """The point-to-point motion execution plans, as the check plans it: (verdict, clearance).
 
     The link of ``c`` stays inside ``workspace``; pairs closer than the clearance at ``q0``
     are ignored for this motion; the motion keeps the first of ``clearances_m`` it can; its
     goal keeps ``limit_margin`` where it can (last resort: a goal at a joint limit). Loose
-    and held objects must already be in the model. ``then``: the Cartesian state that
-    follows; when its path cannot be followed from the goal found, another goal posture
-    from which it can is planned to (:mod:`costeer.motion.ahead`), else the first answer
-    stands (the next state's check names why).
+    and held objects must already be in the model.
     """
-    verdict, clearance = _plan(model, q0, c, workspace, clearances_m, limit_margin, options,
-                               seed, relax)
-    if then is None or not verdict.ok or verdict.q is None:
-        return verdict, clearance
-    if then.check(model, verdict.q).ok:
-        return verdict, clearance
-    goals = line_postures(model, c, list(limit_margin), q0, then, [verdict.q])
-    for goal in islice(goals, _AHEAD_TRIES):
-        other, at = _plan(model, q0, c, workspace, clearances_m, limit_margin, options, seed,
-                          relax, goal)
-        if other.ok and other.q is not None and then.check(model, other.q).ok:
-            return replace(other, posture="for the line after it"), at
-    return verdict, clearance
-
-
-_AHEAD_TRIES = 3
-"""Goal postures the next state's line can follow that a planned motion tries to reach."""
-
-
-def _plan(model: KinematicModel, q0: np.ndarray, c: PoseConstraint, workspace: Box | None,
-          clearances_m: Sequence[float], limit_margin: Sequence[JointLimits],
-          options: TrajectoryOptions, seed: int, relax: tuple[float, float],
-          goal_seed: np.ndarray | None = None) -> tuple[MotionVerdict, float]:
-    """:func:`plan_to_pose` to the goal the IK finds (near ``goal_seed`` when given)."""
     tries = [(clearance, list(limit_margin)) for clearance in clearances_m]
     if limit_margin:
         tries.append((clearances_m[-1], []))
@@ -395,8 +358,7 @@ def _plan(model: KinematicModel, q0: np.ndarray, c: PoseConstraint, workspace: B
         with keep, allow_start_contact(model, q0, clearance + 0.002):
             verdict = check_motion(model, q0, c, options=options, collisions=True,
                                    min_distance_m=clearance, seed=seed,
-                                   goal_constraints=goal_constraints, relax=relax,
-                                   goal_seed=goal_seed)
+                                   goal_constraints=goal_constraints, relax=relax)
         if verdict.ok and verdict.trajectory is not None:
             return verdict, clearance
         if verdict.reason.startswith("target out of reach"):

@@ -15,7 +15,7 @@ planned point-to-point motion aims and how far it may be relaxed.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -28,8 +28,8 @@ if TYPE_CHECKING:
     from costeer.motion.model import KinematicModel
     from costeer.sct.model import SCTState, TransitionSpec
 
-__all__ = ["PlanningTolerance", "actuated_frame", "goal_pose", "is_planned", "line_after",
-           "may_touch", "planning_tolerances", "state_target", "target_frame_pose"]
+__all__ = ["PlanningTolerance", "actuated_frame", "goal_pose", "is_planned", "may_touch",
+           "planning_tolerances", "state_target", "target_frame_pose"]
 
 _CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
 
@@ -60,25 +60,6 @@ def is_planned(state: SCTState) -> bool:
     """Whether execution plans a joint path into this state (a point-to-point motion)."""
     return (state.mapping.kind == "path_start_stop" and state.target.kind == "frame"
             and state.constraint.kind == "none" and state.motion_ref is not None)
-
-
-def line_after(states: Sequence[SCTState], position: int) -> SCTState | None:
-    """The Cartesian state the arm goes on with after the planned state at ``position``: the
-    next state of the same robot that moves a link frame (past finger motions), when the
-    Cartesian controller drives it and nothing is grasped or released on the way; None
-    otherwise. The one rule for the check and for execution
-    (:class:`~costeer.motion.cartesian.LineAhead`)."""
-    robot = states[position].robot
-    for k, s in enumerate(states[position + 1:], start=position + 1):
-        if s.robot != robot or any(lit.atom.predicate == "grasped"
-                                   for lit in states[k - 1].block_effect):
-            return None
-        if s.target.kind == "fingers":
-            continue
-        planned = is_planned(s) or s.target.kind != "frame"
-        on_link = s.motion_ref is not None and s.motion_ref.link is not None
-        return s if not planned and on_link else None
-    return None
 
 
 def may_touch(state: SCTState) -> tuple[str, ...]:
