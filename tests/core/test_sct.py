@@ -137,6 +137,10 @@ def test_every_missing_name_is_said_in_plain_words(demo1, ref, words) -> None:
         ('operation(rob, "move_fingers", micro.frames.button_contact)', ["fingers"]),
         ('operation(rmset.fingertip, "reach_position", micro.frames.button_contact, '
          'end_effector_force = {axis: "w", value: 3})', ["end_effector_force", "axis"]),
+        ('operation(rmset.fingertip, "reach_position", micro.frames.button_contact, '
+         'use_constraint = "line", shortfall = -0.02)', ["shortfall", ">= 0", "-0.02"]),
+        ('operation(rmset.fingertip, "reach_position", micro.frames.button_contact, '
+         'shortfall = 0.02)', ["shortfall", "on a line", "'none'"]),
     ],
 )
 def test_primitives_check_their_keywords(demo1, op: str, words: list[str]) -> None:
