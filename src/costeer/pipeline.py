@@ -128,6 +128,34 @@ def _symmetric(sct: SCT, world: World) -> SCT:
     return choose_symmetric_grasps(sct, world)
 
 
+def _exhausted(exclude: tuple[GroundedAction, ...], excluded: set[str], library: CatLibrary,
+               world: World) -> list[GroundedAction]:
+    """The groundings the planner must avoid: those whose every variant (the authored sets
+    and each declared alternative, :mod:`costeer.sct.alternatives`) is excluded."""
+    from costeer.sct.alternatives import variants
+
+    out: list[GroundedAction] = []
+    for g in exclude:
+        base = g.base
+        if base not in out and all(str(v) in excluded for v in variants(library, world, base)):
+            out.append(base)
+    return out
+
+
+def _alternatives(sct: SCT, library: CatLibrary, world: World, state: WorldState,
+                  excluded: set[str]) -> SCT:
+    """The SCT with each set that declares alternatives replaced by the first one the arm
+    reaches (:mod:`costeer.motion.alternative_sets`), skipping excluded variants; imported
+    only when a plan uses such a set."""
+    from costeer.sct.alternatives import has_alternatives
+
+    if not has_alternatives(sct.plan, library, world):
+        return sct
+    from costeer.motion.alternative_sets import choose_alternative_sets
+
+    return choose_alternative_sets(sct, library, world, state, excluded)
+
+
 def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = None,
               state: WorldState | None = None, timeout_s: float = 30.0,
               exclude: Iterable[GroundedAction] = ()) -> PlannedTask:
@@ -136,13 +164,17 @@ def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = No
         goal = parse_goal(goal, world, library)
     state = state or WorldState.initial(world)
     facts: frozenset[Atom] = state.facts
-    result = plan(library, world, goal, facts, timeout_s=timeout_s, exclude=exclude)
+    exclude = tuple(exclude)
+    excluded = {str(g) for g in exclude}
+    result = plan(library, world, goal, facts, timeout_s=timeout_s,
+                  exclude=_exhausted(exclude, excluded, library, world))
     sct = None
     sct_s = 0.0
     if result.found:
         t0 = time.perf_counter()
         sct = generate(result.steps, library, world, state, goal=result.goal)
         sct = _symmetric(sct, world)
+        sct = _alternatives(sct, library, world, state, excluded)
         sct_s = time.perf_counter() - t0
     timings = Timings(result.timings.domain_s, result.timings.search_s, sct_s)
     return PlannedTask(world, library, result, sct, timings)

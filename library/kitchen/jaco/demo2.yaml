@@ -99,6 +99,25 @@ instances:
           # (the grasp's tolerance); at 0.105 that put the axis past the pads' ends: it slipped.
           grasp: {xyz: [-0.099, 0.0, 0.05], rpy: [0, 1.5708, 0]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+          # When neither this grasp nor a symmetric copy is in reach (the handle towards
+          # the arm: every copy asks the hand to come from behind the mug), take it by the
+          # handle (docs/world-format.md, "alternatives").
+          alternatives: [grasp_by_handle]
+      grasp_by_handle:
+        edan_arm:
+          # The hand comes along the mug's -X onto the handle's upright bar (its centre 0.064
+          # m out on +X), the mug's body ahead of the hand; the fingers close across the bar
+          # (mug Y) at the height of the body grasp, so a place that targets the hand puts
+          # the mug at the same height, 0.073 m further along the hand's approach. The bar's
+          # centre 0.108 m along hand Z: the pads (0.095-0.113) still hold it when a person
+          # stops 10 mm short, and the fingertips stay 2 cm clear of the body.
+          open_hand: {fingers: [0.0, 0.0]}
+          # The pads meet at 1.3 rad about 1 cm apart, on the 1 cm bar: 1.5 rad (the
+          # joints stop at 1.51) squeezes it at the finger servos' 2 N m.
+          closed_hand: {fingers: [1.5, 1.5]}
+          pre_grasp: {xyz: [0.272, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
+          grasp: {xyz: [0.172, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:
   - (free edan_arm)

@@ -29,6 +29,8 @@ __all__ = [
     "WRIST_SITE",
     "build_mjcf",
     "finger_actuator_names",
+    "squeeze_m",
+    "squeeze_range",
     "spec_from_urdf",
 ]
 
@@ -46,6 +48,25 @@ def finger_actuator_names(spec: RobotSpec) -> tuple[str, ...]:
     """Actuator names of the fingers: one for coupled fingers, else one per finger joint."""
     joints = spec.finger_joints[:1] if spec.finger_mimic else spec.finger_joints
     return tuple(f"{j}_servo" for j in joints)
+
+
+def squeeze_m(spec: RobotSpec, index: int) -> float:
+    """How far past the end of its travel finger ``index``'s servo aims when commanded to
+    that end on the closing side (m or rad, signed in the closing direction): ``force / kp``,
+    so a finger that an object stops pushes with the spec's grasp force whatever the object's
+    width, as a force-controlled hand (the Franka hand's ``grasp``) does; a position servo
+    aimed at the Panda's 0 m squeezed a 1 cm mug handle with only kp x 5 mm = 10 N, and the
+    handle turned in the fingers."""
+    sign = 1.0 if spec.finger_closed[index] >= spec.finger_open[index] else -1.0
+    return sign * spec.finger_force / spec.finger_kp
+
+
+def squeeze_range(spec: RobotSpec, index: int, joint_range: Any) -> list[float]:
+    """The finger servo's control range: the joint's, widened by :func:`squeeze_m` on the
+    closing side."""
+    lo, hi = float(joint_range[0]), float(joint_range[1])
+    past = squeeze_m(spec, index)
+    return [lo + min(past, 0.0), hi + max(past, 0.0)]
 
 
 def _subtree(spec_body) -> list:
@@ -133,7 +154,7 @@ def build_mjcf(spec: RobotSpec, urdf: ET.ElementTree[ET.Element],
         act = mj.add_actuator(name=act_name, target=joint_name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_position(kp=spec.finger_kp, kv=0.1 * spec.finger_kp ** 0.5)
         act.ctrllimited = True
-        act.ctrlrange = joint.range
+        act.ctrlrange = squeeze_range(spec, spec.finger_joints.index(joint_name), joint.range)
         act.forcelimited = True
         act.forcerange = [-spec.finger_force, spec.finger_force]
 

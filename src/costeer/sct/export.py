@@ -149,7 +149,9 @@ def from_dict(data: dict[str, Any]) -> SCT:
         blocks = tuple(SCTBlock(b["action_index"], b["name"], b["first"], b["last"],
                                 tuple(_literal(x) for x in b["effect"]))
                        for b in data["blocks"])
-        plan = tuple(GroundedAction(p["action"], tuple(p["args"])) for p in data["plan"])
+        plan = tuple(GroundedAction(p["action"], tuple(p["args"]),
+                                    tuple(tuple(x) for x in p.get("sets", ())))
+                     for p in data["plan"])
         facts = frozenset(f for f in (parse_formula(x) for x in data["initial_facts"])
                           if isinstance(f, Atom))
         goal = parse_formula(data["goal"]) if data.get("goal") else None

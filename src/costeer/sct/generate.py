@@ -37,7 +37,8 @@ def generate(plan: Iterable[Any], library: CatLibrary, world: World,
             raise GroundingError(f"{step}: {action.name} takes {len(action.parameters)} "
                                  f"arguments, got {len(args)}")
         label = f"{action.name}({', '.join(args)})"
-        grounder = Grounder(world, state, action, args, label)
+        using = {(inst, name): alt for inst, name, alt in getattr(step, "sets", ())}
+        grounder = Grounder(world, state, action, args, label, using)
         var_binding = {p.variable: a for p, a in zip(action.parameters, args, strict=True)}
         for block in action.blocks:
             first = len(states)

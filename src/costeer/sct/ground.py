@@ -56,8 +56,11 @@ class Grounder:
     """Resolves references of one action under a binding of its parameters to instances."""
 
     def __init__(self, world: World, state: WorldState, action: CatAction,
-                 args: tuple[str, ...], where: str):
+                 args: tuple[str, ...], where: str,
+                 sets: Mapping[tuple[str, str], str] | None = None):
         self.world, self.state, self.action, self.where = world, state, action, where
+        self.sets = dict(sets or {})
+        """(instance, set) -> the alternative set used in its place (a grounding's ``sets``)."""
         self.binding: dict[str, Instance] = {}
         for param, arg in zip(action.parameters, args, strict=True):
             self.binding[param.name] = world.instance(arg)
@@ -130,13 +133,14 @@ class Grounder:
                 raise self._missing(where, ref, name, self.binding, "parameter named",
                                     "parameters")
             robot = self.binding[name]
-            per_robot = node.instance.sets[node.set_name]
+            set_name = self.sets.get((node.instance.name, node.set_name), node.set_name)
+            per_robot = node.instance.sets.get(set_name, {})
             if robot.name not in per_robot:
                 raise GroundingError(
-                    f"{where}: cannot ground {str(ref)!r}: set {node.set_name!r} of "
+                    f"{where}: cannot ground {str(ref)!r}: set {set_name!r} of "
                     f"{node.instance.name!r} has no entry for {robot.name!r}; it has entries "
                     f"for: {', '.join(sorted(per_robot)) or 'nobody'}", ref.location)
-            return _SetScope(node.instance, node.set_name, robot, per_robot[robot.name])
+            return _SetScope(node.instance, set_name, robot, per_robot[robot.name])
         if isinstance(node, _SetScope) and kind == "attr":
             if name not in node.entries:
                 raise self._missing(where, ref, name, node.entries,

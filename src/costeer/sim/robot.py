@@ -17,7 +17,7 @@ from costeer.errors import RobotError
 from costeer.geometry import Pose
 from costeer.robot.controllers import DEFAULT_LIMITS, ControllerLimits, DiffIKController
 from costeer.robot.interface import WORLD_FRAME, RobotInfo, RobotState, Wrench, wrench_in
-from costeer.robot.mjcf import WRIST_SITE, finger_actuator_names
+from costeer.robot.mjcf import WRIST_SITE, finger_actuator_names, squeeze_m
 from costeer.sim.ik_model import build_ik_model, self_collision_pairs
 
 if TYPE_CHECKING:
@@ -52,6 +52,8 @@ class SimRobot:
         hi = np.array([lim.upper for lim in d.finger_limits])
         self._finger_speed = np.array([lim.velocity for lim in d.finger_limits])
         self._finger_target = np.array(d.finger_open, dtype=float)
+        self._squeeze = np.array([squeeze_m(d.spec, i) for i in range(len(d.finger_joints))])
+        self._travel_end = np.where(self._squeeze < 0, lo, hi)
         ik_model = build_ik_model(sim.scene, instance)
         self.controller = DiffIKController(
             ik_model, [name(j) for j in d.arm_joints],
@@ -152,9 +154,15 @@ class SimRobot:
         data.ctrl[self._finger_act] = self._finger_goal()
 
     def _finger_goal(self) -> np.ndarray:
+        """The servo targets: a finger commanded to the end of its travel on the closing side
+        (the Panda's 0 m) aims :func:`~costeer.robot.mjcf.squeeze_m` past it, so what it
+        closes on is held with the spec's grasp force whatever its width; with nothing to
+        hold, the joint's limit stops it where it stopped before."""
+        at_end = np.abs(self._finger_target - self._travel_end) <= 1e-9
+        goal = self._finger_target + np.where(at_end, self._squeeze, 0.0)
         if len(self._finger_act) == 1:  # coupled fingers: one motor
-            return np.array([float(np.mean(self._finger_target))])
-        return self._finger_target
+            return np.array([float(np.mean(goal))])
+        return goal
 
     def control_tick(self) -> None:
         data = self._sim.data

@@ -38,12 +38,26 @@ class GroundedAction:
 
     action: str
     args: tuple[str, ...]
+    sets: tuple[tuple[str, str, str], ...] = ()
+    """Alternative object-robot sets this grounding uses: ``(instance, set, alternative)``
+    reads "where the CAT uses ``instance.sets.set``, use ``instance.sets.alternative``"
+    (a set's ``alternatives`` entry, :mod:`costeer.sct.alternatives`). Empty: the sets the
+    CAT names. The planner sees only ``action`` and ``args``."""
 
     def __str__(self) -> str:
-        return f"{self.action}({', '.join(self.args)})"
+        using = "".join(f" using {i}.sets.{alt}" for i, _s, alt in self.sets)
+        return f"{self.action}({', '.join(self.args)}){using}"
+
+    @property
+    def base(self) -> GroundedAction:
+        """The grounding with the sets the CAT names (what the planner plans with)."""
+        return GroundedAction(self.action, self.args) if self.sets else self
 
     def to_dict(self) -> dict[str, object]:
-        return {"action": self.action, "args": list(self.args)}
+        out: dict[str, object] = {"action": self.action, "args": list(self.args)}
+        if self.sets:
+            out["sets"] = [list(s) for s in self.sets]
+        return out
 
 
 @dataclass(frozen=True)

@@ -385,6 +385,7 @@ def _parse_world(text: str, source: str) -> World:
                     ename: _set_entry(ename, value, names, marks, (*spath, ename), fail)
                     for ename, value in entries.items()
                 }
+        _check_alternatives(iname, sets, marks, base, fail)
         pose = im.pose.pose() if im.pose is not None else None
         if im.pose is not None and im.pose.relative_to not in (None, WORLD):
             line, col = _mark(marks, (*base, "pose"))
@@ -444,6 +445,34 @@ def _check_relative(fm: _FrameModel, names: set[str], marks: Marks, path: tuple[
 
 def _not_finite(value: Any) -> str:
     return f"expected a finite number, got {value!r} (NaN and infinity are not positions)"
+
+
+def _check_alternatives(iname: str, sets: dict[str, dict[str, dict[str, Any]]], marks: Marks,
+                        base: tuple[Any, ...], fail: Any) -> None:
+    """A set's ``alternatives`` entry names other sets of the same instance, each with an
+    entry for the same robot that has every entry of the set (``costeer.sct.alternatives``)."""
+    for sname, per_robot in sets.items():
+        for rname, entries in per_robot.items():
+            if "alternatives" not in entries:
+                continue
+            where = (*base, "sets", sname, rname, "alternatives")
+            value = entries["alternatives"]
+            key = ".".join(map(str, where))
+            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                raise fail(f"{key}: expected a list of set names of {iname!r}, e.g. "
+                           "[grasp_by_handle]", *_mark(marks, where))
+            for alt in value:
+                if alt == sname or alt not in sets:
+                    raise fail(f"{key}: {alt!r} is not another set of {iname!r}; "
+                               f"{format_choices(alt, set(sets) - {sname}, 'sets')}",
+                               *_mark(marks, where))
+                if rname not in sets[alt]:
+                    raise fail(f"{key}: set {alt!r} of {iname!r} has no entry for {rname!r}",
+                               *_mark(marks, where))
+                missing = sorted(set(entries) - set(sets[alt][rname]) - {"alternatives"})
+                if missing:
+                    raise fail(f"{key}: set {alt!r} lacks entries of {sname!r} for {rname!r}: "
+                               f"{', '.join(missing)}", *_mark(marks, where))
 
 
 def _set_entry(name: str, value: Any, names: set[str], marks: Marks, path: tuple[Any, ...],
