@@ -31,8 +31,9 @@ from costeer.robot.spec import RobotSpec
 
 __all__ = ["PREP_VERSION", "JointLimit", "RobotDescription", "cache_dir", "prepare"]
 
-PREP_VERSION = 5
-"""Bump when the prepared files change for the same inputs."""
+PREP_VERSION = 6
+"""Bump when the prepared files change for the same inputs (6: the finger servos' control
+range reaches past the closing end, `costeer.robot.mjcf.squeeze_range`)."""
 
 
 @dataclass(frozen=True)
