@@ -113,7 +113,8 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
 
     if as_json:
         out = {
-            "plan": [s.to_dict() for s in result.steps] if result.found else None,
+            "plan": ([s.to_dict() for s in (sct.plan if sct is not None else result.steps)]
+                     if result.found else None),
             "goal": str(result.goal),
             "reason": result.reason or None,
             "sct": {"states": export.to_dict(sct)["states"]} if sct is not None else None,
@@ -131,7 +132,7 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
     click.echo(f"plan for {result.goal} ({len(result.steps)} CATs; domain "
                f"{t.domain_s * 1e3:.1f} ms, search {t.search_s * 1e3:.1f} ms, "
                f"SCT {t.sct_s * 1e3:.1f} ms):")
-    for step in result.steps:
+    for step in (sct.plan if sct is not None else result.steps):  # with alternative sets
         click.echo(f"  {step}")
     if result.reason:
         click.echo(f"  ({result.reason})")

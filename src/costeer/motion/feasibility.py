@@ -439,7 +439,7 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
             return RepairReport(False, tuple(attempts))
         report = (checker(task.sct, world) if checker is not None
                   else check_sct(task.sct, world, **check))
-        plan = tuple(str(s) for s in task.result.steps)
+        plan = tuple(str(s) for s in task.sct.plan)  # with the alternative sets chosen
         if report.ok:
             attempts.append(RepairAttempt(plan, names, report, "feasible"))
             return RepairReport(True, tuple(attempts), task)

@@ -29,9 +29,9 @@ __all__ = [
     "WRIST_SITE",
     "build_mjcf",
     "finger_actuator_names",
+    "spec_from_urdf",
     "squeeze_m",
     "squeeze_range",
-    "spec_from_urdf",
 ]
 
 VISUAL_GROUP = 2
