@@ -20,19 +20,29 @@ from collections.abc import Collection
 from dataclasses import replace
 from typing import Any
 
+import numpy as np
+
 from costeer.cat.library import CatLibrary
 from costeer.geometry import Pose
+from costeer.motion.constraints import PoseConstraint
+from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
-from costeer.motion.symmetric_grasp import _arm, _group, _reachable
+from costeer.motion.program import SolverOptions
+from costeer.motion.symmetric_grasp import _arm, _group
+from costeer.motion.targets import actuated_frame
 from costeer.robot.models import any_robot_spec
 from costeer.robot.spec import RobotSpec
 from costeer.sct.alternatives import alternatives_of, set_uses, variants
 from costeer.sct.generate import generate
-from costeer.sct.model import SCT
+from costeer.sct.model import SCT, SCTState
 from costeer.world.model import World
 from costeer.world.state import WorldState
 
 __all__ = ["choose_alternative_sets"]
+
+_SCREEN = SolverOptions(restarts=3)
+"""IK for the screen, as the symmetric screen's: a few restarts (the check judges the
+chosen variant with its own IK)."""
 
 
 def _prefixes(library: CatLibrary, world: World, step: Any) -> list[str]:
@@ -97,5 +107,29 @@ def _reaches(sct: SCT, index: int, variant: Any, library: CatLibrary, world: Wor
             models[robot] = _arm(r.robot, r.pose or Pose.identity()) if arm else None
         model = models[robot]
         if model is not None and not _reachable(model, states):
+            return False
+    return True
+
+
+def _reachable(model: KinematicModel, states: list[SCTState]) -> bool:
+    """IK from the arm's nominal posture at each pose target of the set (a ``reach_position``
+    target with the rotation the hand brings from the set's previous pose target), within
+    the state's tolerances; no collisions (the check judges the motions themselves)."""
+    rotation = None
+    for s in states:
+        frame = actuated_frame(s)
+        ref = s.target.frame
+        if frame is None or ref is None or ref.pose_world is None:
+            continue
+        if s.operation == "reach_full_pose":
+            goal = ref.pose_world
+        elif s.operation == "reach_position" and rotation is not None:
+            goal = Pose(rotation, ref.pose_world.translation_m)
+        else:
+            continue
+        rotation = goal.rotation
+        c = PoseConstraint(frame, goal, position_tol_m=s.transition.tolerance_m / np.sqrt(3.0),
+                           angle_tol_rad=s.transition.angle_tolerance_rad, name="target")
+        if not solve_ik(model, [c], nominal_q=model.nominal_q, options=_SCREEN).ok:
             return False
     return True
