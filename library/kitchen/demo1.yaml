@@ -97,7 +97,7 @@ instances:
           # When neither this grasp nor a symmetric copy is in reach (the handle towards
           # the arm: every copy asks the hand to come from behind the mug), take it by the
           # handle (docs/world-format.md, "alternatives").
-          alternatives: [grasp_by_handle]
+          alternatives: [grasp_by_handle, grasp_by_handle_left, grasp_by_handle_right]
       grasp_by_handle:
         edan_arm:
           # The hand comes along the mug's -X onto the handle's upright bar (its centre 0.064
@@ -112,6 +112,30 @@ instances:
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [0.272, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
           grasp: {xyz: [0.172, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+      grasp_by_handle_left:
+        edan_arm:
+          # grasp_by_handle with the approach turned +30 deg about the handle's upright bar
+          # (through its centre, 0.064 m out on +X): where the straight approach meets the
+          # microwave or leaves the arm's reach.
+          open_hand: {fingers: [0.04, 0.04]}
+          # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
+          # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
+          closed_hand: {fingers: [0.0, 0.0]}
+          pre_grasp: {xyz: [0.2441, 0.1040, 0.05], rpy: [0, 1.5708, 3.6652]}
+          grasp: {xyz: [0.1575, 0.0540, 0.05], rpy: [0, 1.5708, 3.6652]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+      grasp_by_handle_right:
+        edan_arm:
+          # grasp_by_handle with the approach turned -30 deg about the handle's upright bar
+          # (through its centre, 0.064 m out on +X): where the straight approach meets the
+          # microwave or leaves the arm's reach.
+          open_hand: {fingers: [0.04, 0.04]}
+          # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
+          # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
+          closed_hand: {fingers: [0.0, 0.0]}
+          pre_grasp: {xyz: [0.2441, -0.1040, 0.05], rpy: [0, 1.5708, 2.6180]}
+          grasp: {xyz: [0.1575, -0.0540, 0.05], rpy: [0, 1.5708, 2.6180]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:

@@ -45,8 +45,10 @@ def _edited(tmp_path, old: str, new: str):  # type: ignore[no-untyped-def]
 
 def test_the_grasp_has_the_handle_grasp_as_its_variant():
     world, library = _world()
-    assert variants(library, world, GRASP) == [GRASP, BY_HANDLE]
-    assert variants(library, world, BY_HANDLE) == [GRASP, BY_HANDLE]  # from any variant
+    turned = [replace(GRASP, sets=(("red_mug", "grasp", f"grasp_by_handle_{side}"),))
+              for side in ("left", "right")]
+    assert variants(library, world, GRASP) == [GRASP, BY_HANDLE, *turned]  # in file order
+    assert variants(library, world, BY_HANDLE) == variants(library, world, GRASP)
     opening = GroundedAction("_microwave.open", ("lab_microwave", "edan_arm"))
     assert variants(library, world, opening) == [opening]  # its set declares none
     assert str(BY_HANDLE) == str(GRASP) + " using red_mug.sets.grasp_by_handle"
@@ -55,12 +57,13 @@ def test_the_grasp_has_the_handle_grasp_as_its_variant():
 
 
 @pytest.mark.parametrize(("old", "new", "says"), [
-    ("alternatives: [grasp_by_handle]", "alternatives: [grasp_by_hande]",
+    ("alternatives: [grasp_by_handle,", "alternatives: [grasp_by_hande,",
      "did you mean 'grasp_by_handle'"),
-    ("alternatives: [grasp_by_handle]", "alternatives: [grasp]", "not another set"),
-    ("alternatives: [grasp_by_handle]", "alternatives: grasp_by_handle", "a list of set names"),
+    ("alternatives: [grasp_by_handle,", "alternatives: [grasp,", "not another set"),
+    ("alternatives: [grasp_by_handle, grasp_by_handle_left, grasp_by_handle_right]",
+     "alternatives: grasp_by_handle", "a list of set names"),
     ("          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}\n\ninit:", "\ninit:",
-     "lacks entries of 'grasp' for 'edan_arm': lift_axis"),
+     "set 'grasp_by_handle_right' lacks entries of 'grasp' for 'edan_arm': lift_axis"),
 ])
 def test_a_bad_alternatives_entry_is_refused_at_its_line(tmp_path, old, new, says):
     path = _edited(tmp_path, old, new)

@@ -100,7 +100,7 @@ instances:
           # When neither this grasp nor a symmetric copy is in reach (the handle towards
           # the arm: every copy asks the hand to come from behind the mug), take it by the
           # handle (docs/world-format.md, "alternatives").
-          alternatives: [grasp_by_handle]
+          alternatives: [grasp_by_handle, grasp_by_handle_left, grasp_by_handle_right]
       grasp_by_handle:
         edan_arm:
           # The hand comes along the mug's -X onto the handle's upright bar (its centre 0.064
@@ -115,6 +115,30 @@ instances:
           closed_hand: {fingers: [1.5, 1.5]}
           pre_grasp: {xyz: [0.272, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
           grasp: {xyz: [0.172, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+      grasp_by_handle_left:
+        edan_arm:
+          # grasp_by_handle with the approach turned +30 deg about the handle's upright bar
+          # (through its centre, 0.064 m out on +X): where the straight approach meets the
+          # microwave or leaves the arm's reach.
+          open_hand: {fingers: [0.0, 0.0]}
+          # The pads meet at 1.3 rad about 1 cm apart, on the 1 cm bar: 1.5 rad (the
+          # joints stop at 1.51) squeezes it at the finger servos' 2 N m.
+          closed_hand: {fingers: [1.5, 1.5]}
+          pre_grasp: {xyz: [0.2441, 0.1040, 0.05], rpy: [0, 1.5708, 3.6652]}
+          grasp: {xyz: [0.1575, 0.0540, 0.05], rpy: [0, 1.5708, 3.6652]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+      grasp_by_handle_right:
+        edan_arm:
+          # grasp_by_handle with the approach turned -30 deg about the handle's upright bar
+          # (through its centre, 0.064 m out on +X): where the straight approach meets the
+          # microwave or leaves the arm's reach.
+          open_hand: {fingers: [0.0, 0.0]}
+          # The pads meet at 1.3 rad about 1 cm apart, on the 1 cm bar: 1.5 rad (the
+          # joints stop at 1.51) squeezes it at the finger servos' 2 N m.
+          closed_hand: {fingers: [1.5, 1.5]}
+          pre_grasp: {xyz: [0.2441, -0.1040, 0.05], rpy: [0, 1.5708, 2.6180]}
+          grasp: {xyz: [0.1575, -0.0540, 0.05], rpy: [0, 1.5708, 2.6180]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:
