@@ -114,5 +114,8 @@ def test_an_excluded_variant_is_replaced_by_the_next_and_the_last_gives_the_grou
     world, library = _world(0.0)
     task = plan_task(world, library, exclude=[GRASP])
     assert _grasp_step(task.sct) == BY_HANDLE  # reachable or not, the next variant is tried
-    none = plan_task(world, library, exclude=[GRASP, BY_HANDLE])
+    every = variants(library, world, GRASP)
+    task = plan_task(world, library, exclude=every[:2])
+    assert _grasp_step(task.sct) in every[2:]  # the turned handle grasps are left
+    none = plan_task(world, library, exclude=every)
     assert not none.found  # the only grasp of the mug is given up: no plan
