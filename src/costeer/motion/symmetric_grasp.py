@@ -1,16 +1,17 @@
-"""Choose the symmetric copy of a grasp the arm can reach (a turned mug).
+"""Choose the symmetric copy of a grasp the arm can reach without touching the scene.
 
 An object-robot set is authored in its object's frame, so it turns with the object: a mug
 turned half round asks the hand to come from behind it, out of reach. When the object's
 template declares a symmetry (:mod:`costeer.objects.symmetry`), every turn of the set about
 the axis that keeps the excepted shapes (the handle) behind the body grasps the same body.
-:func:`choose_symmetric_grasps` keeps the authored set when the arm reaches its targets, and
-otherwise takes the reachable copy with the smallest turn. It runs inside
+:func:`choose_symmetric_grasps` judges the copies, nearest the authored one first, in the
+check's scene (:class:`~costeer.motion.grasp_screen.GraspScreen`: the pre-grasp, the straight
+grasp line and the lift) and takes the first that keeps
+:data:`~costeer.motion.grasp_screen.PREFERRED_CLEARANCE_M` from the scene; else the clearest
+copy free of collisions; else the first reachable one (or the authored one), so that the
+check names what is in the way (or what is out of reach). It runs inside
 :func:`costeer.pipeline.plan_task`, so ``plan --check``, execution and every replan read the
-same, turned frames (one rule, one place). Reachability is IK from the arm's nominal posture
-at each target of the set (the pose, or for a ``reach_position`` the position with the rotation
-the hand brings from the set's previous pose target), within the state's tolerances; no
-collisions (the check judges the motions themselves).
+same, turned frames (one rule, one place).
 """
 
 from __future__ import annotations
@@ -22,11 +23,8 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.motion.constraints import PoseConstraint
-from costeer.motion.ik import solve_ik
+from costeer.motion.grasp_screen import PREFERRED_CLEARANCE_M, CopyVerdict, GraspScreen
 from costeer.motion.model import KinematicModel
-from costeer.motion.program import SolverOptions
-from costeer.motion.targets import actuated_frame
 from costeer.objects.symmetry import Symmetry, clear_turns, symmetry_of
 from costeer.robot.models import any_robot_spec
 from costeer.robot.spec import RobotSpec
@@ -35,9 +33,8 @@ from costeer.sct.turn import set_frame_prefix, turn_set_frames
 
 __all__ = ["choose_symmetric_grasps", "symmetric_sets"]
 
-_SCREEN = SolverOptions(restarts=3)
-"""IK for the screen: a few restarts (a copy it misses is judged by the check's own IK when
-no copy passes; each failed solve with the default 10 restarts took ~2 s)."""
+_THOROUGH = 3
+"""How many touching copies get the thorough judgement when no copy is clear."""
 _MIN_RADIUS_M = 1e-3
 """A target closer than this to the axis says nothing about the hand's side."""
 
@@ -86,32 +83,16 @@ def _arm(robot: str, T_world_robot: Pose) -> KinematicModel:
     return KinematicModel.for_robot(robot, T_world_robot=T_world_robot, obstacles=[])
 
 
-def _reachable(model: KinematicModel, states: list[SCTState]) -> bool:
-    rotation = None
-    for s in states:
-        frame = actuated_frame(s)
-        ref = s.target.frame
-        if frame is None or ref is None or ref.pose_world is None:
-            continue
-        if s.operation == "reach_full_pose":
-            goal = ref.pose_world
-        elif s.operation == "reach_position" and rotation is not None:
-            goal = Pose(rotation, ref.pose_world.translation_m)
-        else:
-            continue
-        rotation = goal.rotation
-        c = PoseConstraint(frame, goal, position_tol_m=s.transition.tolerance_m / np.sqrt(3.0),
-                           angle_tol_rad=s.transition.angle_tolerance_rad, name="target")
-        if not solve_ik(model, [c], nominal_q=model.nominal_q, options=_SCREEN).ok:
-            return False
-    return True
+def _judged(sct: SCT, index: int, first: int) -> list[SCTState]:
+    """The states a copy is judged on: its grounded CAT's from the set's first target on
+    (the pre-grasp, the grasp line, the closing fingers, the lift)."""
+    return [s for s in sct.states if s.action_index == index and s.index >= first]
 
 
 def choose_symmetric_grasps(sct: SCT, world: Any,
                             models: Mapping[str, KinematicModel] | None = None) -> SCT:
-    """``sct`` with each symmetric object's set turned to the copy the arm reaches (the
-    authored one when it does, else the smallest reachable turn; the authored one when none
-    does, so the check names the target out of reach)."""
+    """``sct`` with each symmetric object's set turned to the copy the arm reaches clear of
+    the scene (see the module's docstring for the order of preference)."""
     chosen = sct
     built: dict[str, KinematicModel] = dict(models or {})
     for index, prefix, sym in symmetric_sets(sct, world):
@@ -125,9 +106,38 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
             if r.robot is None or not isinstance(any_robot_spec(r.robot), RobotSpec):
                 continue  # a humanoid's reach is judged by its own standing check
             built[robot] = _arm(r.robot, r.pose or Pose.identity())
-        for turn in clear_turns(sym, side):
-            candidate = turn_set_frames(chosen, index, prefix, sym.turn(turn)) if turn else chosen
-            if _reachable(built[robot], _group(candidate, index, prefix)):
-                chosen = candidate
-                break
+        first = min(s.index for s in states)
+        with GraspScreen(built[robot], world, chosen, first) as screen:
+            chosen = _choose(screen, chosen, index, prefix, sym, clear_turns(sym, side), first)
     return chosen
+
+
+def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetry,
+            turns: tuple[float, ...], first: int) -> SCT:
+    """The copy of the set to use, by the order of preference of the module's docstring:
+    the quick judgement of every copy first; the thorough one (a clear goal searched with
+    restarts) only when no copy is clear, on the :data:`_THOROUGH` least colliding ones
+    whose goal was taken."""
+    clearest: tuple[CopyVerdict, SCT] | None = None
+    touching: list[tuple[float, int, SCT, bool]] = []
+    for k, turn in enumerate(turns):
+        candidate = turn_set_frames(sct, index, prefix, sym.turn(turn)) if turn else sct
+        verdict = screen.judge(_judged(candidate, index, first))
+        if not verdict.reachable:
+            continue
+        if verdict.clear and verdict.clearance_m >= PREFERRED_CLEARANCE_M:
+            return candidate
+        if verdict.clear and (clearest is None
+                              or verdict.clearance_m > clearest[0].clearance_m):
+            clearest = (verdict, candidate)
+        if not verdict.clear:
+            touching.append((-verdict.clearance_m, k, candidate, verdict.goal_taken))
+    if clearest is not None:
+        return clearest[1]
+    reachable = min(touching, key=lambda t: t[1])[2] if touching else sct
+    taken = sorted((t for t in touching if t[3]), key=lambda t: t[:2])
+    for _depth, _k, candidate, _taken in taken[:_THOROUGH]:
+        verdict = screen.judge(_judged(candidate, index, first), thorough=True)
+        if verdict.clear:
+            return candidate
+    return reachable

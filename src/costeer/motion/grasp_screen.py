@@ -1,0 +1,214 @@
+"""Judge one copy of an object-robot set as the check will move it: reach and collisions.
+
+:mod:`costeer.motion.symmetric_grasp` chooses among the turned copies of a grasp set; a copy
+within reach can still put the wrist into the microwave at its pre-grasp, or a fingertip
+onto the microwave's panel on the straight line to the grasp, where another turn is free.
+:class:`GraspScreen` judges a copy's states (pre-grasp, the straight grasp line, the lift:
+every state of the set's grounded CAT from its first target on) in the scene the check uses
+for them, cheaply, without planning the motions between:
+
+- the scene is the check's (:func:`costeer.motion.feasibility.check_sct`): the world's
+  static shapes from the templates, the doors and buttons where the block effects before
+  the set leave them (:class:`~costeer.motion.parts.MovingParts`), the loose objects at
+  rest, the one the set grasps attached to the hand from its grasp on
+  (:class:`~costeer.motion.attached.LooseObjects`); all of it is registered in the
+  (obstacle-free, cached) arm model for the judgement and removed afterwards;
+- a planned state's goal: IK within the state's own tolerances (as far as the check may
+  relax) from the arm's nominal posture; when that answer touches the scene or comes within
+  :data:`PREFERRED_CLEARANCE_M`, IK with a minimum distance near it, as the check looks for a
+  clear goal. The path into it is the check's to plan (it can go round);
+- a Cartesian state: the check's own :func:`~costeer.motion.cartesian.check_cartesian` from
+  that goal, with the same allowed contacts (the target's object, the support a grasped
+  object is lifted off).
+
+The verdict says whether the copy is reachable, whether it is clear (no collision anywhere
+in the judged states), and its clearance: the smallest distance of the arm to the scene at
+its planned goals (the pre-grasp, where the turn decides where the wrist and elbow go). The
+straight lines are judged by collision alone: at the grasp the hand is as close to the
+table under the mug for every turn (link 7 of the Panda 6 mm above it), which says nothing
+about which turn to take.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
+from costeer.motion.cartesian import check_cartesian, waypoints
+from costeer.motion.constraints import MinimumDistanceConstraint, PoseConstraint
+from costeer.motion.ik import solve_ik
+from costeer.motion.online import CLEARANCES_M, LIMIT_MARGIN_RAD, limit_margin
+from costeer.motion.parts import MovingParts
+from costeer.motion.program import SolverOptions
+from costeer.motion.scene import scene_shapes
+from costeer.motion.targets import (
+    is_planned,
+    may_touch,
+    planning_tolerances,
+    state_target,
+    target_frame_pose,
+)
+
+if TYPE_CHECKING:
+    from costeer.motion.model import KinematicModel
+    from costeer.sct.model import SCT, SCTState
+
+__all__ = ["PREFERRED_CLEARANCE_M", "CopyVerdict", "GraspScreen"]
+
+PREFERRED_CLEARANCE_M = CLEARANCES_M[0]
+"""A copy whose judged configurations keep this far from the scene is taken at once (the
+widest clearance a planned motion tries to keep); closer ones only when no copy does."""
+_REACH = SolverOptions(restarts=3)
+"""IK for reach: a few restarts (a copy it misses is judged by the check's own IK when no
+copy passes; each failed solve with the default 10 restarts took ~2 s)."""
+_NUDGE = SolverOptions(restarts=0)
+"""The quick judgement's IK for a clear goal: one attempt from the first answer."""
+_CLEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.3)
+"""The thorough judgement's: restarts near the first answer (the check's ``_clear_goal``
+tries 12); each attempt with the minimum distance takes ~0.2 s."""
+_GOAL_MARGIN_M = 0.005
+"""Above the clearance asked of a clear goal, as the check asks it."""
+_NEAR_M = 0.05
+"""Distances beyond this are not measured (a copy this clear is clear)."""
+_GRASPED = "grasped"
+
+
+@dataclass(frozen=True)
+class CopyVerdict:
+    """What :meth:`GraspScreen.judge` found for one copy of a set."""
+
+    reachable: bool
+    """Every planned target of the copy is within reach (collisions aside)."""
+    clear: bool
+    """Reachable, and no judged configuration touches the scene."""
+    clearance_m: float
+    """The smallest distance of a robot part to the scene at the planned goals, or the
+    penetration that failed a line (at most 5 cm; negative: in collision) [m]."""
+    reason: str
+    """``ok`` or the first problem found (for logs and tests)."""
+    goal_taken: bool = False
+    """A planned goal touches the scene wherever the IK looked (a search with more
+    restarts may still find a clear one; a line that collides it would not change)."""
+
+
+class GraspScreen:
+    """The scene of one SCT's set for one arm, and the judgement of a copy's states in it.
+
+    Use as a context manager: the scene is registered in ``model`` on entry and removed on
+    exit, so a cached model comes back as it was.
+    """
+
+    def __init__(self, model: KinematicModel, world: Any, sct: SCT, first_state: int):
+        self.model = model
+        self.world = world
+        self.sct = sct
+        self.first_state = first_state
+        static, self.free = scene_shapes(world)
+        self._static = static
+        self._registered: list[Any] = []
+        arm = [n for n, a in zip(model.position_names, model.active, strict=True) if a]
+        self._margin = limit_margin(model, arm, LIMIT_MARGIN_RAD)
+
+    def __enter__(self) -> GraspScreen:
+        parts = MovingParts(self.world)
+        for s in self.sct.states[:self.first_state]:  # where the plan leaves doors, buttons
+            parts.apply(s.block_effect)
+        self._registered = [rest(self.model, "scene", self._static)]
+        self._registered += [rest(self.model, inst, shapes)
+                             for inst, shapes in parts.shapes().items()]
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for a in self._registered:
+            detach(self.model, a)
+        self._registered = []
+
+    def judge(self, states: Sequence[SCTState], thorough: bool = False) -> CopyVerdict:
+        """Judge ``states`` (one copy: the set's CAT from its first target on), in order.
+
+        A planned goal that touches the scene or comes closer than the preferred clearance
+        gets one IK with a minimum distance near it; ``thorough``: a search with restarts,
+        as the check's (for when no copy passed the quick judgement)."""
+        loose = LooseObjects(self.model, self.free)
+        try:
+            return self._walk(states, loose, _CLEAR if thorough else _NUDGE)
+        finally:
+            loose.clear()
+
+    def _walk(self, states: Sequence[SCTState], loose: LooseObjects,
+              search: SolverOptions) -> CopyVerdict:
+        model = self.model
+        q = np.array(model.nominal_q)
+        link = ""
+        clearance = _NEAR_M
+        for s in states:
+            target = state_target(s, model, q)
+            if target is not None:
+                frame, goal = target
+                link = frame.link
+                tol = planning_tolerances(s.transition)
+                c = PoseConstraint(frame, goal,
+                                   position_tol_m=tol.position_tol_m + tol.relax_position_m,
+                                   angle_tol_rad=tol.angle_tol_rad + tol.relax_angle_rad,
+                                   name="target")
+                if is_planned(s):
+                    ik = solve_ik(model, [c], nominal_q=q, options=_REACH)
+                    if not ik.ok:
+                        return CopyVerdict(False, False, clearance,
+                                           f"state {s.index} out of reach")
+                    q, (d_all, d_scene) = self._clear_goal(c, np.array(ik.q), search)
+                    clearance = min(clearance, d_scene)
+                    if d_all < 0.0:
+                        return CopyVerdict(True, False, clearance,
+                                           f"state {s.index}: every goal found touches the "
+                                           f"scene ({d_all * 100:.1f} cm)", goal_taken=True)
+                else:
+                    T_target = target_frame_pose(s, model, q) or goal
+                    path = waypoints(s, model.fk(q, frame), goal, T_target)
+                    with model.allow_contact(may_touch(s)), \
+                            allow_support_contact(model, loose.fresh):
+                        v = check_cartesian(model, q, c, path, collisions=True)
+                    loose.fresh = []
+                    if not v.ok or v.q is None:
+                        if v.min_distance_m is not None:
+                            clearance = min(clearance, v.min_distance_m)
+                        return CopyVerdict(True, False, clearance, f"state {s.index}: {v.reason}")
+                    q = np.array(v.q)
+            for lit in s.block_effect:  # the grasped object rides on the hand from here
+                atom = lit.atom
+                if (atom.predicate == _GRASPED and len(atom.args) == 2 and lit.positive
+                        and atom.args[1] == s.robot and link):
+                    loose.grasp(atom.args[0], link, q)
+        return CopyVerdict(True, True, clearance, "ok")
+
+    def _clear_goal(self, c: PoseConstraint, q: np.ndarray, search: SolverOptions
+                    ) -> tuple[np.ndarray, tuple[float, float]]:
+        """A goal for ``c`` near ``q`` that keeps the preferred clearance if one is found, else
+        the clearest found: (configuration, its (any pair, scene) distances)."""
+        model = self.model
+        best = (q, _clearance(model, q))
+        for wanted in (PREFERRED_CLEARANCE_M, 0.0):
+            if min(best[1]) >= wanted:
+                break
+            avoid = MinimumDistanceConstraint(min_m=wanted + _GOAL_MARGIN_M)
+            ik = solve_ik(model, [c, avoid, *self._margin], nominal_q=q, seed_q=q,
+                          options=search)
+            if ik.ok:
+                found = np.array(ik.q)
+                d = _clearance(model, found)
+                if min(d) > min(best[1]):
+                    best = (found, d)
+        return best
+
+
+def _clearance(model: KinematicModel, q: np.ndarray) -> tuple[float, float]:
+    """(smallest distance of any unfiltered pair, of a robot part to the scene) at ``q`` [m],
+    at most :data:`_NEAR_M`. Self-distances count as collisions, not as clearance (a wrist
+    2 cm from the elbow is how the arm is built)."""
+    pairs = model.distances(model.clip(q), _NEAR_M)
+    scene = [d for d, a, b in pairs if a.startswith("world:") != b.startswith("world:")]
+    return (min([_NEAR_M, *(d for d, _a, _b in pairs)]), min([_NEAR_M, *scene]))
