@@ -14,9 +14,9 @@ for them, cheaply, without planning the motions between:
   (:class:`~costeer.motion.attached.LooseObjects`); all of it is registered in the
   (obstacle-free, cached) arm model for the judgement and removed afterwards;
 - a planned state's goal: IK within the state's own tolerances (as far as the check may
-  relax) from the arm's nominal posture; when that answer touches the scene or comes within
-  :data:`PREFERRED_CLEARANCE_M`, IK with a minimum distance near it, as the check looks for a
-  clear goal. The path into it is the check's to plan (it can go round);
+  relax) from the arm's nominal posture; when that answer touches the scene, IK with a
+  minimum distance near it, as the check looks for a clear goal. The path into it is the
+  check's to plan (it can go round);
 - a Cartesian state: the check's own :func:`~costeer.motion.cartesian.check_cartesian` from
   that goal, with the same allowed contacts (the target's object, the support a grasped
   object is lifted off).
@@ -59,9 +59,10 @@ if TYPE_CHECKING:
 
 __all__ = ["PREFERRED_CLEARANCE_M", "CopyVerdict", "GraspScreen"]
 
-PREFERRED_CLEARANCE_M = CLEARANCES_M[0]
-"""A copy whose judged configurations keep this far from the scene is taken at once (the
-widest clearance a planned motion tries to keep); closer ones only when no copy does."""
+PREFERRED_CLEARANCE_M = CLEARANCES_M[1]
+"""A turned copy whose planned goals keep this far from the scene is taken at once (a
+clearance a planned motion can still keep; the Panda's pre-grasp of the shipped demo has
+link 7 6 mm above the table); closer ones only when no copy does."""
 _REACH = SolverOptions(restarts=3)
 """IK for reach: a few restarts (a copy it misses is judged by the check's own IK when no
 copy passes; each failed solve with the default 10 restarts took ~2 s)."""
@@ -130,9 +131,9 @@ class GraspScreen:
     def judge(self, states: Sequence[SCTState], thorough: bool = False) -> CopyVerdict:
         """Judge ``states`` (one copy: the set's CAT from its first target on), in order.
 
-        A planned goal that touches the scene or comes closer than the preferred clearance
-        gets one IK with a minimum distance near it; ``thorough``: a search with restarts,
-        as the check's (for when no copy passed the quick judgement)."""
+        A planned goal that touches the scene gets one IK with a minimum distance near it;
+        ``thorough``: a search with restarts, as the check's (for when no copy passed the
+        quick judgement)."""
         loose = LooseObjects(self.model, self.free)
         try:
             return self._walk(states, loose, _CLEAR if thorough else _NUDGE)
@@ -187,21 +188,20 @@ class GraspScreen:
 
     def _clear_goal(self, c: PoseConstraint, q: np.ndarray, search: SolverOptions
                     ) -> tuple[np.ndarray, tuple[float, float]]:
-        """A goal for ``c`` near ``q`` that keeps the preferred clearance if one is found, else
-        the clearest found: (configuration, its (any pair, scene) distances)."""
+        """``q`` when it is clear of the scene, else a clear goal for ``c`` near it if one is
+        found (the clearest found otherwise): (configuration, its (any pair, scene)
+        distances)."""
         model = self.model
         best = (q, _clearance(model, q))
-        for wanted in (PREFERRED_CLEARANCE_M, 0.0):
-            if min(best[1]) >= wanted:
-                break
-            avoid = MinimumDistanceConstraint(min_m=wanted + _GOAL_MARGIN_M)
-            ik = solve_ik(model, [c, avoid, *self._margin], nominal_q=q, seed_q=q,
-                          options=search)
-            if ik.ok:
-                found = np.array(ik.q)
-                d = _clearance(model, found)
-                if min(d) > min(best[1]):
-                    best = (found, d)
+        if min(best[1]) >= 0.0:
+            return best
+        avoid = MinimumDistanceConstraint(min_m=_GOAL_MARGIN_M)
+        ik = solve_ik(model, [c, avoid, *self._margin], nominal_q=q, seed_q=q, options=search)
+        if ik.ok:
+            found = np.array(ik.q)
+            d = _clearance(model, found)
+            if min(d) > min(best[1]):
+                best = (found, d)
         return best
 
 

@@ -6,10 +6,10 @@ template declares a symmetry (:mod:`costeer.objects.symmetry`), every turn of th
 the axis that keeps the excepted shapes (the handle) behind the body grasps the same body.
 :func:`choose_symmetric_grasps` judges the copies, nearest the authored one first, in the
 check's scene (:class:`~costeer.motion.grasp_screen.GraspScreen`: the pre-grasp, the straight
-grasp line and the lift) and takes the first that keeps
-:data:`~costeer.motion.grasp_screen.PREFERRED_CLEARANCE_M` from the scene; else the clearest
-copy free of collisions; else the first reachable one (or the authored one), so that the
-check names what is in the way (or what is out of reach). It runs inside
+grasp line and the lift). It keeps the authored set when it is free of collisions, else takes
+the first turned copy that keeps :data:`~costeer.motion.grasp_screen.PREFERRED_CLEARANCE_M`
+from the scene; else the clearest copy free of collisions; else the first reachable one (or
+the authored one), so that the check names what is in the way (or what is out of reach). It runs inside
 :func:`costeer.pipeline.plan_task`, so ``plan --check``, execution and every replan read the
 same, turned frames (one rule, one place).
 """
@@ -125,8 +125,8 @@ def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetr
         verdict = screen.judge(_judged(candidate, index, first))
         if not verdict.reachable:
             continue
-        if verdict.clear and verdict.clearance_m >= PREFERRED_CLEARANCE_M:
-            return candidate
+        if verdict.clear and (turn == 0.0 or verdict.clearance_m >= PREFERRED_CLEARANCE_M):
+            return candidate  # the author's word stands while it is clear
         if verdict.clear and (clearest is None
                               or verdict.clearance_m > clearest[0].clearance_m):
             clearest = (verdict, candidate)
