@@ -118,14 +118,16 @@ def parse_goal(text: str, world: World, library: CatLibrary | None = None,
     return goal
 
 
-def _symmetric(sct: SCT, world: World) -> SCT:
-    """The SCT with a symmetric object's grasp turned to a copy the arm reaches
-    (:mod:`costeer.motion.symmetric_grasp`); imported only when a symmetric set is used."""
+def _symmetric(sct: SCT, world: World, facts: frozenset[Atom]) -> SCT:
+    """The SCT with a symmetric object's grasp turned to a copy the arm reaches clear of the
+    scene (:mod:`costeer.motion.symmetric_grasp`); imported only when a symmetric set is
+    used. ``facts``: the state the plan starts from (a replan's doors as they are)."""
     from costeer.motion.symmetric_grasp import choose_symmetric_grasps, symmetric_sets
 
     if not symmetric_sets(sct, world):
         return sct
-    return choose_symmetric_grasps(sct, world)
+    return choose_symmetric_grasps(sct, world,
+                                   facts=None if facts == frozenset(world.init) else facts)
 
 
 def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = None,
@@ -142,7 +144,7 @@ def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = No
     if result.found:
         t0 = time.perf_counter()
         sct = generate(result.steps, library, world, state, goal=result.goal)
-        sct = _symmetric(sct, world)
+        sct = _symmetric(sct, world, facts)
         sct_s = time.perf_counter() - t0
     timings = Timings(result.timings.domain_s, result.timings.search_s, sct_s)
     return PlannedTask(world, library, result, sct, timings)

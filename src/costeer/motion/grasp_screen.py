@@ -31,7 +31,7 @@ about which turn to take.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -52,6 +52,7 @@ from costeer.motion.targets import (
     state_target,
     target_frame_pose,
 )
+from costeer.world import Atom, Literal
 
 if TYPE_CHECKING:
     from costeer.motion.model import KinematicModel
@@ -68,7 +69,7 @@ _REACH = SolverOptions(restarts=3)
 copy passes; each failed solve with the default 10 restarts took ~2 s)."""
 _NUDGE = SolverOptions(restarts=0)
 """The quick judgement's IK for a clear goal: one attempt from the first answer."""
-_CLEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.3)
+_CLEAR = SolverOptions(restarts=3, local_restarts=3, local_spread_rad=0.3)
 """The thorough judgement's: restarts near the first answer (the check's ``_clear_goal``
 tries 12); each attempt with the minimum distance takes ~0.2 s."""
 _GOAL_MARGIN_M = 0.005
@@ -103,11 +104,14 @@ class GraspScreen:
     exit, so a cached model comes back as it was.
     """
 
-    def __init__(self, model: KinematicModel, world: Any, sct: SCT, first_state: int):
+    def __init__(self, model: KinematicModel, world: Any, sct: SCT, first_state: int,
+                 facts: Iterable[Atom] | None = None):
         self.model = model
         self.world = world
         self.sct = sct
         self.first_state = first_state
+        self.facts = frozenset(facts) if facts is not None else None
+        """The facts the SCT starts from (a replan's), when not the world's initial ones."""
         static, self.free = scene_shapes(world)
         self._static = static
         self._registered: list[Any] = []
@@ -116,6 +120,10 @@ class GraspScreen:
 
     def __enter__(self) -> GraspScreen:
         parts = MovingParts(self.world)
+        if self.facts is not None:  # a replan starts where the task is now (a door open)
+            init = frozenset(self.world.init)
+            parts.apply([*(Literal(a) for a in self.facts - init),
+                         *(Literal(a, False) for a in init - self.facts)])
         for s in self.sct.states[:self.first_state]:  # where the plan leaves doors, buttons
             parts.apply(s.block_effect)
         self._registered = [rest(self.model, "scene", self._static)]

@@ -9,14 +9,14 @@ check's scene (:class:`~costeer.motion.grasp_screen.GraspScreen`: the pre-grasp,
 grasp line and the lift). It keeps the authored set when it is free of collisions, else takes
 the first turned copy that keeps :data:`~costeer.motion.grasp_screen.PREFERRED_CLEARANCE_M`
 from the scene; else the clearest copy free of collisions; else the first reachable one (or
-the authored one), so that the check names what is in the way (or what is out of reach). It runs inside
-:func:`costeer.pipeline.plan_task`, so ``plan --check``, execution and every replan read the
-same, turned frames (one rule, one place).
+the authored one), so that the check names what is in the way (or what is out of reach).
+It runs inside :func:`costeer.pipeline.plan_task`, so ``plan --check``, execution and every
+replan read the same, turned frames (one rule, one place).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from functools import lru_cache
 from typing import Any
 
@@ -30,11 +30,13 @@ from costeer.robot.models import any_robot_spec
 from costeer.robot.spec import RobotSpec
 from costeer.sct.model import SCT, SCTState
 from costeer.sct.turn import set_frame_prefix, turn_set_frames
+from costeer.world import Atom
 
 __all__ = ["choose_symmetric_grasps", "symmetric_sets"]
 
-_THOROUGH = 3
-"""How many touching copies get the thorough judgement when no copy is clear."""
+_THOROUGH = 1
+"""How many touching copies get the thorough judgement when no copy is clear (the least
+colliding: each costs ~1 s, and the check searches a clear goal again)."""
 _MIN_RADIUS_M = 1e-3
 """A target closer than this to the axis says nothing about the hand's side."""
 
@@ -90,9 +92,11 @@ def _judged(sct: SCT, index: int, first: int) -> list[SCTState]:
 
 
 def choose_symmetric_grasps(sct: SCT, world: Any,
-                            models: Mapping[str, KinematicModel] | None = None) -> SCT:
+                            models: Mapping[str, KinematicModel] | None = None,
+                            facts: Iterable[Atom] | None = None) -> SCT:
     """``sct`` with each symmetric object's set turned to the copy the arm reaches clear of
-    the scene (see the module's docstring for the order of preference)."""
+    the scene (see the module's docstring for the order of preference). ``facts``: what the
+    SCT starts from when not the world's initial facts (a replan: the doors as they are)."""
     chosen = sct
     built: dict[str, KinematicModel] = dict(models or {})
     for index, prefix, sym in symmetric_sets(sct, world):
@@ -107,7 +111,7 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
                 continue  # a humanoid's reach is judged by its own standing check
             built[robot] = _arm(r.robot, r.pose or Pose.identity())
         first = min(s.index for s in states)
-        with GraspScreen(built[robot], world, chosen, first) as screen:
+        with GraspScreen(built[robot], world, chosen, first, facts) as screen:
             chosen = _choose(screen, chosen, index, prefix, sym, clear_turns(sym, side), first)
     return chosen
 
