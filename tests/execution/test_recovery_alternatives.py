@@ -135,11 +135,13 @@ def test_a_run_whose_mug_is_out_of_reach_takes_the_other_one(tmp_path) -> None:
     report = run_task(RunSetup(autonomy="auto"), far, library, goal,
                       log_path=str(tmp_path / "l"))
     r = report.result
-    assert r.success and r.recoveries == 1, r.fault
-    (failure,) = r.failures
-    assert failure.action == f"_container.grasp(lab_table, {chosen}, edan_arm)"
-    assert failure.fault.kind == "motion_not_planned" and failure.excluded
-    assert "out of reach" in failure.fault.message
+    # the far mug's grasp, then each of its variants (the handle grasps), then the other mug
+    assert r.success and r.recoveries >= 1, r.fault
+    bad = f"_container.grasp(lab_table, {chosen}, edan_arm)"
+    assert r.failures and all(f.action.startswith(bad) for f in r.failures)
+    for failure in r.failures:
+        assert failure.fault.kind == "motion_not_planned" and failure.excluded
+        assert "out of reach" in failure.fault.message or "taken" in failure.fault.message
     assert f"(grasped {other} edan_arm)" in r.final_facts
 
 

@@ -130,7 +130,8 @@ def test_repair_takes_the_other_mug_when_the_chosen_one_is_out_of_reach(two_mugs
     first, last = repair.attempts[0], repair.attempts[-1]
     bad = f"_container.grasp(lab_table, {chosen}, edan_arm)"
     assert first.plan == (bad,) and "target out of reach" in first.reason
-    assert last.excluded == (bad,)
+    # the grounding, then each of its variants (the mug's handle grasps), one at a time
+    assert last.excluded[0] == bad and all(e.startswith(bad) for e in last.excluded)
     assert last.plan == (f"_container.grasp(lab_table, {other}, edan_arm)",)
     assert last.report is not None and last.report.ok
     assert repair.task.result.steps[0].args[1] == other

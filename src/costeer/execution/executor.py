@@ -48,6 +48,10 @@ from costeer.world.state import WorldState
 __all__ = ["ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
 
 
+_VARIANT_RECOVERIES = 8
+"""At most this many recoveries per one counted against ``max_recoveries`` (variants)."""
+
+
 @dataclass(frozen=True)
 class ExecutorConfig:
     """Rates, limits and input settings of a run."""
@@ -237,7 +241,8 @@ class Executor:
                 return None
             self._record(sct, fault)
             if not (fault.recoverable and self.recovery is not None
-                    and self.recoveries < self.config.max_recoveries):
+                    and self._counted_recoveries() < self.config.max_recoveries
+                    and self.recoveries < self.config.max_recoveries * _VARIANT_RECOVERIES):
                 return self._final(fault, "" if not fault.recoverable or self.recovery is None
                                    else f"{self.config.max_recoveries} recoveries used")
             self.robot.hold()
@@ -258,6 +263,15 @@ class Executor:
                            and 0 <= state.action_index < len(sct.plan) else None)
         self.failures.append(Failure(self.recoveries, i, action,
                                      tuple(str(s) for s in sct.plan), fault, False))
+
+    def _counted_recoveries(self) -> int:
+        """Recoveries counted against ``max_recoveries``: one that only moved on to another
+        variant (a set's declared alternative) of a grounding already excluded is not, as
+        ``check_and_repair`` counts groundings, so a mug's handle grasps do not use up the
+        recoveries another mug or order would get."""
+        bases = [getattr(g, "base", g) for g in self.excluded]
+        variant_retries = len(bases) - len({str(b) for b in bases})
+        return self.recoveries - variant_retries
 
     def _exclude(self, estimated_as_believed: bool) -> None:
         """Exclude the last failure's grounding from replanning when its motion failed in the
