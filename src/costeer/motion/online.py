@@ -272,10 +272,7 @@ class OnlinePlanner:
         model = self.models.get(request.robot)
         if model is None:
             return None
-        full = np.tile(np.asarray(model.nominal_q, float), (len(knots_q), 1))
-        for j, name in enumerate(names):
-            if name in model.position_names:
-                full[:, model.index(name)] = np.asarray(knots_q, float)[:, j]
+        full = _named_rows(model, names, knots_q)
         traj = TrajectoryResult(True, readonly(np.asarray(times_s, float)), readonly(full), {},
                                 0, 0.0, method)
         return self._timed(model, traj, request, method, None, 0.0)
@@ -288,10 +285,7 @@ class OnlinePlanner:
         model = self.models.get(request.robot)
         if model is None:
             return None
-        end = np.array(model.nominal_q, float)
-        for j, name in enumerate(names):
-            if name in model.position_names:
-                end[model.index(name)] = float(np.asarray(q_end, float)[j])
+        end = _named_rows(model, names, np.asarray(q_end, float)[None, :])[0]
         d_m, d_rad = model.fk(end, request.link).distance_to(request.T_w_link_goal)
         return float(d_m), float(d_rad)
 
@@ -416,6 +410,17 @@ def limit_margin(model: KinematicModel, joint_names: Sequence[str], margin_rad: 
         if np.isfinite(lo) and np.isfinite(hi) and hi - lo > 4 * margin_rad:
             lower[name], upper[name] = lo + margin_rad, hi - margin_rad
     return [JointLimits(lower, upper, name="limit_margin")] if lower else []
+
+
+def _named_rows(model: KinematicModel, names: Sequence[str], rows_q: np.ndarray) -> np.ndarray:
+    """Model configurations (one per row of ``rows_q``, whose columns are the positions
+    ``names``): the named positions the model has, its nominal posture elsewhere."""
+    rows_q = np.asarray(rows_q, float)
+    full = np.tile(np.asarray(model.nominal_q, float), (len(rows_q), 1))
+    for j, name in enumerate(names):
+        if name in model.position_names:
+            full[:, model.index(name)] = rows_q[:, j]
+    return full
 
 
 def _full_q(model: KinematicModel, request: MotionRequest | CartesianRequest) -> np.ndarray:
