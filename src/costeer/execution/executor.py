@@ -41,15 +41,12 @@ from costeer.execution.ticks import Tick, TickOutcome
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlanner
 from costeer.robot.interface import Robot
+from costeer.sct.alternatives import VARIANT_ATTEMPTS, groundings_tried
 from costeer.sct.model import SCT, SCTBlock, SCTState
 from costeer.world.facts import Atom, Literal
 from costeer.world.state import WorldState
 
 __all__ = ["ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
-
-
-_VARIANT_RECOVERIES = 8
-"""At most this many recoveries per one counted against ``max_recoveries`` (variants)."""
 
 
 @dataclass(frozen=True)
@@ -242,7 +239,7 @@ class Executor:
             self._record(sct, fault)
             if not (fault.recoverable and self.recovery is not None
                     and self._counted_recoveries() < self.config.max_recoveries
-                    and self.recoveries < self.config.max_recoveries * _VARIANT_RECOVERIES):
+                    and self.recoveries < self.config.max_recoveries * VARIANT_ATTEMPTS):
                 return self._final(fault, "" if not fault.recoverable or self.recovery is None
                                    else f"{self.config.max_recoveries} recoveries used")
             self.robot.hold()
@@ -269,9 +266,7 @@ class Executor:
         variant (a set's declared alternative) of a grounding already excluded is not, as
         ``check_and_repair`` counts groundings, so a mug's handle grasps do not use up the
         recoveries another mug or order would get."""
-        bases = [getattr(g, "base", g) for g in self.excluded]
-        variant_retries = len(bases) - len({str(b) for b in bases})
-        return self.recoveries - variant_retries
+        return self.recoveries - (len(self.excluded) - groundings_tried(self.excluded))
 
     def _exclude(self, estimated_as_believed: bool) -> None:
         """Exclude the last failure's grounding from replanning when its motion failed in the

@@ -415,10 +415,6 @@ class CheckOptions(TypedDict, total=False):
     limit_margin_rad: float
 
 
-_VARIANT_ATTEMPTS = 8
-"""At most this many attempts per grounding counted by ``max_attempts`` (its variants)."""
-
-
 def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | None = None, *,
                      max_attempts: int = 4, timeout_s: float = 30.0,
                      state: WorldState | None = None,
@@ -438,10 +434,10 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
             check["shapes"] = scene_shapes(world)[1] if check.get("collisions", True) else {}
     excluded: list[GroundedAction] = []
     attempts: list[RepairAttempt] = []
-    # ``max_attempts`` counts groundings: the variants of one (a set's declared alternatives,
-    # tried one at a time) do not use up the attempts another mug or order would get
-    while len({g.base for g in excluded}) < max_attempts and \
-            len(attempts) < max_attempts * _VARIANT_ATTEMPTS:
+    from costeer.sct.alternatives import VARIANT_ATTEMPTS, groundings_tried
+
+    while groundings_tried(excluded) < max_attempts and \
+            len(attempts) < max_attempts * VARIANT_ATTEMPTS:
         task = plan_task(world, library, goal, state=state, timeout_s=timeout_s,
                          exclude=excluded)
         names = tuple(str(e) for e in excluded)

@@ -20,7 +20,12 @@ from typing import Any
 from costeer.cat.library import CatLibrary
 from costeer.world.model import World
 
-__all__ = ["ALTERNATIVES_KEY", "alternatives_of", "has_alternatives", "set_uses", "variants"]
+__all__ = ["ALTERNATIVES_KEY", "VARIANT_ATTEMPTS", "alternatives_of", "groundings_tried",
+           "has_alternatives", "set_uses", "variants"]
+
+VARIANT_ATTEMPTS = 8
+"""At most this many attempts (check) or recoveries (execution) per one counted against their
+limit: the variants of one grounding, tried one at a time, count once."""
 
 ALTERNATIVES_KEY = "alternatives"
 """The set entry that lists a set's alternatives (set names of the same instance)."""
@@ -64,3 +69,10 @@ def has_alternatives(plan: Any, library: CatLibrary, world: World) -> bool:
     """Whether a grounding of ``plan`` uses a set that declares alternatives."""
     return any(alternatives_of(world, *use)
                for step in plan for use in set_uses(library, world, step))
+
+
+def groundings_tried(excluded: Any) -> int:
+    """How many groundings ``excluded`` (plan entries) rules out, a grounding and its variants
+    counting once: what the check's ``max_attempts`` and the executor's ``max_recoveries``
+    count, so a mug's handle grasps do not use up the tries another mug would get."""
+    return len({str(getattr(g, "base", g)) for g in excluded})
