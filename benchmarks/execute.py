@@ -37,7 +37,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _common import print_table, summary, write_json
 
 DEMOS = {1: "demo1.yaml", 2: "demo2.yaml", 3: "demo3.yaml"}
-SOURCES = {"auto": "auto", "user": "shared"}
+SOURCES = {"auto": "auto", "user": "shared", "check": ""}
+"""Source -> autonomy of the run; ``check`` runs the feasibility check alone (no execution):
+the rejected rate and each rejection's reason in seconds per scene, for triage."""
 ROBOTS = {"panda": "", "jaco": "jaco"}
 """Arm -> folder of its demo worlds under ``library/kitchen``."""
 SPREADS = ("narrow", "wide")
@@ -103,6 +105,10 @@ def run_one(job: Job) -> dict[str, Any]:
                            "wall_s": time.perf_counter() - t0}
     else:
         world = randomize_world(world, seed)
+    if source == "check":
+        why = why if spread == "wide" else _rejected(job, world, library)
+        return head | {"rejected": why is not None, "cause": why and f"rejected: {why}",
+                       "wall_s": time.perf_counter() - t0}
     try:
         report = run_task(RunSetup(autonomy=SOURCES[source], seed=seed, plan_motions=planned),
                           world, library, sim_world=truth)
@@ -197,7 +203,8 @@ def _progress() -> Any:
               help="Seeded scenes per demo and source.")
 @click.option("--demos", default="1,2,3", show_default=True, help="Demos to run.")
 @click.option("--sources", default="auto,user", show_default=True,
-              help="Command sources: auto (the Automaton), user (the simulated user).")
+              help="Command sources: auto (the Automaton), user (the simulated user), check "
+                   "(the feasibility check alone, no execution: rejected rate and reasons).")
 @click.option("--jobs", default=1, show_default=True, type=int,
               help="Worker processes (tick times are measured per process).")
 @click.option("--motion", "motion", type=click.Choice(["planned", "cartesian", "both"]),
@@ -240,7 +247,8 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread:
         task = bar.add_task(f"bench execute ({spread})", total=len(jobs_list), last="")
 
         def done(o: dict[str, Any]) -> None:
-            verdict = "ok" if o["success"] else "rejected" if o["rejected"] else "failed"
+            verdict = ("ok" if o["success"] else "rejected" if o["rejected"]
+                       else "accepted" if o["source"] == "check" else "failed")
             bar.update(task, advance=1, last=f"demo {o['demo']} {o['robot']} {o['source']} "
                        f"seed {o['seed']}: {verdict}")
 
@@ -254,7 +262,7 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread:
         mine = [o for o in outcomes if o["demo"] == d and o["source"] == s
                 and o["planned"] == m and o["robot"] == r]
         ok = [o for o in mine if o["success"]]
-        accepted = [o for o in mine if not o["rejected"]]
+        accepted = [] if s == "check" else [o for o in mine if not o["rejected"]]
         ticks[m].extend(t for o in mine for t in o["ticks_ms"])
         plans.extend(t for o in mine for t in o["plans_ms"])
         times = summary([o["time_s"] for o in ok]) if ok else {"median": float("nan")}
@@ -262,7 +270,7 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread:
             "demo": d, "robot": r, "source": s, "spread": spread, "runs": len(mine),
             "motion": "planned" if m else "cartesian",
             "success_rate": len(ok) / len(accepted) if accepted else float("nan"),
-            "rejected_rate": (len(mine) - len(accepted)) / len(mine) if mine
+            "rejected_rate": sum(1 for o in mine if o["rejected"]) / len(mine) if mine
             else float("nan"),
             "time_s": times,
             "constraint_violations": {
@@ -284,7 +292,7 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread:
                 "the scenes the check accepted)")
     causes: dict[str, int] = {}
     for o in outcomes:
-        if not o["success"]:
+        if not o["success"] and o.get("cause"):
             c = str(o.get("cause"))
             causes[c[:110]] = causes.get(c[:110], 0) + 1
     for c, n in sorted(causes.items(), key=lambda kv: -kv[1])[:12]:
