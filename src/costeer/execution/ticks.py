@@ -24,6 +24,7 @@ from costeer.execution.precheck import cartesian_request
 from costeer.execution.transitions import PressWatch, TransitionInputs, check_transition
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlan, MotionRequest
+from costeer.motion.shortfall import goal_posture
 from costeer.motion.targets import planning_tolerances
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
@@ -217,7 +218,8 @@ class Tick:
             fingers=snap.fingers, held=tuple(self.held), workspace=ex.config.limits.workspace,
             max_speed_m_s=a.mapping.shaping.max_speed_m_s,
             max_rate_rad_s=a.mapping.shaping.max_rate_rad_s,
-            seed=state.index, state_index=state.index)
+            seed=state.index, state_index=state.index,
+            goal_posture=tuple(goal_posture(state).items()))
         try:
             plan = ex.motion.plan(request)
         except CosteerError as exc:  # no model of this arm: go on with the Cartesian controller

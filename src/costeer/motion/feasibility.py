@@ -30,10 +30,16 @@ from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel, Obstacle
 from costeer.motion.motion_check import MotionVerdict, check_motion, closest
-from costeer.motion.online import CLEARANCES_M, LIMIT_MARGIN_RAD, limit_margin, plan_to_pose
+from costeer.motion.online import (
+    CLEARANCES_M,
+    LIMIT_MARGIN_RAD,
+    limit_margin,
+    plan_to_pose,
+    posture_q,
+)
 from costeer.motion.parts import MovingParts
 from costeer.motion.scene import obstacles_from_world, scene_shapes
-from costeer.motion.shortfall import stopped_short
+from costeer.motion.shortfall import goal_posture, stopped_short
 from costeer.motion.targets import (
     actuated_frame,
     is_planned,
@@ -188,14 +194,15 @@ def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: 
     c = PoseConstraint(frame, goal, position_tol_m=tol.position_tol_m,
                        angle_tol_rad=tol.angle_tol_rad, name="target")
     if is_planned(state):  # execution plans a joint path at the state's entry
+        prefer = posture_q(model, goal_posture(state))
         if not how.collisions:
             return check_motion(model, q_prev, c, options=how.options, collisions=False,
-                                seed=state.index, relax=relax)
+                                seed=state.index, relax=relax, prefer_q=prefer)
         arm = [n for n, a in zip(model.position_names, model.active, strict=True) if a]
         verdict, _clearance = plan_to_pose(
             model, q_prev, c, workspace=how.workspace, clearances_m=how.clearances_m,
             limit_margin=limit_margin(model, arm, how.limit_margin_rad),
-            options=how.options, seed=state.index, relax=relax)
+            options=how.options, seed=state.index, relax=relax, prefer_q=prefer)
         return verdict
     allowed = list(may_touch(state))
     path = waypoints(state, model.fk(q_prev, frame), goal, T_target)

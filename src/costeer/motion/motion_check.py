@@ -22,6 +22,7 @@ from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.program import SolverOptions
 from costeer.motion.rrt import PathOptions, path_trajectory, plan_path, shortcut
+from costeer.motion.seeds import ranked_seeds
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult, solve_trajectory
 
 __all__ = ["MotionVerdict", "check_motion"]
@@ -31,6 +32,12 @@ _MORE = SolverOptions(restarts=64, local_restarts=16, random_seed=1)
 """A target the first restarts miss (a fraction of a degree beyond, in the cases seen) gets
 more restarts before its tolerance is relaxed."""
 _CLEAR_GOAL = SolverOptions(restarts=12, local_restarts=8, local_spread_rad=0.3)
+_POSTURES = 16
+"""Posture-library configurations solved for a clear goal in another arm posture."""
+_DISTINCT_RAD = 0.3
+"""Two goals are other postures when some joint differs by more than this [rad]."""
+_NUDGED = 2
+"""Of the other postures that touch the scene, how many a clearance-constrained IK tries."""
 _SAMPLE_RAD = 0.02  # joint-space spacing of the collision samples along a motion [rad]
 _GOAL_CLEARANCE_M = 0.005
 _BLOCKED = "every target configuration found touches the scene"
@@ -86,7 +93,14 @@ def closest(model: KinematicModel, qs: Iterable[np.ndarray]) -> tuple[float, str
 
 
 def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
-        extra: Sequence[Constraint] = ()) -> IkResult:
+        extra: Sequence[Constraint] = (), prefer_q: np.ndarray | None = None) -> IkResult:
+    """IK of ``c``: seeded with ``prefer_q`` (a posture the state's next motion is followed
+    from), then with ``q_prev``, the home posture and restarts."""
+    if prefer_q is not None:
+        ik = solve_ik(model, [c, *extra], nominal_q=prefer_q, seed_q=prefer_q,
+                      options=SolverOptions(restarts=0))
+        if ik.ok:
+            return ik
     ik = solve_ik(model, [c, *extra], nominal_q=q_prev, seed_q=q_prev,
                   options=SolverOptions(restarts=0))
     if not ik.ok:  # the home posture is a natural second seed, then restarts around it
@@ -98,10 +112,11 @@ def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
 
 
 def _reach(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
-           extra: Sequence[Constraint], relax: tuple[float, float]
+           extra: Sequence[Constraint], relax: tuple[float, float],
+           prefer_q: np.ndarray | None = None
            ) -> tuple[IkResult, PoseConstraint, tuple[float, float] | None]:
     """IK of ``c``, else of ``c`` relaxed by at most ``relax``: (answer, constraint, excess)."""
-    ik = _ik(model, q_prev, c, extra)
+    ik = _ik(model, q_prev, c, extra, prefer_q)
     if ik.ok or not any(r > 0 for r in relax):
         return ik, c, None
     wide = c.relaxed(*relax)
@@ -141,7 +156,36 @@ def _clear_goal(model: KinematicModel, q_goal: np.ndarray, c: PoseConstraint,
     avoid = MinimumDistanceConstraint(min_m=clearance_m + _GOAL_CLEARANCE_M)
     ik = solve_ik(model, [c, avoid, *extra], nominal_q=q_goal, seed_q=q_goal,
                   options=_CLEAR_GOAL)
-    return np.array(ik.q) if ik.ok else None
+    if ik.ok:
+        return np.array(ik.q)
+    return _other_posture(model, q_goal, c, clearance_m, avoid, extra)
+
+
+def _other_posture(model: KinematicModel, q_goal: np.ndarray, c: PoseConstraint,
+                   clearance_m: float, avoid: MinimumDistanceConstraint,
+                   extra: Sequence[Constraint] = ()) -> np.ndarray | None:
+    """A clear goal in another arm posture, when none is near ``q_goal`` (the elbow on the
+    table where the other elbow is free): the target solved from the posture library's
+    nearest distinct configurations (:data:`_POSTURES` of them), the first clear one, else
+    the first that a clearance-constrained IK near it clears."""
+    found: list[np.ndarray] = []
+    for seed in ranked_seeds(model, [c], _CLEAR_GOAL.seed_library_size, _POSTURES):
+        ik = solve_ik(model, [c, *extra], nominal_q=seed, seed_q=seed,
+                      options=SolverOptions(restarts=0))
+        q = np.asarray(ik.q)
+        if not ik.ok or any(np.max(np.abs((q - p) * model.active)) < _DISTINCT_RAD
+                            for p in [q_goal, *found]):
+            continue
+        if not model.in_collision(q, clearance_m):
+            return q
+        found.append(q)
+    for q in found[:_NUDGED]:
+        ik = solve_ik(model, [c, avoid, *extra], nominal_q=q, seed_q=q,
+                      options=SolverOptions(restarts=2, local_restarts=2,
+                                            local_spread_rad=0.3))
+        if ik.ok:
+            return np.array(ik.q)
+    return None
 
 
 def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: PoseConstraint,
@@ -173,15 +217,17 @@ def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
 def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *,
                  options: TrajectoryOptions, collisions: bool, min_distance_m: float = 0.0,
                  seed: int = 0, goal_constraints: Sequence[Constraint] = (),
-                 relax: tuple[float, float] = (0.0, 0.0)) -> MotionVerdict:
+                 relax: tuple[float, float] = (0.0, 0.0),
+                 prefer_q: np.ndarray | None = None) -> MotionVerdict:
     """Reach ``c`` from ``q_prev`` (contact filters already applied by the caller).
 
     ``goal_constraints`` hold at the goal configuration only (a margin from the joint
     limits, so that the motions after this one have room). ``relax``: by how much
     (position [m], angle [rad]) ``c`` may widen when it is out of reach (reported in
-    :attr:`MotionVerdict.relaxed`).
+    :attr:`MotionVerdict.relaxed`). ``prefer_q``: the goal's first seed (the posture the
+    next state's line is followed from, :func:`costeer.motion.shortfall.goal_posture`).
     """
-    ik, c_goal, relaxed = _reach(model, q_prev, c, goal_constraints, relax)
+    ik, c_goal, relaxed = _reach(model, q_prev, c, goal_constraints, relax, prefer_q)
     residual = max(ik.violations["target"].values())
     if not ik.ok:
         return MotionVerdict(False, miss_text(model, c, ik), residual, None, None, "-",

@@ -83,6 +83,9 @@ class MotionRequest:
     state_index: int = -1
     """The SCT state whose entry asks (-1: not said): a planner that executes approved
     motions (:mod:`costeer.remote.approval`) looks its approved motion up by it."""
+    goal_posture: tuple[tuple[str, float], ...] = ()
+    """(joint, position [rad]) of the arm posture the goal is first sought in (the state's
+    :data:`~costeer.motion.shortfall.GOAL_POSTURE`; empty: none)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -251,7 +254,8 @@ class OnlinePlanner:
                     model, q0, c, workspace=request.workspace,
                     clearances_m=self.clearances_m,
                     limit_margin=self._limit_margin(model, request), options=self.options,
-                    seed=request.seed, relax=(request.relax_position_m, request.relax_angle_rad))
+                    seed=request.seed, relax=(request.relax_position_m, request.relax_angle_rad),
+                    prefer_q=posture_q(model, dict(request.goal_posture)))
             path = None
             if verdict.ok and verdict.trajectory is not None:
                 path = self._timed(model, verdict.trajectory, request, verdict.method,
@@ -367,14 +371,14 @@ class OnlinePlanner:
 def plan_to_pose(model: KinematicModel, q0: np.ndarray, c: PoseConstraint, *,
                  workspace: Box | None, clearances_m: Sequence[float],
                  limit_margin: Sequence[JointLimits], options: TrajectoryOptions = _OPTIONS,
-                 seed: int = 0, relax: tuple[float, float] = (0.0, 0.0)
-                 ) -> tuple[MotionVerdict, float]:
+                 seed: int = 0, relax: tuple[float, float] = (0.0, 0.0),
+                 prefer_q: np.ndarray | None = None) -> tuple[MotionVerdict, float]:
     """The point-to-point motion execution plans, as the check plans it: (verdict, clearance).
 
     The link of ``c`` stays inside ``workspace``; pairs closer than the clearance at ``q0``
     are ignored for this motion; the motion keeps the first of ``clearances_m`` it can; its
     goal keeps ``limit_margin`` where it can (last resort: a goal at a joint limit). Loose
-    and held objects must already be in the model.
+    and held objects must already be in the model. ``prefer_q``: the goal's first seed.
     """
     tries = [(clearance, list(limit_margin)) for clearance in clearances_m]
     if limit_margin:
@@ -389,7 +393,8 @@ def plan_to_pose(model: KinematicModel, q0: np.ndarray, c: PoseConstraint, *,
         with keep, allow_start_contact(model, q0, clearance + 0.002):
             verdict = check_motion(model, q0, c, options=options, collisions=True,
                                    min_distance_m=clearance, seed=seed,
-                                   goal_constraints=goal_constraints, relax=relax)
+                                   goal_constraints=goal_constraints, relax=relax,
+                                   prefer_q=prefer_q)
         if verdict.ok and verdict.trajectory is not None:
             return verdict, clearance
         if verdict.reason.startswith("target out of reach"):
@@ -410,6 +415,15 @@ def limit_margin(model: KinematicModel, joint_names: Sequence[str], margin_rad: 
         if np.isfinite(lo) and np.isfinite(hi) and hi - lo > 4 * margin_rad:
             lower[name], upper[name] = lo + margin_rad, hi - margin_rad
     return [JointLimits(lower, upper, name="limit_margin")] if lower else []
+
+
+def posture_q(model: KinematicModel, posture: Mapping[str, float]) -> np.ndarray | None:
+    """The model's configuration for a named arm posture (its nominal posture elsewhere);
+    None when ``posture`` is empty."""
+    if not posture:
+        return None
+    names = list(posture)
+    return model.clip(_named_rows(model, names, np.array([[posture[n] for n in names]]))[0])
 
 
 def _named_rows(model: KinematicModel, names: Sequence[str], rows_q: np.ndarray) -> np.ndarray:

@@ -15,15 +15,17 @@ reaches, the authored target when that point lies beyond it. It runs inside
 :func:`costeer.pipeline.plan_task` like the symmetric grasp, so ``plan --check``, execution and
 every replan read the same moved frame. How deep the arm gets is the line followed as the check
 follows it (:func:`costeer.motion.cartesian.advance`), from the best of a few postures at the
-line's start (the posture library's), without obstacles; the check then judges the motions
-themselves, with the scene.
+line's start (the posture library's), with the world's static scene: a waypoint where an arm
+link meets it (the forearm on the table, as a stretched Panda lowers its elbow into a
+microwave 10 cm further away) ends the depth as a waypoint out of reach does; contact with the
+target's own object (the cavity the hand enters) does not. The check then judges the motions
+themselves, with the whole scene (the loose objects, the held one).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import replace
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -34,14 +36,15 @@ from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.program import SolverOptions
+from costeer.motion.scene import obstacles_from_world
 from costeer.motion.seeds import ranked_seeds
 from costeer.motion.targets import actuated_frame, planning_tolerances
 from costeer.robot.models import any_robot_spec
 from costeer.robot.spec import RobotSpec
 from costeer.sct.model import SCT, FrameRef, SCTState
 
-__all__ = ["MARGIN_M", "STEP_M", "STOPPED_SHORT", "choose_shortfalls", "shortfall_of",
-           "stopped_short"]
+__all__ = ["GOAL_POSTURE", "MARGIN_M", "STEP_M", "STOPPED_SHORT", "choose_shortfalls",
+           "goal_posture", "shortfall_of", "stopped_short"]
 
 STEP_M = 0.01
 """Spacing of the candidate stops along the line [m]."""
@@ -57,6 +60,20 @@ STOPPED_SHORT = "stopped_short_m"
 """The keyword :func:`choose_shortfalls` adds to a moved state: how far short it stops [m]."""
 
 
+GOAL_POSTURE = "goal_posture"
+"""The keyword :func:`choose_shortfalls` adds to the pose state before a line it judged:
+((joint, position [rad]), ...) of the arm posture the line is followed from. The check and
+execution seed that state's goal with it (:func:`goal_posture`): the answer nearest the
+previous configuration can be another arm posture, whose forearm the line lowers onto the
+table (Panda, a mug carried from a grasp in the shoulder's other branch)."""
+
+
+def goal_posture(state: SCTState) -> dict[str, float]:
+    """The state's :data:`GOAL_POSTURE` as {joint: position [rad]} (empty when absent)."""
+    value = state.keywords.get(GOAL_POSTURE, ())
+    return {str(n): float(v) for n, v in value} if isinstance(value, tuple) else {}
+
+
 def stopped_short(state: SCTState) -> float:
     """How far short of its authored target the state stops [m] (0: it does not)."""
     value = state.keywords.get(STOPPED_SHORT, 0.0)
@@ -69,22 +86,38 @@ def shortfall_of(state: SCTState) -> float:
     return float(value) if isinstance(value, int | float) and not isinstance(value, bool) else 0.0
 
 
-@lru_cache(maxsize=8)
-def _arm(robot: str, T_world_robot: Pose) -> KinematicModel:
-    """The arm's kinematics without obstacles, kept per process (its seed library is built
-    once; every plan and replan asks again)."""
-    return KinematicModel.for_robot(robot, T_world_robot=T_world_robot, obstacles=[])
+_ARMS: dict[tuple[str, Pose], tuple[Any, KinematicModel]] = {}
+"""Per robot and mount: the last world's arm model (one scene is planned again and again)."""
+
+
+def _arm(robot: str, T_world_robot: Pose, world: Any) -> KinematicModel:
+    """The arm's kinematics in the world's static scene, kept per process for the last world
+    (its seed library is built once; every plan and replan of one scene asks again)."""
+    cached = _ARMS.get((robot, T_world_robot))
+    if cached is not None and cached[0] is world:
+        return cached[1]
+    model = KinematicModel.for_robot(robot, T_world_robot=T_world_robot,
+                                     obstacles=obstacles_from_world(world))
+    _ARMS[(robot, T_world_robot)] = (world, model)
+    return model
+
+
+def _previous_index(sct: SCT, i: int) -> int | None:
+    """The index of the last ``reach_full_pose`` of the same grounded CAT before state
+    ``i`` (with a world frame as its target)."""
+    state = sct.states[i]
+    before = [j for j, s in enumerate(sct.states[:i])
+              if s.action_index == state.action_index and s.operation == "reach_full_pose"
+              and s.target.kind == "frame" and s.target.frame is not None
+              and s.target.frame.pose_world is not None]
+    return before[-1] if before else None
 
 
 def _previous_pose(sct: SCT, i: int) -> FrameRef | None:
     """The target of the last ``reach_full_pose`` of the same grounded CAT before state
     ``i``."""
-    state = sct.states[i]
-    before = [s for s in sct.states[:i]
-              if s.action_index == state.action_index and s.operation == "reach_full_pose"
-              and s.target.kind == "frame" and s.target.frame is not None
-              and s.target.frame.pose_world is not None]
-    return before[-1].target.frame if before else None
+    j = _previous_index(sct, i)
+    return None if j is None else sct.states[j].target.frame
 
 
 def _moved(ref: FrameRef, d_world_m: np.ndarray) -> FrameRef:
@@ -96,33 +129,38 @@ def _moved(ref: FrameRef, d_world_m: np.ndarray) -> FrameRef:
 
 
 def _depth(model: KinematicModel, state: SCTState, start: Pose, back: np.ndarray,
-           target_m: np.ndarray, length_m: float) -> float:
+           target_m: np.ndarray, length_m: float) -> tuple[float, np.ndarray | None]:
     """How far along the line from ``start`` (extended :data:`MARGIN_M` past the target) the
     arm follows it from its best posture at ``start`` [m]: waypoints every :data:`STEP_M`,
-    each from the last, no jumps, as the check follows them (without obstacles)."""
+    each from the last, no jumps, no arm link in the static scene (contact with the target's
+    object allowed), as the check follows them: (depth, the posture at ``start`` it is
+    followed from; None when no posture there is clear)."""
     frame = actuated_frame(state)
     if frame is None:
-        return math.inf
+        return math.inf, None
     tol = planning_tolerances(state.transition)
     c0 = PoseConstraint(frame, start, position_tol_m=tol.position_tol_m,
                         angle_tol_rad=tol.angle_tol_rad, name="target")
     n = int(np.floor((length_m + MARGIN_M) / STEP_M + 1e-9))
     line = [Pose(start.rotation, target_m + (length_m - k * STEP_M) * back)
             for k in range(1, n + 1)]
-    best = 0.0
+    best, best_q = 0.0, None
     for q in _postures(model, c0):
-        reached = 0.0
+        if model.in_collision(q):
+            continue
+        q_start, reached = q, 0.0
         T_from = start
         for k, T in enumerate(line, start=1):
             c = replace(c0, target=T)
             _, on_way, _ = advance(model, q, T_from, c, (0.0, 0.0))
-            if not on_way:
+            if not on_way or model.in_collision(on_way[-1]):
                 break
             q, T_from, reached = on_way[-1], T, k * STEP_M
-        best = max(best, reached)
+        if best_q is None or reached > best:
+            best, best_q = reached, q_start
         if best >= n * STEP_M - 1e-9:
             break
-    return best
+    return best, best_q
 
 
 def _postures(model: KinematicModel, c: PoseConstraint) -> list[np.ndarray]:
@@ -137,20 +175,22 @@ def _postures(model: KinematicModel, c: PoseConstraint) -> list[np.ndarray]:
 
 
 def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
-          ) -> np.ndarray | None:
-    """The world offset of the chosen stop (None: keep the authored target)."""
+          ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """(the world offset of the chosen stop, None: keep the authored target; the posture at
+    the line's start it is followed from, None: none follows any of it)."""
     ref = state.target.frame
     assert ref is not None and ref.pose_world is not None
     line = start.translation_m - ref.pose_world.translation_m
     length = float(np.linalg.norm(line))
     if length < 1e-6:
-        return None
+        return None, None
     back = line / length
-    reached = _depth(model, state, start, back, ref.pose_world.translation_m, length)
+    with model.allow_contact([ref.anchor]):
+        reached, q = _depth(model, state, start, back, ref.pose_world.translation_m, length)
+    if reached <= 0.0:
+        return None, None  # nothing of the line is followed: the check names why
     stop = min(length + MARGIN_M - reached, limit_m, length)
-    if reached <= 0.0 or stop < STEP_M / 2:
-        return None  # nothing of the line is followed, or all of it: the authored target
-    return stop * back
+    return (None if stop < STEP_M / 2 else stop * back), q
 
 
 def choose_shortfalls(sct: SCT, world: Any) -> SCT:
@@ -169,8 +209,13 @@ def choose_shortfalls(sct: SCT, world: Any) -> SCT:
             continue
         if not isinstance(any_robot_spec(inst.robot), RobotSpec):
             continue  # a humanoid's reach is judged by its own standing check
-        model = _arm(inst.robot, inst.pose or Pose.identity())
-        d = _stop(model, state, start.pose_world, limit)
+        model = _arm(inst.robot, inst.pose or Pose.identity(), world)
+        d, q = _stop(model, state, start.pose_world, limit)
+        j = _previous_index(sct, i)
+        if q is not None and j is not None:  # the pre-place ends in the posture followed
+            arm = tuple((n, round(float(v), 4)) for n, v, a
+                        in zip(model.position_names, q, model.active, strict=True) if a)
+            states[j] = replace(states[j], keywords={**states[j].keywords, GOAL_POSTURE: arm})
         if d is not None:
             keywords = {**state.keywords, STOPPED_SHORT: round(float(np.linalg.norm(d)), 4)}
             states[i] = replace(state, target=replace(state.target, frame=_moved(ref, d)),
