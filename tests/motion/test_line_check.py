@@ -5,11 +5,12 @@ fraction of a degree beyond its aim passes relaxed within the state's own tolera
 says so; a line that truly leaves the arm's reach still fails, naming the waypoint and the
 miss. The scenes of demo 1 with the microwave moved are the wide benchmark's
 (``bench execute --spread wide``, demo 1): the place stops short where the arm cannot reach
-the authored depth.
+the authored depth, and the pre-place ends in the posture the line is followed from.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +23,7 @@ from costeer.motion.constraints import PoseConstraint
 from costeer.motion.feasibility import check_sct
 from costeer.motion.ik import solve_ik
 from costeer.motion.program import SolverOptions
-from costeer.motion.shortfall import stopped_short
+from costeer.motion.shortfall import GOAL_POSTURE, goal_posture, stopped_short
 from costeer.pipeline import load_inputs, plan_task
 
 KITCHEN = Path(__file__).resolve().parents[2] / "library" / "kitchen"
@@ -130,3 +131,25 @@ def test_the_nominal_place_is_kept(tmp_path):
     assert stopped_short(task.sct.states[13]) == 0.0
     assert task.sct.states[13].target.frame.offset.isclose(
         authored.sct.states[13].target.frame.offset)
+
+
+# the wide benchmark's Panda seed 12: the microwave 3 cm further, 8 cm right, turned 20 deg
+# towards the arm; the mug 7 cm further, 10 cm right, turned 15 deg
+TURNED = "pose: {xyz: [0.8341, -0.027, 0.72], rpy: [0, 0, -2.7957]}"
+TURNED_MUG = "pose: {xyz: [0.7916, -0.4994, 0.72], rpy: [0, 0, 0.2605]}"
+
+
+@pytest.mark.slow
+def test_the_pre_place_ends_in_the_posture_the_line_is_followed_from(tmp_path):
+    world, task = _scene(tmp_path, TURNED, TURNED_MUG)
+    pre = task.sct.states[12]
+    assert pre.operation == "reach_full_pose" and goal_posture(pre)
+    report = check_sct(task.sct, world)
+    assert report.ok, report.failure
+    # sought nearest the posture the mug was carried in, the line lowers link 5 onto the table
+    states = list(task.sct.states)
+    states[12] = replace(pre, keywords={k: v for k, v in pre.keywords.items()
+                                        if k != GOAL_POSTURE})
+    failure = check_sct(replace(task.sct, states=tuple(states)), world).failure
+    assert failure is not None and failure.index == 13
+    assert "lab_table" in failure.reason
