@@ -35,6 +35,7 @@ from costeer.motion.cartesian import advance
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
+from costeer.motion.online import LIMIT_MARGIN_RAD, limit_margin
 from costeer.motion.program import SolverOptions
 from costeer.motion.scene import obstacles_from_world
 from costeer.motion.seeds import ranked_seeds
@@ -164,14 +165,20 @@ def _depth(model: KinematicModel, state: SCTState, start: Pose, back: np.ndarray
 
 
 def _postures(model: KinematicModel, c: PoseConstraint) -> list[np.ndarray]:
-    """Distinct arm postures at ``c``, from the posture library's nearest."""
+    """Distinct arm postures at ``c`` from the posture library's nearest, home's nearest
+    first, each keeping the margin from the joint limits that a planned goal keeps
+    (:data:`LIMIT_MARGIN_RAD`: the pre-place ends in one)."""
+    arm = [n for n, a in zip(model.position_names, model.active, strict=True) if a]
+    margin = limit_margin(model, arm, LIMIT_MARGIN_RAD)
     out: list[np.ndarray] = []
     for seed in ranked_seeds(model, [c], _SCREEN.seed_library_size, _POSTURES):
-        ik = solve_ik(model, [c], nominal_q=seed, seed_q=seed, options=_SCREEN)
+        ik = solve_ik(model, [c, *margin], nominal_q=seed, seed_q=seed, options=_SCREEN)
         q = np.asarray(ik.q)
         if ik.ok and all(np.max(np.abs((q - p) * model.active)) > 0.3 for p in out):
             out.append(q)
-    return out
+    # nearest the home posture first: the Cartesian controller's posture task pulls the
+    # arm's redundancy towards it while it follows the line
+    return sorted(out, key=lambda q: float(np.abs((q - model.nominal_q) * model.active).sum()))
 
 
 def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
