@@ -31,14 +31,14 @@ from costeer.motion.program import SolverOptions
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["advance", "check_cartesian", "waypoints"]
+__all__ = ["TRACK_M", "TRACK_RAD", "advance", "check_cartesian", "waypoints"]
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
 _MAX_JUMP_RAD = 0.35
 """Largest joint change between neighbouring waypoints a controller would follow [rad]."""
-_TRACK_M = 0.002
-_TRACK_RAD = 0.03
+TRACK_M = 0.002
+TRACK_RAD = 0.03
 """Tolerance of the intermediate waypoints (the controller's tracking, not the target)."""
 _NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
 _HALVINGS = 2
@@ -110,7 +110,7 @@ def advance(model: KinematicModel, q: np.ndarray, T_from: Pose, c: PoseConstrain
     if depth <= 0:
         return ik, [], wide
     T_mid = T_from.interpolate(c.target, 0.5)
-    c_mid = replace(c, target=T_mid, position_tol_m=_TRACK_M, angle_tol_rad=_TRACK_RAD)
+    c_mid = replace(c, target=T_mid, position_tol_m=TRACK_M, angle_tol_rad=TRACK_RAD)
     _, on_way, _ = advance(model, q, T_from, c_mid, relax, depth - 1)
     if not on_way:
         return ik, [], wide
@@ -131,8 +131,8 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     T_from = model.fk(q, c_goal.frame)
     for k, T in enumerate(path):
         last = k == len(path) - 1
-        c = c_goal if last else replace(c_goal, target=T, position_tol_m=_TRACK_M,
-                                         angle_tol_rad=_TRACK_RAD)
+        c = c_goal if last else replace(c_goal, target=T, position_tol_m=TRACK_M,
+                                         angle_tol_rad=TRACK_RAD)
         ik, on_way, wide = advance(model, q, T_from, c, relax)
         if on_way and wide and last:
             v = c.violations(model, np.array(ik.q))

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.motion.cartesian import advance
+from costeer.motion.cartesian import TRACK_M, TRACK_RAD, advance
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
@@ -152,7 +152,8 @@ def _depth(model: KinematicModel, state: SCTState, start: Pose, back: np.ndarray
         q_start, reached = q, 0.0
         T_from = start
         for k, T in enumerate(line, start=1):
-            c = replace(c0, target=T)
+            c = replace(c0, target=T, position_tol_m=min(c0.position_tol_m, TRACK_M),
+                        angle_tol_rad=min(c0.angle_tol_rad, TRACK_RAD))  # as the check
             _, on_way, _ = advance(model, q, T_from, c, (0.0, 0.0))
             if not on_way or model.in_collision(on_way[-1]):
                 break
