@@ -22,7 +22,6 @@ from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.program import SolverOptions
 from costeer.motion.rrt import PathOptions, path_trajectory, plan_path, shortcut
-from costeer.motion.seeds import ranked_seeds
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult, solve_trajectory
 
 __all__ = ["MotionVerdict", "check_motion"]
@@ -32,12 +31,6 @@ _MORE = SolverOptions(restarts=64, local_restarts=16, random_seed=1)
 """A target the first restarts miss (a fraction of a degree beyond, in the cases seen) gets
 more restarts before its tolerance is relaxed."""
 _CLEAR_GOAL = SolverOptions(restarts=12, local_restarts=8, local_spread_rad=0.3)
-_POSTURES = 16
-"""Posture-library configurations solved for a clear goal in another arm posture."""
-_DISTINCT_RAD = 0.3
-"""Two goals are other postures when some joint differs by more than this [rad]."""
-_NUDGED = 2
-"""Of the other postures that touch the scene, how many a clearance-constrained IK tries."""
 _SAMPLE_RAD = 0.02  # joint-space spacing of the collision samples along a motion [rad]
 _GOAL_CLEARANCE_M = 0.005
 _BLOCKED = "every target configuration found touches the scene"
@@ -156,36 +149,7 @@ def _clear_goal(model: KinematicModel, q_goal: np.ndarray, c: PoseConstraint,
     avoid = MinimumDistanceConstraint(min_m=clearance_m + _GOAL_CLEARANCE_M)
     ik = solve_ik(model, [c, avoid, *extra], nominal_q=q_goal, seed_q=q_goal,
                   options=_CLEAR_GOAL)
-    if ik.ok:
-        return np.array(ik.q)
-    return _other_posture(model, q_goal, c, clearance_m, avoid, extra)
-
-
-def _other_posture(model: KinematicModel, q_goal: np.ndarray, c: PoseConstraint,
-                   clearance_m: float, avoid: MinimumDistanceConstraint,
-                   extra: Sequence[Constraint] = ()) -> np.ndarray | None:
-    """A clear goal in another arm posture, when none is near ``q_goal`` (the elbow on the
-    table where the other elbow is free): the target solved from the posture library's
-    nearest distinct configurations (:data:`_POSTURES` of them), the first clear one, else
-    the first that a clearance-constrained IK near it clears."""
-    found: list[np.ndarray] = []
-    for seed in ranked_seeds(model, [c], _CLEAR_GOAL.seed_library_size, _POSTURES):
-        ik = solve_ik(model, [c, *extra], nominal_q=seed, seed_q=seed,
-                      options=SolverOptions(restarts=0))
-        q = np.asarray(ik.q)
-        if not ik.ok or any(np.max(np.abs((q - p) * model.active)) < _DISTINCT_RAD
-                            for p in [q_goal, *found]):
-            continue
-        if not model.in_collision(q, clearance_m):
-            return q
-        found.append(q)
-    for q in found[:_NUDGED]:
-        ik = solve_ik(model, [c, avoid, *extra], nominal_q=q, seed_q=q,
-                      options=SolverOptions(restarts=2, local_restarts=2,
-                                            local_spread_rad=0.3))
-        if ik.ok:
-            return np.array(ik.q)
-    return None
+    return np.array(ik.q) if ik.ok else None
 
 
 def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: PoseConstraint,
