@@ -166,20 +166,25 @@ def _depth(model: KinematicModel, state: SCTState, start: Pose, back: np.ndarray
 
 
 def _postures(model: KinematicModel, c: PoseConstraint) -> list[np.ndarray]:
-    """Distinct arm postures at ``c`` from the posture library's nearest, home's nearest
-    first, each keeping the margin from the joint limits that a planned goal keeps
-    (:data:`LIMIT_MARGIN_RAD`: the pre-place ends in one)."""
-    arm = [n for n, a in zip(model.position_names, model.active, strict=True) if a]
-    margin = limit_margin(model, arm, LIMIT_MARGIN_RAD)
+    """Distinct arm postures at ``c`` from the posture library's nearest: those that keep
+    the margin from the joint limits a planned goal keeps (:data:`LIMIT_MARGIN_RAD`; the
+    pre-place ends in one) first, each group home's nearest first (the Cartesian
+    controller's posture task pulls the arm's redundancy towards home on the line)."""
     out: list[np.ndarray] = []
     for seed in ranked_seeds(model, [c], _SCREEN.seed_library_size, _POSTURES):
-        ik = solve_ik(model, [c, *margin], nominal_q=seed, seed_q=seed, options=_SCREEN)
+        ik = solve_ik(model, [c], nominal_q=seed, seed_q=seed, options=_SCREEN)
         q = np.asarray(ik.q)
         if ik.ok and all(np.max(np.abs((q - p) * model.active)) > 0.3 for p in out):
             out.append(q)
-    # nearest the home posture first: the Cartesian controller's posture task pulls the
-    # arm's redundancy towards it while it follows the line
-    return sorted(out, key=lambda q: float(np.abs((q - model.nominal_q) * model.active).sum()))
+    arm = [n for n, a in zip(model.position_names, model.active, strict=True) if a]
+    margin = limit_margin(model, arm, LIMIT_MARGIN_RAD)
+
+    def key(q: np.ndarray) -> tuple[bool, float]:
+        inside = all(not any(v > 1e-9 for v in m.violations(model, q).values())
+                     for m in margin)
+        return (not inside, float(np.abs((q - model.nominal_q) * model.active).sum()))
+
+    return sorted(out, key=key)
 
 
 def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
