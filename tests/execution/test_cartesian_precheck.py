@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 from costeer.execution import Arbiter, Automaton, EventLog, Executor
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M
 from costeer.motion.online import CartesianRequest, MotionPlan, MotionRequest
 
 from .scenario import CONTACT, press_robot, press_sct
@@ -67,6 +68,8 @@ def test_each_cartesian_state_is_checked_at_entry_along_the_checks_own_path() ->
              for a, b in zip(push.path_w, push.path_w[1:], strict=False)]
     assert max(steps) <= 0.01 + 1e-9  # the check's 1 cm waypoints
     assert push.allowed == ("box",)  # a push may touch its own object
+    # a graze of the check's posture as deep as plan --check allows does not fail the state
+    assert push.contact_allowance_m == back.contact_allowance_m == CONTACT_ALLOWANCE_M
     # the back-off goes 5 cm along the contact frame's z from where the push ended
     d = back.path_w[-1].translation_m - back.path_w[0].translation_m
     assert np.linalg.norm(d) == pytest.approx(0.05, abs=0.01)

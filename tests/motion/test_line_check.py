@@ -10,6 +10,7 @@ the authored depth.
 
 from __future__ import annotations
 
+import inspect
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,7 @@ import pytest
 
 from costeer.geometry import Pose
 from costeer.motion import KinematicModel, LinkFrame
-from costeer.motion.cartesian import check_cartesian
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, check_cartesian
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.feasibility import check_sct
 from costeer.motion.ik import solve_ik
@@ -130,3 +131,35 @@ def test_the_nominal_place_is_kept(tmp_path):
     assert stopped_short(task.sct.states[13]) == 0.0
     assert task.sct.states[13].target.frame.offset.isclose(
         authored.sct.states[13].target.frame.offset)
+
+
+def test_a_graze_within_the_contact_allowance_passes_and_a_collision_fails(panda_with_table,
+                                                                         hand):
+    # the hand pointing down 14 cm above the table top, then straight down into it: 3 cm of
+    # descent puts a fingertip a few millimetres into the table, 5 cm about 2 cm
+    T0 = Pose.from_xyz_rpy([0.6, -0.1, 0.86], [np.pi, 0, 0])
+    start = PoseConstraint(hand, T0, position_tol_m=1e-3, angle_tol_rad=0.01, name="start")
+    ik = solve_ik(panda_with_table, [start], nominal_q=panda_with_table.nominal_q)
+    assert ik.ok
+    q0 = np.array(ik.q)
+
+    def descend(depth_m: float, min_distance_m: float):  # type: ignore[no-untyped-def]
+        c = _moved(hand, T0, [0.0, 0.0, -depth_m])
+        path = [Pose(T0.rotation, T0.translation_m - [0.0, 0.0, d])
+                for d in np.arange(0.01, depth_m - 1e-9, 0.01)] + [c.target]
+        return check_cartesian(panda_with_table, q0, c, path, collisions=True,
+                               min_distance_m=min_distance_m)
+
+    graze = descend(0.03, -CONTACT_ALLOWANCE_M)
+    assert graze.ok, graze.reason
+    assert -CONTACT_ALLOWANCE_M < graze.min_distance_m < 0.0  # it does touch the table
+    assert not descend(0.03, 0.0).ok  # a strict check would reject it
+    deep = descend(0.05, -CONTACT_ALLOWANCE_M)
+    assert not deep.ok and "collision on the straight path" in deep.reason
+
+
+def test_plan_check_and_the_entry_check_allow_the_same_graze():
+    # one rule: the whole-plan check's default for Cartesian states is the allowance the
+    # executor's entry check passes (tests/execution/test_cartesian_precheck.py)
+    default = inspect.signature(check_sct).parameters["min_distance_m"].default
+    assert default == -CONTACT_ALLOWANCE_M > -0.02

@@ -6,9 +6,10 @@ until their timeout when their target could not be reached: the set-point went o
 arm stayed behind, ``not_tracking`` or the timeout ended the state a minute later.
 :func:`cartesian_request` builds the question the check asks
 (:func:`costeer.motion.cartesian.waypoints` from the actuated frame's measured pose, the
-goal by :func:`costeer.motion.targets.goal_pose`, the same tolerances and allowed
-contacts), so that the planner (``OnlinePlanner.check_cartesian``) can answer it with the
-scene as measured now, and a state that cannot be followed fails at once (reason logged,
+goal by :func:`costeer.motion.targets.goal_pose`, the same tolerances, allowed contacts
+and allowance for grazing the scene, :data:`~costeer.motion.cartesian.CONTACT_ALLOWANCE_M`),
+so that the planner (``OnlinePlanner.check_cartesian``) can answer it with the scene as
+measured now, and a state that cannot be followed fails at once (reason logged,
 recovery starts).
 """
 
@@ -17,21 +18,14 @@ from __future__ import annotations
 from typing import Any
 
 from costeer.execution.active import ActiveState
-from costeer.motion.cartesian import waypoints
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, waypoints
 from costeer.motion.online import CartesianRequest
 from costeer.motion.targets import goal_pose, is_planned, may_touch, planning_tolerances
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
 
-__all__ = ["ENTRY_CONTACT_ALLOWANCE_M", "cartesian_request", "prechecked"]
+__all__ = ["cartesian_request", "prechecked"]
 
-ENTRY_CONTACT_ALLOWANCE_M = 0.01
-"""How deep the check's arm posture may graze the scene before the entry check fails a state
-[m]. The check solves one posture per waypoint; the controller moves the same hand path with
-its own redundancy resolution, so a graze of a few millimetres by an elbow link is not a
-prediction (demo 2 with ``--perceive``: link 5 0.3 cm into the table in the check, no contact
-in the run), while a collision of centimetres is (the microwave turned -20 deg: 1.8 cm, then
-``not_tracking``). Contact that does happen is the force and tracking monitors'."""
 
 
 def prechecked(state: SCTState) -> bool:
@@ -60,4 +54,4 @@ def cartesian_request(state: SCTState, active: ActiveState, snap: RobotState, in
         info.joint_names, snap.q, tuple(waypoints(state, T_start, goal, T_target)),
         tol.position_tol_m, tol.angle_tol_rad, tol.relax_position_m, tol.relax_angle_rad,
         info.finger_joints, snap.fingers, held, may_touch(state), workspace,
-        ENTRY_CONTACT_ALLOWANCE_M)
+        CONTACT_ALLOWANCE_M)

@@ -7,9 +7,9 @@ configuration it is in. The check does the same: waypoints every 1 cm / 0.05 rad
 path, each solved by IK seeded with (and staying near) the previous answer, as a
 differential controller would move. A joint that would have to jump (a joint limit or a
 branch change on the way), a waypoint out of reach, a target outside the workspace box (the
-set-point is clamped into it) or a waypoint in collision fails the state; the final
-waypoint is the state's target, which may be relaxed up to the state's own tolerance
-(reported).
+set-point is clamped into it) or a waypoint in collision deeper than
+:data:`CONTACT_ALLOWANCE_M` fails the state; the final waypoint is the state's target, which
+may be relaxed up to the state's own tolerance (reported).
 """
 
 from __future__ import annotations
@@ -31,7 +31,18 @@ from costeer.motion.program import SolverOptions
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["advance", "check_cartesian", "waypoints"]
+__all__ = ["CONTACT_ALLOWANCE_M", "advance", "check_cartesian", "waypoints"]
+
+CONTACT_ALLOWANCE_M = 0.01
+"""How deep the check's arm posture along a Cartesian path may graze the scene before the
+state fails [m]: the one rule of ``plan --check`` (:func:`costeer.motion.feasibility.check_sct`)
+and of execution's check at the state's entry (:mod:`costeer.execution.precheck`). The check
+solves one posture per waypoint; the controller moves the same hand path with its own
+redundancy resolution, so a graze of a few millimetres by an elbow link is not a prediction
+(demo 2 with ``--perceive``: link 5 0.3 cm into the table in the check, no contact in the
+run), while a collision of centimetres is (the microwave turned -20 deg: 1.8 cm, then
+``not_tracking``). Contact that does happen is the force and tracking monitors'. Planned
+(point-to-point) motions allow none: their path is the one the arm follows."""
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05

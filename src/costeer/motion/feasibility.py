@@ -25,7 +25,7 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
-from costeer.motion.cartesian import check_cartesian, waypoints
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, check_cartesian, waypoints
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel, Obstacle
@@ -231,7 +231,8 @@ def _grasp_effects(state: SCTState) -> list[tuple[str, str, bool]]:
 
 def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | None = None,
               q_start: Mapping[str, npt.ArrayLike] | None = None, collisions: bool = True,
-              min_distance_m: float = 0.0, options: TrajectoryOptions = _OPTIONS,
+              min_distance_m: float = -CONTACT_ALLOWANCE_M,
+              options: TrajectoryOptions = _OPTIONS,
               shapes: Mapping[str, Sequence[Obstacle]] | None = None,
               workspace: Box | None = None,
               clearances_m: tuple[float, ...] = CLEARANCES_M,
@@ -243,7 +244,8 @@ def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | 
     ``(grasped ?object ?robot)`` effect holds (:class:`~costeer.motion.attached.LooseObjects`).
     ``workspace``, ``clearances_m`` and ``limit_margin_rad`` are execution's: the box the
     commanded link stays in, the clearances a planned motion tries, its goal's margin from
-    the joint limits. ``min_distance_m``: clearance of the Cartesian states.
+    the joint limits. ``min_distance_m``: clearance of the Cartesian states (default: a graze
+    of at most :data:`~costeer.motion.cartesian.CONTACT_ALLOWANCE_M`, execution's rule).
     """
     t0 = time.perf_counter()
     how = _Settings(options, min_distance_m, collisions, workspace, tuple(clearances_m),
