@@ -11,6 +11,7 @@ the authored depth.
 from __future__ import annotations
 
 import inspect
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,7 @@ import pytest
 
 from costeer.geometry import Pose
 from costeer.motion import KinematicModel, LinkFrame
-from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, check_cartesian
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, SELF_CLEARANCE_M, check_cartesian
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.feasibility import check_sct
 from costeer.motion.ik import solve_ik
@@ -163,3 +164,25 @@ def test_plan_check_and_the_entry_check_allow_the_same_graze():
     # executor's entry check passes (tests/execution/test_cartesian_precheck.py)
     default = inspect.signature(check_sct).parameters["min_distance_m"].default
     assert default == -CONTACT_ALLOWANCE_M > -0.02
+
+
+def test_a_back_off_that_folds_the_arm_onto_itself_is_blocked_as_the_controller_stops(jaco):
+    # the Jaco backing off 7.7 cm from a button with joint 3 near its limit (demo 3, wide
+    # seed 2): links 2 and 4 end 4 mm apart, where the controller, which keeps its own links
+    # 1 cm apart, stopped the arm 5 cm short (not_tracking)
+    q_press = np.array([-1.7593, 3.7534, 0.6242, 0.0856, 1.5832, -1.5720, 0.0, 0.0])
+    q_back = np.array([-1.7164, 3.8158, 0.3584, 0.1352, 1.2577, -1.5291, 0.0, 0.0])
+    ee = LinkFrame("j2s6s200_end_effector")
+    T0, T1 = (jaco.fk(q, ee) for q in (q_press, q_back))
+    c = PoseConstraint(ee, T1, position_tol_m=0.003, angle_tol_rad=0.05, name="target")
+    path = [T0.interpolate(T1, s) for s in np.linspace(0.0, 1.0, 9)[1:]]
+    verdict = check_cartesian(jaco, q_press, c, path, collisions=True,
+                              min_distance_m=-CONTACT_ALLOWANCE_M)
+    assert not verdict.ok
+    assert "link_2" in verdict.reason and "link_4" in verdict.reason
+    assert "the controller keeps them 1 cm apart" in verdict.reason
+    assert verdict.min_distance_m < SELF_CLEARANCE_M
+    # the first half of the way keeps them apart: it passes
+    half = check_cartesian(jaco, q_press, replace(c, target=path[3]), path[:4],
+                           collisions=True, min_distance_m=-CONTACT_ALLOWANCE_M)
+    assert half.ok, half.reason

@@ -7,8 +7,9 @@ configuration it is in. The check does the same: waypoints every 1 cm / 0.05 rad
 path, each solved by IK seeded with (and staying near) the previous answer, as a
 differential controller would move. A joint that would have to jump (a joint limit or a
 branch change on the way), a waypoint out of reach, a target outside the workspace box (the
-set-point is clamped into it) or a waypoint in collision deeper than
-:data:`CONTACT_ALLOWANCE_M` fails the state; the final waypoint is the state's target, which
+set-point is clamped into it), a waypoint in collision deeper than
+:data:`CONTACT_ALLOWANCE_M`, or the arm's own links closer than the controller keeps them
+(:data:`SELF_CLEARANCE_M`) fails the state; the final waypoint is the state's target, which
 may be relaxed up to the state's own tolerance (reported).
 """
 
@@ -25,13 +26,14 @@ from costeer.geometry import Box, Pose, rotation_exp
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
-from costeer.motion.motion_check import MotionVerdict, closest, miss_text
+from costeer.motion.motion_check import MotionVerdict, closest, closest_self, miss_text
 from costeer.motion.program import SolverOptions
+from costeer.robot.controllers import DEFAULT_LIMITS
 
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["CONTACT_ALLOWANCE_M", "advance", "check_cartesian", "waypoints"]
+__all__ = ["CONTACT_ALLOWANCE_M", "SELF_CLEARANCE_M", "advance", "check_cartesian", "waypoints"]
 
 CONTACT_ALLOWANCE_M = 0.01
 """How deep the check's arm posture along a Cartesian path may graze the scene before the
@@ -43,6 +45,14 @@ redundancy resolution, so a graze of a few millimetres by an elbow link is not a
 run), while a collision of centimetres is (the microwave turned -20 deg: 1.8 cm, then
 ``not_tracking``). Contact that does happen is the force and tracking monitors'. Planned
 (point-to-point) motions allow none: their path is the one the arm follows."""
+
+SELF_CLEARANCE_M = DEFAULT_LIMITS.self_clearance_m
+"""How close the Cartesian controller lets two of the arm's own links come [m]
+(:class:`~costeer.robot.controllers.ControllerLimits`): it stops the arm there, so a path
+whose postures bring two links closer than this (and closer than they start) is blocked in
+execution (the Jaco backing off from the button with joint 3 near its limit: links 2 and 4
+3.8 mm apart in the check, ``not_tracking`` 5 cm short in the run). No graze allowance:
+the controller's own posture keeps this distance, it does not resolve it another way."""
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
@@ -175,6 +185,14 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
         if distance < min_distance_m:
             return MotionVerdict(False, f"collision on the straight path: {pair} "
                                  f"({distance * 100:.1f} cm)", 0.0, None, distance, "-", q)
+        reach = SELF_CLEARANCE_M + 0.01
+        start, _ = closest_self(model, qs[:1], reach)
+        near, pair = closest_self(model, qs[1:], reach)
+        if near < min(SELF_CLEARANCE_M, start - 1e-3):
+            return MotionVerdict(False, f"on the straight path the arm's links {pair} come "
+                                 f"{near * 100:.1f} cm apart; the controller keeps them "
+                                 f"{SELF_CLEARANCE_M * 100:.0f} cm apart and stops there",
+                                 0.0, None, near, "-", q)
     residual = max(c_goal.violations(model, q).values())
     return MotionVerdict(True, "ok", residual, None,
                          None if math.isinf(distance) else distance, "cartesian", q,

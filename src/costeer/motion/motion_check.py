@@ -85,6 +85,19 @@ def closest(model: KinematicModel, qs: Iterable[np.ndarray]) -> tuple[float, str
     return best, pair
 
 
+def closest_self(model: KinematicModel, qs: Iterable[np.ndarray], within_m: float = 0.05
+                 ) -> tuple[float, str]:
+    """(smallest distance [m] within ``within_m``, the pair's names) between two of the
+    robot's own links over configurations ``qs`` (not the scene's, not a held object's)."""
+    best, pair = math.inf, ""
+    for q in qs:
+        for d, a, b in model.distances(model.clip(q), within_m):
+            if d < best and all(":" in n and not n.startswith("world:") and ":held/" not in n
+                                for n in (a, b)):
+                best, pair = d, f"{a.split('::')[-1]} / {b.split('::')[-1]}"
+    return best, pair
+
+
 def _ik(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint,
         extra: Sequence[Constraint] = ()) -> IkResult:
     ik = solve_ik(model, [c, *extra], nominal_q=q_prev, seed_q=q_prev,
