@@ -148,3 +148,29 @@ def test_the_check_is_deterministic():
     # and the shared models were left as they were built: no loose object stays behind
     assert not any("mug" in a + b for _d, a, b in models["edan_arm"].distances(
         models["edan_arm"].nominal_q, 5.0))
+
+
+def _failing_at(index_from_end: int):  # type: ignore[no-untyped-def]
+    """A checker whose verdict fails one state (counted from the SCT's end), all others ok."""
+    from costeer.motion.feasibility import FeasibilityReport, StateCheck
+
+    def checker(sct, _world):  # type: ignore[no-untyped-def]
+        bad = len(sct.states) - index_from_end
+        states = tuple(StateCheck(s.index, s.operation, s.robot, s.index != bad, 0.0, 0.0,
+                                  "blocked (fake)" if s.index == bad else "ok")
+                       for s in sct.states[:bad + 1])
+        return FeasibilityReport(False, states)
+    return checker
+
+
+def test_a_state_failing_after_the_goal_holds_is_what_recovery_finishes(demo3):
+    # demo 3's last state backs off from the button, after the door is open: execution stops
+    # there, and its recovery reads the door open and finds the goal reached
+    world, library = demo3
+    late = check_and_repair(world, library, checker=_failing_at(1))
+    assert late.ok and len(late.attempts) == 1
+    assert "the goal holds before state" in late.attempts[0].reason
+    assert "blocked (fake)" in late.attempts[0].reason
+    # a state failing before the button is pressed is a failure, replanned and rejected
+    early = check_and_repair(world, library, checker=_failing_at(len(late.task.sct.states)))
+    assert not early.ok

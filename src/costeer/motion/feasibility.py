@@ -403,6 +403,21 @@ class _ObjectPoses:
             self.T_world[instance] = model.fk(q, held[1])
 
 
+def _goal_holds_before(task: PlannedTask, index: int, state: WorldState | None) -> bool:
+    """Whether the goal holds with the block effects of the states before ``index``: a
+    state that fails after it (a back-off from the button blocked by the arm's own links)
+    stops execution, whose recovery reads the facts back and finds the goal reached."""
+    from costeer.world import WorldState
+
+    goal, sct = task.result.goal, task.sct
+    if goal is None or sct is None:
+        return False
+    facts = state if state is not None else WorldState.initial(task.world)
+    for earlier in sct.states[:index]:
+        facts = facts.apply(earlier.block_effect)
+    return facts.satisfies(goal)
+
+
 class CheckOptions(TypedDict, total=False):
     """The keywords of :func:`check_sct` that :func:`check_and_repair` passes on."""
 
@@ -423,6 +438,10 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
                      checker: Callable[[SCT, World], FeasibilityReport] | None = None,
                      **check: Unpack[CheckOptions]) -> RepairReport:
     """Plan, check, and replan without each failing grounded CAT until a plan checks out.
+
+    A plan whose first failing state comes after the goal already holds (by the block
+    effects before it) checks out too, with the failure in its reason: execution stops
+    there and its recovery finds the goal reached.
 
     ``checker`` checks one SCT instead of the arms' :func:`check_sct` (with ``check``'s
     options): a humanoid's is :func:`costeer.humanoid.check.check_humanoid_sct`.
@@ -456,6 +475,12 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
             return RepairReport(True, tuple(attempts), task)
         failure = report.failure
         assert failure is not None
+        if _goal_holds_before(task, failure.index, state):
+            attempts.append(RepairAttempt(
+                plan, names, report, f"feasible: the goal holds before state {failure.index} "
+                f"({failure.operation}), which fails ({failure.reason}); execution's recovery "
+                "finds the goal reached"))
+            return RepairReport(True, tuple(attempts), task)
         bad = task.sct.plan[task.sct.states[failure.index].action_index]
         attempts.append(RepairAttempt(plan, names, report,
                                       f"state {failure.index} ({failure.operation}) of {bad}: "
