@@ -53,6 +53,9 @@ Job = tuple[int, str, int, bool, str, str]
 
 _CHECKS: dict[tuple[int, str, int], str | None] = {}
 """Per process: the check's verdict on a wide scene (shared by the sources of one seed)."""
+_ACCEPTED: dict[tuple[int, str, int], Any] = {}
+"""Per process: the check's accepted plan and motions of a wide scene, which its runs
+execute (``run_task(checked=...)``: the check is what execution does)."""
 
 
 def world_path(demo: int, robot: str) -> Path:
@@ -70,13 +73,25 @@ def _rejected(job: Job, world: Any, library: Any) -> str | None:
     key = (demo, robot, seed)
     if key not in _CHECKS:
         try:
-            repair = check_and_repair(world, library)
+            repair = check_and_repair(world, library, workspace=_workspace(world))
+            if repair.ok:
+                _ACCEPTED[key] = repair
             checked = [a.reason for a in repair.attempts if a.report is not None]
             _CHECKS[key] = None if repair.ok else "; then ".join(
                 checked + [a.reason for a in repair.attempts if a.report is None])
         except Exception as exc:  # the check itself failed: say so, do not run blind
             _CHECKS[key] = f"the check failed: {type(exc).__name__}: {exc}"
     return _CHECKS[key]
+
+
+def _workspace(world: Any) -> Any:
+    """The executor's workspace box of the world's arm (as ``plan --check`` passes it)."""
+    from costeer.execution import SafetyLimits
+    from costeer.robot.models import world_robot_specs
+
+    for name, spec in world_robot_specs(world).items():
+        return SafetyLimits.for_robot(spec, world.instance(name).pose).workspace
+    return None
 
 
 def run_one(job: Job) -> dict[str, Any]:
@@ -110,8 +125,9 @@ def run_one(job: Job) -> dict[str, Any]:
         return head | {"rejected": why is not None, "cause": why and f"rejected: {why}",
                        "wall_s": time.perf_counter() - t0}
     try:
+        accepted = _ACCEPTED.get((demo, robot, seed)) if spread == "wide" else None
         report = run_task(RunSetup(autonomy=SOURCES[source], seed=seed, plan_motions=planned),
-                          world, library, sim_world=truth)
+                          world, library, sim_world=truth, checked=accepted)
     except Exception as exc:  # a planner or model error is a failed run, with its reason
         error = f"{type(exc).__name__}: {exc}"
         return head | {"error": error, "cause": error, "wall_s": time.perf_counter() - t0}

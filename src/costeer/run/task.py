@@ -17,6 +17,7 @@ from costeer.world import Formula, World
 
 if TYPE_CHECKING:
     from costeer.cat import CatLibrary
+    from costeer.motion.feasibility import RepairReport
     from costeer.perception.perceive import Perception
     from costeer.robot.interface import Robot
     from costeer.run.setup import RunSetup
@@ -61,14 +62,18 @@ class RunReport:
 
 def run_task(setup: RunSetup, world: World, library: CatLibrary,
              goal: Formula | None = None, *, log_path: str | None = None,
-             sim_world: World | None = None) -> RunReport:
+             sim_world: World | None = None, checked: RepairReport | None = None
+             ) -> RunReport:
     """Plan ``goal`` (default: the world's) in ``world``, execute the SCT in a fresh
     simulation as ``setup`` says, and check the physics; raise :class:`NoPlan` without a plan.
 
     With ``setup.perceive`` the simulation stands where ``world`` says, costeer gets
     perturbed priors and plans and executes on what it fits. ``sim_world`` is the world the
     simulator builds when it differs from the one the robot believes (model error: the same
-    poses, other spring forces); default ``world``.
+    poses, other spring forces); default ``world``. ``checked``: what ``plan --check``
+    accepted for this world and goal (:func:`costeer.motion.feasibility.check_and_repair`):
+    its plan is executed, and its point-to-point motions where the arm is where the check
+    had it (:mod:`costeer.motion.checked_motions`), so execution does what the check found.
     """
     from costeer.execution import KeyboardSource, SimulatedUser
     from costeer.run.compose import build_executor
@@ -88,7 +93,11 @@ def run_task(setup: RunSetup, world: World, library: CatLibrary,
         perception = _perceive(setup, sim, world, library, goal)
         robot = perception.robot
         world = perception.world
-    sct = _plan(world, library, goal)
+    if checked is not None and checked.task is not None and checked.task.sct is not None \
+            and not setup.perceive:
+        sct = checked.task.sct
+    else:
+        sct, checked = _plan(world, library, goal), None
     setup.schedule_for(sct)  # a schedule outside the SCT is bad input, before anything runs
     if sim is None:
         sim = simulation()
@@ -99,8 +108,15 @@ def run_task(setup: RunSetup, world: World, library: CatLibrary,
     log = EventLog(log_path)
     belief = (lambda: perception.world) if perception is not None else None
     try:
+        motion = None
+        runs: list[Any] = []  # the executor, once built: does it still run the checked SCT?
+        if checked is not None and setup.plan_motions:
+            motion = _checked_motions(checked, world, sim,
+                                      lambda: bool(runs) and runs[0].sct is sct)
         ex = build_executor(setup, sct, world, sim, library=library, robot=robot, user=user,
-                            log=log, world_state=WorldState.initial(world), belief=belief)
+                            log=log, world_state=WorldState.initial(world), belief=belief,
+                            motion=motion)
+        runs.append(ex)
         result = ex.run()
         ex.robot.hold()
         sim.step(setup.settle_s)  # let the physics settle (a released door swings open)
@@ -108,8 +124,8 @@ def run_task(setup: RunSetup, world: World, library: CatLibrary,
         assert final is not None  # the executor always reports the state it ended in
         physics = facts_from_truth(sim, frozenset(final.facts))
         decided = checked_predicates(sim)
-        checked = {a for a in final.facts if a.predicate in decided}
-        agrees = {a for a in physics if a.predicate in decided} == checked
+        believed = {a for a in final.facts if a.predicate in decided}
+        agrees = {a for a in physics if a.predicate in decided} == believed
         log.write("physics", sim.time_s, ex.tick, facts=sorted(str(a) for a in physics),
                   agrees=agrees)
     finally:
@@ -122,6 +138,19 @@ def run_task(setup: RunSetup, world: World, library: CatLibrary,
             if perception is not None else None)
     return RunReport(result, [str(s) for s in sct.plan], sorted(str(a) for a in physics),
                      agrees, len(log.events), seen, ex.traceback)
+
+
+def _checked_motions(checked: RepairReport, world: World, sim: Simulation,
+                     current: Any) -> Any:
+    """The run's planner following the motions of the check's last (accepted) attempt."""
+    from costeer.motion.checked_motions import CheckedMotions
+    from costeer.run.compose import motion_planner
+
+    inner = motion_planner(world, sim)
+    report = checked.attempts[-1].report
+    trajectories = report.trajectories if report is not None else {}
+    names = {r: tuple(m.position_names) for r, m in inner.models.items()}
+    return CheckedMotions(inner, trajectories, names, current=current)
 
 
 def _plan(world: World, library: CatLibrary, goal: Formula | None) -> SCT:

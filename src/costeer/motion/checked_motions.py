@@ -1,0 +1,100 @@
+"""Execute the motions ``plan --check`` planned, when the arm is where the check had it.
+
+The check (:func:`costeer.motion.feasibility.check_sct`) plans every point-to-point motion
+with the planner execution calls at a state's entry (the same IK, seeds, clearances and
+scene), but from the configuration it predicts, not the measured one. A motion through a
+narrow passage that the joint-space planner finds from the one start can be missed from a
+start a few hundredths of a radian away (the Jaco's pre-place into the microwave in demo 1,
+wide seed 29: found by RRT-Connect at zero clearance in the check, "no collision-free path
+within 3000 samples" at execution). :class:`CheckedMotions` is the executor's planner that
+follows the check's motion of a state, as the operator's approved motions are followed
+(:mod:`costeer.remote.approval`), when the measured state is the one the check planned it
+from (the arm within :attr:`Tolerance.start_rad` of its start, the goal as measured within
+:attr:`Tolerance.goal_m` / ``goal_rad`` of its end) and the SCT is still the checked one;
+otherwise it plans afresh from the measured state, as before.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from costeer.motion.online import MotionPlan, MotionRequest
+from costeer.motion.trajectory import TrajectoryResult
+
+__all__ = ["CheckedMotions", "Tolerance"]
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How far the measured state may be from the check's and its motion still runs."""
+
+    start_rad: float = 0.1
+    """Largest joint difference between the measured arm and the checked motion's start
+    [rad]; the motion's first knot is then moved to the measured arm (no jump)."""
+    goal_m: float = 0.01
+    """Distance between the checked motion's end and the goal as measured now [m]."""
+    goal_rad: float = 0.05
+    """Angle between them [rad]."""
+
+
+class CheckedMotions:
+    """A motion planner (``inner``: :class:`~costeer.motion.online.OnlinePlanner`) that
+    follows ``trajectories`` (by state index, over the model's positions ``names``) while
+    ``current()`` says the executor runs the checked SCT (see the module docstring)."""
+
+    def __init__(self, inner: Any, trajectories: Mapping[int, TrajectoryResult],
+                 names: Mapping[str, tuple[str, ...]], *,
+                 current: Callable[[], bool] = lambda: True,
+                 tolerance: Tolerance = Tolerance()):
+        self.inner = inner
+        self.trajectories = dict(trajectories)
+        self.names = dict(names)
+        """robot -> the model positions the knots are over."""
+        self.current = current
+        self.tolerance = tolerance
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.inner, name)  # check_cartesian, models, ...
+
+    def plan(self, request: MotionRequest) -> MotionPlan:
+        t0 = time.perf_counter()
+        traj = self.trajectories.get(request.state_index)
+        names = self.names.get(request.robot)
+        if traj is not None and names is not None and self.current() \
+                and not self.differs(traj, names, request):
+            knots = np.array(traj.knots_q, float)
+            index = {n: i for i, n in enumerate(names)}
+            for name, value in zip(request.joint_names, np.asarray(request.q, float),
+                                   strict=True):
+                if name in index:
+                    knots[0, index[name]] = value
+            path = self.inner.path_from_knots(request, names, np.asarray(traj.times_s),
+                                              knots, method="checked")
+            if path is not None:
+                return MotionPlan(True, "as checked", path, time.perf_counter() - t0)
+        return self.inner.plan(request)
+
+    def differs(self, traj: TrajectoryResult, names: tuple[str, ...],
+                request: MotionRequest) -> str:
+        """Why the measured state is not the one the check planned ``traj`` from ('' if it is)."""
+        tol = self.tolerance
+        index = {n: i for i, n in enumerate(names)}
+        if any(n not in index for n in request.joint_names):
+            return "the checked motion does not name every arm joint"
+        start = np.array([traj.knots_q[0][index[n]] for n in request.joint_names])
+        dq = float(np.max(np.abs(start - np.asarray(request.q, float)), initial=0.0))
+        if dq > tol.start_rad:
+            return f"the arm is {dq:.3f} rad from the checked motion's start"
+        found = self.inner.goal_distance(request, names, traj.knots_q[-1])
+        if found is None:
+            return "no model to compare the checked motion's end"
+        d_m, d_rad = found
+        if d_m > tol.goal_m or d_rad > tol.goal_rad:
+            return (f"the goal as measured is {d_m * 1e3:.0f} mm, {np.degrees(d_rad):.1f} deg "
+                    "from the checked motion's end")
+        return ""

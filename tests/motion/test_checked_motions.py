@@ -1,0 +1,67 @@
+"""Execution follows the check's point-to-point motion when the arm is where the check had it
+(``costeer.motion.checked_motions``, issue 10 item 4): a narrow passage the joint-space
+planner found from the check's start is not searched again from a start nearby."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from costeer.geometry import Pose
+from costeer.motion.checked_motions import CheckedMotions
+from costeer.motion.online import MotionPlan, MotionRequest
+from costeer.motion.trajectory import TrajectoryResult
+
+NAMES = ("j1", "j2", "finger")
+KNOTS = np.array([[0.0, 0.0, 0.04], [0.5, 0.2, 0.04], [1.0, 0.4, 0.04]])
+
+
+class Inner:
+    """Records what it was asked; plans nothing (a passage it cannot find)."""
+
+    def __init__(self, goal_off_m: float = 0.0):
+        self.planned: list[MotionRequest] = []
+        self.followed: list[np.ndarray] = []
+        self.goal_off_m = goal_off_m
+
+    def plan(self, request: MotionRequest) -> MotionPlan:
+        self.planned.append(request)
+        return MotionPlan(False, "no collision-free path within 3000 samples (fake)", None, 1.0)
+
+    def goal_distance(self, request, names, q_end):  # type: ignore[no-untyped-def]
+        return self.goal_off_m, 0.0
+
+    def path_from_knots(self, request, names, times_s, knots_q, method="approved"):  # type: ignore[no-untyped-def]
+        self.followed.append(np.array(knots_q))
+        return f"path ({method})"
+
+
+def _request(q: list[float], state: int = 12) -> MotionRequest:
+    return MotionRequest("arm", "hand", ("j1", "j2"), np.array(q), Pose.identity(), 0.003, 0.05,
+                         seed=state, state_index=state)
+
+
+def _planner(inner: Inner, current: bool = True) -> CheckedMotions:
+    traj = TrajectoryResult(True, np.array([0.0, 1.0, 2.0]), KNOTS, {}, 1, 0.0, "path")
+    return CheckedMotions(inner, {12: traj}, {"arm": NAMES}, current=lambda: current)
+
+
+def test_the_checked_motion_runs_from_the_measured_arm_when_it_is_near_the_checks_start():
+    inner = Inner()
+    plan = _planner(inner).plan(_request([0.03, -0.02]))
+    assert plan.ok and plan.reason == "as checked" and not inner.planned
+    followed = inner.followed[0]
+    assert np.allclose(followed[0], [0.03, -0.02, 0.04])  # the first knot at the measured arm
+    assert np.allclose(followed[1:], KNOTS[1:])
+
+
+def test_elsewhere_or_after_a_replan_the_motion_is_planned_afresh():
+    far = Inner()
+    assert not _planner(far).plan(_request([0.3, 0.0])).ok and len(far.planned) == 1
+    moved_goal = Inner(goal_off_m=0.05)
+    assert not _planner(moved_goal).plan(_request([0.0, 0.0])).ok and moved_goal.planned
+    replanned = Inner()
+    assert not _planner(replanned, current=False).plan(_request([0.0, 0.0])).ok
+    other_state = Inner()
+    assert not _planner(other_state).plan(_request([0.0, 0.0], state=8)).ok
+    assert not (far.followed or moved_goal.followed or replanned.followed
+                or other_state.followed)
