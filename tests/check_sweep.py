@@ -3,12 +3,13 @@
 Run as a script (it is not collected by pytest: it starts real runs, a minute or more per
 scene)::
 
-    python tests/check_sweep.py [--only NAME ...] [--shared] [--json OUT]
+    python tests/check_sweep.py [--only NAME ...] [--autonomy auto,shared,mixed] [--json OUT]
 
 Each scene is a copy of a shipped world with an object moved or turned, written to a
 temporary folder (the files in ``library/`` are never changed). For each it runs
-``costeer plan --check --json`` and ``costeer run --autonomy auto --json`` (and, with
-``--shared``, ``--autonomy shared --seed 0``) as separate processes and prints one row:
+``costeer plan --check --json`` and ``costeer run --autonomy A --seed 0 --json`` for each
+autonomy level asked (default ``auto``; ``--shared`` is ``auto,shared``) as separate
+processes and prints one row:
 scene | check | run | agree. The check agrees with a run when it accepts a plan the run
 completes, or rejects one the run cannot complete; a run that fails where the check
 accepted is a disagreement, with the run's fault as its first clue.
@@ -42,6 +43,8 @@ class Scene:
     """A world file under library/kitchen."""
     edit: Callable[[dict[str, Any]], None] = lambda w: None
     goal: str | None = None
+    arm: Callable[[Path, str], Path] | None = None
+    """Writes the base world for another arm into a folder (the UR5), instead of ``base``."""
 
 
 def _move(instance: str, dx: float = 0.0, dy: float = 0.0, dyaw_rad: float = 0.0,
@@ -72,6 +75,14 @@ def _swap_mugs(world: dict[str, Any]) -> None:
     blue["pose"]["xyz"] = [0.66, -0.30, 0.72]
     inst["blue_mug"] = blue
     world["init"].append("(on blue_mug lab_table)")
+
+
+def _ur5(folder: Path, base: str) -> Path:
+    """``base`` (a Panda demo world) on the UR5 of ``tests/sim/third_arm.py``, in ``folder``."""
+    sys.path.insert(0, str(ROOT / "tests" / "sim"))
+    from third_arm import write_ur5
+
+    return write_ur5(folder)[base.removesuffix(".yaml")]
 
 
 def _jaco(world: dict[str, Any]) -> None:
@@ -110,6 +121,7 @@ SCENES = [
           _move("drawers", 0.03, -0.03, 0.05)),
     Scene("drawer (-3 cm, +3 cm, -0.05 rad)", "drawer.yaml",
           _move("drawers", -0.03, 0.03, -0.05)),
+    Scene("ur5 demo1 (tests/sim/third_arm.py)", "demo1.yaml", arm=_ur5),
 ]
 
 
@@ -158,15 +170,22 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", nargs="*", help="substrings of scene names to run")
     ap.add_argument("--shared", action="store_true", help="also run shared control, seed 0")
+    ap.add_argument("--autonomy", default="", help="comma-separated levels to run "
+                    "(auto, shared, mixed; default auto, or auto,shared with --shared)")
     ap.add_argument("--json", type=Path, help="write the rows as JSON here")
     args = ap.parse_args()
+    levels = tuple(args.autonomy.split(",")) if args.autonomy else (
+        ("auto", "shared") if args.shared else ("auto",))
     scenes = [s for s in SCENES if not args.only or any(o in s.name for o in args.only)]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for k, scene in enumerate(scenes):
-            world = yaml.safe_load((KITCHEN / scene.base).read_text())
+            folder = Path(tmp) / f"scene{k}"
+            folder.mkdir()
+            base = scene.arm(folder, scene.base) if scene.arm else KITCHEN / scene.base
+            world = yaml.safe_load(base.read_text())
             scene.edit(world)
-            path = Path(tmp) / f"scene{k}.yaml"
+            path = folder / "world.yaml"
             path.write_text(yaml.safe_dump(world, sort_keys=False))
             extra = ["--goal", scene.goal] if scene.goal else []
             cats = ["--cats", str(KITCHEN / "cats")]
@@ -174,17 +193,16 @@ def main() -> int:
                                           "--check")
             ok, check = _check_text(c_code, c_out)
             row = {"scene": scene.name, "check_ok": ok, "check": check, "check_s": c_s}
-            for autonomy in ("auto", "shared") if args.shared else ("auto",):
+            for autonomy in levels:
                 r_code, r_out, r_s = _costeer("run", "--world", str(path), *cats, *extra,
                                               "--autonomy", autonomy, "--seed", "0")
                 r_ok, run = _run_text(r_code, r_out)
                 row[autonomy] = run
                 row[f"{autonomy}_ok"] = r_ok
                 row[f"{autonomy}_s"] = r_s
-            row["agree"] = all(row[f"{a}_ok"] == ok for a in ("auto", "shared")
-                               if f"{a}_ok" in row)
+            row["agree"] = all(row[f"{a}_ok"] == ok for a in levels)
             rows.append(row)
-            runs = " | ".join(row[a] for a in ("auto", "shared") if a in row)
+            runs = " | ".join(row[a] for a in levels)
             print(f"| {scene.name} | {check} | {runs} | {'yes' if row['agree'] else '**no**'} |",
                   flush=True)
     if args.json:
