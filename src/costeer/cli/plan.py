@@ -18,9 +18,7 @@ from costeer.cli.options import (
 )
 
 if TYPE_CHECKING:
-    from costeer.motion.feasibility import FeasibilityReport, RepairReport
-    from costeer.sct.model import SCT
-    from costeer.world import World
+    from costeer.motion.feasibility import RepairReport
 
 __all__ = ["command"]
 
@@ -66,36 +64,15 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, as_j
         click.echo(f"costeer: warning: {w}", err=True)
     repair = None
     if check:
-        from costeer.execution import SafetyLimits
-        from costeer.motion.feasibility import check_and_repair
         from costeer.pipeline import parse_goal
-        from costeer.robot.models import world_robot_specs
+        from costeer.run.check import check_as_executed
 
         goal_formula = parse_goal(goal, world, library) if goal else None
-        # the workspace box `costeer run` gives the executor (the robot spec's, placed with
-        # the robot): the check moves as execution will
-        from costeer.robot.humanoid_spec import HumanoidSpec
-
-        specs = world_robot_specs(world)
-        workspace = None
-        humanoid = next((s for s in specs.values() if isinstance(s, HumanoidSpec)), None)
-        if humanoid is not None:
-            from costeer.humanoid.check import check_humanoid_sct
-
-            def check_humanoid(sct: SCT, checked: World) -> FeasibilityReport:
-                return check_humanoid_sct(sct, checked, humanoid)
-
-            repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
-                                      checker=check_humanoid)
-        else:
-            if specs:
-                name, spec = next(iter(specs.items()))
-                assert not isinstance(spec, HumanoidSpec)
-                workspace = SafetyLimits.for_robot(spec, world.instance(name).pose).workspace
-            repair = check_and_repair(world, library, goal_formula, timeout_s=timeout_s,
-                                      collisions=not no_collisions, workspace=workspace)
+        # the workspace box `costeer run` gives the executor: the check moves as execution will
+        repair = check_as_executed(world, library, goal_formula, timeout_s=timeout_s,
+                                   collisions=not no_collisions)
         if not repair.ok:
-            return _report_infeasible(repair, as_json)
+            return report_infeasible(repair, as_json)
         task = repair.task
         assert task is not None  # a repair that is ok carries its plan
     else:
@@ -176,7 +153,7 @@ def _print_check(repair: RepairReport, verbose: bool) -> None:
         click.echo(f"check: no feasible plan: {last.reason}")
 
 
-def _report_infeasible(repair: RepairReport, as_json: bool) -> int:
+def report_infeasible(repair: RepairReport, as_json: bool) -> int:
     if as_json:
         click.echo(json.dumps({"plan": None, "reason": repair.attempts[-1].reason,
                                "check": repair.to_dict()}))

@@ -68,12 +68,16 @@ __all__ = ["command"]
 @click.option("--approve", is_flag=True,
               help="Humanoid: show each walk's planned footsteps and ask before walking "
                    "them (default: approve automatically, logged).")
+@click.option("--check", is_flag=True,
+              help="Check the plan first as `plan --check` does (exit 3 with its reasons "
+                   "when it is infeasible), then execute the checked plan, following its "
+                   "planned motions where the arm is where the check had it.")
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def command(world_path: str | None, cats_dir: str | None, goal: str | None, autonomy: Autonomy,
             seed: int, randomize_seed: int | None, device: Device, auto_states: str | None,
             log_path: str | None, rate_hz: float, no_recover: bool, cartesian: bool,
             perceive: bool, max_time_s: float, png_path: str | None, approve: bool,
-            as_json: bool) -> int:
+            check: bool, as_json: bool) -> int:
     """Plan, generate the SCT and execute it in the MuJoCo kitchen.
 
     Exit codes: 0 success, 2 bad input, 3 no plan, 4 planner failure, 5 execution fault
@@ -105,8 +109,16 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None, auto
     if humanoid_robot_of(world) is not None:
         return _run_humanoid(setup, world, library, parsed, log_path, png_path, approve,
                              as_json)
+    checked = None
+    if check:
+        from costeer.cli.plan import report_infeasible
+        from costeer.run.check import check_as_executed
+
+        checked = check_as_executed(world, library, parsed)
+        if not checked.ok:
+            return report_infeasible(checked, as_json)
     try:
-        report = run_task(setup, world, library, parsed, log_path=log_path)
+        report = run_task(setup, world, library, parsed, log_path=log_path, checked=checked)
     except NoPlan as exc:
         click.echo(json.dumps({"success": False, "reason": str(exc)}) if as_json else str(exc))
         return EXIT_NO_PLAN

@@ -51,8 +51,8 @@ SELF_CLEARANCE_M = DEFAULT_LIMITS.self_clearance_m
 (:class:`~costeer.robot.controllers.ControllerLimits`): it stops the arm there, so a path
 whose postures bring two links closer than this (and closer than they start) is blocked in
 execution (the Jaco backing off from the button with joint 3 near its limit: links 2 and 4
-3.8 mm apart in the check, ``not_tracking`` 5 cm short in the run). No graze allowance:
-the controller's own posture keeps this distance, it does not resolve it another way."""
+3.8 mm apart in the check, ``not_tracking`` 5 cm short in the run). For arms of at most 6
+joints, whose posture along a full-pose path is the check's; no graze allowance."""
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
@@ -141,6 +141,21 @@ def advance(model: KinematicModel, q: np.ndarray, T_from: Pose, c: PoseConstrain
     return end, on_way + rest, wide_end
 
 
+def _self_blocked(model: KinematicModel, qs: Sequence[np.ndarray]) -> tuple[float, str]:
+    """(distance [m], pair) of the arm's own links where the controller would stop a path
+    through ``qs`` (``inf`` when it would not): they come closer than
+    :data:`SELF_CLEARANCE_M` and closer than they start. Only for an arm without redundancy
+    (at most 6 joints): its posture along a full-pose path is the check's; a redundant arm's
+    controller moves the links apart its own way (the Panda backing off from the cupboard's
+    swung door: link 5 2 mm from the hand in the check, the run passes)."""
+    if int(np.count_nonzero(model.active)) > 6:
+        return math.inf, ""
+    reach = SELF_CLEARANCE_M + 0.01
+    start, _ = closest_self(model, qs[:1], reach)
+    near, pair = closest_self(model, qs[1:], reach)
+    return (near, pair) if near < start - 1e-3 else (math.inf, "")
+
+
 def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
                     path: Sequence[Pose], *, collisions: bool, min_distance_m: float = 0.0,
                     workspace: Box | None = None, relax: tuple[float, float] = (0.0, 0.0)
@@ -185,10 +200,8 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
         if distance < min_distance_m:
             return MotionVerdict(False, f"collision on the straight path: {pair} "
                                  f"({distance * 100:.1f} cm)", 0.0, None, distance, "-", q)
-        reach = SELF_CLEARANCE_M + 0.01
-        start, _ = closest_self(model, qs[:1], reach)
-        near, pair = closest_self(model, qs[1:], reach)
-        if near < min(SELF_CLEARANCE_M, start - 1e-3):
+        near, pair = _self_blocked(model, qs)
+        if near < SELF_CLEARANCE_M:
             return MotionVerdict(False, f"on the straight path the arm's links {pair} come "
                                  f"{near * 100:.1f} cm apart; the controller keeps them "
                                  f"{SELF_CLEARANCE_M * 100:.0f} cm apart and stops there",
