@@ -174,3 +174,32 @@ def test_a_state_failing_after_the_goal_holds_is_what_recovery_finishes(demo3):
     # a state failing before the button is pressed is a failure, replanned and rejected
     early = check_and_repair(world, library, checker=_failing_at(len(late.task.sct.states)))
     assert not early.ok
+
+
+def test_a_failure_after_the_door_opened_is_checked_as_the_recovery_replans_it():
+    # demo 1: a state of the grasp fails after the microwave's door was opened; execution's
+    # recovery replans from the facts then (the door open) and runs grasp and place: the
+    # check accepts when that plan checks out, and keeps the plan execution starts with
+    world, library, _ = load_inputs(KITCHEN / "demo1.yaml", KITCHEN / "cats")
+    first = plan_task(world, library).sct
+    grasp = next(s.index for s in first.states if s.action_index == 1)
+    seen: list[tuple[str, ...]] = []
+
+    def checker(resumed_ok: bool):  # type: ignore[no-untyped-def]
+        def check(sct, checked_world):  # type: ignore[no-untyped-def]
+            from costeer.motion.feasibility import FeasibilityReport, StateCheck
+
+            seen.append(tuple(str(a) for a in sct.plan))
+            resumed = all(a.predicate != "enclosed" for a in checked_world.init)
+            bad = None if resumed and resumed_ok else (1 if resumed else grasp + 1)
+            states = tuple(StateCheck(s.index, s.operation, s.robot, s.index != bad, 0.0, 0.0,
+                                      "blocked (fake)" if s.index == bad else "ok")
+                           for s in sct.states if bad is None or s.index <= bad)
+            return FeasibilityReport(bad is None, states)
+        return check
+
+    repair = check_and_repair(world, library, checker=checker(True))
+    assert repair.ok and "feasible after a recovery" in repair.attempts[-1].reason
+    assert [str(a) for a in repair.task.sct.plan] == [str(a) for a in first.plan]
+    assert len(seen[1]) == 2  # the recovery's plan: grasp and place, the door already open
+    assert not check_and_repair(world, library, checker=checker(False)).ok

@@ -43,6 +43,7 @@ from costeer.motion.targets import (
     target_frame_pose,
 )
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
+from costeer.world import WorldState
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -51,7 +52,7 @@ if TYPE_CHECKING:
     from costeer.pipeline import PlannedTask
     from costeer.sct.model import SCT, SCTState
     from costeer.symbolic import GroundedAction
-    from costeer.world import Formula, World, WorldState
+    from costeer.world import Formula, World
 
 __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "check_and_repair",
            "check_sct", "robot_models"]
@@ -407,8 +408,6 @@ def _goal_holds_before(task: PlannedTask, index: int, state: WorldState | None) 
     """Whether the goal holds with the block effects of the states before ``index``: a
     state that fails after it (a back-off from the button blocked by the arm's own links)
     stops execution, whose recovery reads the facts back and finds the goal reached."""
-    from costeer.world import WorldState
-
     goal, sct = task.result.goal, task.sct
     if goal is None or sct is None:
         return False
@@ -416,6 +415,35 @@ def _goal_holds_before(task: PlannedTask, index: int, state: WorldState | None) 
     for earlier in sct.states[:index]:
         facts = facts.apply(earlier.block_effect)
     return facts.satisfies(goal)
+
+
+def _as_recovered(world: World, library: CatLibrary, goal: Formula | str | None,
+                  task: PlannedTask, report: FeasibilityReport, index: int,
+                  state: WorldState | None, timeout_s: float,
+                  checker: Callable[[SCT, World], FeasibilityReport] | None,
+                  check: CheckOptions) -> RepairReport | None:
+    """The check of what execution's recovery does when state ``index`` fails: replan from
+    the facts the block effects before it left (a door the swing opened is open: the
+    templates' rule puts it there) and from the arm where the check had it then; None when
+    the states before it changed nothing or carried an object (whose new pose the world
+    file does not have)."""
+    from dataclasses import replace
+
+    sct = task.sct
+    assert sct is not None
+    earlier = sct.states[:index]
+    start = state if state is not None else WorldState.initial(world)
+    facts = start
+    for s in earlier:
+        facts = facts.apply(s.block_effect)
+    if facts.facts == start.facts or any(_grasp_effects(s) for s in earlier):
+        return None
+    q_end = {c.robot: c.q for c in report.states if c.q is not None and c.index < index}
+    resumed = replace(world, init=facts.facts)
+    options = dict(check)
+    options["q_start"] = {**(check.get("q_start") or {}), **q_end}
+    return check_and_repair(resumed, library, goal, max_attempts=1, timeout_s=timeout_s,
+                            checker=checker, **options)  # type: ignore[arg-type]
 
 
 class CheckOptions(TypedDict, total=False):
@@ -441,7 +469,10 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
 
     A plan whose first failing state comes after the goal already holds (by the block
     effects before it) checks out too, with the failure in its reason: execution stops
-    there and its recovery finds the goal reached.
+    there and its recovery finds the goal reached. So does one whose failure comes after
+    its blocks changed the facts (a door swung open) when a plan from those facts, from the
+    arm where the check had it, checks out: that is what execution's recovery replans and
+    runs (:func:`_as_recovered`).
 
     ``checker`` checks one SCT instead of the arms' :func:`check_sct` (with ``check``'s
     options): a humanoid's is :func:`costeer.humanoid.check.check_humanoid_sct`.
@@ -481,6 +512,14 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
                 f"({failure.operation}), which fails ({failure.reason}); execution's recovery "
                 "finds the goal reached"))
             return RepairReport(True, tuple(attempts), task)
+        resumed = _as_recovered(world, library, goal, task, report, failure.index, state,
+                                timeout_s, checker, check)
+        if resumed is not None and resumed.ok:
+            attempts.append(RepairAttempt(
+                plan, names, report, f"feasible after a recovery: state {failure.index} "
+                f"({failure.operation}) fails ({failure.reason}); replanned from the facts "
+                f"then, as execution's recovery does, {resumed.attempts[-1].reason}"))
+            return RepairReport(True, tuple(attempts), task)  # execution runs this plan
         bad = task.sct.plan[task.sct.states[failure.index].action_index]
         attempts.append(RepairAttempt(plan, names, report,
                                       f"state {failure.index} ({failure.operation}) of {bad}: "
