@@ -43,7 +43,7 @@ from costeer.motion.targets import (
     target_frame_pose,
 )
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
-from costeer.world import WorldState
+from costeer.world import Atom, WorldState
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -60,6 +60,8 @@ __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "
 _OPTIONS = TrajectoryOptions(knots=5)
 _GRASPED = "grasped"
 """The predicate whose block effects attach (positive) and release (negative) an object."""
+_FREE = "free"
+"""The predicate of a hand that holds nothing."""
 
 
 @dataclass(frozen=True)
@@ -270,7 +272,11 @@ def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | 
             model = models.get(state.robot)
             if model is not None and state.robot not in started and collisions:
                 started.add(state.robot)
-                start = _start_in_collision(model, q[state.robot])
+                # a start given (measured, or where the check's own grazing path left the
+                # arm) may graze as a Cartesian path may; home must be clear
+                start = _start_in_collision(model, q[state.robot],
+                                            CONTACT_ALLOWANCE_M
+                                            if state.robot in (q_start or {}) else 0.0)
                 if start:
                     checks.append(StateCheck(state.index, state.operation, state.robot, False,
                                              0.0, 0.0, start,
@@ -371,10 +377,11 @@ def _ride(moving: MovingParts, moved: Mapping[str, Pose], objects: _ObjectPoses,
             attached.move(obj, T_delta)
 
 
-def _start_in_collision(model: KinematicModel, q: np.ndarray) -> str:
-    """Why the robot cannot start at ``q`` (it penetrates the scene), or empty."""
+def _start_in_collision(model: KinematicModel, q: np.ndarray, allowance_m: float = 0.0) -> str:
+    """Why the robot cannot start at ``q`` (it penetrates the scene deeper than
+    ``allowance_m``), or empty."""
     distance, pair = closest(model, [q])
-    if distance >= 0.0:
+    if distance >= -allowance_m:
         return ""
     return (f"the robot starts in collision: {pair} ({distance * 100:.1f} cm) at its start "
             "configuration (home, or the measured one)")
@@ -426,7 +433,8 @@ def _as_recovered(world: World, library: CatLibrary, goal: Formula | str | None,
     the facts the block effects before it left (a door the swing opened is open: the
     templates' rule puts it there) and from the arm where the check had it then; None when
     the states before it changed nothing or carried an object (whose new pose the world
-    file does not have)."""
+    file does not have). The hand, holding nothing then, is free, as the recovery reads it
+    back from the physics."""
     from dataclasses import replace
 
     sct = task.sct
@@ -438,6 +446,13 @@ def _as_recovered(world: World, library: CatLibrary, goal: Formula | str | None,
         facts = facts.apply(s.block_effect)
     if facts.facts == start.facts or any(_grasp_effects(s) for s in earlier):
         return None
+    # the recovery reads the hand back: holding nothing, it is free (costeer.sim.facts),
+    # whatever the block the failed state is in was going to say at its end
+    hands = {r.name for r in world.robots}
+    facts = replace(facts, facts=frozenset(
+        {a for a in facts.facts if not (a.predicate == _GRASPED and a.args[-1:] and
+                                        a.args[-1] in hands)}
+        | {Atom(_FREE, (r,)) for r in hands}))
     q_end = {c.robot: c.q for c in report.states if c.q is not None and c.index < index}
     resumed = replace(world, init=facts.facts)
     options = dict(check)
