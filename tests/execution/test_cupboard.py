@@ -77,6 +77,27 @@ def test_the_check_accepts_the_cupboard_moved_where_the_door_is_left_at_the_thre
 
 
 @pytest.mark.slow
+def test_the_cupboard_moved_towards_the_user_is_feasible_as_the_recovery_runs_it():
+    # (-3 cm, +3 cm, -0.05 rad): the back-off after the swing is out of reach by a few
+    # degrees in the check as at the run's entry check; the run's recovery takes the mug from
+    # there, and the check checks that continuation (from the facts then: the door open)
+    from dataclasses import replace
+
+    from costeer.geometry import Pose
+
+    world, library = inputs("cupboard")
+    inst = world.instances["cupboard"]
+    moved = Pose.from_xyz_rpy([-0.03, 0.03, 0.0], [0.0, 0.0, -0.05])
+    T = Pose(inst.pose.rotation @ moved.rotation, inst.pose.translation_m + moved.translation_m)
+    world = replace(world, instances={**world.instances, "cupboard": replace(inst, pose=T)})
+    report = check_and_repair(world, library)
+    assert report.ok, report.attempts[-1].reason
+    reason = report.attempts[-1].reason
+    assert reason.startswith("feasible after a recovery: state 6 (local_axis_motion)"), reason
+    assert [str(a) for a in report.task.sct.plan] == PLAN  # execution starts with this plan
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("autonomy", ["auto", "shared", "mixed"])
 def test_the_mug_ends_on_the_shelf_behind_the_open_door(monkeypatch, autonomy):
     rows = record_objects(monkeypatch)
