@@ -84,3 +84,28 @@ def test_bench_execute_reports_its_figures(capsys, tmp_path) -> None:
     assert [(x["seed"], x["success"]) for x in seeds] == [(0, True)]
     printed = capsys.readouterr().out
     assert "executor tick" in printed and "success planned / cartesian = 100% / 100%" in printed
+
+
+def test_run_check_executes_the_checked_motions(capsys, tmp_path) -> None:
+    # demo 3 under --check: the check's plan runs, and each planned motion is the check's
+    # (the arm starts where the check starts it), not one planned afresh at the state's entry
+    log = tmp_path / "run.jsonl"
+    code, out = _run(capsys, "--world", str(KITCHEN / "demo3.yaml"), "--check", "--log",
+                     str(log))
+    assert code == 0 and out["success"] and out["goal_satisfied"]
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    methods = {e["method"] for e in events if e["event"] == "motion_planned"}
+    assert methods == {"checked"}
+
+
+def test_run_check_stops_with_the_checks_reasons_when_it_is_infeasible(capsys, tmp_path):
+    # the microwave turned -20 deg: the insertion's link 5 meets the table (docs/motion.md)
+    old = "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}"
+    text = (KITCHEN / "demo1.yaml").read_text()
+    assert old in text
+    world = tmp_path / "minus20.yaml"
+    world.write_text(text.replace(old, "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 2.7925]}"))
+    code, out = _run(capsys, "--world", str(world), "--cats", str(KITCHEN / "cats"),
+                     "--check")
+    assert code == 3 and out["plan"] is None
+    assert "state 13" in out["check"]["attempts"][0]["reason"]
