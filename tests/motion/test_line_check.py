@@ -23,6 +23,7 @@ from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, SELF_CLEARANCE_M, chec
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.feasibility import check_sct
 from costeer.motion.ik import solve_ik
+from costeer.motion.motion_check import riding_with
 from costeer.motion.program import SolverOptions
 from costeer.motion.shortfall import stopped_short
 from costeer.pipeline import load_inputs, plan_task
@@ -134,29 +135,24 @@ def test_the_nominal_place_is_kept(tmp_path):
         authored.sct.states[13].target.frame.offset)
 
 
-def test_a_graze_within_the_contact_allowance_passes_and_a_collision_fails(panda_with_table,
-                                                                         hand):
+def test_the_hand_on_its_path_gets_no_graze_allowance(panda_with_table, hand):
     # the hand pointing down 14 cm above the table top, then straight down into it: 3 cm of
-    # descent puts a fingertip a few millimetres into the table, 5 cm about 2 cm
+    # descent puts a fingertip a few millimetres into the table. The allowance is for the
+    # arm's links (their posture is the controller's); the hand is where the path puts it
     T0 = Pose.from_xyz_rpy([0.6, -0.1, 0.86], [np.pi, 0, 0])
     start = PoseConstraint(hand, T0, position_tol_m=1e-3, angle_tol_rad=0.01, name="start")
     ik = solve_ik(panda_with_table, [start], nominal_q=panda_with_table.nominal_q)
     assert ik.ok
     q0 = np.array(ik.q)
-
-    def descend(depth_m: float, min_distance_m: float):  # type: ignore[no-untyped-def]
-        c = _moved(hand, T0, [0.0, 0.0, -depth_m])
-        path = [Pose(T0.rotation, T0.translation_m - [0.0, 0.0, d])
-                for d in np.arange(0.01, depth_m - 1e-9, 0.01)] + [c.target]
-        return check_cartesian(panda_with_table, q0, c, path, collisions=True,
-                               min_distance_m=min_distance_m)
-
-    graze = descend(0.03, -CONTACT_ALLOWANCE_M)
-    assert graze.ok, graze.reason
-    assert -CONTACT_ALLOWANCE_M < graze.min_distance_m < 0.0  # it does touch the table
-    assert not descend(0.03, 0.0).ok  # a strict check would reject it
-    deep = descend(0.05, -CONTACT_ALLOWANCE_M)
-    assert not deep.ok and "collision on the straight path" in deep.reason
+    c = _moved(hand, T0, [0.0, 0.0, -0.03])
+    path = [Pose(T0.rotation, T0.translation_m - [0.0, 0.0, d]) for d in (0.01, 0.02)]
+    graze = check_cartesian(panda_with_table, q0, c, [*path, c.target], collisions=True,
+                            min_distance_m=-CONTACT_ALLOWANCE_M)
+    assert not graze.ok and "the hand's own path" in graze.reason
+    assert -CONTACT_ALLOWANCE_M < graze.min_distance_m < 0.0
+    riding = riding_with(panda_with_table, "panda_hand")
+    assert {"panda_hand", "panda_leftfinger", "panda_rightfinger"} <= riding
+    assert "panda_link5" not in riding and "panda_link7" not in riding
 
 
 def test_plan_check_and_the_entry_check_allow_the_same_graze():

@@ -26,7 +26,14 @@ from costeer.geometry import Box, Pose, rotation_exp
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
-from costeer.motion.motion_check import MotionVerdict, closest, closest_self, miss_text
+from costeer.motion.motion_check import (
+    MotionVerdict,
+    closest,
+    closest_riding,
+    closest_self,
+    miss_text,
+    riding_with,
+)
 from costeer.motion.program import SolverOptions
 from costeer.robot.controllers import DEFAULT_LIMITS
 
@@ -37,14 +44,18 @@ __all__ = ["CONTACT_ALLOWANCE_M", "SELF_CLEARANCE_M", "advance", "check_cartesia
 
 CONTACT_ALLOWANCE_M = 0.01
 """How deep the check's arm posture along a Cartesian path may graze the scene before the
-state fails [m]: the one rule of ``plan --check`` (:func:`costeer.motion.feasibility.check_sct`)
-and of execution's check at the state's entry (:mod:`costeer.execution.precheck`). The check
-solves one posture per waypoint; the controller moves the same hand path with its own
-redundancy resolution, so a graze of a few millimetres by an elbow link is not a prediction
-(demo 2 with ``--perceive``: link 5 0.3 cm into the table in the check, no contact in the
-run), while a collision of centimetres is (the microwave turned -20 deg: 1.8 cm, then
-``not_tracking``). Contact that does happen is the force and tracking monitors'. Planned
-(point-to-point) motions allow none: their path is the one the arm follows."""
+state fails [m]: the one rule of ``plan --check`` (:func:`costeer.motion.feasibility
+.check_sct`) and of execution's check at the state's entry (:mod:`costeer.execution
+.precheck`). The check solves one posture per waypoint; the controller moves the same hand
+path with its own redundancy resolution, so a graze of a few millimetres by an elbow link
+is not a prediction (demo 2 with ``--perceive``: link 5 0.3 cm into the table in the check,
+no contact in the run), while a collision of centimetres is (the microwave turned -20 deg:
+1.8 cm, then ``not_tracking``). Contact that does happen is the force and tracking
+monitors'. The arm's links only: the hand, its fingers and what it holds are where the path
+puts them whatever the redundancy, and may not touch what the state may not touch (the
+drawer unit moved (+3 cm, -3 cm, +0.05 rad): the hand into the open drawer's side within
+1 cm in the check, ``force_limit`` at 62 N in the run). Planned (point-to-point) motions
+allow none: their path is the one the arm follows."""
 
 SELF_CLEARANCE_M = DEFAULT_LIMITS.self_clearance_m
 """How close the Cartesian controller lets two of the arm's own links come [m]
@@ -200,6 +211,13 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
         if distance < min_distance_m:
             return MotionVerdict(False, f"collision on the straight path: {pair} "
                                  f"({distance * 100:.1f} cm)", 0.0, None, distance, "-", q)
+        if distance < 0.0:  # the allowance is the arm's: the hand's path is the path itself
+            touch, pair = closest_riding(model, qs[1:], riding_with(model, c_goal.frame.link),
+                                         within_m=0.0)
+            if touch < 0.0:
+                return MotionVerdict(False, f"collision on the straight path: {pair} "
+                                     f"({touch * 100:.1f} cm; the hand's own path)", 0.0,
+                                     None, touch, "-", q)
         near, pair = _self_blocked(model, qs)
         if near < SELF_CLEARANCE_M:
             return MotionVerdict(False, f"on the straight path the arm's links {pair} come "

@@ -428,7 +428,7 @@ def _as_recovered(world: World, library: CatLibrary, goal: Formula | str | None,
                   task: PlannedTask, report: FeasibilityReport, index: int,
                   state: WorldState | None, timeout_s: float,
                   checker: Callable[[SCT, World], FeasibilityReport] | None,
-                  check: CheckOptions) -> RepairReport | None:
+                  check: CheckOptions, recoveries: int) -> RepairReport | None:
     """The check of what execution's recovery does when state ``index`` fails: replan from
     the facts the block effects before it left (a door the swing opened is open: the
     templates' rule puts it there) and from the arm where the check had it then; None when
@@ -444,7 +444,7 @@ def _as_recovered(world: World, library: CatLibrary, goal: Formula | str | None,
     facts = start
     for s in earlier:
         facts = facts.apply(s.block_effect)
-    if facts.facts == start.facts or any(_grasp_effects(s) for s in earlier):
+    if recoveries < 1 or any(_grasp_effects(s) for s in earlier):
         return None
     # the recovery reads the hand back: holding nothing, it is free (costeer.sim.facts),
     # whatever the block the failed state is in was going to say at its end
@@ -453,12 +453,15 @@ def _as_recovered(world: World, library: CatLibrary, goal: Formula | str | None,
         {a for a in facts.facts if not (a.predicate == _GRASPED and a.args[-1:] and
                                         a.args[-1] in hands)}
         | {Atom(_FREE, (r,)) for r in hands}))
+    if facts.facts == start.facts:  # nothing changed: the recovery would replan the same
+        return None
     q_end = {c.robot: c.q for c in report.states if c.q is not None and c.index < index}
     resumed = replace(world, init=facts.facts)
     options = dict(check)
     options["q_start"] = {**(check.get("q_start") or {}), **q_end}
     return check_and_repair(resumed, library, goal, max_attempts=1, timeout_s=timeout_s,
-                            checker=checker, **options)  # type: ignore[arg-type]
+                            checker=checker, max_recoveries=recoveries - 1,
+                            **options)  # type: ignore[arg-type]
 
 
 class CheckOptions(TypedDict, total=False):
@@ -477,7 +480,7 @@ class CheckOptions(TypedDict, total=False):
 
 def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | None = None, *,
                      max_attempts: int = 4, timeout_s: float = 30.0,
-                     state: WorldState | None = None,
+                     state: WorldState | None = None, max_recoveries: int = 2,
                      checker: Callable[[SCT, World], FeasibilityReport] | None = None,
                      **check: Unpack[CheckOptions]) -> RepairReport:
     """Plan, check, and replan without each failing grounded CAT until a plan checks out.
@@ -487,7 +490,7 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
     there and its recovery finds the goal reached. So does one whose failure comes after
     its blocks changed the facts (a door swung open) when a plan from those facts, from the
     arm where the check had it, checks out: that is what execution's recovery replans and
-    runs (:func:`_as_recovered`).
+    runs (:func:`_as_recovered`), for up to ``max_recoveries`` recoveries in a row.
 
     ``checker`` checks one SCT instead of the arms' :func:`check_sct` (with ``check``'s
     options): a humanoid's is :func:`costeer.humanoid.check.check_humanoid_sct`.
@@ -528,7 +531,7 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
                 "finds the goal reached"))
             return RepairReport(True, tuple(attempts), task)
         resumed = _as_recovered(world, library, goal, task, report, failure.index, state,
-                                timeout_s, checker, check)
+                                timeout_s, checker, check, max_recoveries)
         if resumed is not None and resumed.ok:
             attempts.append(RepairAttempt(
                 plan, names, report, f"feasible after a recovery: state {failure.index} "

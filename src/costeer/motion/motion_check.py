@@ -85,6 +85,38 @@ def closest(model: KinematicModel, qs: Iterable[np.ndarray]) -> tuple[float, str
     return best, pair
 
 
+def riding_with(model: KinematicModel, link: str) -> frozenset[str]:
+    """The bodies whose pose the pose of ``link`` fixes: ``link`` and every body after it in
+    the kinematic tree (the fingers, what is welded to the hand)."""
+    from pydrake.multibody.tree import JointIndex
+
+    plant = model.plant
+    children: dict[str, list[str]] = {}
+    for j in range(plant.num_joints()):
+        joint = plant.get_joint(JointIndex(j))
+        children.setdefault(joint.parent_body().name(), []).append(joint.child_body().name())
+    out, todo = set(), [link]
+    while todo:
+        body = todo.pop()
+        if body not in out:
+            out.add(body)
+            todo.extend(children.get(body, []))
+    return frozenset(out)
+
+
+def closest_riding(model: KinematicModel, qs: Iterable[np.ndarray], bodies: frozenset[str],
+                   within_m: float = 0.01) -> tuple[float, str]:
+    """(smallest distance [m] within ``within_m``, the pair) between the scene and the
+    geometry on ``bodies`` (and objects held by them) over configurations ``qs``."""
+    best, pair = math.inf, ""
+    for q in qs:
+        for d, a, b in model.distances(model.clip(q), within_m):
+            owners = {n.split(":", 1)[0] for n in (a, b)}
+            if d < best and "world" in owners and owners & bodies:
+                best, pair = d, f"{a.split('::')[-1]} / {b.split('::')[-1]}"
+    return best, pair
+
+
 def closest_self(model: KinematicModel, qs: Iterable[np.ndarray], within_m: float = 0.05
                  ) -> tuple[float, str]:
     """(smallest distance [m] within ``within_m``, the pair's names) between two of the
