@@ -24,9 +24,8 @@ from typing import Any
 
 from costeer.cat.library import CatLibrary
 from costeer.geometry import Pose
-from costeer.motion.grasp_screen import GraspScreen
+from costeer.motion.grasp_screen import GraspScreen, arm_model, judged_states, set_states
 from costeer.motion.model import KinematicModel
-from costeer.motion.symmetric_grasp import _arm, _group, _judged
 from costeer.robot.models import any_robot_spec
 from costeer.robot.spec import RobotSpec
 from costeer.sct.alternatives import alternatives_of, set_uses, variants
@@ -99,20 +98,20 @@ def _judge(sct: SCT, index: int, variant: Any, library: CatLibrary, world: World
     variant the check will accept."""
     verdict = "clear"
     for prefix in _prefixes(library, world, variant):
-        states = _group(sct, index, prefix)
+        states = set_states(sct, index, prefix)
         if not states:
             continue
         robot = states[0].robot
         if robot not in models:
             r = world.instance(robot)
             arm = r.robot is not None and isinstance(any_robot_spec(r.robot), RobotSpec)
-            models[robot] = _arm(r.robot, r.pose or Pose.identity()) if arm else None
+            models[robot] = arm_model(r.robot, r.pose or Pose.identity()) if arm else None
         model = models[robot]
         if model is None:
             continue  # a humanoid's reach is judged by its own standing check
         first = min(s.index for s in states)
-        with GraspScreen(model, world, sct, first, state.facts) as screen:
-            found = screen.judge(_judged(sct, index, first))
+        with GraspScreen(model, world, sct, first, state.facts, robot=robot) as screen:
+            found = screen.judge(judged_states(sct, index, first))
         if not found.reachable:
             return "out of reach"
         if not found.clear:

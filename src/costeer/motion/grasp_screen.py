@@ -13,10 +13,16 @@ for them, cheaply, without planning the motions between:
   rest, the one the set grasps attached to the hand from its grasp on
   (:class:`~costeer.motion.attached.LooseObjects`); all of it is registered in the
   (obstacle-free, cached) arm model for the judgement and removed afterwards;
+- the arm starts where the check has it at the set's first state: the end of the check's
+  own walk (:func:`~costeer.motion.feasibility.check_sct`, with the workspace box execution
+  keeps) over the states before it, from the SCT's start (home, or a replan's measured
+  configuration): an IK answer and a straight line depend on the posture they start from,
+  and the check and execution start from that one, not from home;
 - a planned state's goal: IK within the state's own tolerances (as far as the check may
-  relax) from the arm's nominal posture; when that answer touches the scene, IK with a
-  minimum distance near it, as the check looks for a clear goal. The path into it is the
-  check's to plan (it can go round);
+  relax) from the configuration the previous state ends in (first seeded there, as the
+  check's IK is); when that answer touches the scene, IK with a minimum distance near it,
+  as the check looks for a clear goal. The path into it is the check's to plan (it can go
+  round);
 - a Cartesian state: the check's own :func:`~costeer.motion.cartesian.check_cartesian` from
   that goal, with the same allowed contacts (the target's object, the support a grasped
   object is lifted off).
@@ -32,15 +38,19 @@ about which turn to take.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
+from costeer.geometry import Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
 from costeer.motion.cartesian import check_cartesian, waypoints
 from costeer.motion.constraints import MinimumDistanceConstraint, PoseConstraint
 from costeer.motion.ik import solve_ik
+from costeer.motion.model import KinematicModel
 from costeer.motion.online import CLEARANCES_M, LIMIT_MARGIN_RAD, limit_margin
 from costeer.motion.parts import MovingParts
 from costeer.motion.program import SolverOptions
@@ -52,18 +62,21 @@ from costeer.motion.targets import (
     state_target,
     target_frame_pose,
 )
+from costeer.sct.turn import set_frame_prefix
 from costeer.world import Atom, Literal
 
 if TYPE_CHECKING:
-    from costeer.motion.model import KinematicModel
     from costeer.sct.model import SCT, SCTState
 
-__all__ = ["PREFERRED_CLEARANCE_M", "CopyVerdict", "GraspScreen"]
+__all__ = ["PREFERRED_CLEARANCE_M", "CopyVerdict", "GraspScreen", "arm_model", "judged_states",
+           "set_states"]
 
 PREFERRED_CLEARANCE_M = CLEARANCES_M[1]
 """A turned copy whose planned goals keep this far from the scene is taken at once (a
 clearance a planned motion can still keep; the Panda's pre-grasp of the shipped demo has
 link 7 6 mm above the table); closer ones only when no copy does."""
+_FROM_PREVIOUS = SolverOptions(restarts=0)
+"""IK for reach, first: one attempt seeded at the previous state's end (the check's first)."""
 _REACH = SolverOptions(restarts=3)
 """IK for reach: a few restarts (a copy it misses is judged by the check's own IK when no
 copy passes; each failed solve with the default 10 restarts took ~2 s)."""
@@ -97,21 +110,52 @@ class CopyVerdict:
     restarts may still find a clear one; a line that collides it would not change)."""
 
 
+@lru_cache(maxsize=8)
+def arm_model(robot: str, T_world_robot: Pose) -> KinematicModel:
+    """The arm's kinematics without obstacles (``robot``: its spec's name or file), kept per
+    process: a model builds its IK seed library once, and every plan (each replan too) asks
+    again. A :class:`GraspScreen` registers its scene in it and removes it afterwards."""
+    return KinematicModel.for_robot(robot, T_world_robot=T_world_robot, obstacles=[])
+
+
+def set_states(sct: SCT, index: int, prefix: str) -> list[SCTState]:
+    """The states of grounded CAT ``index`` whose target is a frame of the object-robot set
+    ``prefix`` (``instance/set/robot/``, :func:`~costeer.sct.turn.set_frame_prefix`)."""
+    return [s for s in sct.states if s.action_index == index and s.target.kind == "frame"
+            and set_frame_prefix(s.target.frame) == prefix]
+
+
+def judged_states(sct: SCT, index: int, first: int) -> list[SCTState]:
+    """The states :meth:`GraspScreen.judge` judges a set on: its grounded CAT's from the
+    set's first target (state ``first``) on (the pre-grasp, the grasp line, the closing
+    fingers, the lift)."""
+    return [s for s in sct.states if s.action_index == index and s.index >= first]
+
+
 class GraspScreen:
     """The scene of one SCT's set for one arm, and the judgement of a copy's states in it.
 
     Use as a context manager: the scene is registered in ``model`` on entry and removed on
-    exit, so a cached model comes back as it was.
+    exit, so a cached model comes back as it was. ``robot``: the instance whose arm
+    ``model`` is; ``q_start``: the configuration the SCT starts from (a replan's measured
+    one; default home, as the check's); ``start_q``: the arm's configuration at
+    ``first_state`` when the caller has it already (see :attr:`start_q`).
     """
 
     def __init__(self, model: KinematicModel, world: Any, sct: SCT, first_state: int,
-                 facts: Iterable[Atom] | None = None):
+                 facts: Iterable[Atom] | None = None, *, robot: str | None = None,
+                 q_start: npt.ArrayLike | None = None, start_q: npt.ArrayLike | None = None):
         self.model = model
         self.world = world
         self.sct = sct
         self.first_state = first_state
         self.facts = frozenset(facts) if facts is not None else None
         """The facts the SCT starts from (a replan's), when not the world's initial ones."""
+        self.robot = robot if robot is not None else sct.states[first_state].robot
+        self.q_start = np.array(model.nominal_q if q_start is None else q_start, dtype=float)
+        self.start_q: np.ndarray | None = None if start_q is None else np.array(start_q, float)
+        """The arm's configuration at ``first_state``: where the check's walk over the states
+        before it ends (set on entry)."""
         static, self.free = scene_shapes(world)
         self._static = static
         self._registered: list[Any] = []
@@ -127,9 +171,36 @@ class GraspScreen:
         for s in self.sct.states[:self.first_state]:  # where the plan leaves doors, buttons
             parts.apply(s.block_effect)
         self._registered = [rest(self.model, "scene", self._static)]
-        self._registered += [rest(self.model, inst, shapes)
-                             for inst, shapes in parts.shapes().items()]
+        try:
+            if self.start_q is None:
+                self.start_q = self._check_start()
+            self._registered += [rest(self.model, inst, shapes)
+                                 for inst, shapes in parts.shapes().items()]
+        except BaseException:
+            self.__exit__()
+            raise
         return self
+
+    def _check_start(self) -> np.ndarray:
+        """Where the check leaves the arm at ``first_state``: its walk over the states before
+        it (the check's own :func:`~costeer.motion.feasibility.check_sct`, with the static
+        scene registered, the workspace box execution keeps), from :attr:`q_start`; where
+        that walk stops at a failure, the last configuration it reached (the check names
+        that failure itself)."""
+        from costeer.motion.feasibility import check_sct
+
+        before = self.sct.states[:self.first_state]
+        q = self.model.clip(self.q_start)
+        if not any(s.robot == self.robot and s.target.kind == "frame" for s in before):
+            return q
+        world = self.world if self.facts is None else replace(self.world, init=self.facts)
+        report = check_sct(replace(self.sct, states=before), world,
+                           models={self.robot: self.model}, q_start={self.robot: q},
+                           shapes=self.free, workspace=_workspace(world, self.robot))
+        for check in report.states:
+            if check.robot == self.robot and check.q is not None:
+                q = np.array(check.q)
+        return q
 
     def __exit__(self, *exc: object) -> None:
         for a in self._registered:
@@ -151,7 +222,7 @@ class GraspScreen:
     def _walk(self, states: Sequence[SCTState], loose: LooseObjects,
               search: SolverOptions) -> CopyVerdict:
         model = self.model
-        q = np.array(model.nominal_q)
+        q = np.array(model.nominal_q if self.start_q is None else self.start_q)
         link = ""
         clearance = _NEAR_M
         for s in states:
@@ -164,8 +235,10 @@ class GraspScreen:
                                    position_tol_m=tol.position_tol_m + tol.relax_position_m,
                                    angle_tol_rad=tol.angle_tol_rad + tol.relax_angle_rad,
                                    name="target")
-                if is_planned(s):
-                    ik = solve_ik(model, [c], nominal_q=q, options=_REACH)
+                if is_planned(s):  # from the previous end first, as the check's IK
+                    ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_FROM_PREVIOUS)
+                    if not ik.ok:
+                        ik = solve_ik(model, [c], nominal_q=q, options=_REACH)
                     if not ik.ok:
                         return CopyVerdict(False, False, clearance,
                                            f"state {s.index} out of reach")
@@ -211,6 +284,19 @@ class GraspScreen:
             if min(d) > min(best[1]):
                 best = (found, d)
         return best
+
+
+def _workspace(world: Any, robot: str) -> Any:
+    """The box execution keeps the robot's commanded link in (its spec's, placed with the
+    robot), or None for a robot without an arm's spec."""
+    from costeer.robot.models import any_robot_spec
+    from costeer.robot.spec import RobotSpec
+
+    inst = world.instance(robot)
+    spec = any_robot_spec(inst.robot) if inst.robot is not None else None
+    if not isinstance(spec, RobotSpec):
+        return None
+    return spec.workspace_in_world(inst.pose or Pose.identity())
 
 
 def _clearance(model: KinematicModel, q: np.ndarray) -> tuple[float, float]:

@@ -17,13 +17,19 @@ replan read the same, turned frames (one rule, one place).
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.motion.grasp_screen import PREFERRED_CLEARANCE_M, CopyVerdict, GraspScreen
+from costeer.motion.grasp_screen import (
+    PREFERRED_CLEARANCE_M,
+    CopyVerdict,
+    GraspScreen,
+    arm_model,
+    judged_states,
+    set_states,
+)
 from costeer.motion.model import KinematicModel
 from costeer.objects.symmetry import Symmetry, clear_turns, symmetry_of
 from costeer.robot.models import any_robot_spec
@@ -59,11 +65,6 @@ def symmetric_sets(sct: SCT, world: Any) -> list[tuple[int, str, Symmetry]]:
     return [(i, p, sym) for (i, p), sym in found.items()]
 
 
-def _group(sct: SCT, index: int, prefix: str) -> list[SCTState]:
-    return [s for s in sct.states if s.action_index == index and s.target.kind == "frame"
-            and set_frame_prefix(s.target.frame) == prefix]
-
-
 def _hand_side(states: list[SCTState], sym: Symmetry) -> np.ndarray | None:
     """The set's target nearest the axis, off it (the grasp: where the hand meets the body)."""
     best = None
@@ -78,19 +79,6 @@ def _hand_side(states: list[SCTState], sym: Symmetry) -> np.ndarray | None:
     return None if best is None else best[1]
 
 
-@lru_cache(maxsize=8)
-def _arm(robot: str, T_world_robot: Pose) -> KinematicModel:
-    """The arm's kinematics without obstacles, kept per process: a model builds its IK seed
-    library once, and every plan (each replan too) asks again."""
-    return KinematicModel.for_robot(robot, T_world_robot=T_world_robot, obstacles=[])
-
-
-def _judged(sct: SCT, index: int, first: int) -> list[SCTState]:
-    """The states a copy is judged on: its grounded CAT's from the set's first target on
-    (the pre-grasp, the grasp line, the closing fingers, the lift)."""
-    return [s for s in sct.states if s.action_index == index and s.index >= first]
-
-
 def choose_symmetric_grasps(sct: SCT, world: Any,
                             models: Mapping[str, KinematicModel] | None = None,
                             facts: Iterable[Atom] | None = None) -> SCT:
@@ -100,7 +88,7 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
     chosen = sct
     built: dict[str, KinematicModel] = dict(models or {})
     for index, prefix, sym in symmetric_sets(sct, world):
-        states = _group(sct, index, prefix)
+        states = set_states(sct, index, prefix)
         side = _hand_side(states, sym)
         robot = states[0].robot
         if side is None:
@@ -109,9 +97,9 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
             r = world.instance(robot)
             if r.robot is None or not isinstance(any_robot_spec(r.robot), RobotSpec):
                 continue  # a humanoid's reach is judged by its own standing check
-            built[robot] = _arm(r.robot, r.pose or Pose.identity())
+            built[robot] = arm_model(r.robot, r.pose or Pose.identity())
         first = min(s.index for s in states)
-        with GraspScreen(built[robot], world, chosen, first, facts) as screen:
+        with GraspScreen(built[robot], world, chosen, first, facts, robot=robot) as screen:
             chosen = _choose(screen, chosen, index, prefix, sym, clear_turns(sym, side), first)
     return chosen
 
@@ -126,7 +114,7 @@ def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetr
     touching: list[tuple[float, int, SCT, bool]] = []
     for k, turn in enumerate(turns):
         candidate = turn_set_frames(sct, index, prefix, sym.turn(turn)) if turn else sct
-        verdict = screen.judge(_judged(candidate, index, first))
+        verdict = screen.judge(judged_states(candidate, index, first))
         if not verdict.reachable:
             continue
         if verdict.clear and (turn == 0.0 or verdict.clearance_m >= PREFERRED_CLEARANCE_M):
@@ -141,7 +129,7 @@ def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetr
     reachable = min(touching, key=lambda t: t[1])[2] if touching else sct
     taken = sorted((t for t in touching if t[3]), key=lambda t: t[:2])
     for _depth, _k, candidate, _taken in taken[:_THOROUGH]:
-        verdict = screen.judge(_judged(candidate, index, first), thorough=True)
+        verdict = screen.judge(judged_states(candidate, index, first), thorough=True)
         if verdict.clear:
             return candidate
     return reachable
