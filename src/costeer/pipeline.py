@@ -7,7 +7,7 @@ validate and plan the same way.
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -118,16 +118,19 @@ def parse_goal(text: str, world: World, library: CatLibrary | None = None,
     return goal
 
 
-def _symmetric(sct: SCT, world: World, facts: frozenset[Atom]) -> SCT:
+def _symmetric(sct: SCT, world: World, facts: frozenset[Atom],
+               q_start: Mapping[str, Mapping[str, float]] | None) -> SCT:
     """The SCT with a symmetric object's grasp turned to a copy the arm reaches clear of the
     scene (:mod:`costeer.motion.symmetric_grasp`); imported only when a symmetric set is
-    used. ``facts``: the state the plan starts from (a replan's doors as they are)."""
+    used. ``facts``, ``q_start``: the state the plan starts from (a replan's doors as they
+    are, the arms as measured)."""
     from costeer.motion.symmetric_grasp import choose_symmetric_grasps, symmetric_sets
 
     if not symmetric_sets(sct, world):
         return sct
     return choose_symmetric_grasps(sct, world,
-                                   facts=None if facts == frozenset(world.init) else facts)
+                                   facts=None if facts == frozenset(world.init) else facts,
+                                   q_start=q_start)
 
 
 def _shortfall(sct: SCT, world: World) -> SCT:
@@ -155,7 +158,8 @@ def _exhausted(exclude: tuple[GroundedAction, ...], excluded: set[str], library:
 
 
 def _alternatives(sct: SCT, library: CatLibrary, world: World, state: WorldState,
-                  excluded: set[str]) -> SCT:
+                  excluded: set[str], q_start: Mapping[str, Mapping[str, float]] | None
+                  ) -> SCT:
     """The SCT with each set that declares alternatives replaced by the first one the arm
     reaches (:mod:`costeer.motion.alternative_sets`), skipping excluded variants; imported
     only when a plan uses such a set."""
@@ -165,13 +169,18 @@ def _alternatives(sct: SCT, library: CatLibrary, world: World, state: WorldState
         return sct
     from costeer.motion.alternative_sets import choose_alternative_sets
 
-    return choose_alternative_sets(sct, library, world, state, excluded)
+    return choose_alternative_sets(sct, library, world, state, excluded, q_start)
 
 
 def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = None,
               state: WorldState | None = None, timeout_s: float = 30.0,
-              exclude: Iterable[GroundedAction] = ()) -> PlannedTask:
-    """Plan ``goal`` from ``state`` (default: the world's initial state) and build the SCT."""
+              exclude: Iterable[GroundedAction] = (),
+              q_start: Mapping[str, Mapping[str, float]] | None = None) -> PlannedTask:
+    """Plan ``goal`` from ``state`` (default: the world's initial state) and build the SCT.
+
+    ``q_start``: where the robots are, by instance and position name (a replan's measured
+    arm joints and fingers; default home): the grasp screens judge the sets' motions from
+    there, as execution will start them."""
     if isinstance(goal, str):
         goal = parse_goal(goal, world, library)
     state = state or WorldState.initial(world)
@@ -185,8 +194,8 @@ def plan_task(world: World, library: CatLibrary, goal: Formula | str | None = No
     if result.found:
         t0 = time.perf_counter()
         sct = generate(result.steps, library, world, state, goal=result.goal)
-        sct = _symmetric(sct, world, facts)
-        sct = _alternatives(sct, library, world, state, excluded)
+        sct = _symmetric(sct, world, facts, q_start)
+        sct = _alternatives(sct, library, world, state, excluded, q_start)
         sct = _shortfall(sct, world)
         sct_s = time.perf_counter() - t0
     timings = Timings(result.timings.domain_s, result.timings.search_s, sct_s)

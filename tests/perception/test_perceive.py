@@ -28,10 +28,6 @@ def test_priors_are_perturbed_within_10_cm_and_30_degrees_and_furniture_is_not(k
     assert all(m > 0.05 for m in moved.values())
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "known regression (December 2026, fourth round): with the mug's yaw unobserved, the "
-    "collision-aware grasp screen picks a copy whose pre-grasp inside the opened microwave "
-    "puts link 6 into the door panel at execution (target_blocked in state 8); open in issue 10"))
 def test_demo2_fits_the_mug_once_the_door_is_open_and_reaches_the_goal(kitchen, capsys) -> None:
     code = main(["run", "--world", str(kitchen / "demo2.yaml"), "--perceive", "--autonomy",
                  "auto", "--json"])

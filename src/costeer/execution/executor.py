@@ -270,8 +270,9 @@ class Executor:
 
     def _exclude(self, estimated_as_believed: bool) -> None:
         """Exclude the last failure's grounding from replanning when its motion failed in the
-        world the plan expected (a world that differs, a door that stayed shut, is replanned
-        from as it is), or when the same grounding has failed before."""
+        world the plan expected (a world that differs, a door that stayed shut or an object
+        perception has fitted since, is replanned from as it is), or when the same grounding
+        has failed before."""
         last = self.failures[-1]
         again = bool(last.action) and any(f.action == last.action for f in self.failures[:-1])
         motion = last.fault.kind in MOTION_FAULTS and estimated_as_believed
@@ -414,7 +415,9 @@ class Executor:
                        kind=fault.kind, state=fault.state_index,
                        believed=self.world_state.sorted_facts(),
                        estimated=sorted(str(a) for a in facts))
-        self._exclude(frozenset(facts) == frozenset(self.world_state.facts))
+        changed = getattr(self.recovery, "world_changed", None)
+        self._exclude(frozenset(facts) == frozenset(self.world_state.facts)
+                      and not (changed is not None and changed()))
         self.world_state = WorldState(frozenset(facts), self.world_state.poses)
         self.grasps.grips.clear()  # holds are re-measured from where the objects are now
         new = self.recovery.replan(self.world_state, tuple(self.excluded))

@@ -6,7 +6,11 @@ estimates what *does* hold from the robot's perception (for the simulator: its g
 on a robot: perception), and asks the planner for a new SCT from there to the same goal,
 avoiding the grounded CATs that failed (as ``plan --check`` does): a motion that could not
 be planned, a blocked target or an arm that stopped tracking excludes its grounding at once,
-any other failure when the same grounding fails a second time. The next plan therefore uses
+any other failure when the same grounding fails a second time. A motion that failed in a
+world other than the one its plan was made on is not held against its grounding: the
+facts differ (a door stayed shut), or perception has fitted an object anew since (a mug
+seen once the door opened: a grasp copy chosen on its prior pose turns with the fit), so
+the next plan judges it again on the world as it is now. The next plan therefore uses
 another object-robot set, another instance or another order. The executor logs why, what it
 believed, what it found and the new plan, then continues.
 
@@ -43,6 +47,10 @@ class Recovery(Protocol):
         ``exclude`` (entries of an SCT's ``plan``), or None when there is no such plan."""
         ...
 
+    # Optional (the executor asks for it when present):
+    # ``world_changed() -> bool``: the world replanning would read differs from the one the
+    # running plan was made on (perception has fitted an object since).
+
 
 @dataclass(frozen=True)
 class CallbackRecovery:
@@ -50,9 +58,16 @@ class CallbackRecovery:
 
     estimate_fn: Callable[[WorldState], frozenset[Atom]]
     replan_fn: Callable[[WorldState, Sequence[Any]], SCT | None]
+    changed_fn: Callable[[], bool] | None = None
+    """Whether the world has changed since the running plan was made (see
+    :meth:`world_changed`); None: it never does."""
 
     def estimate(self, believed: WorldState) -> frozenset[Atom]:
         return self.estimate_fn(believed)
 
     def replan(self, state: WorldState, exclude: Sequence[Any] = ()) -> SCT | None:
         return self.replan_fn(state, tuple(exclude))
+
+    def world_changed(self) -> bool:
+        """The world replanning reads differs from the one the running plan was made on."""
+        return self.changed_fn is not None and self.changed_fn()

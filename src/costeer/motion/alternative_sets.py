@@ -18,7 +18,7 @@ every replan and the benchmark choose alike.
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Collection, Mapping
 from dataclasses import replace
 from typing import Any
 
@@ -61,10 +61,12 @@ def _splice(sct: SCT, index: int, variant: Any, library: CatLibrary, world: Worl
 
 
 def choose_alternative_sets(sct: SCT, library: CatLibrary, world: World, state: WorldState,
-                            excluded: Collection[str] = ()) -> SCT:
+                            excluded: Collection[str] = (),
+                            q_start: Mapping[str, Mapping[str, float]] | None = None) -> SCT:
     """``sct`` with each grounding that has variants grounded as the first one, not in
     ``excluded`` (names as ``str(grounding)``), whose sets the arm follows clear of the scene;
-    else the first it reaches; the first variant not excluded when none does."""
+    else the first it reaches; the first variant not excluded when none does. ``q_start``:
+    where each robot starts, by instance and position name (default home)."""
     models: dict[str, KinematicModel | None] = {}
     chosen = sct
     for index, step in enumerate(sct.plan):
@@ -77,7 +79,8 @@ def choose_alternative_sets(sct: SCT, library: CatLibrary, world: World, state: 
         for variant in left:
             candidate = chosen if variant == step else _splice(chosen, index, variant,
                                                                library, world, state)
-            verdict = _judge(candidate, index, variant, library, world, state, models)
+            verdict = _judge(candidate, index, variant, library, world, state, models,
+                             q_start or {})
             if verdict == "clear":
                 pick = candidate
                 break
@@ -91,7 +94,8 @@ def choose_alternative_sets(sct: SCT, library: CatLibrary, world: World, state: 
 
 
 def _judge(sct: SCT, index: int, variant: Any, library: CatLibrary, world: World,
-           state: WorldState, models: dict[str, KinematicModel | None]) -> str:
+           state: WorldState, models: dict[str, KinematicModel | None],
+           q_start: Mapping[str, Mapping[str, float]]) -> str:
     """``clear``, ``reachable`` or ``out of reach``: the variant's sets judged as the
     symmetric screen judges a copy (:class:`costeer.motion.grasp_screen.GraspScreen`: reach,
     then collisions in the check's own scene along the set's states), so planning picks the
@@ -110,7 +114,8 @@ def _judge(sct: SCT, index: int, variant: Any, library: CatLibrary, world: World
         if model is None:
             continue  # a humanoid's reach is judged by its own standing check
         first = min(s.index for s in states)
-        with GraspScreen(model, world, sct, first, state.facts, robot=robot) as screen:
+        with GraspScreen(model, world, sct, first, state.facts, robot=robot,
+                         q_start=q_start.get(robot)) as screen:
             found = screen.judge(judged_states(sct, index, first))
         if not found.reachable:
             return "out of reach"

@@ -37,13 +37,12 @@ about which turn to take.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import numpy.typing as npt
 
 from costeer.geometry import Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
@@ -137,14 +136,14 @@ class GraspScreen:
 
     Use as a context manager: the scene is registered in ``model`` on entry and removed on
     exit, so a cached model comes back as it was. ``robot``: the instance whose arm
-    ``model`` is; ``q_start``: the configuration the SCT starts from (a replan's measured
-    one; default home, as the check's); ``start_q``: the arm's configuration at
-    ``first_state`` when the caller has it already (see :attr:`start_q`).
+    ``model`` is (default: the one of ``first_state``); ``q_start``: where the SCT starts,
+    by position name (a replan's measured arm joints and fingers; the others and the
+    default: home, as the check's).
     """
 
     def __init__(self, model: KinematicModel, world: Any, sct: SCT, first_state: int,
                  facts: Iterable[Atom] | None = None, *, robot: str | None = None,
-                 q_start: npt.ArrayLike | None = None, start_q: npt.ArrayLike | None = None):
+                 q_start: Mapping[str, float] | None = None):
         self.model = model
         self.world = world
         self.sct = sct
@@ -152,8 +151,11 @@ class GraspScreen:
         self.facts = frozenset(facts) if facts is not None else None
         """The facts the SCT starts from (a replan's), when not the world's initial ones."""
         self.robot = robot if robot is not None else sct.states[first_state].robot
-        self.q_start = np.array(model.nominal_q if q_start is None else q_start, dtype=float)
-        self.start_q: np.ndarray | None = None if start_q is None else np.array(start_q, float)
+        self.q_start = np.array(model.nominal_q, dtype=float)
+        for name, value in (q_start or {}).items():
+            if name in model.position_names:
+                self.q_start[model.index(name)] = value
+        self.start_q: np.ndarray | None = None
         """The arm's configuration at ``first_state``: where the check's walk over the states
         before it ends (set on entry)."""
         static, self.free = scene_shapes(world)
@@ -172,8 +174,7 @@ class GraspScreen:
             parts.apply(s.block_effect)
         self._registered = [rest(self.model, "scene", self._static)]
         try:
-            if self.start_q is None:
-                self.start_q = self._check_start()
+            self.start_q = self._check_start()
             self._registered += [rest(self.model, inst, shapes)
                                  for inst, shapes in parts.shapes().items()]
         except BaseException:

@@ -81,10 +81,13 @@ def _hand_side(states: list[SCTState], sym: Symmetry) -> np.ndarray | None:
 
 def choose_symmetric_grasps(sct: SCT, world: Any,
                             models: Mapping[str, KinematicModel] | None = None,
-                            facts: Iterable[Atom] | None = None) -> SCT:
+                            facts: Iterable[Atom] | None = None,
+                            q_start: Mapping[str, Mapping[str, float]] | None = None) -> SCT:
     """``sct`` with each symmetric object's set turned to the copy the arm reaches clear of
     the scene (see the module's docstring for the order of preference). ``facts``: what the
-    SCT starts from when not the world's initial facts (a replan: the doors as they are)."""
+    SCT starts from when not the world's initial facts (a replan: the doors as they are);
+    ``q_start``: where each robot starts, by instance and position name (a replan: as
+    measured; default home)."""
     chosen = sct
     built: dict[str, KinematicModel] = dict(models or {})
     for index, prefix, sym in symmetric_sets(sct, world):
@@ -99,7 +102,8 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
                 continue  # a humanoid's reach is judged by its own standing check
             built[robot] = arm_model(r.robot, r.pose or Pose.identity())
         first = min(s.index for s in states)
-        with GraspScreen(built[robot], world, chosen, first, facts, robot=robot) as screen:
+        with GraspScreen(built[robot], world, chosen, first, facts, robot=robot,
+                         q_start=(q_start or {}).get(robot)) as screen:
             chosen = _choose(screen, chosen, index, prefix, sym, clear_turns(sym, side), first)
     return chosen
 

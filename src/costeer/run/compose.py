@@ -107,12 +107,55 @@ def sim_estimate(sim: Simulation, lock: AbstractContextManager[object] | None = 
 def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibrary, sct: SCT,
                  lock: AbstractContextManager[object] | None = None) -> CallbackRecovery:
     """A failed state (timeout, slip): read the facts from the simulation's ground truth and
-    replan to ``sct``'s goal on the world ``belief()`` returns then."""
+    replan to ``sct``'s goal on the world ``belief()`` returns then, from the arms as
+    measured (the grasp screens judge the new plan's motions from there). The recovery says
+    when ``belief()`` has changed since the running plan was made (an object fitted since):
+    a motion that failed on the old belief is then not held against its grounding."""
     from costeer.pipeline import plan_task
 
     estimate = sim_estimate(sim, lock)
+    planned_on = [belief()]  # the world the running plan was made on
+
+    def measured() -> dict[str, dict[str, float]]:
+        with lock if lock is not None else nullcontext():
+            out = {}
+            for name, robot in sim.robots.items():
+                snap = robot.state(())
+                out[name] = {**dict(zip(snap.joint_names, map(float, snap.q), strict=True)),
+                             **dict(zip(robot.info.finger_joints, map(float, snap.fingers),
+                                        strict=False))}
+            return out
 
     def replan(state: WorldState, exclude: Sequence[GroundedAction] = ()) -> SCT | None:
-        return plan_task(belief(), library, sct.goal, state, exclude=exclude).sct
+        world = planned_on[0] = belief()
+        # the objects where the belief has them now (a fit since the plan): the new SCT's
+        # frames, and the screens that judge them, as execution resolves them
+        poses = {n: i.pose for n, i in world.instances.items() if i.pose is not None}
+        return plan_task(world, library, sct.goal, WorldState(state.facts, poses),
+                         exclude=exclude, q_start=measured()).sct
 
-    return CallbackRecovery(estimate, replan)
+    def changed() -> bool:
+        return _poses_differ(planned_on[0], belief())
+
+    return CallbackRecovery(estimate, replan, changed)
+
+
+_SAME_M = 1e-6
+_SAME_RAD = 1e-6
+
+
+def _poses_differ(a: World, b: World) -> bool:
+    """Whether an instance stands elsewhere (or has other properties) in ``b`` than in ``a``."""
+    if a is b:
+        return False
+    for name, inst in b.instances.items():
+        old = a.instances.get(name)
+        if old is None or old.properties != inst.properties:
+            return True
+        if (old.pose is None) != (inst.pose is None):
+            return True
+        if old.pose is not None and inst.pose is not None:
+            d_m, d_rad = old.pose.distance_to(inst.pose)
+            if d_m > _SAME_M or d_rad > _SAME_RAD:
+                return True
+    return False
