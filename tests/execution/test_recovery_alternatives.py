@@ -179,3 +179,29 @@ def test_a_world_that_differs_from_the_plan_is_replanned_as_it_is_before_excludi
     assert result.success and result.recoveries == 2, result.fault
     assert asked == [(), ("_box.press(box, bot)",)]
     assert [f.excluded for f in result.failures] == [False, True]
+
+
+def test_a_motion_that_failed_before_perception_refitted_its_object_is_judged_again() -> None:
+    # the recovery says the world changed since the plan (an object fitted anew): the same
+    # grounding is planned again on the new belief; failing once more excludes it
+    robot = press_robot()
+    planner = RefusingPlanner(robot, {GROUNDINGS[0]})
+    asked = []
+    fits = [True]  # one fit arrives during the first plan's run
+
+    def replan(state, exclude):  # type: ignore[no-untyped-def]
+        asked.append(tuple(str(g) for g in exclude))
+        left = [g for g in GROUNDINGS if all(str(g) != str(e) for e in exclude)]
+        planner.current = left[0]
+        return _sct(left[0])
+
+    def changed() -> bool:
+        return fits.pop() if fits else False
+
+    recovery = CallbackRecovery(lambda believed: believed.facts, replan, changed)
+    ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner, recovery=recovery)
+    result = ex.run()
+    assert result.success and result.recoveries == 2, result.fault
+    assert asked == [(), ("_box.press(box, bot)",)]
+    assert [f.excluded for f in result.failures] == [False, True]

@@ -85,3 +85,36 @@ def test_the_screen_skips_turns_whose_pre_grasp_touches_the_microwave():
     last = max(s.index for s in grasp)
     failure = report.failure
     assert failure is None or failure.index > last, failure
+
+
+@pytest.mark.slow
+def test_the_screen_judges_from_where_the_check_leaves_the_arm_before_the_grasp():
+    # demo 2: the arm opens the microwave first, so the grasp starts at the button, not at
+    # home; a copy judged from home was called clear and the check then failed its line
+    import numpy as np
+
+    from costeer.motion.grasp_screen import arm_model
+    from costeer.robot.models import robot_spec
+
+    world, library, _ = load_inputs(library_dir() / "kitchen" / "demo2.yaml", default_cats())
+    sct = plan_task(world, library).sct
+    assert sct is not None
+    first = min(s.index for s in _grasp_states(sct) if s.target.kind == "frame")
+    assert first > 0
+    arm = world.instance("edan_arm")
+    model = arm_model(arm.robot, arm.pose)
+    with GraspScreen(model, world, sct, first) as screen:
+        start = screen.start_q
+        verdict = screen.judge([s for s in sct.states
+                                if s.action_index == sct.states[first].action_index
+                                and s.index >= first])
+    assert start is not None
+    workspace = robot_spec(arm.robot).workspace_in_world(arm.pose)
+    report = check_sct(sct, world, workspace=workspace)
+    ends = [c.q for c in report.states[:first] if c.q is not None]
+    assert np.allclose(start, ends[-1], atol=1e-6)
+    assert np.abs(start - np.asarray(model.nominal_q)).max() > 0.3  # not home
+    # the screen's word on the chosen copy is the check's
+    last = max(s.index for s in _grasp_states(sct))
+    failure = report.failure
+    assert verdict.clear == (failure is None or failure.index > last), (verdict, failure)
