@@ -66,7 +66,8 @@ def build_executor(setup: RunSetup, sct: SCT, world: World, sim: Simulation, *,
     if setup.recover:
         if library is None:
             raise ValueError("recovery replans: build_executor needs the CAT library")
-        recovery = sim_recovery(sim, belief or (lambda: world), library, sct, lock)
+        recovery = sim_recovery(sim, belief or (lambda: world), library, sct, lock,
+                                planned_on=world)
     return Executor(sct, robot, arbiter, world_state=world_state or WorldState.initial(world),
                     log=log or EventLog(),
                     config=setup.config(safety_limits(world, sim, robot.info.instance)),
@@ -105,16 +106,18 @@ def sim_estimate(sim: Simulation, lock: AbstractContextManager[object] | None = 
 
 
 def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibrary, sct: SCT,
-                 lock: AbstractContextManager[object] | None = None) -> CallbackRecovery:
+                 lock: AbstractContextManager[object] | None = None,
+                 planned_on: World | None = None) -> CallbackRecovery:
     """A failed state (timeout, slip): read the facts from the simulation's ground truth and
     replan to ``sct``'s goal on the world ``belief()`` returns then, from the arms as
     measured (the grasp screens judge the new plan's motions from there). The recovery says
-    when ``belief()`` has changed since the running plan was made (an object fitted since):
-    a motion that failed on the old belief is then not held against its grounding."""
+    when ``belief()`` has changed since the running plan was made (``planned_on``, the world
+    ``sct`` was planned on; then each replan's; an object fitted since): a motion that failed
+    on the old belief is then not held against its grounding."""
     from costeer.pipeline import plan_task
 
     estimate = sim_estimate(sim, lock)
-    planned_on = [belief()]  # the world the running plan was made on
+    current = [planned_on]  # the world the running plan was made on (None: not known)
 
     def measured() -> dict[str, dict[str, float]]:
         with lock if lock is not None else nullcontext():
@@ -127,7 +130,7 @@ def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibra
             return out
 
     def replan(state: WorldState, exclude: Sequence[GroundedAction] = ()) -> SCT | None:
-        world = planned_on[0] = belief()
+        world = current[0] = belief()
         # the objects where the belief has them now (a fit since the plan): the new SCT's
         # frames, and the screens that judge them, as execution resolves them
         poses = {n: i.pose for n, i in world.instances.items() if i.pose is not None}
@@ -135,7 +138,7 @@ def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibra
                          exclude=exclude, q_start=measured()).sct
 
     def changed() -> bool:
-        return _poses_differ(planned_on[0], belief())
+        return current[0] is not None and _poses_differ(current[0], belief())
 
     return CallbackRecovery(estimate, replan, changed)
 
