@@ -89,6 +89,11 @@ _GOAL_MARGIN_M = 0.005
 _NEAR_M = 0.05
 """Distances beyond this are not measured (a copy this clear is clear)."""
 _GRASPED = "grasped"
+_STARTS: dict[tuple[Any, ...], tuple[Any, np.ndarray]] = {}
+"""The check's configuration at a set's first state, by what it depends on (the arm model,
+the world, the facts, the start and the states before): the screens of one plan (the
+symmetric copies', then each alternative set's) share one walk of the check (1-15 s)."""
+_STARTS_KEPT = 8
 
 
 @dataclass(frozen=True)
@@ -148,7 +153,8 @@ class GraspScreen:
         self.world = world
         self.sct = sct
         self.first_state = first_state
-        self.facts = frozenset(facts) if facts is not None else None
+        facts = frozenset(facts) if facts is not None else None
+        self.facts = None if facts == frozenset(world.init) else facts
         """The facts the SCT starts from (a replan's), when not the world's initial ones."""
         self.robot = robot if robot is not None else sct.states[first_state].robot
         self.q_start = np.array(model.nominal_q, dtype=float)
@@ -194,6 +200,11 @@ class GraspScreen:
         q = self.model.clip(self.q_start)
         if not any(s.robot == self.robot and s.target.kind == "frame" for s in before):
             return q
+        key = (id(self.model), id(self.world), self.robot, self.facts, q.tobytes(),
+               tuple(repr(s) for s in before))
+        cached = _STARTS.get(key)
+        if cached is not None and cached[0] is self.world:
+            return cached[1].copy()
         world = self.world if self.facts is None else replace(self.world, init=self.facts)
         report = check_sct(replace(self.sct, states=before), world,
                            models={self.robot: self.model}, q_start={self.robot: q},
@@ -201,7 +212,10 @@ class GraspScreen:
         for check in report.states:
             if check.robot == self.robot and check.q is not None:
                 q = np.array(check.q)
-        return q
+        while len(_STARTS) >= _STARTS_KEPT:
+            del _STARTS[next(iter(_STARTS))]
+        _STARTS[key] = (self.world, q)
+        return q.copy()
 
     def __exit__(self, *exc: object) -> None:
         for a in self._registered:
