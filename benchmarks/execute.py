@@ -67,13 +67,13 @@ def world_path(demo: int, robot: str) -> Path:
 
 def _rejected(job: Job, world: Any, library: Any) -> str | None:
     """Why the check proves the scene infeasible, or None when it accepts it."""
-    from costeer.motion.feasibility import check_and_repair
+    from costeer.run.check import check_as_executed
 
     demo, _, seed, _, _, robot = job
     key = (demo, robot, seed)
     if key not in _CHECKS:
         try:
-            repair = check_and_repair(world, library, workspace=_workspace(world))
+            repair = check_as_executed(world, library)
             if repair.ok:
                 _ACCEPTED[key] = repair
             checked = [a.reason for a in repair.attempts if a.report is not None]
@@ -82,16 +82,6 @@ def _rejected(job: Job, world: Any, library: Any) -> str | None:
         except Exception as exc:  # the check itself failed: say so, do not run blind
             _CHECKS[key] = f"the check failed: {type(exc).__name__}: {exc}"
     return _CHECKS[key]
-
-
-def _workspace(world: Any) -> Any:
-    """The executor's workspace box of the world's arm (as ``plan --check`` passes it)."""
-    from costeer.execution import SafetyLimits
-    from costeer.robot.models import world_robot_specs
-
-    for name, spec in world_robot_specs(world).items():
-        return SafetyLimits.for_robot(spec, world.instance(name).pose).workspace
-    return None
 
 
 def run_one(job: Job) -> dict[str, Any]:
