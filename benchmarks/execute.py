@@ -53,6 +53,9 @@ Job = tuple[int, str, int, bool, str, str]
 
 _CHECKS: dict[tuple[int, str, int], str | None] = {}
 """Per process: the check's verdict on a wide scene (shared by the sources of one seed)."""
+_ACCEPTED: dict[tuple[int, str, int], Any] = {}
+"""Per process: the check's accepted plan and motions of a wide scene, which its runs
+execute (``run_task(checked=...)``: the check is what execution does)."""
 
 
 def world_path(demo: int, robot: str) -> Path:
@@ -64,13 +67,15 @@ def world_path(demo: int, robot: str) -> Path:
 
 def _rejected(job: Job, world: Any, library: Any) -> str | None:
     """Why the check proves the scene infeasible, or None when it accepts it."""
-    from costeer.motion.feasibility import check_and_repair
+    from costeer.run.check import check_as_executed
 
     demo, _, seed, _, _, robot = job
     key = (demo, robot, seed)
     if key not in _CHECKS:
         try:
-            repair = check_and_repair(world, library)
+            repair = check_as_executed(world, library)
+            if repair.ok:
+                _ACCEPTED[key] = repair
             checked = [a.reason for a in repair.attempts if a.report is not None]
             _CHECKS[key] = None if repair.ok else "; then ".join(
                 checked + [a.reason for a in repair.attempts if a.report is None])
@@ -110,8 +115,9 @@ def run_one(job: Job) -> dict[str, Any]:
         return head | {"rejected": why is not None, "cause": why and f"rejected: {why}",
                        "wall_s": time.perf_counter() - t0}
     try:
+        accepted = _ACCEPTED.get((demo, robot, seed)) if spread == "wide" else None
         report = run_task(RunSetup(autonomy=SOURCES[source], seed=seed, plan_motions=planned),
-                          world, library, sim_world=truth)
+                          world, library, sim_world=truth, checked=accepted)
     except Exception as exc:  # a planner or model error is a failed run, with its reason
         error = f"{type(exc).__name__}: {exc}"
         return head | {"error": error, "cause": error, "wall_s": time.perf_counter() - t0}
