@@ -9,12 +9,12 @@ worker process (spawned: no fork of a process with threads and an open GL contex
 own :class:`~costeer.motion.online.OnlinePlanner`; each request carries the objects as
 measured now (``object_states()``: poses and joints, small), from which the worker builds the
 scene as the in-process planner would. The executor's thread waits on a pipe meanwhile,
-without the lock, so the link thread runs.
+without the lock, so the link thread runs (the child and its pipe:
+:class:`~costeer.remote.background.ChildProcess`).
 """
 
 from __future__ import annotations
 
-import multiprocessing
 import threading
 from collections.abc import Mapping, Sequence
 from contextlib import AbstractContextManager, nullcontext
@@ -26,6 +26,7 @@ import numpy as np
 
 from costeer.motion.online import CartesianRequest, JointPath, MotionPlan, MotionRequest
 from costeer.motion.scene import MeasurementSource
+from costeer.remote.background import ChildProcess, serve
 
 __all__ = ["PlannerProcess"]
 
@@ -45,14 +46,10 @@ class PlannerProcess:
     def __init__(self, world: Any, source: MeasurementSource,
                  lock: AbstractContextManager[object] | None = None):
         self._source, self._lock = source, lock
-        ctx = multiprocessing.get_context("spawn")
-        self._conn, child = ctx.Pipe()
         with self._locked():
             models, states = dict(source.object_models()), dict(source.object_states())
-        self._proc = ctx.Process(target=_serve, args=(child, world, models, states),
-                                 name="costeer-motion-planner", daemon=True)
-        self._proc.start()
-        child.close()
+        self._child = ChildProcess(_serve, (world, models, states), method="spawn",
+                                   name="motion planner")
         self._calls = threading.Lock()
         self._ready = False  # the worker builds its models meanwhile (seconds)
         self.last_cpu_s = 0.0
@@ -61,7 +58,7 @@ class PlannerProcess:
     @property
     def pid(self) -> int | None:
         """The worker's process id."""
-        return self._proc.pid
+        return self._child.pid
 
     def plan(self, request: MotionRequest) -> MotionPlan:
         return self._call("plan", request)
@@ -81,15 +78,7 @@ class PlannerProcess:
         return self._call("goal_distance", request, list(names), np.asarray(q_end))
 
     def close(self) -> None:
-        try:
-            self._conn.send(None)
-        except (OSError, ValueError):
-            pass
-        self._proc.join(timeout=5.0)
-        if self._proc.is_alive():
-            self._proc.terminate()
-            self._proc.join(timeout=5.0)
-        self._conn.close()
+        self._child.close()
 
     def __enter__(self) -> PlannerProcess:
         return self
@@ -107,7 +96,7 @@ class PlannerProcess:
 
     def _wait_ready(self) -> None:
         if not self._ready:
-            kind, value = self._receive()
+            kind, value = self._child.receive()
             if kind != "ready":
                 raise RuntimeError(f"the motion planner process did not start: {value}")
             self._ready = True
@@ -117,18 +106,12 @@ class PlannerProcess:
             self._wait_ready()
             with self._locked():
                 states = dict(self._source.object_states())
-            self._conn.send((op, args, states))
-            kind, value = self._receive()
+            self._child.send((op, args, states))
+            kind, value = self._child.receive()
         if kind == "error":
             raise RuntimeError(f"motion planner process: {value}")
         answer, self.last_cpu_s = value
         return answer
-
-    def _receive(self) -> tuple[str, Any]:
-        try:
-            return self._conn.recv()
-        except EOFError:
-            return "error", f"the worker exited (code {self._proc.exitcode})"
 
 
 class _Measured:
@@ -146,7 +129,9 @@ class _Measured:
 
 def _serve(conn: Any, world: Any, models: Mapping[str, Any],
            states: Mapping[str, Any]) -> None:
-    """The worker: build the planner once, then answer requests until told to stop."""
+    """The worker: build the planner once, then answer requests until told to stop; each
+    request is ``(op, args, states)``, answered with the planner's answer and the processor
+    time it took."""
     import time
     import traceback
 
@@ -155,21 +140,15 @@ def _serve(conn: Any, world: Any, models: Mapping[str, Any],
     measured = _Measured(models, states)
     try:
         planner = OnlinePlanner.for_simulation(world, measured)
-    except Exception as exc:
-        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+    except Exception:
+        conn.send(("error", traceback.format_exc(limit=3).rstrip()))
         return
     conn.send(("ready", None))
-    while True:
-        try:
-            item = conn.recv()
-        except (EOFError, KeyboardInterrupt):
-            return
-        if item is None:
-            return
+
+    def handle(item: tuple[str, tuple[Any, ...], Mapping[str, Any]]) -> Any:
         op, args, measured.states = item
-        try:
-            cpu0 = time.process_time()
-            answer = getattr(planner, op)(*args)
-            conn.send(("ok", (answer, time.process_time() - cpu0)))
-        except Exception:
-            conn.send(("error", traceback.format_exc(limit=3)))
+        cpu0 = time.process_time()
+        answer = getattr(planner, op)(*args)
+        return answer, time.process_time() - cpu0
+
+    serve(conn, handle)

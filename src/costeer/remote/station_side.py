@@ -22,9 +22,7 @@ run as ``lost`` -- the station does not start the task again by itself.
 
 from __future__ import annotations
 
-import threading
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,6 +30,7 @@ from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.remote.bus import Bus, now_us
 from costeer.remote.plan_msg import approved_plan
 from costeer.remote.station_approval import ReplanAnswers
+from costeer.remote.station_planning import plan_and_review, while_listening
 from costeer.remote.station_user import StationUser
 
 __all__ = ["StationReport", "StationRun", "run_station"]
@@ -164,8 +163,8 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         report.reason = f"no SCT executing within {wait_s:g} s"
         return report
     else:
-        task, motions = _while_listening(bus, beat, seen,
-                                         lambda: _plan_and_review(world, library, goal, run))
+        task, motions = while_listening(bus, beat, seen,
+                                        lambda: plan_and_review(world, library, goal, run))
         report.plan = [str(s) for s in task.sct.plan] if task.sct else []
         if not task.found or task.sct is None:
             report.reason = f"no plan: {task.result.reason}"
@@ -257,89 +256,6 @@ def run_station(world: Any, library: Any, goal: Any, run: StationRun,
         window = [s for s in states if s >= states[0]]
         report.states_hz = (len(window) - 1) / max(1e-9, window[-1] - window[0])
     return report
-
-
-def _plan_and_review(world: Any, library: Any, goal: Any, run: StationRun
-                     ) -> tuple[Any, list[t.motion_path_t]]:
-    """The task plan (Fast Downward) and, with ``review_motions``, its motions planned for
-    review from the world model (the motion check), as the plan carries them."""
-    from costeer.pipeline import plan_task
-
-    task = plan_task(world, library, goal)
-    if not (task.found and task.sct is not None and run.review_motions):
-        return task, []
-    return task, _review_in_child(task.sct, world)
-
-
-def _review_in_child(sct: Any, world: Any) -> list[t.motion_path_t]:
-    """The motion check in a forked process: in a thread of this one, its solvers held the
-    interpreter lock for up to 1.7 s at a time (at a load average of 30), and the heartbeat
-    and the robot's messages waited; without ``fork`` (not Linux) it runs here."""
-    import multiprocessing as mp
-
-    from costeer.motion.feasibility import check_sct
-    from costeer.remote.motion_msg import reviewed_motions
-
-    def review() -> list[t.motion_path_t]:
-        return reviewed_motions(check_sct(sct, world), sct, world)
-
-    try:
-        ctx = mp.get_context("fork")
-    except ValueError:
-        return review()
-    receive, send = ctx.Pipe(duplex=False)
-
-    def child() -> None:
-        try:
-            send.send(("ok", [m.encode() for m in review()]))
-        except BaseException as exc:  # reported in the station's process
-            send.send(("error", f"{type(exc).__name__}: {exc}"))
-
-    proc = ctx.Process(target=child, name="station-motion-check", daemon=True)
-    proc.start()
-    send.close()
-    try:
-        kind, value = receive.recv()
-    except EOFError:
-        kind, value = "error", f"the motion check's process ended (exit code {proc.exitcode})"
-    finally:
-        proc.join(timeout=5.0)
-    if kind == "error":
-        raise RuntimeError(f"the motion check for review failed: {value}")
-    return [t.motion_path_t.decode(b) for b in value]
-
-
-def _while_listening(bus: Bus, beat: Callable[[], None], seen: dict[str, Any],
-                     fn: Callable[[], Any]) -> Any:
-    """Run ``fn`` (planning: seconds, tens of them on a loaded machine) in a thread while
-    this one reads the bus and keeps the heartbeat going. Robot states read meanwhile count
-    no latency: this process, busy planning, may read them late (with the task plan and the
-    motion check run in this thread, at a load average of 27, a run's state latency p99 was
-    44 s, and the idle robot reported the heartbeat lost)."""
-    out: dict[str, Any] = {}
-
-    def work() -> None:
-        try:
-            out["value"] = fn()
-        except BaseException as exc:  # raised again in the caller's thread
-            out["error"] = exc
-
-    worker = threading.Thread(target=work, name="station-planning", daemon=True)
-    seen["busy"] = True
-    worker.start()
-    t_beat = 0.0
-    try:
-        while worker.is_alive():
-            bus.poll(0.05)
-            if time.monotonic() - t_beat >= 0.25:
-                beat()
-                t_beat = time.monotonic()
-        bus.poll(0.0)  # what queued up meanwhile
-    finally:
-        seen["busy"] = False
-    if "error" in out:
-        raise out["error"]
-    return out["value"]
 
 
 def _say(bus: Bus, kind: str) -> None:
