@@ -36,7 +36,7 @@ from costeer.geometry import Pose
 from costeer.remote.bus import Bus, now_us
 
 __all__ = ["BUTTON_BITS", "GUIDANCE_HZ", "LEVELS", "RemoteOperatorSource", "buttons_from_bits",
-           "buttons_to_bits", "pose_from_msg", "pose_to_msg"]
+           "buttons_to_bits", "input_msg", "pose_from_msg", "pose_to_msg"]
 
 BUTTON_BITS = {"go": 1, "back": 2, "autonomy": 4, "manual": 8, "stop": 16}
 """``shared_input_t.buttons``: one bit per executor button."""
@@ -50,6 +50,17 @@ _ONE_SHOT = frozenset({"autonomy", "manual", "stop"})
 
 def buttons_to_bits(buttons: Any) -> int:
     return sum(BUTTON_BITS[b] for b in set(buttons) & BUTTON_BITS.keys())
+
+
+def input_msg(axes: Any, buttons: Any, state_index: int, seq: int = 0) -> t.shared_input_t:
+    """A person's input as sent on ``SHARED_INPUT``, stamped now (the station's reading time):
+    three axes, the buttons as bits, the SCT state the person was shown (-1: none)."""
+    msg = t.shared_input_t()
+    msg.utime, msg.seq, msg.num_axes = now_us(), seq, 3
+    msg.axes = [float(v) for v in axes]
+    msg.buttons = buttons_to_bits(buttons)
+    msg.state_index = state_index
+    return msg
 
 
 def buttons_from_bits(bits: int) -> frozenset[str]:

@@ -15,8 +15,7 @@ from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.execution.mappings import make_mapping
 from costeer.execution.observation import Observation
 from costeer.execution.sources.simulated_user import SimulatedUser
-from costeer.remote.bus import now_us
-from costeer.remote.shared_input import buttons_to_bits, pose_from_msg
+from costeer.remote.shared_input import input_msg, pose_from_msg
 from costeer.sct import SCT
 
 __all__ = ["StationUser", "observation_from_guidance"]
@@ -69,11 +68,5 @@ class StationUser:
             self._state = obs.state.index
             self.person.state_entered(obs)
         command = self.person.command(obs)
-        out = t.shared_input_t()
-        out.utime, out.seq = now_us(), self._seq
         self._seq += 1
-        out.num_axes = 3
-        out.axes = [float(v) for v in command.axes]
-        out.buttons = buttons_to_bits(command.buttons)
-        out.state_index = obs.state.index
-        return out
+        return input_msg(command.axes, command.buttons, obs.state.index, self._seq - 1)

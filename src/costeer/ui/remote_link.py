@@ -13,8 +13,9 @@ from __future__ import annotations
 from collections.abc import Collection
 from typing import Any
 
-__all__ = ["SHARED_MAX_LATENCY_S", "RobotMirror", "channel_rows", "grasped_by", "held_objects",
-           "link_text", "offered_level", "review_lines"]
+__all__ = ["SHARED_MAX_LATENCY_S", "Carried", "RobotMirror", "channel_rows", "event_line",
+           "grasped_by", "held_objects", "link_text", "offered_level", "review_lines",
+           "robot_line"]
 
 SHARED_MAX_LATENCY_S = 0.2
 """Largest one-way latency at which shared control is offered [s] (the robot side's stale
@@ -33,6 +34,38 @@ def offered_level(stats: Any) -> tuple[str, str]:
                           "supported")
     return "auto", (f"{latency * 1e3:.0f} ms one way ({stats.band}): too slow to steer; "
                     "supervised autonomy")
+
+
+def robot_line(connected: bool, status: Any, state: Any) -> str:
+    """The robot side as the station sees it: connected or not, its SCT status (phase,
+    state, level) and why it holds (from its state)."""
+    if not connected:
+        return "robot disconnected"
+    line = "robot connected"
+    if status is not None:
+        line += (f" · {status.phase} · state {status.state_index + 1}/{status.num_states}"
+                 f" {status.state_name} · {status.level}")
+    if state is not None and state.holding:
+        line += f" · HOLDING ({state.hold_reason})"
+    return line
+
+
+QUIET_EVENTS = frozenset({"state_entered", "state_left", "block_effect", "stale_command",
+                          "command_fresh", "constraint_active", "constraint_released"})
+"""The robot's SCT events the event log does not list (the SCT table shows them)."""
+
+
+def event_line(msg: Any) -> str | None:
+    """The event log's line for a robot's ``SCT_EVENT`` (None: not listed)."""
+    import json
+
+    from costeer.pipeline import clip
+
+    if msg.kind in QUIET_EVENTS:
+        return None
+    detail = json.loads(msg.detail_json) if msg.detail_json else {}
+    text = detail.get("message") or detail.get("reason") or ""
+    return f"robot: {msg.kind} {msg.state_name} {clip(str(text), 200)}".rstrip()
 
 
 def link_text(robot: Any, station: Any) -> str:
@@ -169,6 +202,29 @@ def grasped_by(sct: Any, index: int) -> frozenset[str]:
     if not 0 <= index < len(sct.states):
         return frozenset()
     return frozenset(name for name, grasped in _grasps(sct.states[index]) if grasped)
+
+
+class Carried:
+    """What the robot carries and what its running state grasps, from the executing SCT's
+    progress (the effects of the states left); after the end, of all its states; else as last
+    known. Worked out again only when the plan or the state changes."""
+
+    def __init__(self) -> None:
+        self._key: Any = None
+        self._now: tuple[frozenset[str], frozenset[str]] = (frozenset(), frozenset())
+
+    def now(self, sct: Any, plan: Any, status: Any) -> tuple[frozenset[str], frozenset[str]]:
+        """(held, grasping) for the SCT of ``plan`` at the robot's ``status``."""
+        from costeer.ui.remote_attach import EXECUTING
+
+        if sct is None or plan is None or status is None or status.sct_id != plan.plan_id:
+            return self._now
+        left = len(sct.states) if status.phase == "done" else (
+            status.state_index if status.phase in EXECUTING else -1)
+        key = (plan.plan_id, left)
+        if left >= 0 and key != self._key:
+            self._key, self._now = key, (held_objects(sct, left), grasped_by(sct, left))
+        return self._now
 
 
 def _grasps(state: Any) -> list[tuple[str, bool]]:
