@@ -44,6 +44,25 @@ def _costeer(*args: str, **kw) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "costeer", *args], **kw)
 
 
+def _headless_run(tmp: Path, kitchen: Path, url: str, log: Path,
+                  replans: str) -> tuple[dict, int | None]:
+    """``costeer robot`` on the moved world (logging to ``log``) and a headless ``costeer
+    station`` answering replanned motions as ``replans`` says, on ``url``: the station's JSON
+    report and the robot side's exit code, both processes ended."""
+    robot = _costeer("robot", "--world", str(_moved_world(kitchen, tmp)), "--lcm", url,
+                     "--once", "--wait", "300", "--log", str(log))
+    station = _costeer("station", "--lcm", url, "--goal", GRASP, "--replans", replans,
+                       "--timeout", "240", "--quiet", stdout=subprocess.PIPE, text=True)
+    try:
+        out, _ = station.communicate(timeout=280)
+        code = robot.wait(timeout=60)
+    finally:
+        for p in (station, robot):
+            if p.poll() is None:
+                p.kill()
+    return json.loads(out.strip().splitlines()[-1]), code
+
+
 @pytest.mark.slow
 def test_a_replanned_motion_holds_until_the_operator_approves_it_through_the_link(
         tmp_path, kitchen) -> None:
@@ -91,20 +110,9 @@ def test_a_replanned_motion_holds_until_the_operator_approves_it_through_the_lin
 @pytest.mark.slow
 def test_a_rejected_motion_stops_the_run_with_the_arm_held_and_the_log_kept(
         tmp_path, kitchen, networks) -> None:
-    url = networks[0]
     log = tmp_path / "robot.jsonl"
-    robot = _costeer("robot", "--world", str(_moved_world(kitchen, tmp_path)), "--lcm", url,
-                     "--once", "--wait", "300", "--log", str(log))
-    station = _costeer("station", "--lcm", url, "--goal", GRASP, "--replans", "reject",
-                       "--timeout", "240", "--quiet", stdout=subprocess.PIPE, text=True)
-    try:
-        out, _ = station.communicate(timeout=280)
-        assert robot.wait(timeout=60) == 5  # the run failed
-    finally:
-        for p in (station, robot):
-            if p.poll() is None:
-                p.kill()
-    report = json.loads(out.strip().splitlines()[-1])
+    report, robot_code = _headless_run(tmp_path, kitchen, networks[0], log, "reject")
+    assert robot_code == 5  # the run failed
     assert not report["success"] and report["phase"] == "failed", report
     assert [r["decision"] for r in report["motion_requests"]] == ["rejected"]
     records = _records(log)  # every line whole
@@ -122,20 +130,8 @@ def test_a_rejected_motion_stops_the_run_with_the_arm_held_and_the_log_kept(
 @pytest.mark.slow
 def test_with_local_replanning_allowed_the_robot_replans_without_holding(
         tmp_path, kitchen, networks) -> None:
-    url = networks[0]
     log = tmp_path / "robot.jsonl"
-    robot = _costeer("robot", "--world", str(_moved_world(kitchen, tmp_path)), "--lcm", url,
-                     "--once", "--wait", "300", "--log", str(log))
-    station = _costeer("station", "--lcm", url, "--goal", GRASP, "--replans", "local",
-                       "--timeout", "240", "--quiet", stdout=subprocess.PIPE, text=True)
-    try:
-        out, _ = station.communicate(timeout=280)
-        robot.wait(timeout=60)
-    finally:
-        for p in (station, robot):
-            if p.poll() is None:
-                p.kill()
-    report = json.loads(out.strip().splitlines()[-1])
+    report, _ = _headless_run(tmp_path, kitchen, networks[0], log, "local")
     assert report["success"], report
     assert report["motion_requests"] == [] and "awaiting_approval" not in report["holds"]
     kinds = [r["event"] for r in _records(log)]
