@@ -7,6 +7,13 @@ plans, approves in supervised autonomy and the robot runs; the station process i
 executing SCT: its page shows the robot's plan and SCT table with the held state marked,
 the robot's status and why it holds; the robot holds until the operator presses Resume in
 the new page, then the task runs to its end and the page says so.
+
+Two races the test once lost (a clean-clone CI run, "the task never started"): Approve
+pressed before the motions planned for review were shown is refused (the click raced the
+check; it usually lost only because a loaded browser clicks late), so the test approves once
+they are shown, as the operator must; and the held state is the one the robot reports once
+the station attached (its executor may still enter the state it was preparing when the arm
+was held), not the one the status showed at the hold's first sight.
 """
 
 from __future__ import annotations
@@ -48,9 +55,12 @@ def _ui_station(url: str, tmp: Path, name: str) -> tuple[subprocess.Popen, int]:
     return proc, int(found.group(1))
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "failed once in a full-suite run at a load average of 3-5 ('the task never started'; "
-    "passed three times before, at loads of 11-29): not yet understood"))
+def _shown_state(line) -> int | None:
+    """The SCT state (1-based) a page's robot line shows, None before it shows one."""
+    found = re.search(r"state (\d+)/12", line.first.inner_text()) if line.count() else None
+    return int(found.group(1)) if found else None
+
+
 def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
         browser, tmp_path) -> None:
     url = f"udpm://239.255.76.68:{next(_PORTS) + 300}?ttl=0&recv_buf_size=4194304"
@@ -68,8 +78,11 @@ def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
             click(page, "Auto")  # supervised autonomy, whatever the link offers
             text_field(page, "Goal (PDDL)").fill(GOAL)
             click(page, "Plan")
-            expect(page.get_by_text("Planned: ")).to_be_visible()
+            # Approval waits for the motions planned for review (they go with the plan): an
+            # Approve pressed while they are planned is refused, and nothing would start.
+            expect(page.get_by_text("Planned motions (for review)")).to_be_visible()
             click(page, "Approve and execute")
+            expect(page.get_by_text("sent to the robot (supervised)").first).to_be_visible()
             assert watch.until(lambda: watch.running_at(1), WAIT_S), "the task never started"
             page.close()
             first.send_signal(signal.SIGKILL)  # the operator's machine dies mid-task
@@ -79,18 +92,26 @@ def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
             first.wait()
         assert watch.until(lambda: watch.holding("heartbeat_lost"), 10), \
             "the robot did not hold when the station went silent"
-        held_at = watch.status.state_index
+        first_held = watch.status.state_index  # as the status said when the hold began
         moved: list[str] = []  # robot states not holding, before the operator's Resume
         watch.bus.on("ROBOT_STATE", lambda m: None if m.holding else moved.append("moved"))
 
         second, port = _ui_station(url, tmp_path, "second")
         try:
             page = open_station(browser, port)
-            expect(page.get_by_text(re.compile(
-                rf"robot connected · holding · state {held_at + 1}/12 .* HOLDING "
-                r"\(heartbeat_lost\)"))).to_be_visible()
+            line = page.get_by_text(re.compile(
+                r"robot connected · holding · state \d+/12 .* HOLDING \(heartbeat_lost\)"))
+            expect(line).to_be_visible()
             expect(page.get_by_text("attached to the robot's executing plan").first
                    ).to_be_visible()
+            # The arm holds at once, but the robot's executor may still enter the state it was
+            # preparing when the hold began (its motion loaded at the state's entry, seconds
+            # under load): the held state is the one the robot reports now, not at the hold.
+            assert watch.until(lambda: _shown_state(line) == watch.status.state_index + 1,
+                               WAIT_S), (f"the page shows state {_shown_state(line)}, the robot "
+                                         f"holds in {watch.status.state_index + 1}")
+            held_at = watch.status.state_index
+            print(f"held: at state {first_held + 1} when the hold began, {held_at + 1} now")
             expect(page.get_by_text("executing (and (not (enclosed lab_microwave))")
                    ).to_be_visible()
             # the SCT table, the held state marked as the running one
