@@ -32,9 +32,11 @@ from typing import Any, Literal
 __all__ = ["ChildProcess", "answer", "in_thread", "run_in_child", "serve"]
 
 
-def in_thread(fn: Callable[[], Any], name: str) -> Future[Any]:
+def in_thread(fn: Callable[[], Any], name: str,
+              on_error: Callable[[BaseException], None] | None = None) -> Future[Any]:
     """Start ``fn()`` in a daemon thread named ``name``; its value or exception lands in the
-    returned future (an exception is the caller's to raise or report: ``result()``)."""
+    returned future (``result()`` raises it again), and an exception goes to ``on_error``
+    too (work nobody waits for: its error would be seen nowhere)."""
     future: Future[Any] = Future()
 
     def work() -> None:
@@ -43,6 +45,8 @@ def in_thread(fn: Callable[[], Any], name: str) -> Future[Any]:
             future.set_result(fn())
         except BaseException as exc:  # the caller's: raised again by result()
             future.set_exception(exc)
+            if on_error is not None:
+                on_error(exc)
 
     threading.Thread(target=work, name=name, daemon=True).start()
     return future

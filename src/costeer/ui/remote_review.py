@@ -42,9 +42,8 @@ class MotionReview:
         if not self.enabled or not task.found or task.sct is None:
             return
         self.busy = True
-        work = in_thread(lambda: self._check(task, world, current, lock),
-                         "station-motion-review")
-        work.add_done_callback(lambda f: self._failed(f.exception()))
+        in_thread(lambda: self._check(task, world, current, lock), "station-motion-review",
+                  on_error=self._failed)
 
     def _check(self, task: PlannedTask, world: Any,
                current: Callable[[], PlannedTask | None], lock: Any) -> None:
@@ -65,6 +64,5 @@ class MotionReview:
                 verdict = "all feasible" if report.ok else "NOT feasible"
                 self._note(f"motions planned for review: {verdict} ({report.time_s:.1f} s)")
 
-    def _failed(self, exc: BaseException | None) -> None:
-        if exc is not None:  # a bug: the log says so (a thread's error is seen nowhere else)
-            self._note(f"the motion check for review failed: {type(exc).__name__}: {exc}")
+    def _failed(self, exc: BaseException) -> None:
+        self._note(f"the motion check for review failed: {type(exc).__name__}: {exc}")

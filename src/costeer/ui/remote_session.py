@@ -189,7 +189,8 @@ class RemoteSession(Session):
             self.task = None
             self.note("robot: done, the goal reached" if success else "robot: the run failed")
         # planned, so off the live thread (the heartbeat must go on)
-        in_thread(self.refresh_goals, "station-goals")
+        in_thread(self.refresh_goals, "station-goals", on_error=lambda exc: self.note(
+            f"the reachable goals could not be listed: {type(exc).__name__}: {exc}"))
 
     # -- the live loop (the embedded session steps physics here) -----------------------------
     def _idle_loop(self) -> None:
