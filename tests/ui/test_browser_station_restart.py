@@ -84,9 +84,11 @@ def test_a_killed_ui_station_restarted_attaches_shows_the_held_sct_and_resumes(
             click(page, "Approve and execute")
             expect(page.get_by_text("sent to the robot (supervised)").first).to_be_visible()
             assert watch.until(lambda: watch.running_at(1), WAIT_S), "the task never started"
-            page.close()
-            first.send_signal(signal.SIGKILL)  # the operator's machine dies mid-task
+            # the operator's machine dies mid-task, at once (with the page closed first, a run
+            # under load got to state 9 of 12 before the robot held: near its end)
+            first.send_signal(signal.SIGKILL)
             first.wait()
+            page.close()
         finally:
             first.kill()
             first.wait()
