@@ -10,6 +10,8 @@ the authored depth.
 
 from __future__ import annotations
 
+import inspect
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -17,10 +19,11 @@ import pytest
 
 from costeer.geometry import Pose
 from costeer.motion import KinematicModel, LinkFrame
-from costeer.motion.cartesian import check_cartesian
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, SELF_CLEARANCE_M, check_cartesian
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.feasibility import check_sct
 from costeer.motion.ik import solve_ik
+from costeer.motion.motion_check import riding_with
 from costeer.motion.program import SolverOptions
 from costeer.motion.shortfall import stopped_short
 from costeer.pipeline import load_inputs, plan_task
@@ -130,3 +133,52 @@ def test_the_nominal_place_is_kept(tmp_path):
     assert stopped_short(task.sct.states[13]) == 0.0
     assert task.sct.states[13].target.frame.offset.isclose(
         authored.sct.states[13].target.frame.offset)
+
+
+def test_the_hand_on_its_path_gets_no_graze_allowance(panda_with_table, hand):
+    # the hand pointing down 14 cm above the table top, then straight down into it: 3 cm of
+    # descent puts a fingertip a few millimetres into the table. The allowance is for the
+    # arm's links (their posture is the controller's); the hand is where the path puts it
+    T0 = Pose.from_xyz_rpy([0.6, -0.1, 0.86], [np.pi, 0, 0])
+    start = PoseConstraint(hand, T0, position_tol_m=1e-3, angle_tol_rad=0.01, name="start")
+    ik = solve_ik(panda_with_table, [start], nominal_q=panda_with_table.nominal_q)
+    assert ik.ok
+    q0 = np.array(ik.q)
+    c = _moved(hand, T0, [0.0, 0.0, -0.03])
+    path = [Pose(T0.rotation, T0.translation_m - [0.0, 0.0, d]) for d in (0.01, 0.02)]
+    graze = check_cartesian(panda_with_table, q0, c, [*path, c.target], collisions=True,
+                            min_distance_m=-CONTACT_ALLOWANCE_M)
+    assert not graze.ok and "the hand's own path" in graze.reason
+    assert -CONTACT_ALLOWANCE_M < graze.min_distance_m < 0.0
+    riding = riding_with(panda_with_table, "panda_hand")
+    assert {"panda_hand", "panda_leftfinger", "panda_rightfinger"} <= riding
+    assert "panda_link5" not in riding and "panda_link7" not in riding
+
+
+def test_plan_check_and_the_entry_check_allow_the_same_graze():
+    # one rule: the whole-plan check's default for Cartesian states is the allowance the
+    # executor's entry check passes (tests/execution/test_cartesian_precheck.py)
+    default = inspect.signature(check_sct).parameters["min_distance_m"].default
+    assert default == -CONTACT_ALLOWANCE_M > -0.02
+
+
+def test_a_back_off_that_folds_the_arm_onto_itself_is_blocked_as_the_controller_stops(jaco):
+    # the Jaco backing off 7.7 cm from a button with joint 3 near its limit (demo 3, wide
+    # seed 2): links 2 and 4 end 4 mm apart, where the controller, which keeps its own links
+    # 1 cm apart, stopped the arm 5 cm short (not_tracking)
+    q_press = np.array([-1.7593, 3.7534, 0.6242, 0.0856, 1.5832, -1.5720, 0.0, 0.0])
+    q_back = np.array([-1.7164, 3.8158, 0.3584, 0.1352, 1.2577, -1.5291, 0.0, 0.0])
+    ee = LinkFrame("j2s6s200_end_effector")
+    T0, T1 = (jaco.fk(q, ee) for q in (q_press, q_back))
+    c = PoseConstraint(ee, T1, position_tol_m=0.003, angle_tol_rad=0.05, name="target")
+    path = [T0.interpolate(T1, s) for s in np.linspace(0.0, 1.0, 9)[1:]]
+    verdict = check_cartesian(jaco, q_press, c, path, collisions=True,
+                              min_distance_m=-CONTACT_ALLOWANCE_M)
+    assert not verdict.ok
+    assert "link_2" in verdict.reason and "link_4" in verdict.reason
+    assert "the controller keeps them 1 cm apart" in verdict.reason
+    assert verdict.min_distance_m < SELF_CLEARANCE_M
+    # the first half of the way keeps them apart: it passes
+    half = check_cartesian(jaco, q_press, replace(c, target=path[3]), path[:4],
+                           collisions=True, min_distance_m=-CONTACT_ALLOWANCE_M)
+    assert half.ok, half.reason

@@ -7,9 +7,10 @@ configuration it is in. The check does the same: waypoints every 1 cm / 0.05 rad
 path, each solved by IK seeded with (and staying near) the previous answer, as a
 differential controller would move. A joint that would have to jump (a joint limit or a
 branch change on the way), a waypoint out of reach, a target outside the workspace box (the
-set-point is clamped into it) or a waypoint in collision fails the state; the final
-waypoint is the state's target, which may be relaxed up to the state's own tolerance
-(reported).
+set-point is clamped into it), a waypoint in collision deeper than
+:data:`CONTACT_ALLOWANCE_M`, or the arm's own links closer than the controller keeps them
+(:data:`SELF_CLEARANCE_M`) fails the state; the final waypoint is the state's target, which
+may be relaxed up to the state's own tolerance (reported).
 """
 
 from __future__ import annotations
@@ -25,13 +26,44 @@ from costeer.geometry import Box, Pose, rotation_exp
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
-from costeer.motion.motion_check import MotionVerdict, closest, miss_text
+from costeer.motion.motion_check import (
+    MotionVerdict,
+    closest,
+    closest_riding,
+    closest_self,
+    miss_text,
+    riding_with,
+)
 from costeer.motion.program import SolverOptions
+from costeer.robot.controllers import DEFAULT_LIMITS
 
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["advance", "check_cartesian", "waypoints"]
+__all__ = ["CONTACT_ALLOWANCE_M", "SELF_CLEARANCE_M", "advance", "check_cartesian", "waypoints"]
+
+CONTACT_ALLOWANCE_M = 0.01
+"""How deep the check's arm posture along a Cartesian path may graze the scene before the
+state fails [m]: the one rule of ``plan --check`` (:func:`costeer.motion.feasibility
+.check_sct`) and of execution's check at the state's entry (:mod:`costeer.execution
+.precheck`). The check solves one posture per waypoint; the controller moves the same hand
+path with its own redundancy resolution, so a graze of a few millimetres by an elbow link
+is not a prediction (demo 2 with ``--perceive``: link 5 0.3 cm into the table in the check,
+no contact in the run), while a collision of centimetres is (the microwave turned -20 deg:
+1.8 cm, then ``not_tracking``). Contact that does happen is the force and tracking
+monitors'. The arm's links only: the hand, its fingers and what it holds are where the path
+puts them whatever the redundancy, and may not touch what the state may not touch (the
+drawer unit moved (+3 cm, -3 cm, +0.05 rad): the hand into the open drawer's side within
+1 cm in the check, ``force_limit`` at 62 N in the run). Planned (point-to-point) motions
+allow none: their path is the one the arm follows."""
+
+SELF_CLEARANCE_M = DEFAULT_LIMITS.self_clearance_m
+"""How close the Cartesian controller lets two of the arm's own links come [m]
+(:class:`~costeer.robot.controllers.ControllerLimits`): it stops the arm there, so a path
+whose postures bring two links closer than this (and closer than they start) is blocked in
+execution (the Jaco backing off from the button with joint 3 near its limit: links 2 and 4
+3.8 mm apart in the check, ``not_tracking`` 5 cm short in the run). For arms of at most 6
+joints, whose posture along a full-pose path is the check's; no graze allowance."""
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
@@ -120,6 +152,21 @@ def advance(model: KinematicModel, q: np.ndarray, T_from: Pose, c: PoseConstrain
     return end, on_way + rest, wide_end
 
 
+def _self_blocked(model: KinematicModel, qs: Sequence[np.ndarray]) -> tuple[float, str]:
+    """(distance [m], pair) of the arm's own links where the controller would stop a path
+    through ``qs`` (``inf`` when it would not): they come closer than
+    :data:`SELF_CLEARANCE_M` and closer than they start. Only for an arm without redundancy
+    (at most 6 joints): its posture along a full-pose path is the check's; a redundant arm's
+    controller moves the links apart its own way (the Panda backing off from the cupboard's
+    swung door: link 5 2 mm from the hand in the check, the run passes)."""
+    if int(np.count_nonzero(model.active)) > 6:
+        return math.inf, ""
+    reach = SELF_CLEARANCE_M + 0.01
+    start, _ = closest_self(model, qs[:1], reach)
+    near, pair = closest_self(model, qs[1:], reach)
+    return (near, pair) if near < start - 1e-3 else (math.inf, "")
+
+
 def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
                     path: Sequence[Pose], *, collisions: bool, min_distance_m: float = 0.0,
                     workspace: Box | None = None, relax: tuple[float, float] = (0.0, 0.0)
@@ -164,6 +211,19 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
         if distance < min_distance_m:
             return MotionVerdict(False, f"collision on the straight path: {pair} "
                                  f"({distance * 100:.1f} cm)", 0.0, None, distance, "-", q)
+        if distance < 0.0:  # the allowance is the arm's: the hand's path is the path itself
+            touch, pair = closest_riding(model, qs[1:], riding_with(model, c_goal.frame.link),
+                                         within_m=0.0)
+            if touch < 0.0:
+                return MotionVerdict(False, f"collision on the straight path: {pair} "
+                                     f"({touch * 100:.1f} cm; the hand's own path)", 0.0,
+                                     None, touch, "-", q)
+        near, pair = _self_blocked(model, qs)
+        if near < SELF_CLEARANCE_M:
+            return MotionVerdict(False, f"on the straight path the arm's links {pair} come "
+                                 f"{near * 100:.1f} cm apart; the controller keeps them "
+                                 f"{SELF_CLEARANCE_M * 100:.0f} cm apart and stops there",
+                                 0.0, None, near, "-", q)
     residual = max(c_goal.violations(model, q).values())
     return MotionVerdict(True, "ok", residual, None,
                          None if math.isinf(distance) else distance, "cartesian", q,

@@ -25,7 +25,7 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
-from costeer.motion.cartesian import check_cartesian, waypoints
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, check_cartesian, waypoints
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel, Obstacle
@@ -43,6 +43,7 @@ from costeer.motion.targets import (
     target_frame_pose,
 )
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
+from costeer.world import Atom, WorldState
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -51,7 +52,7 @@ if TYPE_CHECKING:
     from costeer.pipeline import PlannedTask
     from costeer.sct.model import SCT, SCTState
     from costeer.symbolic import GroundedAction
-    from costeer.world import Formula, World, WorldState
+    from costeer.world import Formula, World
 
 __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "check_and_repair",
            "check_sct", "robot_models"]
@@ -59,6 +60,8 @@ __all__ = ["FeasibilityReport", "RepairAttempt", "RepairReport", "StateCheck", "
 _OPTIONS = TrajectoryOptions(knots=5)
 _GRASPED = "grasped"
 """The predicate whose block effects attach (positive) and release (negative) an object."""
+_FREE = "free"
+"""The predicate of a hand that holds nothing."""
 
 
 @dataclass(frozen=True)
@@ -231,7 +234,8 @@ def _grasp_effects(state: SCTState) -> list[tuple[str, str, bool]]:
 
 def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | None = None,
               q_start: Mapping[str, npt.ArrayLike] | None = None, collisions: bool = True,
-              min_distance_m: float = 0.0, options: TrajectoryOptions = _OPTIONS,
+              min_distance_m: float = -CONTACT_ALLOWANCE_M,
+              options: TrajectoryOptions = _OPTIONS,
               shapes: Mapping[str, Sequence[Obstacle]] | None = None,
               workspace: Box | None = None,
               clearances_m: tuple[float, ...] = CLEARANCES_M,
@@ -243,7 +247,8 @@ def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | 
     ``(grasped ?object ?robot)`` effect holds (:class:`~costeer.motion.attached.LooseObjects`).
     ``workspace``, ``clearances_m`` and ``limit_margin_rad`` are execution's: the box the
     commanded link stays in, the clearances a planned motion tries, its goal's margin from
-    the joint limits. ``min_distance_m``: clearance of the Cartesian states.
+    the joint limits. ``min_distance_m``: clearance of the Cartesian states (default: a graze
+    of at most :data:`~costeer.motion.cartesian.CONTACT_ALLOWANCE_M`, execution's rule).
     """
     t0 = time.perf_counter()
     how = _Settings(options, min_distance_m, collisions, workspace, tuple(clearances_m),
@@ -267,7 +272,11 @@ def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | 
             model = models.get(state.robot)
             if model is not None and state.robot not in started and collisions:
                 started.add(state.robot)
-                start = _start_in_collision(model, q[state.robot])
+                # a start given (measured, or where the check's own grazing path left the
+                # arm) may graze as a Cartesian path may; home must be clear
+                start = _start_in_collision(model, q[state.robot],
+                                            CONTACT_ALLOWANCE_M
+                                            if state.robot in (q_start or {}) else 0.0)
                 if start:
                     checks.append(StateCheck(state.index, state.operation, state.robot, False,
                                              0.0, 0.0, start,
@@ -368,10 +377,11 @@ def _ride(moving: MovingParts, moved: Mapping[str, Pose], objects: _ObjectPoses,
             attached.move(obj, T_delta)
 
 
-def _start_in_collision(model: KinematicModel, q: np.ndarray) -> str:
-    """Why the robot cannot start at ``q`` (it penetrates the scene), or empty."""
+def _start_in_collision(model: KinematicModel, q: np.ndarray, allowance_m: float = 0.0) -> str:
+    """Why the robot cannot start at ``q`` (it penetrates the scene deeper than
+    ``allowance_m``), or empty."""
     distance, pair = closest(model, [q])
-    if distance >= 0.0:
+    if distance >= -allowance_m:
         return ""
     return (f"the robot starts in collision: {pair} ({distance * 100:.1f} cm) at its start "
             "configuration (home, or the measured one)")
@@ -401,6 +411,59 @@ class _ObjectPoses:
             self.T_world[instance] = model.fk(q, held[1])
 
 
+def _goal_holds_before(task: PlannedTask, index: int, state: WorldState | None) -> bool:
+    """Whether the goal holds with the block effects of the states before ``index``: a
+    state that fails after it (a back-off from the button blocked by the arm's own links)
+    stops execution, whose recovery reads the facts back and finds the goal reached."""
+    goal, sct = task.result.goal, task.sct
+    if goal is None or sct is None:
+        return False
+    facts = state if state is not None else WorldState.initial(task.world)
+    for earlier in sct.states[:index]:
+        facts = facts.apply(earlier.block_effect)
+    return facts.satisfies(goal)
+
+
+def _as_recovered(world: World, library: CatLibrary, goal: Formula | str | None,
+                  task: PlannedTask, report: FeasibilityReport, index: int,
+                  state: WorldState | None, timeout_s: float,
+                  checker: Callable[[SCT, World], FeasibilityReport] | None,
+                  check: CheckOptions, recoveries: int) -> RepairReport | None:
+    """The check of what execution's recovery does when state ``index`` fails: replan from
+    the facts the block effects before it left (a door the swing opened is open: the
+    templates' rule puts it there) and from the arm where the check had it then; None when
+    the states before it changed nothing or carried an object (whose new pose the world
+    file does not have). The hand, holding nothing then, is free, as the recovery reads it
+    back from the physics."""
+    from dataclasses import replace
+
+    sct = task.sct
+    assert sct is not None
+    earlier = sct.states[:index]
+    start = state if state is not None else WorldState.initial(world)
+    facts = start
+    for s in earlier:
+        facts = facts.apply(s.block_effect)
+    if recoveries < 1 or any(_grasp_effects(s) for s in earlier):
+        return None
+    # the recovery reads the hand back: holding nothing, it is free (costeer.sim.facts),
+    # whatever the block the failed state is in was going to say at its end
+    hands = {r.name for r in world.robots}
+    facts = replace(facts, facts=frozenset(
+        {a for a in facts.facts if not (a.predicate == _GRASPED and a.args[-1:] and
+                                        a.args[-1] in hands)}
+        | {Atom(_FREE, (r,)) for r in hands}))
+    if facts.facts == start.facts:  # nothing changed: the recovery would replan the same
+        return None
+    q_end = {c.robot: c.q for c in report.states if c.q is not None and c.index < index}
+    resumed = replace(world, init=facts.facts)
+    options = dict(check)
+    options["q_start"] = {**(check.get("q_start") or {}), **q_end}
+    return check_and_repair(resumed, library, goal, max_attempts=1, timeout_s=timeout_s,
+                            checker=checker, max_recoveries=recoveries - 1,
+                            **options)  # type: ignore[arg-type]
+
+
 class CheckOptions(TypedDict, total=False):
     """The keywords of :func:`check_sct` that :func:`check_and_repair` passes on."""
 
@@ -417,10 +480,17 @@ class CheckOptions(TypedDict, total=False):
 
 def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | None = None, *,
                      max_attempts: int = 4, timeout_s: float = 30.0,
-                     state: WorldState | None = None,
+                     state: WorldState | None = None, max_recoveries: int = 2,
                      checker: Callable[[SCT, World], FeasibilityReport] | None = None,
                      **check: Unpack[CheckOptions]) -> RepairReport:
     """Plan, check, and replan without each failing grounded CAT until a plan checks out.
+
+    A plan whose first failing state comes after the goal already holds (by the block
+    effects before it) checks out too, with the failure in its reason: execution stops
+    there and its recovery finds the goal reached. So does one whose failure comes after
+    its blocks changed the facts (a door swung open) when a plan from those facts, from the
+    arm where the check had it, checks out: that is what execution's recovery replans and
+    runs (:func:`_as_recovered`), for up to ``max_recoveries`` recoveries in a row.
 
     ``checker`` checks one SCT instead of the arms' :func:`check_sct` (with ``check``'s
     options): a humanoid's is :func:`costeer.humanoid.check.check_humanoid_sct`.
@@ -454,6 +524,20 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
             return RepairReport(True, tuple(attempts), task)
         failure = report.failure
         assert failure is not None
+        if _goal_holds_before(task, failure.index, state):
+            attempts.append(RepairAttempt(
+                plan, names, report, f"feasible: the goal holds before state {failure.index} "
+                f"({failure.operation}), which fails ({failure.reason}); execution's recovery "
+                "finds the goal reached"))
+            return RepairReport(True, tuple(attempts), task)
+        resumed = _as_recovered(world, library, goal, task, report, failure.index, state,
+                                timeout_s, checker, check, max_recoveries)
+        if resumed is not None and resumed.ok:
+            attempts.append(RepairAttempt(
+                plan, names, report, f"feasible after a recovery: state {failure.index} "
+                f"({failure.operation}) fails ({failure.reason}); replanned from the facts "
+                f"then, as execution's recovery does, {resumed.attempts[-1].reason}"))
+            return RepairReport(True, tuple(attempts), task)  # execution runs this plan
         bad = task.sct.plan[task.sct.states[failure.index].action_index]
         attempts.append(RepairAttempt(plan, names, report,
                                       f"state {failure.index} ({failure.operation}) of {bad}: "

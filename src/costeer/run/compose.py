@@ -66,7 +66,8 @@ def build_executor(setup: RunSetup, sct: SCT, world: World, sim: Simulation, *,
     if setup.recover:
         if library is None:
             raise ValueError("recovery replans: build_executor needs the CAT library")
-        recovery = sim_recovery(sim, belief or (lambda: world), library, sct, lock)
+        recovery = sim_recovery(sim, belief or (lambda: world), library, sct, lock,
+                                planned_on=world)
     return Executor(sct, robot, arbiter, world_state=world_state or WorldState.initial(world),
                     log=log or EventLog(),
                     config=setup.config(safety_limits(world, sim, robot.info.instance)),
@@ -105,14 +106,59 @@ def sim_estimate(sim: Simulation, lock: AbstractContextManager[object] | None = 
 
 
 def sim_recovery(sim: Simulation, belief: Callable[[], World], library: CatLibrary, sct: SCT,
-                 lock: AbstractContextManager[object] | None = None) -> CallbackRecovery:
+                 lock: AbstractContextManager[object] | None = None,
+                 planned_on: World | None = None) -> CallbackRecovery:
     """A failed state (timeout, slip): read the facts from the simulation's ground truth and
-    replan to ``sct``'s goal on the world ``belief()`` returns then."""
+    replan to ``sct``'s goal on the world ``belief()`` returns then, from the arms as
+    measured (the grasp screens judge the new plan's motions from there). The recovery says
+    when ``belief()`` has changed since the running plan was made (``planned_on``, the world
+    ``sct`` was planned on; then each replan's; an object fitted since): a motion that failed
+    on the old belief is then not held against its grounding."""
     from costeer.pipeline import plan_task
 
     estimate = sim_estimate(sim, lock)
+    current = [planned_on]  # the world the running plan was made on (None: not known)
+
+    def measured() -> dict[str, dict[str, float]]:
+        with lock if lock is not None else nullcontext():
+            out = {}
+            for name, robot in sim.robots.items():
+                snap = robot.state(())
+                out[name] = {**dict(zip(snap.joint_names, map(float, snap.q), strict=True)),
+                             **dict(zip(robot.info.finger_joints, map(float, snap.fingers),
+                                        strict=False))}
+            return out
 
     def replan(state: WorldState, exclude: Sequence[GroundedAction] = ()) -> SCT | None:
-        return plan_task(belief(), library, sct.goal, state, exclude=exclude).sct
+        world = current[0] = belief()
+        # the objects where the belief has them now (a fit since the plan): the new SCT's
+        # frames, and the screens that judge them, as execution resolves them
+        poses = {n: i.pose for n, i in world.instances.items() if i.pose is not None}
+        return plan_task(world, library, sct.goal, WorldState(state.facts, poses),
+                         exclude=exclude, q_start=measured()).sct
 
-    return CallbackRecovery(estimate, replan)
+    def changed() -> bool:
+        return current[0] is not None and _poses_differ(current[0], belief())
+
+    return CallbackRecovery(estimate, replan, changed)
+
+
+_SAME_M = 1e-6
+_SAME_RAD = 1e-6
+
+
+def _poses_differ(a: World, b: World) -> bool:
+    """Whether an instance stands elsewhere (or has other properties) in ``b`` than in ``a``."""
+    if a is b:
+        return False
+    for name, inst in b.instances.items():
+        old = a.instances.get(name)
+        if old is None or old.properties != inst.properties:
+            return True
+        if (old.pose is None) != (inst.pose is None):
+            return True
+        if old.pose is not None and inst.pose is not None:
+            d_m, d_rad = old.pose.distance_to(inst.pose)
+            if d_m > _SAME_M or d_rad > _SAME_RAD:
+                return True
+    return False
