@@ -15,11 +15,14 @@ reaches, the authored target when that point lies beyond it. It runs inside
 :func:`costeer.pipeline.plan_task` like the symmetric grasp, so ``plan --check``, execution and
 every replan read the same moved frame. How deep the arm gets is the line followed as the check
 follows it (:func:`costeer.motion.cartesian.advance`), from the best of a few postures at the
-line's start (the posture library's), with the world's static scene: a waypoint where an arm
-link meets it (the forearm on the table, as a stretched Panda lowers its elbow into a
-microwave 10 cm further away) ends the depth as a waypoint out of reach does; contact with the
-target's own object (the cavity the hand enters) does not. The check then judges the motions
-themselves, with the whole scene (the loose objects, the held one).
+line's start (the posture library's), with the world's static scene and its jointed parts as
+the states before leave them (the door the set opened): a waypoint where an arm link meets
+them (the forearm on the table, as a stretched Panda lowers its elbow into a microwave 10 cm
+further away; the elbow on the open door of a microwave turned 20 degrees) ends the depth as a
+waypoint out of reach does. The target's own object counts too: a place touches it with the
+held object only (:func:`costeer.motion.targets.touches_by`), as the check judges it. The
+check then judges the motions themselves, with the whole scene (the loose objects, the held
+one).
 """
 
 from __future__ import annotations
@@ -31,11 +34,13 @@ from typing import Any
 import numpy as np
 
 from costeer.geometry import Pose
+from costeer.motion.attached import detach, rest
 from costeer.motion.cartesian import TRACK_M, TRACK_RAD, advance
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.online import LIMIT_MARGIN_RAD, limit_margin
+from costeer.motion.parts import MovingParts
 from costeer.motion.program import SolverOptions
 from costeer.motion.scene import obstacles_from_world
 from costeer.motion.seeds import ranked_seeds
@@ -133,8 +138,8 @@ def _depth(model: KinematicModel, state: SCTState, start: Pose, back: np.ndarray
            target_m: np.ndarray, length_m: float) -> tuple[float, np.ndarray | None]:
     """How far along the line from ``start`` (extended :data:`MARGIN_M` past the target) the
     arm follows it from its best posture at ``start`` [m]: waypoints every :data:`STEP_M`,
-    each from the last, no jumps, no arm link in the static scene (contact with the target's
-    object allowed), as the check follows them: (depth, the posture at ``start`` it is
+    each from the last, no jumps, no arm link in the model's scene (static, and the jointed
+    parts where the states before leave them), as the check follows them: (depth, the posture at ``start`` it is
     followed from; None when no posture there is clear)."""
     frame = actuated_frame(state)
     if frame is None:
@@ -198,8 +203,7 @@ def _stop(model: KinematicModel, state: SCTState, start: Pose, limit_m: float
     if length < 1e-6:
         return None, None
     back = line / length
-    with model.allow_contact([ref.anchor]):
-        reached, q = _depth(model, state, start, back, ref.pose_world.translation_m, length)
+    reached, q = _depth(model, state, start, back, ref.pose_world.translation_m, length)
     if reached <= 0.0:
         return None, None  # nothing of the line is followed: the check names why
     stop = min(length + MARGIN_M - reached, limit_m, length)
@@ -210,7 +214,10 @@ def choose_shortfalls(sct: SCT, world: Any) -> SCT:
     """``sct`` with each ``reach_position`` that allows a ``shortfall`` stopped where the arm
     reaches (the authored target when it does; see the module docstring)."""
     states = list(sct.states)
+    moving = MovingParts(world)
     for i, state in enumerate(sct.states):
+        if i > 0:  # the jointed parts as the states before leave them (the door opened)
+            moving.apply(sct.states[i - 1].block_effect)
         limit = shortfall_of(state)
         ref = state.target.frame if state.target.kind == "frame" else None
         if (limit <= 0 or state.operation != "reach_position" or ref is None
@@ -223,7 +230,12 @@ def choose_shortfalls(sct: SCT, world: Any) -> SCT:
         if not isinstance(any_robot_spec(inst.robot), RobotSpec):
             continue  # a humanoid's reach is judged by its own standing check
         model = _arm(inst.robot, inst.pose or Pose.identity(), world)
-        d, q = _stop(model, state, start.pose_world, limit)
+        parts = [rest(model, name, shapes) for name, shapes in moving.shapes().items()]
+        try:
+            d, q = _stop(model, state, start.pose_world, limit)
+        finally:
+            for part in parts:
+                detach(model, part)
         j = _previous_index(sct, i)
         if q is not None and j is not None:  # the pre-place ends in the posture followed
             arm = tuple((n, round(float(v), 4)) for n, v, a

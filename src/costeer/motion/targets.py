@@ -15,7 +15,7 @@ planned point-to-point motion aims and how far it may be relaxed.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -28,8 +28,17 @@ if TYPE_CHECKING:
     from costeer.motion.model import KinematicModel
     from costeer.sct.model import SCTState, TransitionSpec
 
-__all__ = ["PlanningTolerance", "actuated_frame", "goal_pose", "is_planned", "may_touch",
-           "planning_tolerances", "state_target", "target_frame_pose"]
+__all__ = [
+    "PlanningTolerance",
+    "actuated_frame",
+    "goal_pose",
+    "is_planned",
+    "may_touch",
+    "planning_tolerances",
+    "state_target",
+    "target_frame_pose",
+    "touches_by",
+]
 
 _CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
 
@@ -69,6 +78,17 @@ def may_touch(state: SCTState) -> tuple[str, ...]:
     anchor = state.target.frame.anchor if state.target.frame else None
     touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
     return (anchor,) if touching and anchor else ()
+
+
+def touches_by(state: SCTState, held: Iterable[str]) -> tuple[str, ...]:
+    """What of the robot touches :func:`may_touch`'s instances: the objects it holds
+    (``held``), when it carries any and the state is no press (a place touches the support
+    with the mug, not with the arm: an elbow on the open door blocks the hand); empty: every
+    robot part may (a fingertip presses a button)."""
+    held = tuple(held)
+    if not may_touch(state) or not held or state.transition.force is not None:
+        return ()
+    return held
 
 
 def target_frame_pose(state: SCTState, model: KinematicModel, q: np.ndarray) -> Pose | None:
