@@ -4,7 +4,8 @@ The executor asks the planner's ``check_cartesian`` with the check's path from t
 pose; one that cannot be followed fails at once with ``motion_not_planned`` (recovery
 starts) instead of driving on until ``not_tracking`` or the timeout. First the executor's
 side with a recording planner on the point robot, then the real planner and simulator on
-demo 1 with the microwave turned -20 deg, where the check rejects the insertion (state 13).
+demo 1 with the microwave turned -20 deg, where the check accepts the insertion (state 13)
+and the run follows it to the end.
 """
 
 from __future__ import annotations
@@ -96,7 +97,7 @@ def test_a_planner_without_the_cartesian_check_drives_as_before() -> None:
 
 
 @pytest.mark.slow
-def test_demo1_turned_minus_20_deg_stops_at_the_insertion_the_check_rejects(tmp_path):
+def test_demo1_turned_minus_20_deg_runs_the_insertion_the_check_accepts(tmp_path):
     old = "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}"
     text = (KITCHEN / "demo1.yaml").read_text()
     assert old in text
@@ -108,17 +109,12 @@ def test_demo1_turned_minus_20_deg_stops_at_the_insertion_the_check_rejects(tmp_
     p = subprocess.run([sys.executable, "-m", "costeer", "run", "--world", str(world),
                         "--autonomy", "auto", "--no-recover", "--json", "--log", str(log)],
                        env=env, capture_output=True, text=True, timeout=900)
-    assert p.returncode == 5, p.stderr[-2000:]
+    # the check accepts the insertion (tests/motion/test_check_is_execution.py): the run
+    # checks every Cartesian state at its entry, the insertion too, and completes
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     out = json.loads(p.stdout.strip().splitlines()[-1])
-    first = out["failures"][0]
-    # the check rejects state 13 (tests/motion/test_check_is_execution.py); the run, which
-    # used to push on until not_tracking, now stops when it enters that state
-    assert first["state"] == 13 and first["kind"] == "motion_not_planned", first
-    assert "straight path" in first["message"] and "lab_table" in first["message"]
+    assert not out["failures"], out["failures"]
     events = [json.loads(line) for line in log.read_text().splitlines()]
-    entered = next(e for e in events if e["event"] == "state_entered" and e["state"] == 13)
-    refused = next(e for e in events if e["event"] == "motion_not_planned"
-                   and e["state"] == 13)
-    assert refused["t"] == entered["t"]
+    assert not [e for e in events if e["event"] == "motion_not_planned"]
     checked = {e["state"] for e in events if e["event"] == "path_checked"}
-    assert {3, 4, 9, 11} <= checked  # the Cartesian states before it were checked and ran
+    assert {3, 4, 9, 11, 13} <= checked

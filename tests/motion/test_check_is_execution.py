@@ -38,15 +38,18 @@ def _scene(tmp_path: Path, name: str, x: float = 0.80, y: float = 0.05,
 
 
 @pytest.mark.slow
-def test_turned_minus_20_deg_the_insertion_is_rejected_where_the_run_stops(tmp_path):
-    # the run stops in state 13 (not_tracking: link 5 pressed onto the table while the
-    # executor pushes the mug into the microwave along a straight line)
+def test_turned_minus_20_deg_the_insertion_is_followed_clear_of_table_and_door(tmp_path):
+    # the run used to stop in state 13 (not_tracking: link 5 pressed onto the table, then,
+    # from another posture, the elbow on the open door); the line's depth now sees the door
+    # where the set opened it and the check keeps the arm's links off the microwave, so the
+    # insertion is followed from a posture clear of both, and the run completes
+    # (tests/execution/test_cartesian_precheck.py)
     _world, task, report = _scene(tmp_path, "minus20", turn_rad=math.radians(-20))
-    assert not report.ok
-    failure = report.failure
-    assert failure.index == 13 and task.sct.states[13].operation == "reach_position"
-    assert "straight path" in failure.reason and "lab_table" in failure.reason
-    assert failure.held == ("red_mug",)
+    assert report.ok, report.failure
+    insert = report.states[13]
+    assert task.sct.states[13].operation == "reach_position" and insert.motion == "cartesian"
+    assert insert.held == ("red_mug",)
+    assert insert.min_distance_m is not None and insert.min_distance_m > 0.0
 
 
 @pytest.mark.slow

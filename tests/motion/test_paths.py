@@ -145,3 +145,30 @@ def test_loose_object_rests_is_carried_and_is_put_down(walled):
     finally:
         loose.clear()
     assert not any("cube" in a + b for _d, a, b in walled.distances(q0, 1.0))
+
+
+def test_a_place_touches_the_target_with_the_held_object_only(walled):
+    # a place lets the mug touch the microwave, not the elbow (it pushed the open door and
+    # blocked the hand): allow_contact(..., by=held) keeps the arm's links checked
+    q0 = np.array(walled.nominal_q)
+    T = walled.fk(q0, LinkFrame("panda_hand"))
+    cube = Obstacle("cube/body", "box", (0.04, 0.04, 0.04),
+                    Pose(T.rotation, T.translation_m + 0.12 * T.rotation[:, 2]))
+    a = attach(walled, "cube", [cube], "panda_hand", q0)
+
+    def with_wall() -> set[str]:
+        return {x for _d, *p in walled.distances(q0, 2.0) if any("world:wall/" in s for s in p)
+                for x in p if not x.startswith("world:")}
+
+    try:
+        everything = with_wall()
+        assert any("held/cube/" in x for x in everything)
+        assert any("held/" not in x for x in everything)
+        with walled.allow_contact(["wall"]):
+            assert not with_wall()  # a press: every robot part may touch
+        with walled.allow_contact(["wall"], by=["cube"]):
+            left = with_wall()
+        assert left and not any("held/cube/" in x for x in left)
+        assert left == {x for x in everything if "held/" not in x}
+    finally:
+        detach(walled, a)

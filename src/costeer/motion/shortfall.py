@@ -139,8 +139,8 @@ def _depth(model: KinematicModel, state: SCTState, start: Pose, back: np.ndarray
     """How far along the line from ``start`` (extended :data:`MARGIN_M` past the target) the
     arm follows it from its best posture at ``start`` [m]: waypoints every :data:`STEP_M`,
     each from the last, no jumps, no arm link in the model's scene (static, and the jointed
-    parts where the states before leave them), as the check follows them: (depth, the posture at ``start`` it is
-    followed from; None when no posture there is clear)."""
+    parts where the states before leave them), as the check follows them: (depth, the
+    posture at ``start`` it is followed from; None when no posture there is clear)."""
     frame = actuated_frame(state)
     if frame is None:
         return math.inf, None
