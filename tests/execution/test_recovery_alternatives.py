@@ -41,10 +41,9 @@ class RefusingPlanner(DetourPlanner):
         return super().plan(request)
 
 
-def _run(refuse):  # type: ignore[no-untyped-def]
-    robot = press_robot()
-    planner = RefusingPlanner(robot, refuse)
-    asked = []
+def _replanner(planner, asked):  # type: ignore[no-untyped-def]
+    """A replan callback: the first grounding not excluded (None when none is left), each
+    call's exclusions recorded in ``asked``."""
 
     def replan(state, exclude):  # type: ignore[no-untyped-def]
         asked.append(tuple(str(g) for g in exclude))
@@ -54,7 +53,14 @@ def _run(refuse):  # type: ignore[no-untyped-def]
         planner.current = left[0]
         return _sct(left[0])
 
-    recovery = CallbackRecovery(lambda believed: believed.facts, replan)
+    return replan
+
+
+def _run(refuse):  # type: ignore[no-untyped-def]
+    robot = press_robot()
+    planner = RefusingPlanner(robot, refuse)
+    asked: list[tuple[str, ...]] = []
+    recovery = CallbackRecovery(lambda believed: believed.facts, _replanner(planner, asked))
     ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
                   log=EventLog(), motion=planner, recovery=recovery)
     return ex.run(), ex, asked
@@ -163,13 +169,8 @@ def test_a_world_that_differs_from_the_plan_is_replanned_as_it_is_before_excludi
 
     robot = press_robot()
     planner = RefusingPlanner(robot, {GROUNDINGS[0]})
-    asked = []
-
-    def replan(state, exclude):  # type: ignore[no-untyped-def]
-        asked.append(tuple(str(g) for g in exclude))
-        left = [g for g in GROUNDINGS if all(str(g) != str(e) for e in exclude)]
-        planner.current = left[0]
-        return _sct(left[0])
+    asked: list[tuple[str, ...]] = []
+    replan = _replanner(planner, asked)
 
     surprise = Atom("enclosed", ("box",))
     recovery = CallbackRecovery(lambda believed: believed.facts | {surprise}, replan)
@@ -186,14 +187,9 @@ def test_a_motion_that_failed_before_perception_refitted_its_object_is_judged_ag
     # grounding is planned again on the new belief; failing once more excludes it
     robot = press_robot()
     planner = RefusingPlanner(robot, {GROUNDINGS[0]})
-    asked = []
+    asked: list[tuple[str, ...]] = []
     fits = [True]  # one fit arrives during the first plan's run
-
-    def replan(state, exclude):  # type: ignore[no-untyped-def]
-        asked.append(tuple(str(g) for g in exclude))
-        left = [g for g in GROUNDINGS if all(str(g) != str(e) for e in exclude)]
-        planner.current = left[0]
-        return _sct(left[0])
+    replan = _replanner(planner, asked)
 
     def changed() -> bool:
         return fits.pop() if fits else False
