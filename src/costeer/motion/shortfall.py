@@ -19,9 +19,9 @@ line's start (the posture library's), with the world's static scene and its join
 the states before leave them (the door the set opened): a waypoint where an arm link meets
 them (the forearm on the table, as a stretched Panda lowers its elbow into a microwave 10 cm
 further away; the elbow on the open door of a microwave turned 20 degrees) ends the depth as a
-waypoint out of reach does. The target's own object counts too: a place touches it with the
-held object only (:func:`costeer.motion.targets.touches_by`), as the check judges it. The
-check then judges the motions themselves, with the whole scene (the loose objects, the held
+waypoint out of reach does. The target's own object counts too (its walls and its open door:
+the depth is followed clear of them, although the check lets the state touch it). The check
+then judges the motions themselves, with the whole scene (the loose objects, the held
 one).
 """
 

@@ -15,7 +15,7 @@ planned point-to-point motion aims and how far it may be relaxed.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -37,7 +37,6 @@ __all__ = [
     "planning_tolerances",
     "state_target",
     "target_frame_pose",
-    "touches_by",
 ]
 
 _CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
@@ -78,17 +77,6 @@ def may_touch(state: SCTState) -> tuple[str, ...]:
     anchor = state.target.frame.anchor if state.target.frame else None
     touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
     return (anchor,) if touching and anchor else ()
-
-
-def touches_by(state: SCTState, held: Iterable[str]) -> tuple[str, ...]:
-    """What of the robot touches :func:`may_touch`'s instances: the objects it holds
-    (``held``), when it carries any and the state is no press (a place touches the support
-    with the mug, not with the arm: an elbow on the open door blocks the hand); empty: every
-    robot part may (a fingertip presses a button)."""
-    held = tuple(held)
-    if not may_touch(state) or not held or state.transition.force is not None:
-        return ()
-    return held
 
 
 def target_frame_pose(state: SCTState, model: KinematicModel, q: np.ndarray) -> Pose | None:
