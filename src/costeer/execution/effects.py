@@ -38,12 +38,13 @@ model error the wide benchmark gives a button's force is +-25%."""
 
 def pressed_effect(state: SCTState, block: SCTBlock) -> tuple[Literal, ...]:
     """The literals to verify after ``block`` whose last state is ``state``: the facts about
-    the pressed object alone (unary on the force state's target anchor); empty when the
-    block does not end on a force condition against an object."""
+    the pressed object alone (unary on the object that holds the force state's target,
+    :attr:`~costeer.sct.model.FrameRef.owner`); empty when the block does not end on a force
+    condition against an object."""
     frame = state.target.frame if state.target.kind == "frame" else None
     if state.transition.force is None or frame is None or frame.link is not None:
         return ()
-    return tuple(lit for lit in block.effect if lit.atom.args == (frame.anchor,))
+    return tuple(lit for lit in block.effect if lit.atom.args == (frame.owner,))
 
 
 def missing(literals: Iterable[Literal], facts: frozenset[Atom]) -> list[Literal]:

@@ -63,12 +63,14 @@ def is_planned(state: SCTState) -> bool:
 
 
 def may_touch(state: SCTState) -> tuple[str, ...]:
-    """The instances a Cartesian state may touch: its target's object, when the state is
-    meant to touch it (a push, an axis motion, a force transition); the one rule for the
-    check and for execution's check at the state's entry."""
-    anchor = state.target.frame.anchor if state.target.frame else None
+    """The instances a Cartesian state may touch: its target's object (the instance that
+    holds the frame, even when it is authored relative to another: a table's place beside
+    the microwave touches the table), when the state is meant to touch it (a push, an axis
+    motion, a force transition); the one rule for the check and for execution's check at
+    the state's entry."""
+    owner = state.target.frame.owner if state.target.frame else None
     touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
-    return (anchor,) if touching and anchor else ()
+    return (owner,) if touching and owner else ()
 
 
 def target_frame_pose(state: SCTState, model: KinematicModel, q: np.ndarray) -> Pose | None:

@@ -34,8 +34,9 @@ def _pose(p: Pose | None) -> dict[str, list[float]] | None:
 def _frame(f: FrameRef | None) -> dict[str, Any] | None:
     if f is None:
         return None
-    return {"name": f.name, "anchor": f.anchor, "link": f.link, "offset": _pose(f.offset),
-            "pose_world": _pose(f.pose_world)}
+    d = {"name": f.name, "anchor": f.anchor, "link": f.link, "offset": _pose(f.offset),
+         "pose_world": _pose(f.pose_world)}
+    return d | ({"holder": f.holder} if f.holder is not None else {})
 
 
 def _target(t: Target) -> dict[str, Any]:
@@ -98,7 +99,8 @@ def _frame_from(d: dict[str, Any] | None) -> FrameRef | None:
         return None
     offset = _pose_from(d["offset"])
     assert offset is not None
-    return FrameRef(d["name"], d["anchor"], offset, d.get("link"), _pose_from(d.get("pose_world")))
+    return FrameRef(d["name"], d["anchor"], offset, d.get("link"), _pose_from(d.get("pose_world")),
+                    d.get("holder"))
 
 
 def _literal(text: str) -> Literal:

@@ -180,4 +180,5 @@ class Grounder:
         anchor = spec.relative_to or holder.name
         pose = frame_in_world(self.world, holder, spec, self.state.poses)
         return FrameRef(name, WORLD if anchor == WORLD else anchor, spec.offset,
-                        pose_world=pose)
+                        pose_world=pose,
+                        holder=holder.name if anchor != holder.name else None)

@@ -54,6 +54,15 @@ class FrameRef:
     link: str | None = None
     pose_world: Pose | None = None
     """``T_world_frame`` in the world state the SCT was generated from; None for link frames."""
+    holder: str | None = None
+    """The instance whose frames or set hold the frame, when it is not ``anchor`` (a table's
+    place authored ``relative_to`` the microwave beside it); None: the anchor holds it."""
+
+    @property
+    def owner(self) -> str:
+        """The instance the frame belongs to: the object a state that targets it addresses
+        (and may touch), whatever the frame is authored relative to."""
+        return self.holder or self.anchor
 
 
 @dataclass(frozen=True)
