@@ -29,16 +29,28 @@ instances:
     sets:
       place:
         edan_arm:
+          # In front of the microwave's opening, 4 cm to the right of the line the mug
+          # slides out on: the door stands open at the left, and with the scene perturbed
+          # by a few cm (bench execute) the hand at y = 0.15 touched it (1 seed in 30).
+          # Where a moved or turned microwave stands on this spot, beside it (below).
+          pre_place: {xyz: [-0.375, 0.11, 0.87], rpy: [0, 1.5708, 0]}
+          place: {xyz: [-0.375, 0.11, 0.765], rpy: [0, 1.5708, 0]}
+          open_hand: {fingers: [0.04, 0.04]}
+          touch_force: 2.0
+          alternatives: [place_beside_microwave]
+      place_beside_microwave:
+        edan_arm:
           # Beside the microwave, on the side of its control panel (the door hinges on the
-          # other side), in the microwave's frame, so the place follows the microwave
-          # wherever it stands: the table's free top in every pose of the wide scenes
-          # (+-10 cm, +-25 deg; bench execute --spread wide), where a spot fixed on the table
-          # in front of the opening was under the moved microwave or past the table's edge.
-          # The hand as it pulled the mug out (Z along the microwave's -X, X down): the mug's
-          # axis on the microwave's mid-depth (x = 0), 0.36 m out from its centre, 7.5 cm
-          # clear of its side and the hand's 0.2 m width 1 cm clear of it. The table's top is
-          # the microwave's base (z = 0): the hand 4.5 cm up puts the mug 5 mm into the table,
-          # and the place ends on the touch.
+          # other side), in the microwave's frame, so the place follows the microwave: on
+          # the table's free top in every pose of the wide scenes (+-10 cm, +-25 deg; bench
+          # execute --spread wide), also where the microwave stands on the spot in front
+          # (a spot in front in the microwave's frame would be past the table's edge when
+          # the microwave stands forward). The hand as it pulled the mug out (Z along the
+          # microwave's -X, X down), the mug's axis 0.10 m in front of the microwave's
+          # mid-depth and 0.38 m out from its centre: 9.5 cm clear of its side, the hand
+          # (0.2 m wide) in front of the panel's face and 3 cm out from its side. The
+          # table's top is the microwave's base (z = 0): the hand 4.5 cm up puts the mug
+          # 5 mm into the table, and the place ends on the touch.
           pre_place: {xyz: [0.199, 0.38, 0.15], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
           place: {xyz: [0.199, 0.38, 0.045], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
           open_hand: {fingers: [0.04, 0.04]}

@@ -1,8 +1,11 @@
-"""A set's frames authored ``relative_to`` another instance: demo 2's table place is written in
-the microwave's frame, so it follows the microwave in every wide scene, stays on the table's
-free top, and the place still touches the table (the set's owner), not the microwave."""
+"""A set's frames authored ``relative_to`` another instance: demo 2's table place beside the
+microwave (the alternative of the place in front of it) is written in the microwave's frame, so
+it follows the microwave in every wide scene, stays on the table's free top, and the place
+still touches the table (the set's owner), not the microwave."""
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -10,6 +13,7 @@ import pytest
 from costeer.cat import load_library
 from costeer.motion.targets import may_touch
 from costeer.sct import generate, to_dict
+from costeer.sct.alternatives import variants
 from costeer.sct.export import from_dict
 from costeer.sim.spread import sample_wide_scene
 from costeer.symbolic import plan
@@ -25,9 +29,16 @@ def library(cats_dir):  # type: ignore[no-untyped-def]
 
 
 def _place_states(world, library):  # type: ignore[no-untyped-def]
-    sct = generate(plan(library, world).steps, library, world, goal=world.goal)
+    """The SCT with the table place grounded as its alternative beside the microwave, and
+    that alternative's states."""
+    steps = plan(library, world).steps
+    place = next(i for i, st in enumerate(steps) if st.action == "_table.place")
+    beside = replace(steps[place], sets=(("lab_table", "place", "place_beside_microwave"),))
+    assert beside in variants(library, world, steps[place])  # declared in the world file
+    steps = (*steps[:place], beside, *steps[place + 1:])
+    sct = generate(steps, library, world, goal=world.goal)
     return sct, [s for s in sct.states if s.action == "_table.place" and s.target.kind == "frame"
-                 and s.target.frame is not None and "/place/" in s.target.frame.name]
+                 and s.target.frame is not None and "/place_beside_microwave/" in s.target.frame.name]
 
 
 @pytest.mark.parametrize("world_file", ["demo2.yaml", "jaco/demo2.yaml"])
