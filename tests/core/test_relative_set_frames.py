@@ -37,8 +37,10 @@ def _place_states(world, library):  # type: ignore[no-untyped-def]
     assert beside in variants(library, world, steps[place])  # declared in the world file
     steps = (*steps[:place], beside, *steps[place + 1:])
     sct = generate(steps, library, world, goal=world.goal)
-    return sct, [s for s in sct.states if s.action == "_table.place" and s.target.kind == "frame"
-                 and s.target.frame is not None and "/place_beside_microwave/" in s.target.frame.name]
+    beside_states = [s for s in sct.states if s.action == "_table.place"
+                     and s.target.kind == "frame" and s.target.frame is not None
+                     and "/place_beside_microwave/" in s.target.frame.name]
+    return sct, beside_states
 
 
 @pytest.mark.parametrize("world_file", ["demo2.yaml", "jaco/demo2.yaml"])
