@@ -33,8 +33,8 @@ instances:
           # slides out on: the door stands open at the left, and with the scene perturbed
           # by a few cm (bench execute) the hand at y = 0.15 touched it (1 seed in 30).
           # Where a moved or turned microwave stands on this spot, beside it (below).
-          pre_place: {xyz: [-0.375, 0.11, 0.87], rpy: [0, 1.5708, 0]}
-          place: {xyz: [-0.375, 0.11, 0.765], rpy: [0, 1.5708, 0]}
+          pre_place: {xyz: [-0.3444, 0.11, 0.892], rpy: [0, 1.8326, 0]}
+          place: {xyz: [-0.3716, 0.11, 0.7906], rpy: [0, 1.8326, 0]}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
           alternatives: [place_beside_microwave]
@@ -51,8 +51,8 @@ instances:
           # (0.2 m wide) in front of the panel's face and 3 cm out from its side. The
           # table's top is the microwave's base (z = 0): the hand 4.5 cm up puts the mug
           # 5 mm into the table, and the place ends on the touch.
-          pre_place: {xyz: [0.199, 0.38, 0.15], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
-          place: {xyz: [0.199, 0.38, 0.045], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
+          pre_place: {xyz: [0.1684, 0.38, 0.172], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
+          place: {xyz: [0.1956, 0.38, 0.0706], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
 
@@ -107,11 +107,11 @@ instances:
         edan_arm:
           open_hand: {fingers: [0.04, 0.04]}
           closed_hand: {fingers: [0.0, 0.0]}
-          pre_grasp: {xyz: [-0.20, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          pre_grasp: {xyz: [-0.1932, 0.0, 0.1018], rpy: [0, 1.8326, 0]}
           # The mug's axis 0.099 m along hand Z, 6 mm inside the fingertip centre (0.105): the
           # 18 mm pads (0.095-0.113) still hold it on the axis when a person stops 10 mm short
           # (the grasp's tolerance); at 0.105 that put the axis past the pads' ends: it slipped.
-          grasp: {xyz: [-0.099, 0.0, 0.05], rpy: [0, 1.5708, 0]}
+          grasp: {xyz: [-0.0956, 0.0, 0.0756], rpy: [0, 1.8326, 0]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
           # When neither this grasp nor a symmetric copy is in reach (the handle towards
           # the arm: every copy asks the hand to come from behind the mug), take it by the
@@ -129,8 +129,8 @@ instances:
           # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
           # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
           closed_hand: {fingers: [0.0, 0.0]}
-          pre_grasp: {xyz: [0.272, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
-          grasp: {xyz: [0.172, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
+          pre_grasp: {xyz: [0.2649, 0.0, 0.1038], rpy: [0, 1.8326, 3.1416]}
+          grasp: {xyz: [0.1683, 0.0, 0.078], rpy: [0, 1.8326, 3.1416]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
       grasp_by_handle_left:
         edan_arm:
@@ -141,8 +141,8 @@ instances:
           # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
           # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
           closed_hand: {fingers: [0.0, 0.0]}
-          pre_grasp: {xyz: [0.2441, 0.1040, 0.05], rpy: [0, 1.5708, 3.6652]}
-          grasp: {xyz: [0.1575, 0.0540, 0.05], rpy: [0, 1.5708, 3.6652]}
+          pre_grasp: {xyz: [0.2380, 0.1005, 0.1038], rpy: [0, 1.8326, 3.6652]}
+          grasp: {xyz: [0.1543, 0.0522, 0.078], rpy: [0, 1.8326, 3.6652]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
       grasp_by_handle_right:
         edan_arm:
@@ -153,8 +153,8 @@ instances:
           # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
           # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
           closed_hand: {fingers: [0.0, 0.0]}
-          pre_grasp: {xyz: [0.2441, -0.1040, 0.05], rpy: [0, 1.5708, 2.6180]}
-          grasp: {xyz: [0.1575, -0.0540, 0.05], rpy: [0, 1.5708, 2.6180]}
+          pre_grasp: {xyz: [0.2380, -0.1005, 0.1038], rpy: [0, 1.8326, 2.6180]}
+          grasp: {xyz: [0.1543, -0.0522, 0.078], rpy: [0, 1.8326, 2.6180]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:
