@@ -42,6 +42,9 @@ instances:
           # slides out on: the door stands open at the left, and with the scene perturbed
           # by a few cm (bench execute) the hand at y = 0.15 touched it (1 seed in 30).
           # Where a moved or turned microwave stands on this spot, beside it (below).
+          # The hand turned 15 deg about its Y as in the grasp (red_mug below): the mug
+          # upright, its axis where the level hand put it; pre_place 0.105 m back along
+          # the hand's X, the line the place lowers the mug on.
           pre_place: {xyz: [-0.3444, 0.11, 0.892], rpy: [0, 1.8326, 0]}
           place: {xyz: [-0.3716, 0.11, 0.7906], rpy: [0, 1.8326, 0]}
           open_hand: {fingers: [0.0, 0.0]}
@@ -55,11 +58,12 @@ instances:
           # execute --spread wide), also where the microwave stands on the spot in front
           # (a spot in front in the microwave's frame would be past the table's edge when
           # the microwave stands forward). The hand as it pulled the mug out (Z along the
-          # microwave's -X, X down), the mug's axis 0.10 m in front of the microwave's
-          # mid-depth and 0.38 m out from its centre: 9.5 cm clear of its side, the hand
-          # (0.2 m wide) in front of the panel's face and 3 cm out from its side. The
-          # table's top is the microwave's base (z = 0): the hand 4.5 cm up puts the mug
-          # 5 mm into the table, and the place ends on the touch.
+          # microwave's -X and 15 deg down, X down and 15 deg towards the microwave, as in
+          # the grasp), the mug's axis 0.10 m in front of the microwave's mid-depth and
+          # 0.38 m out from its centre: 9.5 cm clear of its side, the hand (0.2 m wide) in
+          # front of the panel's face and 3 cm out from its side. The table's top is the
+          # microwave's base (z = 0): the mug's axis 4.5 cm up puts it 5 mm into the
+          # table, and the place ends on the touch.
           pre_place: {xyz: [0.1684, 0.38, 0.172], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
           place: {xyz: [0.1956, 0.38, 0.0706], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
           open_hand: {fingers: [0.0, 0.0]}
@@ -116,6 +120,13 @@ instances:
         edan_arm:
           open_hand: {fingers: [0.0, 0.0]}
           closed_hand: {fingers: [1.3, 1.3]}
+          # The hand comes in 15 deg from above (pitch 90 + 15 deg: turned about its closing
+          # axis, Y, so the pads still close on the mug's upright side): level, the wrist
+          # and link 5 met the table top under the microwave's opening when the microwave
+          # stood turned or forward (bench execute --spread wide); 15 deg raises the wrist
+          # 2.6 cm at the grasp and the forearm about 5 cm. The pads meet the mug's axis at
+          # 0.05 m as before, 0.099 m along hand Z; pre_grasp 0.20 m back along Z. Every
+          # place and handle grasp below is turned alike, so the mug stays upright.
           pre_grasp: {xyz: [-0.1932, 0.0, 0.1018], rpy: [0, 1.8326, 0]}
           # The mug's axis 0.099 m along hand Z, 6 mm inside the fingertip centre (0.105): the
           # 18 mm pads (0.095-0.113) still hold it on the axis when a person stops 10 mm short
