@@ -2,8 +2,12 @@
 # goal: the mug on the table. Executed in shared control.
 #
 # Here with the Kinova Jaco2 (library/robots/jaco_wheelchair.yaml).
-# The scene is ../demo2.yaml's: the same instances at the same poses and the same set frames;
-# only the robot, its hand frames and the finger values differ.
+# The scene is ../demo2.yaml's: the same instances at the same poses and the same set frames
+# but the mug's grasps and the table's places: the Panda's come into the microwave 15 deg
+# from above (its link 5 met the table top under the opening); the Jaco's hand comes in level,
+# as its fingertips pass the microwave's divider on the way to a tilted pre-grasp only where
+# the level one is free (1 wide scene of 1 tried). Only the robot, its hand frames and the
+# finger values differ otherwise.
 #
 # Jaco hand frames (docs/robot-format.md): the Jaco's end-effector frame
 # (j2s6s200_end_effector) has +X along the approach (wrist -> fingertips), the fingers close
@@ -42,11 +46,8 @@ instances:
           # slides out on: the door stands open at the left, and with the scene perturbed
           # by a few cm (bench execute) the hand at y = 0.15 touched it (1 seed in 30).
           # Where a moved or turned microwave stands on this spot, beside it (below).
-          # The hand turned 15 deg about its Y as in the grasp (red_mug below): the mug
-          # upright, its axis where the level hand put it; pre_place 0.105 m back along
-          # the hand's X, the line the place lowers the mug on.
-          pre_place: {xyz: [-0.3444, 0.11, 0.892], rpy: [0, 1.8326, 0]}
-          place: {xyz: [-0.3716, 0.11, 0.7906], rpy: [0, 1.8326, 0]}
+          pre_place: {xyz: [-0.375, 0.11, 0.87], rpy: [0, 1.5708, 0]}
+          place: {xyz: [-0.375, 0.11, 0.765], rpy: [0, 1.5708, 0]}
           open_hand: {fingers: [0.0, 0.0]}
           touch_force: 2.0
           alternatives: [place_beside_microwave]
@@ -58,14 +59,13 @@ instances:
           # execute --spread wide), also where the microwave stands on the spot in front
           # (a spot in front in the microwave's frame would be past the table's edge when
           # the microwave stands forward). The hand as it pulled the mug out (Z along the
-          # microwave's -X and 15 deg down, X down and 15 deg towards the microwave, as in
-          # the grasp), the mug's axis 0.10 m in front of the microwave's mid-depth and
-          # 0.38 m out from its centre: 9.5 cm clear of its side, the hand (0.2 m wide) in
-          # front of the panel's face and 3 cm out from its side. The table's top is the
-          # microwave's base (z = 0): the mug's axis 4.5 cm up puts it 5 mm into the
-          # table, and the place ends on the touch.
-          pre_place: {xyz: [0.1684, 0.38, 0.172], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
-          place: {xyz: [0.1956, 0.38, 0.0706], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
+          # microwave's -X, X down), the mug's axis 0.10 m in front of the microwave's
+          # mid-depth and 0.38 m out from its centre: 9.5 cm clear of its side, the hand
+          # (0.2 m wide) in front of the panel's face and 3 cm out from its side. The
+          # table's top is the microwave's base (z = 0): the hand 4.5 cm up puts the mug
+          # 5 mm into the table, and the place ends on the touch.
+          pre_place: {xyz: [0.199, 0.38, 0.15], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
+          place: {xyz: [0.199, 0.38, 0.045], rpy: [0, 1.5708, 3.1416], relative_to: lab_microwave}
           open_hand: {fingers: [0.0, 0.0]}
           touch_force: 2.0
 
@@ -120,18 +120,11 @@ instances:
         edan_arm:
           open_hand: {fingers: [0.0, 0.0]}
           closed_hand: {fingers: [1.3, 1.3]}
-          # The hand comes in 15 deg from above (pitch 90 + 15 deg: turned about its closing
-          # axis, Y, so the pads still close on the mug's upright side): level, the wrist
-          # and link 5 met the table top under the microwave's opening when the microwave
-          # stood turned or forward (bench execute --spread wide); 15 deg raises the wrist
-          # 2.6 cm at the grasp and the forearm about 5 cm. The pads meet the mug's axis at
-          # 0.05 m as before, 0.099 m along hand Z; pre_grasp 0.20 m back along Z. Every
-          # place and handle grasp below is turned alike, so the mug stays upright.
-          pre_grasp: {xyz: [-0.1932, 0.0, 0.1018], rpy: [0, 1.8326, 0]}
+          pre_grasp: {xyz: [-0.20, 0.0, 0.05], rpy: [0, 1.5708, 0]}
           # The mug's axis 0.099 m along hand Z, 6 mm inside the fingertip centre (0.105): the
           # 18 mm pads (0.095-0.113) still hold it on the axis when a person stops 10 mm short
           # (the grasp's tolerance); at 0.105 that put the axis past the pads' ends: it slipped.
-          grasp: {xyz: [-0.0956, 0.0, 0.0756], rpy: [0, 1.8326, 0]}
+          grasp: {xyz: [-0.099, 0.0, 0.05], rpy: [0, 1.5708, 0]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
           # When neither this grasp nor a symmetric copy is in reach (the handle towards
           # the arm: every copy asks the hand to come from behind the mug), take it by the
@@ -149,8 +142,8 @@ instances:
           # The pads meet at 1.3 rad about 1 cm apart, on the 1 cm bar: 1.5 rad (the
           # joints stop at 1.51) squeezes it at the finger servos' 2 N m.
           closed_hand: {fingers: [1.5, 1.5]}
-          pre_grasp: {xyz: [0.2649, 0.0, 0.1038], rpy: [0, 1.8326, 3.1416]}
-          grasp: {xyz: [0.1683, 0.0, 0.078], rpy: [0, 1.8326, 3.1416]}
+          pre_grasp: {xyz: [0.272, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
+          grasp: {xyz: [0.172, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
       grasp_by_handle_left:
         edan_arm:
@@ -161,8 +154,8 @@ instances:
           # The pads meet at 1.3 rad about 1 cm apart, on the 1 cm bar: 1.5 rad (the
           # joints stop at 1.51) squeezes it at the finger servos' 2 N m.
           closed_hand: {fingers: [1.5, 1.5]}
-          pre_grasp: {xyz: [0.2380, 0.1005, 0.1038], rpy: [0, 1.8326, 3.6652]}
-          grasp: {xyz: [0.1543, 0.0522, 0.078], rpy: [0, 1.8326, 3.6652]}
+          pre_grasp: {xyz: [0.2441, 0.1040, 0.05], rpy: [0, 1.5708, 3.6652]}
+          grasp: {xyz: [0.1575, 0.0540, 0.05], rpy: [0, 1.5708, 3.6652]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
       grasp_by_handle_right:
         edan_arm:
@@ -173,8 +166,8 @@ instances:
           # The pads meet at 1.3 rad about 1 cm apart, on the 1 cm bar: 1.5 rad (the
           # joints stop at 1.51) squeezes it at the finger servos' 2 N m.
           closed_hand: {fingers: [1.5, 1.5]}
-          pre_grasp: {xyz: [0.2380, -0.1005, 0.1038], rpy: [0, 1.8326, 2.6180]}
-          grasp: {xyz: [0.1543, -0.0522, 0.078], rpy: [0, 1.8326, 2.6180]}
+          pre_grasp: {xyz: [0.2441, -0.1040, 0.05], rpy: [0, 1.5708, 2.6180]}
+          grasp: {xyz: [0.1575, -0.0540, 0.05], rpy: [0, 1.5708, 2.6180]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:
