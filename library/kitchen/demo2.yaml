@@ -123,7 +123,11 @@ instances:
           # 18 mm pads (0.095-0.113) still hold it on the axis when a person stops 10 mm short
           # (the grasp's tolerance); at 0.105 that put the axis past the pads' ends: it slipped.
           grasp: {xyz: [-0.0956, 0.0, 0.0756], rpy: [0, 1.8326, 0]}
-          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+          # The lift goes up and out of the opening at 45 deg (back along the hand's
+          # approach): straight up, the raised wrist met the cavity's top (link 6) in wide
+          # scenes; 4.2 cm up clears the floor, 4.2 cm out stays inside. The handle grasps'
+          # lifts likewise go back along their approach.
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, -0.7854, 0]}
           # When neither this grasp nor a symmetric copy is in reach (the handle towards
           # the arm: every copy asks the hand to come from behind the mug), take it by the
           # handle (docs/world-format.md, "alternatives").
@@ -142,7 +146,7 @@ instances:
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [0.2649, 0.0, 0.1038], rpy: [0, 1.8326, 3.1416]}
           grasp: {xyz: [0.1683, 0.0, 0.078], rpy: [0, 1.8326, 3.1416]}
-          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0.7854, 0]}
       grasp_by_handle_left:
         edan_arm:
           # grasp_by_handle with the approach turned +30 deg about the handle's upright bar
@@ -154,7 +158,7 @@ instances:
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [0.2380, 0.1005, 0.1038], rpy: [0, 1.8326, 3.6652]}
           grasp: {xyz: [0.1543, 0.0522, 0.078], rpy: [0, 1.8326, 3.6652]}
-          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0.7854, 0.5236]}
       grasp_by_handle_right:
         edan_arm:
           # grasp_by_handle with the approach turned -30 deg about the handle's upright bar
@@ -166,7 +170,7 @@ instances:
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [0.2380, -0.1005, 0.1038], rpy: [0, 1.8326, 2.6180]}
           grasp: {xyz: [0.1543, -0.0522, 0.078], rpy: [0, 1.8326, 2.6180]}
-          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
+          lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0.7854, -0.5236]}
 
 init:
   - (free edan_arm)
