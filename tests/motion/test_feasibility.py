@@ -148,3 +148,58 @@ def test_the_check_is_deterministic():
     # and the shared models were left as they were built: no loose object stays behind
     assert not any("mug" in a + b for _d, a, b in models["edan_arm"].distances(
         models["edan_arm"].nominal_q, 5.0))
+
+
+def _failing_at(index_from_end: int):  # type: ignore[no-untyped-def]
+    """A checker whose verdict fails one state (counted from the SCT's end), all others ok."""
+    from costeer.motion.feasibility import FeasibilityReport, StateCheck
+
+    def checker(sct, _world):  # type: ignore[no-untyped-def]
+        bad = len(sct.states) - index_from_end
+        states = tuple(StateCheck(s.index, s.operation, s.robot, s.index != bad, 0.0, 0.0,
+                                  "blocked (fake)" if s.index == bad else "ok")
+                       for s in sct.states[:bad + 1])
+        return FeasibilityReport(False, states)
+    return checker
+
+
+def test_a_state_failing_after_the_goal_holds_is_what_recovery_finishes(demo3):
+    # demo 3's last state backs off from the button, after the door is open: execution stops
+    # there, and its recovery reads the door open and finds the goal reached
+    world, library = demo3
+    late = check_and_repair(world, library, checker=_failing_at(1))
+    assert late.ok and len(late.attempts) == 1
+    assert "the goal holds before state" in late.attempts[0].reason
+    assert "blocked (fake)" in late.attempts[0].reason
+    # a state failing before the button is pressed is a failure, replanned and rejected
+    early = check_and_repair(world, library, checker=_failing_at(len(late.task.sct.states)))
+    assert not early.ok
+
+
+def test_a_failure_after_the_door_opened_is_checked_as_the_recovery_replans_it():
+    # demo 1: a state of the grasp fails after the microwave's door was opened; execution's
+    # recovery replans from the facts then (the door open) and runs grasp and place: the
+    # check accepts when that plan checks out, and keeps the plan execution starts with
+    world, library, _ = load_inputs(KITCHEN / "demo1.yaml", KITCHEN / "cats")
+    first = plan_task(world, library).sct
+    grasp = next(s.index for s in first.states if s.action_index == 1)
+    seen: list[tuple[str, ...]] = []
+
+    def checker(resumed_ok: bool):  # type: ignore[no-untyped-def]
+        def check(sct, checked_world):  # type: ignore[no-untyped-def]
+            from costeer.motion.feasibility import FeasibilityReport, StateCheck
+
+            seen.append(tuple(str(a) for a in sct.plan))
+            resumed = all(a.predicate != "enclosed" for a in checked_world.init)
+            bad = None if resumed and resumed_ok else (1 if resumed else grasp + 1)
+            states = tuple(StateCheck(s.index, s.operation, s.robot, s.index != bad, 0.0, 0.0,
+                                      "blocked (fake)" if s.index == bad else "ok")
+                           for s in sct.states if bad is None or s.index <= bad)
+            return FeasibilityReport(bad is None, states)
+        return check
+
+    repair = check_and_repair(world, library, checker=checker(True))
+    assert repair.ok and "feasible after a recovery" in repair.attempts[-1].reason
+    assert [str(a) for a in repair.task.sct.plan] == [str(a) for a in first.plan]
+    assert len(seen[1]) == 2  # the recovery's plan: grasp and place, the door already open
+    assert not check_and_repair(world, library, checker=checker(False)).ok
