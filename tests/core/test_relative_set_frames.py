@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from costeer.cat import load_library
-from costeer.motion.targets import may_touch, touches_by
+from costeer.motion.targets import may_touch
 from costeer.sct import generate, to_dict
 from costeer.sct.alternatives import variants
 from costeer.sct.export import from_dict
@@ -54,11 +54,6 @@ def test_the_place_moves_with_the_microwave_and_touches_the_table(kitchen, libra
         assert frame.anchor == "lab_microwave" and frame.owner == "lab_table"
     lower = next(s for s in states if s.transition.force is not None)
     assert may_touch(lower) == ("lab_table",)  # the touch-down meets the table
-    # with the held mug alone: an arm link on the table top blocks the lowering (Panda wide
-    # seeds 12, 13: link 5 under the place stopped the hand 5.5 cm short); the hand that
-    # holds nothing may touch with any part
-    assert touches_by(lower, ("red_mug",)) == ("red_mug",)
-    assert touches_by(lower) == ()
     again = from_dict(to_dict(sct))
     assert [s.target.frame.holder for s in again.states if s.target.frame] == \
         [s.target.frame.holder for s in sct.states if s.target.frame]

@@ -20,13 +20,7 @@ from typing import Any
 from costeer.execution.active import ActiveState
 from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, waypoints
 from costeer.motion.online import CartesianRequest
-from costeer.motion.targets import (
-    goal_pose,
-    is_planned,
-    may_touch,
-    planning_tolerances,
-    touches_by,
-)
+from costeer.motion.targets import goal_pose, is_planned, may_touch, planning_tolerances
 from costeer.robot.interface import RobotState
 from costeer.sct.model import SCTState
 
@@ -60,4 +54,4 @@ def cartesian_request(state: SCTState, active: ActiveState, snap: RobotState, in
         info.joint_names, snap.q, tuple(waypoints(state, T_start, goal, T_target)),
         tol.position_tol_m, tol.angle_tol_rad, tol.relax_position_m, tol.relax_angle_rad,
         info.finger_joints, snap.fingers, held, may_touch(state), workspace,
-        CONTACT_ALLOWANCE_M, allowed_by=touches_by(state, held))
+        CONTACT_ALLOWANCE_M)

@@ -58,23 +58,18 @@ class CollisionQueries:
         return f"{owner}:{inspector.GetName(gid)}"
 
     @contextmanager
-    def allow_contact(self, prefixes: Iterable[str], by: Iterable[str] = ()) -> Iterator[None]:
+    def allow_contact(self, prefixes: Iterable[str]) -> Iterator[None]:
         """Within the block, ignore robot contact with obstacles named ``<prefix>/...``.
 
         For a state meant to touch an object (press its button, hold it): the object's
         geometry leaves distance queries and minimum-distance constraints, then comes back.
-        ``by``: only these held objects may touch it (a place: the mug on the cavity floor),
-        the arm's links stay checked against it (the open door an elbow pushes); empty:
-        every robot part may.
         """
         from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
 
         wanted = tuple(f"world:{p}/" for p in prefixes)
         by_name = self._geometry_by_name
         objects = [g for n, g in by_name.items() if n.startswith(wanted)] if wanted else []
-        held = tuple(f":held/{h}/" for h in by)
-        robot = [g for n, g in by_name.items() if not n.startswith("world:")
-                 and (not held or any(h in n for h in held))]
+        robot = [g for n, g in by_name.items() if not n.startswith("world:")]
         if not objects:
             yield
             return

@@ -41,7 +41,6 @@ from costeer.motion.targets import (
     planning_tolerances,
     state_target,
     target_frame_pose,
-    touches_by,
 )
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
 from costeer.world import Atom, WorldState
@@ -203,8 +202,7 @@ def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: 
         return verdict
     allowed = list(may_touch(state))
     path = waypoints(state, model.fk(q_prev, frame), goal, T_target)
-    by = touches_by(state, loose.held_names)
-    with model.allow_contact(allowed, by), allow_support_contact(model, loose.fresh):
+    with model.allow_contact(allowed), allow_support_contact(model, loose.fresh):
         return check_cartesian(model, q_prev, c, path, collisions=how.collisions,
                                min_distance_m=how.min_distance_m, workspace=how.workspace,
                                relax=relax)

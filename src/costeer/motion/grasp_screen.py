@@ -60,7 +60,6 @@ from costeer.motion.targets import (
     planning_tolerances,
     state_target,
     target_frame_pose,
-    touches_by,
 )
 from costeer.sct.turn import set_frame_prefix
 from costeer.world import Atom, Literal
@@ -267,7 +266,7 @@ class GraspScreen:
                 else:
                     T_target = target_frame_pose(s, model, q) or goal
                     path = waypoints(s, model.fk(q, frame), goal, T_target)
-                    with model.allow_contact(may_touch(s), touches_by(s, loose.held_names)), \
+                    with model.allow_contact(may_touch(s)), \
                             allow_support_contact(model, loose.fresh):
                         v = check_cartesian(model, q, c, path, collisions=True)
                     loose.fresh = []

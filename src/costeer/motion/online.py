@@ -118,9 +118,6 @@ class CartesianRequest:
     """A collision of the check's arm posture no deeper than this does not fail the path: the
     check picks one posture per waypoint, the controller resolves the arm's redundancy its
     own way, and the force and tracking monitors guard real contact."""
-    allowed_by: tuple[str, ...] = ()
-    """The held objects that alone may touch ``allowed`` (a place,
-    :func:`costeer.motion.targets.touches_by`; empty: every robot part may)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -305,8 +302,7 @@ class OnlinePlanner:
         c = PoseConstraint(frame, request.path_w[-1], position_tol_m=request.position_tol_m,
                            angle_tol_rad=request.angle_tol_rad, name="target")
         with self._scene(model, request, q0, swept=False), \
-                model.allow_contact(request.allowed, request.allowed_by), \
-                allow_start_contact(model, q0):
+                model.allow_contact(request.allowed), allow_start_contact(model, q0):
             verdict = check_cartesian(model, q0, c, request.path_w, collisions=True,
                                       min_distance_m=-request.contact_allowance_m,
                                       workspace=request.workspace,

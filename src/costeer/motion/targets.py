@@ -15,7 +15,7 @@ planned point-to-point motion aims and how far it may be relaxed.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -28,17 +28,8 @@ if TYPE_CHECKING:
     from costeer.motion.model import KinematicModel
     from costeer.sct.model import SCTState, TransitionSpec
 
-__all__ = [
-    "PlanningTolerance",
-    "actuated_frame",
-    "goal_pose",
-    "is_planned",
-    "may_touch",
-    "planning_tolerances",
-    "state_target",
-    "target_frame_pose",
-    "touches_by",
-]
+__all__ = ["PlanningTolerance", "actuated_frame", "goal_pose", "is_planned", "may_touch",
+           "planning_tolerances", "state_target", "target_frame_pose"]
 
 _CONTACT_OPERATIONS = {"reach_position", "local_axis_motion", "rotate_about"}
 
@@ -80,21 +71,6 @@ def may_touch(state: SCTState) -> tuple[str, ...]:
     owner = state.target.frame.owner if state.target.frame else None
     touching = state.operation in _CONTACT_OPERATIONS or state.transition.force is not None
     return (owner,) if touching and owner else ()
-
-
-def touches_by(state: SCTState, held: Iterable[str] = ()) -> tuple[str, ...]:
-    """What of the robot touches :func:`may_touch`'s instances: the held object whose frame
-    the state moves (a place touches the support with the mug, not with the arm: an elbow on
-    the open door blocks the hand), or the objects the hand holds (``held``) when it moves a
-    link's frame with them (demo 2's table place moves the hand: link 5 on the table top
-    stopped it 5.5 cm short, which the whole arm's allowance hid from the check); empty when
-    the hand holds nothing (a fingertip presses a button: the robot's parts may touch)."""
-    ref = state.motion_ref
-    if not may_touch(state) or ref is None:
-        return ()
-    if ref.link is None and ref.anchor:
-        return (ref.anchor,)
-    return tuple(h for h in held if h not in may_touch(state))
 
 
 def target_frame_pose(state: SCTState, model: KinematicModel, q: np.ndarray) -> Pose | None:
