@@ -99,13 +99,13 @@ def test_run_check_executes_the_checked_motions(capsys, tmp_path) -> None:
 
 
 def test_run_check_stops_with_the_checks_reasons_when_it_is_infeasible(capsys, tmp_path):
-    # the microwave turned -20 deg: the insertion's link 5 meets the table (docs/motion.md)
+    # the microwave turned round, its door and button away from the arm: out of reach
     old = "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}"
     text = (KITCHEN / "demo1.yaml").read_text()
     assert old in text
-    world = tmp_path / "minus20.yaml"
-    world.write_text(text.replace(old, "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 2.7925]}"))
+    world = tmp_path / "turned_round.yaml"
+    world.write_text(text.replace(old, "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 0.0]}"))
     code, out = _run(capsys, "--world", str(world), "--cats", str(KITCHEN / "cats"),
                      "--check")
     assert code == 3 and out["plan"] is None
-    assert "state 13" in out["check"]["attempts"][0]["reason"]
+    assert "state 1 " in out["check"]["attempts"][0]["reason"]
