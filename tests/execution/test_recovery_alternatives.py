@@ -162,6 +162,17 @@ def test_with_no_alternative_at_all_the_error_says_what_was_avoided() -> None:
     assert str(result.fault).endswith("stopped: no plan avoiding _box.press(box, bot)")
 
 
+def _assert_tried_again_then_excluded(robot, planner, recovery, asked):  # type: ignore[no-untyped-def]
+    """Run the press SCT with ``recovery``: the refused grounding is planned once more (the
+    world changed), then excluded, and the other one reaches the goal."""
+    ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner, recovery=recovery)
+    result = ex.run()
+    assert result.success and result.recoveries == 2, result.fault
+    assert asked == [(), ("_box.press(box, bot)",)]
+    assert [f.excluded for f in result.failures] == [False, True]
+
+
 def test_a_world_that_differs_from_the_plan_is_replanned_as_it_is_before_excluding() -> None:
     # the estimate disagrees with the belief (a door that stayed shut): the same grounding
     # may be tried again from the world as it is; failing a second time excludes it
@@ -174,12 +185,7 @@ def test_a_world_that_differs_from_the_plan_is_replanned_as_it_is_before_excludi
 
     surprise = Atom("enclosed", ("box",))
     recovery = CallbackRecovery(lambda believed: believed.facts | {surprise}, replan)
-    ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
-                  log=EventLog(), motion=planner, recovery=recovery)
-    result = ex.run()
-    assert result.success and result.recoveries == 2, result.fault
-    assert asked == [(), ("_box.press(box, bot)",)]
-    assert [f.excluded for f in result.failures] == [False, True]
+    _assert_tried_again_then_excluded(robot, planner, recovery, asked)
 
 
 def test_a_motion_that_failed_before_perception_refitted_its_object_is_judged_again() -> None:
@@ -195,9 +201,4 @@ def test_a_motion_that_failed_before_perception_refitted_its_object_is_judged_ag
         return fits.pop() if fits else False
 
     recovery = CallbackRecovery(lambda believed: believed.facts, replan, changed)
-    ex = Executor(_sct(GROUNDINGS[0]), robot, Arbiter(None, Automaton(), initial="auto"),
-                  log=EventLog(), motion=planner, recovery=recovery)
-    result = ex.run()
-    assert result.success and result.recoveries == 2, result.fault
-    assert asked == [(), ("_box.press(box, bot)",)]
-    assert [f.excluded for f in result.failures] == [False, True]
+    _assert_tried_again_then_excluded(robot, planner, recovery, asked)
