@@ -8,6 +8,8 @@ has not exited in time), so that none is left running.
 
 from __future__ import annotations
 
+import itertools
+import os
 import socket
 import subprocess
 
@@ -15,13 +17,39 @@ __all__ = ["end_processes", "free_udp_port"]
 
 
 def free_udp_port(host: str = "127.0.0.1") -> int:
-    """A UDP port free on ``host`` now (the kernel's choice; bind it soon)."""
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    """A UDP port free on ``host`` now, below the kernel's ephemeral range (bind it soon).
+
+    A port the kernel hands out for ``bind(0)`` lies in its ephemeral range, where any socket
+    that sends before binding (LCM's, a browser's, Ray's) may take it before our endpoint binds
+    it: a CI run lost a shaper test that way. Ports below the range are only ever taken by an
+    explicit bind, so probing them is safe from that race.
+    """
+    low, high = _EPHEMERAL_LOW, _ephemeral_start()
+    start = low + (os.getpid() * 7919 + next(_probe)) % (high - low)
+    for i in range(high - low):
+        port = low + (start - low + i) % (high - low)
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            s.bind((host, port))
+            return port
+        except OSError:
+            continue
+        finally:
+            s.close()
+    raise OSError(f"no free UDP port on {host} in {low}-{high - 1}")
+
+
+_EPHEMERAL_LOW = 20000
+_probe = itertools.count(0, 97)
+
+
+def _ephemeral_start() -> int:
+    """The first port of the kernel's ephemeral range (Linux's default when it cannot be read)."""
     try:
-        s.bind((host, 0))
-        return int(s.getsockname()[1])
-    finally:
-        s.close()
+        with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
+            return max(_EPHEMERAL_LOW + 1000, int(f.read().split()[0]))
+    except (OSError, ValueError, IndexError):
+        return 32768
 
 
 def end_processes(*procs: subprocess.Popen, timeout_s: float = 10.0) -> None:
