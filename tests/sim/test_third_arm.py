@@ -50,11 +50,10 @@ def test_ur5_world_plans_and_checks(capsys, ur5):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("demo", ["demo1", pytest.param("demo2", marks=pytest.mark.xfail(
-    strict=False, reason="issue 10: library/kitchen/demo2.yaml's grasp is now the Panda's "
-    "15-degree tilted approach, and this UR5 world is made from it; its check rejects. The "
-    "third arm needs its own level demo-2 grasp, as the Jaco's world keeps"))])
+@pytest.mark.parametrize("demo", ["demo1", "demo2"])
 def test_ur5_checks_demos_1_and_2(capsys, ur5, demo):
+    # Demo 2's world has the UR5's own level grasp and places (third_arm.UR5_DEMO2_SETS): with
+    # the Panda's 15-degree tilted grasp of library/kitchen/demo2.yaml this check rejects.
     code = main(["plan", "--world", str(ur5[demo]), "--check", "--json"])
     data = json.loads(capsys.readouterr().out)
     assert code == 0 and data["check"]["ok"]
