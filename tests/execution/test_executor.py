@@ -209,3 +209,27 @@ def test_a_force_transition_holds_the_robot_before_the_measured_pose() -> None:
     at_force = [name for name, t in calls if abs(t - t_force) < 1e-9]
     assert "hold" in at_force and at_force.index("hold") < len(at_force) - 1
     assert at_force[at_force.index("hold") + 1] == "pose"
+
+
+def test_fingers_that_creep_and_chatter_on_a_held_object_count_as_stalled() -> None:
+    """Fingers squeezing something that turns slowly between the pads (a mug's handle) creep
+    and chatter a little every tick: they have stopped closing, and the state ends on the
+    stall, not on its timeout (the Jaco's handle grasp, demo 1 wide seed 4)."""
+    from .fakes import PointRobot
+
+    class Creeping(PointRobot):
+        def step(self, duration_s: float) -> None:
+            super().step(duration_s)
+            if self.finger_stop is not None and np.all(self.fingers <= self.finger_stop):
+                chatter = 5e-5 if round(self.t * 100) % 2 else -5e-5
+                self.finger_stop -= 0.002 * duration_s  # the object turns in the pads
+                self.fingers = np.full(2, self.finger_stop + chatter)
+
+    robot = Creeping(objects={"box": press_robot().objects["box"]},
+                     wall=press_robot().wall)
+    robot.finger_stop = 0.03  # state 0 closes to 0.02: an object stops the fingers at 0.03
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"))
+    result = ex.run()
+    assert result.success, result.fault
+    first = ex.log.of("state_left")[0]
+    assert first["cause"] == "fingers_stalled" and first["duration_s"] < 1.0

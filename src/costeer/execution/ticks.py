@@ -21,7 +21,12 @@ from costeer.execution.mappings import PathStartStop
 from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
 from costeer.execution.precheck import cartesian_request
-from costeer.execution.transitions import PressWatch, TransitionInputs, check_transition
+from costeer.execution.transitions import (
+    FINGER_TOLERANCE,
+    PressWatch,
+    TransitionInputs,
+    check_transition,
+)
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlan, MotionRequest
 from costeer.motion.shortfall import goal_posture
@@ -38,7 +43,6 @@ VIOLATION_M = 0.005
 """A measured actuated frame this far outside the active constraint counts as a violation."""
 ACTIVE_M = 1e-4
 """A projection that moves the set-point more than this makes the constraint "active" [m]."""
-_FINGER_STILL_MPS = 0.002
 STOP_AT_THRESHOLD = ("displacement", "angle_reached")
 """Transitions on a measured 1-D threshold: the motion stops where the transition fired
 (the set-point goes to the measured pose), as the force transitions' do and as ``plan
@@ -87,7 +91,8 @@ class Tick:
                 self._check_cartesian(snap)
         if self.active.finger_target is not None:
             robot.command_fingers(self.active.finger_target)
-        self._prev_fingers = snap.fingers
+        self._fingers_rest = snap.fingers
+        """Where the fingers last came to rest (the stall rule, see :meth:`_inputs`)."""
         self._finger_still_s = 0.0
         self._stale = False
         self._constrained = False
@@ -362,13 +367,17 @@ class Tick:
         return None
 
     def _inputs(self, snap: RobotState, obs: Observation, measured: Pose) -> TransitionInputs:
+        # Still: within FINGER_TOLERANCE of where they last stopped (not "moved less than a
+        # speed in this tick"): fingers squeezing a handle's bar that turns slowly in the pads
+        # creep at 0.002 rad/s with contact chatter, and the per-tick rule never saw them
+        # stop (Jaco demo 1, wide seed 4: 10 s finger timeout holding the mug by its handle).
         fingers = snap.fingers
-        moved = float(np.max(np.abs(fingers - self._prev_fingers))) if fingers.size else 0.0
-        if moved <= _FINGER_STILL_MPS * self.ex.dt_s:
+        moved = float(np.max(np.abs(fingers - self._fingers_rest))) if fingers.size else 0.0
+        if moved <= FINGER_TOLERANCE:
             self._finger_still_s += self.ex.dt_s
         else:
             self._finger_still_s = 0.0
-        self._prev_fingers = fingers
+            self._fingers_rest = fingers
         advance = None
         force = self.state.transition.force
         if self.press is not None and force is not None:

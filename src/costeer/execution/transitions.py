@@ -31,7 +31,8 @@ __all__ = ["FINGER_STALL_S", "FINGER_TOLERANCE", "PRESS_HOME_FACTOR", "PRESS_STI
 FINGER_TOLERANCE = 0.002
 """Finger positions within this of their targets count as done [m or rad]."""
 FINGER_STALL_S = 0.3
-"""Fingers that have not moved for this long are done (they hold an object) [s]."""
+"""Fingers that have not moved for this long are done (they hold an object) [s]: not moved
+means they stayed within :data:`FINGER_TOLERANCE` of one position (``finger_still_s``)."""
 PRESS_HOME_FACTOR = 1.5
 """A press ends at this multiple of its force even while the fingertip still moves: a
 button's stop raises the force by several newtons per tick (measured: 3.8 N to 10 N in one
@@ -57,7 +58,8 @@ class TransitionInputs:
     fingers: np.ndarray
     finger_target: np.ndarray | None
     finger_still_s: float
-    """How long the fingers have not moved [s]."""
+    """How long the fingers have stayed within :data:`FINGER_TOLERANCE` of where they last
+    came to rest [s] (a creep or a chatter smaller than that is standing still)."""
     state_time_s: float
     force_n: float | None
     """Tared force along the force condition's axis [N]; None without a condition."""
