@@ -51,6 +51,9 @@ class PointRobot:
         self.commands = 0
         self.joint_pose: Callable[[np.ndarray], Pose] | None = None
         self.joint_commands = 0
+        self.q = np.zeros(1)  # the fake "arm"'s joint: where the last joint command put it
+        self.q_set: np.ndarray | None = None
+        self.joint_rate_rps: float | None = None  # a joint servo this slow lags its set-point
         self._info = RobotInfo(ROBOT, "point", ("j",), ("f1", "f2"), HAND, HAND, [-1], [1],
                                [1], [0, 0], [0.04, 0.04], 100.0)
 
@@ -89,7 +92,7 @@ class PointRobot:
         return Wrench(self._force_w(), np.zeros(3), "world")
 
     def state(self, frames: Sequence[str] = ()) -> RobotState:
-        return RobotState(self.t, ("j",), [0.0], [0.0], self.fingers.copy(), self.wrench(),
+        return RobotState(self.t, ("j",), self.q.copy(), [0.0], self.fingers.copy(), self.wrench(),
                           {f: self.frame_pose(f) for f in frames}, self.mode)
 
     def command_pose(self, frame: str, T_world_target: Pose, *,
@@ -101,8 +104,11 @@ class PointRobot:
 
     def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         self.mode = "joints"
+        self.q_set = np.asarray(q, dtype=float)
+        if self.joint_rate_rps is None:
+            self.q = self.q_set.copy()
         if self.joint_pose is not None:  # a fake "arm": the hand pose of a joint value
-            self.target = self.joint_pose(np.asarray(q, dtype=float))
+            self.target = self.joint_pose(self.q)
             self.joint_commands += 1
 
     def command_fingers(self, targets: Sequence[float] | np.ndarray) -> None:
@@ -114,6 +120,11 @@ class PointRobot:
 
     def step(self, duration_s: float) -> None:
         self.t = round(self.t + duration_s, 9)
+        if self.joint_rate_rps is not None and self.q_set is not None and self.mode == "joints":
+            limit = self.joint_rate_rps * duration_s
+            self.q = self.q + np.clip(self.q_set - self.q, -limit, limit)
+            if self.joint_pose is not None:
+                self.target = self.joint_pose(self.q)
         if self.target is not None:
             d_m, d_rad = self.hand.distance_to(self.target)
             s = min(1.0, self.speed_mps * duration_s / d_m if d_m > 0 else 1.0,

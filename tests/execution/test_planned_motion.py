@@ -121,3 +121,28 @@ def test_a_planner_error_is_logged_and_the_state_goes_straight() -> None:
     result = ex.run()
     assert result.success, result.fault
     assert "no model for this arm" in ex.log.of("motion_not_planned")[0]["reason"]
+
+
+def test_the_path_waits_for_a_lagging_joint_so_the_arm_stays_on_it() -> None:
+    """A joint that cannot follow the path's pace (a saturated servo) holds the path's
+    progress back: the set-point leads the measured joint by at most twice
+    ``path_lead_rad``, so the arm passes where the path (the check's) goes."""
+    from costeer.execution.monitors import SafetyLimits
+
+    robot = press_robot()
+    robot.joint_rate_rps = 0.12  # the path asks for about 0.4 per second
+    planner = DetourPlanner(robot)
+    gaps = []
+    command = robot.command_joints
+
+    def recording(q):  # type: ignore[no-untyped-def]
+        command(q)
+        gaps.append(float(np.max(np.abs(robot.q_set - robot.q))))
+
+    robot.command_joints = recording  # type: ignore[method-assign]
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner)
+    result = ex.run()
+    assert result.success, result.fault
+    lead = SafetyLimits().path_lead_rad
+    assert 1.5 * lead < max(gaps) <= 2 * lead + 0.01

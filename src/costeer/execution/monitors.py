@@ -36,6 +36,12 @@ class SafetyLimits:
     """Set-points of the commanded link are clamped into this box (world frame)."""
     max_lead_m: float = 0.05
     """Largest gap kept between the set-point and the measured actuated frame [m]."""
+    path_lead_rad: float = 0.05
+    """On a planned joint path, the largest joint gap between the set-point and the measured
+    arm at full speed [rad]: beyond it the path's progress slows, and stops at twice it, so
+    the arm stays on the path the check cleared instead of cutting its own with the joints
+    that lag (a saturated Jaco elbow 0.2 rad behind swept the fingertips into the mug on
+    the way to the pre-grasp: demo 1 wide seed 13)."""
     slip_m: float = 0.03
     """A held object that moves this far in the hand has slipped [m]."""
     not_tracking_m: float = 0.01

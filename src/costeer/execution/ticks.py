@@ -282,6 +282,7 @@ class Tick:
         lag = float(np.linalg.norm(self.T_w_link_set.translation_m - measured.translation_m))
         if lag > self.ex.config.limits.max_lead_m:
             rate = 0.0  # the arm lags (contact, a limit): do not wind the set-point up
+        rate *= self._path_pace(snap)
         q, T = f.advance(rate, self.ex.dt_s)
         self.q_set, self.T_w_link_set, self.T_w_set = q, T, a.actuated(T)
         if not f.at_end:
@@ -294,6 +295,20 @@ class Tick:
                       f"{FOLLOW_SETTLE_S:g} s after the planned path ended")
             a.mapping.straight()
             self.follow = None
+
+    def _path_pace(self, snap: RobotState) -> float:
+        """The fraction of the asked rate the path may progress at: 1 while every arm joint
+        is within ``path_lead_rad`` of the set-point, falling to 0 at twice that (see
+        :attr:`~costeer.execution.monitors.SafetyLimits.path_lead_rad`)."""
+        f, limit = self.follow, self.ex.config.limits.path_lead_rad
+        assert f is not None
+        names = f.path.joint_names
+        pairs = [(names.index(n), i) for i, n in enumerate(snap.joint_names) if n in names]
+        if not pairs or limit <= 0 or len(self.q_set) != len(names):
+            return 1.0  # no path set-point yet (the entry tick)
+        path_i, arm_i = (list(v) for v in zip(*pairs, strict=True))
+        gap = float(np.max(np.abs(np.asarray(self.q_set)[path_i] - np.asarray(snap.q)[arm_i])))
+        return float(np.clip(2.0 - gap / limit, 0.0, 1.0))
 
     def _move(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
         a, limits = self.active, self.ex.config.limits
