@@ -16,7 +16,8 @@ the class, another object-robot set), until a plan checks out or none is left.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypedDict, Unpack
@@ -29,7 +30,7 @@ from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, check_cartesian, waypo
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel, Obstacle
-from costeer.motion.motion_check import MotionVerdict, check_motion, closest
+from costeer.motion.motion_check import MotionVerdict, check_motion, start_collision
 from costeer.motion.online import (
     CLEARANCES_M,
     LIMIT_MARGIN_RAD,
@@ -102,6 +103,9 @@ class StateCheck:
     adapted: str = ""
     """How the state was adapted to the arm, as execution does it too, else empty:
     ``stops 3.0 cm short of its target`` (:mod:`~costeer.motion.shortfall`)."""
+    at_start: bool = False
+    """The robot's start configuration failed, before any motion: no other plan starts
+    elsewhere, so :func:`check_and_repair` does not replan around it."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -281,13 +285,15 @@ def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | 
                 started.add(state.robot)
                 # a start given (measured, or where the check's own grazing path left the
                 # arm) may graze as a Cartesian path may; home must be clear
-                start = _start_in_collision(model, q[state.robot],
+                with _parts_at_rest(model, moving):
+                    start = start_collision(model, q[state.robot],
                                             CONTACT_ALLOWANCE_M
                                             if state.robot in (q_start or {}) else 0.0)
                 if start:
                     checks.append(StateCheck(state.index, state.operation, state.robot, False,
                                              0.0, 0.0, start,
-                                             q=tuple(float(x) for x in q[state.robot])))
+                                             q=tuple(float(x) for x in q[state.robot]),
+                                             at_start=True))
                     break
             if model is None:
                 checks.append(StateCheck(state.index, state.operation, state.robot, False, 0.0,
@@ -313,17 +319,14 @@ def check_sct(sct: SCT, world: World, *, models: Mapping[str, KinematicModel] | 
                 frame, pose = target
                 link[state.robot] = frame.link
                 T_target = target_frame_pose(state, model, q[state.robot]) or pose
-                parts = [rest(model, inst, shapes) for inst, shapes in moving.shapes().items()]
-                try:  # a hand that holds a door's handle or a drawer's moves it along
+                with _parts_at_rest(model, moving):
+                    # a hand that holds a door's handle or a drawer's moves it along
                     anchor = state.target.frame.anchor if state.target.frame else None
                     pinched = (moving.held_link(model, q[state.robot], anchor)
                                if closed[state.robot] and not is_planned(state) else None)
                     check, traj = _check_state(model, state, q[state.robot], frame, pose,
                                                T_target, loose[state.robot], how,
                                                moving.values())
-                finally:
-                    for part in parts:
-                        detach(model, part)
                 loose[state.robot].fresh = []
                 checks.append(check)
                 if not check.ok:
@@ -384,14 +387,17 @@ def _ride(moving: MovingParts, moved: Mapping[str, Pose], objects: _ObjectPoses,
             attached.move(obj, T_delta)
 
 
-def _start_in_collision(model: KinematicModel, q: np.ndarray, allowance_m: float = 0.0) -> str:
-    """Why the robot cannot start at ``q`` (it penetrates the scene deeper than
-    ``allowance_m``), or empty."""
-    distance, pair = closest(model, [q])
-    if distance >= -allowance_m:
-        return ""
-    return (f"the robot starts in collision: {pair} ({distance * 100:.1f} cm) at its start "
-            "configuration (home, or the measured one)")
+@contextmanager
+def _parts_at_rest(model: KinematicModel, moving: MovingParts) -> Iterator[None]:
+    """Within the block, ``model`` has the doors, drawers and buttons where the check has
+    them now. The start check needs them as much as a state's motion does: without them a
+    home posture with the fingers in a shut microwave door was "clear" (issue 10)."""
+    parts = [rest(model, inst, shapes) for inst, shapes in moving.shapes().items()]
+    try:
+        yield
+    finally:
+        for part in parts:
+            detach(model, part)
 
 
 class _ObjectPoses:
@@ -531,6 +537,10 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
             return RepairReport(True, tuple(attempts), task)
         failure = report.failure
         assert failure is not None
+        if failure.at_start:  # not a CAT's fault: every plan starts there
+            attempts.append(RepairAttempt(plan, names, report,
+                                          f"{failure.reason}; every plan starts there"))
+            return RepairReport(False, tuple(attempts))
         if _goal_holds_before(task, failure.index, state):
             attempts.append(RepairAttempt(
                 plan, names, report, f"feasible: the goal holds before state {failure.index} "

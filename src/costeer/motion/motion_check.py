@@ -24,7 +24,7 @@ from costeer.motion.program import SolverOptions
 from costeer.motion.rrt import PathOptions, path_trajectory, plan_path, shortcut
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult, solve_trajectory
 
-__all__ = ["MotionVerdict", "check_motion"]
+__all__ = ["MotionVerdict", "check_motion", "start_collision"]
 
 _LOCAL_FIRST = SolverOptions(restarts=24, local_restarts=6)
 _MORE = SolverOptions(restarts=64, local_restarts=16, random_seed=1)
@@ -83,6 +83,19 @@ def closest(model: KinematicModel, qs: Iterable[np.ndarray]) -> tuple[float, str
         if a and d < best:
             best, pair = d, f"{a.split('::')[-1]} / {b.split('::')[-1]}"
     return best, pair
+
+
+def start_collision(model: KinematicModel, q: np.ndarray, allowance_m: float = 0.0,
+                    start: str = "its start configuration (home, or the measured one)") -> str:
+    """Why the robot cannot start at ``q``: it penetrates the scene in ``model`` deeper than
+    ``allowance_m`` [m]; empty when it can. The reason names the pair (the robot's
+    geometry and the object's, ``world:<instance>/<shape>``) and the depth. The one rule of
+    ``plan --check``'s first state and of execution's start (:mod:`costeer.motion.online`,
+    ``OnlinePlanner.check_start``)."""
+    distance, pair = closest(model, [q])
+    if distance >= -allowance_m:
+        return ""
+    return f"the robot starts in collision: {pair} ({distance * 100:.1f} cm) at {start}"
 
 
 def riding_with(model: KinematicModel, link: str) -> frozenset[str]:
