@@ -39,14 +39,20 @@ from costeer.execution.recovery import MOTION_FAULTS, Recovery
 from costeer.execution.sources.arbiter import Arbiter
 from costeer.execution.ticks import Tick, TickOutcome
 from costeer.geometry import Pose
-from costeer.motion.online import MotionPlanner
-from costeer.robot.interface import Robot
+from costeer.motion.online import MotionPlanner, StartRequest
+from costeer.robot.interface import Robot, RobotState
 from costeer.sct.alternatives import VARIANT_ATTEMPTS, groundings_tried
 from costeer.sct.model import SCT, SCTBlock, SCTState
 from costeer.world.facts import Atom, Literal
 from costeer.world.state import WorldState
 
-__all__ = ["ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
+__all__ = ["START_ALLOWANCE_M", "ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
+
+START_ALLOWANCE_M = 0.002
+"""How deep the measured start may penetrate the scene as measured before execution refuses
+to start [m]: touching (fingertips resting on a surface, within the models' and the
+measurement's error) is allowed, being inside an object is not. ``plan --check`` allows none
+at home (``docs/execution.md``, "Safety")."""
 
 
 @dataclass(frozen=True)
@@ -232,6 +238,9 @@ class Executor:
         self.log.write("started", snap.time_s, 0, states=len(sct.states),
                        plan=[str(s) for s in sct.plan], source=self.arbiter.active,
                        facts=self.world_state.sorted_facts())
+        fault = self._check_start(snap)
+        if fault is not None:
+            return fault
         while True:
             fault, T_w_hand_set = self._run_sct(sct, T_w_hand_set, t_start)
             if fault is None:
@@ -250,6 +259,27 @@ class Executor:
                 return self._final(fault, f"no plan avoiding {avoid}" if avoid else "no plan")
             sct = new
             T_w_hand_set = self.robot.frame_pose(self.hand_frame)
+
+    def _check_start(self, snap: RobotState) -> Fault | None:
+        """Refuse to start from a measured configuration inside the scene as measured,
+        before the first set-point (the planner's ``check_start``, when it has one): the
+        controller would push against the contact with its full force (a home posture with
+        the fingers in a shut microwave door met 1.7 kN at t = 0)."""
+        check = getattr(self.motion, "check_start", None)
+        if check is None:
+            return None
+        info = self.robot.info
+        prefix = f"{info.instance}/"
+        held = self.grasps.held_objects(self.world_state.facts, info.instance)
+        plan = check(StartRequest(info.instance, self.hand_frame.removeprefix(prefix),
+                                  info.joint_names, snap.q, info.finger_joints, snap.fingers,
+                                  tuple(held), START_ALLOWANCE_M))
+        if plan.ok or plan.unsupported:
+            self.log.write("start_checked", snap.time_s, 0,
+                           plan_ms=round(plan.plan_time_s * 1e3, 1), reason=plan.reason)
+            return None
+        return Fault("start_in_collision", f"{plan.reason}; the robot did not move",
+                     None, snap.time_s)
 
     def _record(self, sct: SCT, fault: Fault) -> None:
         """Remember the failure and its grounding (excluded or not at the recovery)."""

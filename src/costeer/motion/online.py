@@ -29,7 +29,12 @@ from costeer.motion.cartesian import check_cartesian
 from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
-from costeer.motion.motion_check import MotionVerdict, check_motion, samples_along
+from costeer.motion.motion_check import (
+    MotionVerdict,
+    check_motion,
+    samples_along,
+    start_collision,
+)
 from costeer.motion.program import readonly
 from costeer.motion.scene import MeasurementSource, SceneShapes
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
@@ -39,7 +44,7 @@ if TYPE_CHECKING:
 
 __all__ = ["CLEARANCES_M", "LIMIT_MARGIN_RAD", "CartesianRequest", "JointPath", "MotionPlan",
            "MotionPlanner", "MotionRequest", "OnlinePlanner", "PlannerOptions",
-           "limit_margin", "plan_to_pose"]
+           "StartRequest", "limit_margin", "plan_to_pose"]
 
 _OPTIONS = TrajectoryOptions(knots=5)
 CLEARANCES_M = (0.01, 0.004, 0.0)
@@ -124,6 +129,29 @@ class CartesianRequest:
 
 
 @dataclass(frozen=True, eq=False)
+class StartRequest:
+    """Is ``robot``'s measured configuration clear of the scene as measured, before it moves?
+
+    The executor asks this once, before the first tick: a start inside an object (a home
+    posture with the fingers in a shut microwave door) would meet the first set-point with
+    the contact's full force. The rule is ``plan --check``'s first state
+    (:func:`costeer.motion.motion_check.start_collision`).
+    """
+
+    robot: str
+    link: str
+    """The hand link (``panda_hand``), which carries the ``held`` objects."""
+    joint_names: tuple[str, ...]
+    q: np.ndarray
+    finger_names: tuple[str, ...] = ()
+    fingers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    held: tuple[str, ...] = ()
+    """Objects the world state says the hand holds: they ride on ``link``, not in the scene."""
+    allowance_m: float = 0.0
+    """A penetration no deeper than this is touching, not a start inside the object [m]."""
+
+
+@dataclass(frozen=True, eq=False)
 class JointPath:
     """Joint-space samples of a planned motion, timed at full speed.
 
@@ -184,9 +212,10 @@ class MotionPlan:
 class MotionPlanner(Protocol):
     """What the executor asks for a point-to-point motion (see the module docstring).
 
-    A planner may also offer ``check_cartesian(CartesianRequest) -> MotionPlan``
-    (:class:`OnlinePlanner` does): the executor then checks each Cartesian state at its
-    entry as the whole-SCT check does."""
+    A planner may also offer ``check_cartesian(CartesianRequest) -> MotionPlan`` and
+    ``check_start(StartRequest) -> MotionPlan`` (:class:`OnlinePlanner` does): the executor
+    then checks each Cartesian state at its entry as the whole-SCT check does, and refuses
+    to start from a measured configuration inside the scene."""
 
     def plan(self, request: MotionRequest) -> MotionPlan:
         ...
@@ -315,13 +344,27 @@ class OnlinePlanner:
         return MotionPlan(verdict.ok, verdict.reason, None, time.perf_counter() - t0,
                           relaxed=verdict.relaxation_text())
 
+    def check_start(self, request: StartRequest) -> MotionPlan:
+        """Whether the measured start is clear of the scene as measured (moving parts and
+        loose objects where they are, the held ones on the hand); ``path`` stays None, the
+        reason names the pair and the depth when it is not."""
+        t0 = time.perf_counter()
+        model = self.models.get(request.robot)
+        if model is None:
+            return self._no_model(request.robot)
+        q0 = _full_q(model, request)
+        with self._scene(model, request, q0, swept=False):
+            reason = start_collision(model, q0, request.allowance_m, "the measured start")
+        return MotionPlan(not reason, reason or "ok", None, time.perf_counter() - t0)
+
     def _no_model(self, robot: str) -> MotionPlan:
         return MotionPlan(False, f"no motion model for robot {robot!r} "
                           f"(have: {', '.join(sorted(self.models)) or 'none'})",
                           unsupported=True)
 
     @contextmanager
-    def _scene(self, model: KinematicModel, request: MotionRequest | CartesianRequest,
+    def _scene(self, model: KinematicModel,
+               request: MotionRequest | CartesianRequest | StartRequest,
                q0: np.ndarray, swept: bool = True) -> Iterator[None]:
         """The live scene in ``model`` for one request: moving parts and loose objects where
         they are measured, the held ones on the commanded link. ``swept``: with the copies
@@ -438,7 +481,8 @@ def _named_rows(model: KinematicModel, names: Sequence[str], rows_q: np.ndarray)
     return full
 
 
-def _full_q(model: KinematicModel, request: MotionRequest | CartesianRequest) -> np.ndarray:
+def _full_q(model: KinematicModel, request: MotionRequest | CartesianRequest | StartRequest
+            ) -> np.ndarray:
     """The model's configuration for the measured arm joints and fingers."""
     q = np.array(model.nominal_q, dtype=float)
     names: Sequence[str] = (*request.joint_names, *request.finger_names)

@@ -24,7 +24,13 @@ from typing import Any
 
 import numpy as np
 
-from costeer.motion.online import CartesianRequest, JointPath, MotionPlan, MotionRequest
+from costeer.motion.online import (
+    CartesianRequest,
+    JointPath,
+    MotionPlan,
+    MotionRequest,
+    StartRequest,
+)
 from costeer.motion.scene import MeasurementSource
 from costeer.remote.background import ChildProcess, serve
 
@@ -41,7 +47,7 @@ ForkingPickler.register(MappingProxyType,
 
 
 class PlannerProcess:
-    """A motion planner (``plan``, ``check_cartesian``) served by a worker process."""
+    """A motion planner (``plan``, ``check_cartesian``, ``check_start``) served by a worker process."""
 
     def __init__(self, world: Any, source: MeasurementSource,
                  lock: AbstractContextManager[object] | None = None):
@@ -65,6 +71,9 @@ class PlannerProcess:
 
     def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
         return self._call("check_cartesian", request)
+
+    def check_start(self, request: StartRequest) -> MotionPlan:
+        return self._call("check_start", request)
 
     def path_from_knots(self, request: MotionRequest, names: Sequence[str],
                         times_s: np.ndarray, knots_q: np.ndarray) -> JointPath | None:
