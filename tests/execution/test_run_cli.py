@@ -109,3 +109,23 @@ def test_run_check_stops_with_the_checks_reasons_when_it_is_infeasible(capsys, t
                      "--check")
     assert code == 3 and out["plan"] is None
     assert "state 1 " in out["check"]["attempts"][0]["reason"]
+
+
+def test_a_start_inside_the_microwave_door_is_refused_by_check_and_run(capsys, tmp_path) -> None:
+    # issue 10: the microwave 6 cm closer and turned 0.23 rad puts the left finger at home
+    # 1.1 cm inside the shut door (the run used to meet 1.7 kN at t = 0)
+    text = (KITCHEN / "demo1.yaml").read_text()
+    old = "pose: {xyz: [0.80, 0.05, 0.72], rpy: [0, 0, 3.1416]}"
+    assert old in text
+    world = tmp_path / "door.yaml"
+    world.write_text(text.replace(old, "pose: {xyz: [0.738, 0.033, 0.72], rpy: [0, 0, 3.3716]}"))
+    pair = "panda_leftfinger_collision_3 / world:lab_microwave/door_panel"
+    assert main(["plan", "--world", str(world), "--check"]) == 3
+    assert pair in capsys.readouterr().out
+    log = tmp_path / "run.jsonl"
+    assert main(["run", "--world", str(world), "--autonomy", "auto", "--log", str(log)]) == 5
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "start_in_collision" in err[0] and pair in err[0], err
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    assert [e["event"] for e in events][:3] == ["started", "fault", "finished"]
+    assert events[1]["kind"] == "start_in_collision" and pair in events[1]["message"]

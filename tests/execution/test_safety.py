@@ -19,6 +19,7 @@ from costeer.execution import (
     ScriptStep,
 )
 from costeer.geometry import Box, Pose
+from costeer.motion.online import MotionPlan, StartRequest
 from costeer.world.state import WorldState
 
 from .fakes import PointRobot, atom, frame, lit, reach_position, sct_of
@@ -198,3 +199,50 @@ def test_recovery_without_a_plan_reports_the_original_fault() -> None:
     result = ex.run()
     assert result.fault is not None and result.fault.kind == "slipped"
     assert ex.log.of("replan_failed")
+
+
+class _StartPlanner:
+    """A motion planner that answers only the start check (``reason`` empty: clear)."""
+
+    def __init__(self, reason: str = ""):
+        self.reason = reason
+        self.requests: list[StartRequest] = []
+
+    def plan(self, request):  # type: ignore[no-untyped-def]
+        return MotionPlan(False, "not asked", unsupported=True)
+
+    def check_start(self, request: StartRequest) -> MotionPlan:
+        self.requests.append(request)
+        return MotionPlan(not self.reason, self.reason or "ok")
+
+
+def test_a_start_inside_the_scene_stops_before_any_motion_naming_the_pair(tmp_path) -> None:
+    robot = press_robot()
+    hand = robot.hand
+    reason = ("the robot starts in collision: panda_leftfinger_collision_3 / "
+              "world:lab_microwave/door_panel (-1.1 cm) at the measured start")
+    planner = _StartPlanner(reason)
+    path = tmp_path / "run.jsonl"
+    with EventLog(path) as log:
+        ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                      log=log, motion=planner)
+        result = ex.run()
+    assert not result.success and result.states == 0
+    fault = result.fault
+    assert fault is not None and fault.kind == "start_in_collision" and not fault.recoverable
+    assert "world:lab_microwave/door_panel" in str(fault) and "did not move" in str(fault)
+    assert robot.commands == 0 and robot.mode == "hold" and robot.hand.isclose(hand)
+    (request,) = planner.requests  # the measured configuration, asked once
+    assert request.robot == robot.info.instance and request.held == ()
+    events = [json.loads(line) for line in path.read_text().splitlines()]
+    assert [e["event"] for e in events] == ["started", "fault", "finished"]
+    assert events[1]["kind"] == "start_in_collision"
+
+
+def test_a_clear_start_is_logged_and_the_run_goes_on() -> None:
+    planner = _StartPlanner()
+    ex = Executor(press_sct(), press_robot(), Arbiter(None, Automaton(), initial="auto"),
+                  motion=planner)
+    result = ex.run()
+    assert result.success, result.fault
+    assert len(planner.requests) == 1 and ex.log.of("start_checked")

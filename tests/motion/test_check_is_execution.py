@@ -76,6 +76,16 @@ def test_a_home_posture_in_the_microwave_panel_is_reported_at_the_start(tmp_path
     assert "lab_microwave" in report.failure.reason
 
 
+def test_a_home_posture_in_the_shut_door_is_reported_at_the_start(tmp_path):
+    # issue 10: turned 0.23 rad and 6 cm closer, the left finger at home is 1.1 cm inside
+    # the shut door; the start check had only the fixed parts (no door, no button) and
+    # found home clear, and the run met 1.7 kN at t = 0
+    _world, _task, report = _scene(tmp_path, "door", x=0.738, y=0.033, turn_rad=0.23)
+    assert not report.ok and report.failure.index == 0 and report.failure.at_start
+    assert "starts in collision: panda_leftfinger_collision_3 / " \
+           "world:lab_microwave/door_panel (-1.1 cm)" in report.failure.reason
+
+
 @pytest.mark.slow
 def test_out_of_reach_shows_the_closest_configuration_and_the_miss(tmp_path):
     _world, _task, report = _scene(tmp_path, "far", x=1.5)
