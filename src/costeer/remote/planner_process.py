@@ -47,7 +47,8 @@ ForkingPickler.register(MappingProxyType,
 
 
 class PlannerProcess:
-    """A motion planner (``plan``, ``check_cartesian``, ``check_start``) served by a worker process."""
+    """A motion planner (``plan``, ``check_cartesian``, ``check_start``) served by a worker
+    process."""
 
     def __init__(self, world: Any, source: MeasurementSource,
                  lock: AbstractContextManager[object] | None = None):
