@@ -16,7 +16,7 @@ import pytest
 
 from costeer.comms.lcmtypes import costeer_lcm as t
 from costeer.execution.active import anchor_frame
-from costeer.motion.online import MotionRequest, OnlinePlanner
+from costeer.motion.online import MotionRequest, OnlinePlanner, StartRequest
 from costeer.pipeline import load_inputs, plan_task
 from costeer.remote import GuardedRobot
 from costeer.remote.planner_process import PlannerProcess
@@ -71,6 +71,18 @@ def test_answers_from_the_scene_measured_at_each_request(demo2) -> None:
     assert opened.path.joint_names == local.path.joint_names
     # the same planner on the same scene and seed: the same path
     np.testing.assert_allclose(opened.path.q[-1], local.path.q[-1], atol=1e-6)
+
+
+def test_checks_the_start_as_the_in_process_planner_does(demo2) -> None:
+    world, _sct, sim, remote = demo2
+    _set_door(sim, 0.0)
+    robot = sim.robot()
+    snap, info = robot.state(), robot.info
+    request = StartRequest(info.instance, "panda_hand", info.joint_names, snap.q,
+                           info.finger_joints, snap.fingers)
+    answer, local = remote.check_start(request), OnlinePlanner.for_simulation(
+        world, sim).check_start(request)
+    assert answer.ok and local.ok and answer.reason == local.reason == "ok"
 
 
 def test_plans_in_the_other_process_while_the_state_goes_on(demo2, networks, listen) -> None:
