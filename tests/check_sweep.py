@@ -94,6 +94,8 @@ SCENES = [
     Scene("mw (0.76, 0.01) -0.15 rad, mug (0.67, -0.40)", "demo1.yaml",
           _both(_move("lab_microwave", at=(0.76, 0.01), dyaw_rad=-0.15),
                 _move("red_mug", at=(0.67, -0.40)))),
+    Scene("mw (0.738, 0.033) yaw 3.3716 (the finger at home in the shut door)", "demo1.yaml",
+          _move("lab_microwave", at=(0.738, 0.033), dyaw_rad=0.23)),
     Scene("mw (0.85, 0.01) +0.15 rad, mug (0.72, -0.45)", "demo1.yaml",
           _both(_move("lab_microwave", at=(0.85, 0.01), dyaw_rad=0.15),
                 _move("red_mug", at=(0.72, -0.45)))),
