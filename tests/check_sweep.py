@@ -165,7 +165,8 @@ def _run_text(code: int, out: dict[str, Any]) -> tuple[bool, str]:
     kind = first.get("kind", "?") if isinstance(first, dict) else str(first)
     state = first.get("state", "?") if isinstance(first, dict) else "?"
     detail = first.get("message", "") if isinstance(first, dict) else ""
-    return False, f"exit {code}: {kind} in state {state}: {detail}"[:300] or str(out)[:300]
+    where = f" in state {state}" if state is not None else ""
+    return False, f"exit {code}: {kind}{where}: {detail}"[:300] or str(out)[:300]
 
 
 def main() -> int:
