@@ -91,6 +91,8 @@ def test_a_line_out_of_reach_still_fails_with_the_waypoint_and_the_miss(panda, h
     assert not verdict.ok
     assert "on the straight path: target out of reach" in verdict.reason
     assert "waypoint" in verdict.reason and "beyond the tolerance" in verdict.reason
+    # the relaxation rule was applied to the waypoint too, and the reason says so
+    assert "relaxed by up to 0.3 cm and 2.9 deg" in verdict.reason
 
 
 def _scene(tmp_path: Path, microwave: str, mug: str, shortfall: str = SHORTFALL,

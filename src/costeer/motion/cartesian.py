@@ -188,6 +188,10 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
         if not ik.ok:
             where = "the target" if last else f"waypoint {k + 1} of {len(path)}"
             text = miss_text(model, c, ik).replace("the target", where, 1)
+            if any(r > 0 for r in relax):  # the rule was applied: say that it did not do
+                text += (f" (relaxed by up to {relax[0] * 100:.1f} cm and "
+                         f"{math.degrees(relax[1]):.1f} deg, the state's own tolerance, "
+                         "it is still out of reach)")
             return MotionVerdict(False, f"on the straight path: {text}",
                                  max(ik.violations["target"].values()), None, None, "-",
                                  np.array(ik.q))
