@@ -29,7 +29,7 @@ class _Arm:
         return RobotState(self.time_s, ("j1",), np.zeros(1), np.zeros(1), np.zeros(2),
                           Wrench(np.zeros(3), np.zeros(3)), {"hand": Pose.identity()})
 
-    def command_pose(self, frame, T, *, track_orientation=True) -> None:
+    def command_pose(self, frame, T, *, track_orientation=True, posture=None) -> None:
         self.holding = False
         self.commands += 1
 

@@ -43,6 +43,8 @@ class PointRobot:
         self.speed_mps, self.rate_rps = speed_mps, rate_rps
         self.wall = wall  # (point, outward normal, stiffness N/m)
         self.target: Pose | None = None
+        self.posture: np.ndarray | None = None
+        """The posture given with the last pose target (None: home)."""
         self.fingers = np.array([0.04, 0.04])
         self.finger_target = self.fingers.copy()
         self.finger_stop: float | None = None  # fingers stop here (holding an object)
@@ -93,9 +95,11 @@ class PointRobot:
                           {f: self.frame_pose(f) for f in frames}, self.mode)
 
     def command_pose(self, frame: str, T_world_target: Pose, *,
-                     track_orientation: bool = True) -> None:
+                     track_orientation: bool = True,
+                     posture: Sequence[float] | np.ndarray | None = None) -> None:
         assert frame == HAND, frame
         self.target = T_world_target
+        self.posture = None if posture is None else np.array(posture, dtype=float)
         self.mode = "pose"
         self.commands += 1
 

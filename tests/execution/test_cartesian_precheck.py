@@ -21,8 +21,10 @@ import numpy as np
 import pytest
 
 from costeer.execution import Arbiter, Automaton, EventLog, Executor
+from costeer.geometry import Pose
 from costeer.motion.cartesian import CONTACT_ALLOWANCE_M
-from costeer.motion.online import CartesianRequest, MotionPlan, MotionRequest
+from costeer.motion.online import CartesianRequest, JointPath, MotionPlan, MotionRequest
+from costeer.motion.path_posture import PostureGuide
 
 from .scenario import CONTACT, press_robot, press_sct
 from .test_planned_motion import DetourPlanner
@@ -94,6 +96,47 @@ def test_a_planner_without_the_cartesian_check_drives_as_before() -> None:
                   log=EventLog(), motion=DetourPlanner(robot))
     result = ex.run()
     assert result.success and not ex.log.of("path_checked")
+
+
+class Guiding(Checking):
+    """Answers the first Cartesian check with a path of the point robot's one joint, 0 at the
+    path's first waypoint to 1 at its goal; the others without one."""
+
+    def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
+        self.checks.append(request)
+        if len(self.checks) > 1:
+            return MotionPlan(True, "ok", None, 0.02)
+        poses = tuple(T @ request.T_link_actuated.inverse() for T in request.path_w)
+        s = np.linspace(0.0, 1.0, len(poses))
+        self.path = JointPath(("j",), s[:, None], poses, s, "cartesian")
+        return MotionPlan(True, "ok", self.path, 0.02)
+
+
+def test_the_checked_postures_go_to_the_controller_along_the_path() -> None:
+    robot = press_robot()
+    planner = Guiding(robot, None)
+    ex = Executor(press_sct(), robot, Arbiter(None, Automaton(), initial="auto"),
+                  log=EventLog(), motion=planner)
+    seen: list[tuple[int, Pose, np.ndarray | None]] = []
+    command_pose = robot.command_pose
+
+    def spy(frame, T, **kw):  # type: ignore[no-untyped-def]
+        command_pose(frame, T, **kw)
+        seen.append((ex.log.of("state_entered")[-1]["state"], T, robot.posture))
+
+    robot.command_pose = spy  # type: ignore[method-assign]
+    result = ex.run()
+    assert result.success, result.fault
+    guided = [(T, q) for state, T, q in seen if state == 2]
+    assert guided and all(q is not None for _, q in guided)
+    guide = PostureGuide(planner.path)
+    for T, q in guided:  # the checked configuration at the set-point, tick by tick
+        assert np.allclose(q, guide.at(T))
+    assert guided[0][1][0] < 0.2 and guided[-1][1][0] > 0.8  # along the whole push
+    assert [e["postures"] for e in ex.log.of("path_checked")] == [len(planner.checks[0].path_w),
+                                                                   0]
+    # a state checked without a path keeps the controller's own posture (home)
+    assert all(q is None for state, _, q in seen if state == 3)
 
 
 @pytest.mark.slow

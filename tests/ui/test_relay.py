@@ -13,7 +13,8 @@ class FakeRobot:
         self.calls: list[str] = []
         self.time_s = 0.0
 
-    def command_pose(self, frame, T, *, track_orientation=True):  # type: ignore[no-untyped-def]
+    def command_pose(self, frame, T, *, track_orientation=True,  # type: ignore[no-untyped-def]
+                     posture=None):
         self.calls.append("pose")
 
     def command_joints(self, q):  # type: ignore[no-untyped-def]

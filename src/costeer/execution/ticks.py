@@ -24,6 +24,7 @@ from costeer.execution.precheck import cartesian_request
 from costeer.execution.transitions import PressWatch, TransitionInputs, check_transition
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlan, MotionRequest
+from costeer.motion.path_posture import PostureGuide
 from costeer.motion.shortfall import goal_posture
 from costeer.motion.targets import planning_tolerances
 from costeer.robot.interface import RobotState
@@ -80,6 +81,9 @@ class Tick:
         self.T_w_link_set = self.active.link_for(self.T_w_set)
         self.follow: PathFollower | None = None
         self.q_set: np.ndarray = snap.q
+        self.posture: PostureGuide | None = None
+        """The configurations the state's Cartesian path was checked with at its entry: the
+        controller's posture targets along it (None: the controller's own, home)."""
         self._entry_fault: Fault | None = None
         if ex.motion is not None:
             self.follow = self._plan_motion(snap)
@@ -163,7 +167,7 @@ class Tick:
         if self.follow is not None:
             robot.command_joints(self.q_set)
         else:
-            robot.command_pose(a.command_frame, self.T_w_link_set)
+            robot.command_pose(a.command_frame, self.T_w_link_set, posture=self._posture())
 
         fault = self._monitor(snap, obs, measured, force_w, now)
         cause = None
@@ -191,7 +195,7 @@ class Tick:
                 # angle the check predicts.
                 self.T_w_link_set = snap.frames[a.command_frame]
                 robot.hold()
-                robot.command_pose(a.command_frame, self.T_w_link_set)
+                robot.command_pose(a.command_frame, self.T_w_link_set, posture=self._posture())
             return TickOutcome(cause=cause, duration_s=obs.state_time_s)
         robot.step(ex.dt_s)
         return None
@@ -257,8 +261,11 @@ class Tick:
         plan = check(request)
         ex.plan_s.append(plan.plan_time_s)
         if plan.ok:
+            if plan.path is not None and plan.path.joint_names == ex.robot.info.joint_names:
+                self.posture = PostureGuide(plan.path)  # the arm moves through these postures
             self._log("path_checked", snap.time_s, plan_ms=round(plan.plan_time_s * 1e3, 1),
-                      relaxed=plan.relaxed)
+                      relaxed=plan.relaxed,
+                      postures=0 if self.posture is None else len(self.posture.path.time_s))
             return
         self._log("motion_not_planned", snap.time_s, reason=plan.reason,
                   plan_ms=round(plan.plan_time_s * 1e3, 1), blocked=False)
@@ -267,6 +274,10 @@ class Tick:
                 "motion_not_planned", f"{state.operation} cannot be followed: {plan.reason} "
                 f"({state.grounded_action}, block {state.block})", state.index, snap.time_s,
                 recoverable=True)
+
+    def _posture(self) -> np.ndarray | None:
+        """The checked posture at the link's set-point (None: no checked path)."""
+        return None if self.posture is None else self.posture.at(self.T_w_link_set)
 
     def _follow(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
         """Advance along the planned path at the rate the command asks for."""

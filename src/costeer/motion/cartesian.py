@@ -228,4 +228,4 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     residual = max(c_goal.violations(model, q).values())
     return MotionVerdict(True, "ok", residual, None,
                          None if math.isinf(distance) else distance, "cartesian", q,
-                         relaxed=relaxed)
+                         relaxed=relaxed, path_q=np.array(qs))

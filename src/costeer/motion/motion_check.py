@@ -59,6 +59,11 @@ class MotionVerdict:
     relaxed: tuple[float, float] | None = None
     """(position [m], angle [rad]) the answer lies beyond the aimed tolerance, when the
     target was relaxed (by at most the ``relax`` given); None when it was met."""
+    path_q: np.ndarray | None = None
+    """The configurations a Cartesian path was followed with (``N x`` the model's positions,
+    the start first; :func:`costeer.motion.cartesian.check_cartesian`), None for other
+    motions: execution gives them to the Cartesian controller as its posture targets along
+    the path, so that the arm moves through the postures that were checked."""
 
     def relaxation_text(self) -> str:
         """``relaxed by 0.4 mm, 0.6 deg`` or empty."""

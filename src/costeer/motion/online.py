@@ -15,6 +15,7 @@ Automaton asks for.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager, contextmanager, nullcontext
@@ -139,7 +140,10 @@ class JointPath:
     time_s: np.ndarray
     """(N,) increasing from 0 [s]."""
     method: str = "trajectory"
-    """``trajectory`` (the smooth optimum) or ``path`` (RRT-Connect around the scene)."""
+    """``trajectory`` (the smooth optimum), ``path`` (RRT-Connect around the scene),
+    ``checked`` (the whole-SCT check's motion), ``approved`` (an operator's) or
+    ``cartesian`` (the configurations a Cartesian state's path was checked with: the
+    controller's posture targets)."""
     min_distance_m: float | None = None
     """Closest approach to the scene along the path (None: nothing within 5 cm)."""
     clearance_m: float = 0.0
@@ -296,7 +300,10 @@ class OnlinePlanner:
     def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
         """Follow a Cartesian state's path from the measured configuration, as the check
         does (:func:`costeer.motion.cartesian.check_cartesian`: IK waypoints, no jumps, the
-        workspace box, collisions with the scene as measured); ``path`` stays None."""
+        workspace box, collisions with the scene as measured). When it can be followed,
+        ``path`` holds the configurations the check followed it with (method
+        ``cartesian``, timed by the fastest joint alone): the executor gives them to the
+        Cartesian controller as its posture targets, so that the arm moves through them."""
         t0 = time.perf_counter()
         model = self.models.get(request.robot)
         if model is None:
@@ -312,7 +319,11 @@ class OnlinePlanner:
                                       min_distance_m=-request.contact_allowance_m,
                                       workspace=request.workspace,
                                       relax=(request.relax_position_m, request.relax_angle_rad))
-        return MotionPlan(verdict.ok, verdict.reason, None, time.perf_counter() - t0,
+        path = None
+        if verdict.ok and verdict.path_q is not None:
+            path = self._joint_path(model, verdict.path_q, request.joint_names, request.link,
+                                    "cartesian", verdict.min_distance_m, 0.0)
+        return MotionPlan(verdict.ok, verdict.reason, path, time.perf_counter() - t0,
                           relaxed=verdict.relaxation_text())
 
     def _no_model(self, robot: str) -> MotionPlan:
@@ -354,18 +365,27 @@ class OnlinePlanner:
     def _timed(self, model: KinematicModel, trajectory: TrajectoryResult,
                request: MotionRequest, method: str, min_distance_m: float | None,
                clearance_m: float) -> JointPath:
-        qs = samples_along(trajectory)
-        poses = [model.fk(q, request.link) for q in qs]
-        columns = [model.index(n) for n in request.joint_names]
+        return self._joint_path(model, samples_along(trajectory), request.joint_names,
+                                request.link, method, min_distance_m, clearance_m,
+                                request.max_speed_m_s, request.max_rate_rad_s)
+
+    def _joint_path(self, model: KinematicModel, qs: np.ndarray, joint_names: Sequence[str],
+                    link: str, method: str, min_distance_m: float | None, clearance_m: float,
+                    max_speed_m_s: float = math.inf, max_rate_rad_s: float = math.inf
+                    ) -> JointPath:
+        """Configurations ``qs`` (model positions) as a :class:`JointPath` over
+        ``joint_names``, each step timed by the slowest of its fastest joint at
+        ``joint_speed_rad_s``, the link at ``max_speed_m_s`` and ``max_rate_rad_s``."""
+        poses = [model.fk(q, link) for q in qs]
+        columns = [model.index(n) for n in joint_names]
         arm = np.asarray(qs)[:, columns]
         times = [0.0]
         for i in range(1, len(arm)):
             dq = float(np.max(np.abs(arm[i] - arm[i - 1]), initial=0.0))
             d_m, d_rad = poses[i - 1].distance_to(poses[i])
             times.append(times[-1] + max(dq / self.joint_speed_rad_s,
-                                         d_m / request.max_speed_m_s,
-                                         d_rad / request.max_rate_rad_s, 1e-6))
-        return JointPath(request.joint_names, readonly(arm), tuple(poses),
+                                         d_m / max_speed_m_s, d_rad / max_rate_rad_s, 1e-6))
+        return JointPath(tuple(joint_names), readonly(arm), tuple(poses),
                          readonly(np.asarray(times)), method, min_distance_m, clearance_m)
 
 

@@ -115,11 +115,12 @@ class GuardedRobot:
             return self.inner.wrench(frame)
 
     def command_pose(self, frame: str, T_world_target: Any, *,
-                     track_orientation: bool = True) -> None:
+                     track_orientation: bool = True,
+                     posture: Sequence[float] | np.ndarray | None = None) -> None:
         with self._lock:
             if not self.must_hold():
                 self.inner.command_pose(frame, T_world_target,
-                                        track_orientation=track_orientation)
+                                        track_orientation=track_orientation, posture=posture)
 
     def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         with self._lock:

@@ -76,9 +76,9 @@ class DiffIKController:
                 minimum_distance_from_collisions=limits.self_clearance_m,
                 collision_detection_distance=limits.self_clearance_m + 0.03))
         self._posture = mink.PostureTask(model, cost=1e-3)
-        q_home = self.configuration.q.copy()
-        q_home[self._qadr] = home
-        self._posture.set_target(q_home)
+        self._q_home = self.configuration.q.copy()
+        self._q_home[self._qadr] = home
+        self._posture.set_target(self._q_home)
         self._q_cmd = self.configuration.q.copy()
         self.failed_ticks = 0
         """Control ticks whose IK QP had no solution (the arm held still for them)."""
@@ -109,8 +109,21 @@ class DiffIKController:
         raise RobotError(f"frame {name!r} is not fixed to the robot; "
                          f"{format_choices(name, names, 'commandable frames')}")
 
-    def set_pose_target(self, frame: str, T_world_target: Pose, track_orientation: bool) -> None:
+    def set_pose_target(self, frame: str, T_world_target: Pose, track_orientation: bool,
+                        posture: Sequence[float] | np.ndarray | None = None) -> None:
+        """Track ``T_world_target`` with ``frame``; the posture task pulls what the target
+        leaves free (a redundant arm's elbow) towards ``posture`` (arm joint positions
+        [rad]), or towards home when None. Execution gives the configurations a Cartesian
+        path was checked with, so the arm moves through them rather than drifting towards
+        home along a line (:mod:`costeer.motion.path_posture`)."""
         import mink
+
+        if posture is None:
+            self._posture.set_target(self._q_home)
+        else:
+            q_posture = self._q_home.copy()
+            q_posture[self._qadr] = np.asarray(posture, dtype=float)
+            self._posture.set_target(q_posture)
 
         kind = self.frame_type(frame)
         if (self._mode != "pose" or self._frame != (frame, kind)

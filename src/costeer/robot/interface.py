@@ -180,11 +180,16 @@ class Robot(Protocol):
         ...
 
     def command_pose(self, frame: str, T_world_target: Pose, *,
-                     track_orientation: bool = True) -> None:
+                     track_orientation: bool = True,
+                     posture: Sequence[float] | np.ndarray | None = None) -> None:
         """Track ``T_world_target`` with a frame fixed to the robot (a link or link frame).
 
         The controller moves there within joint position and speed limits; a target stays
         active until replaced. ``track_orientation=False`` tracks the position only.
+        ``posture``: arm joint positions [rad] towards which the controller resolves what
+        the target leaves free (a redundant arm's elbow), as given with each target; None:
+        the robot's home posture. Execution passes the configurations a Cartesian path was
+        checked with (:mod:`costeer.motion.path_posture`).
         """
         ...
 

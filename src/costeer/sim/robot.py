@@ -118,7 +118,8 @@ class SimRobot:
 
     # -- commanding -----------------------------------------------------------------------
     def command_pose(self, frame: str, T_world_target: Pose, *,
-                     track_orientation: bool = True) -> None:
+                     track_orientation: bool = True,
+                     posture: Sequence[float] | np.ndarray | None = None) -> None:
         info = self._sim.scene.frames.get(frame)
         if info is not None and info.robot not in (None, self._info.instance):
             raise RobotError(f"frame {frame!r} is fixed to robot {info.robot!r}, "
@@ -126,7 +127,7 @@ class SimRobot:
         if info is not None and info.robot is None:
             raise RobotError(f"frame {frame!r} is not fixed to the robot; command a link "
                              f"(e.g. {self._info.hand_frame!r}) or a frame with 'link:'")
-        self.controller.set_pose_target(frame, T_world_target, track_orientation)
+        self.controller.set_pose_target(frame, T_world_target, track_orientation, posture)
 
     def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         self.controller.set_joint_target(q)

@@ -77,11 +77,13 @@ class StopRelay:
             return self._robot.wrench(frame)
 
     def command_pose(self, frame: str, T_world_target: Pose, *,
-                     track_orientation: bool = True) -> None:
+                     track_orientation: bool = True,
+                     posture: Sequence[float] | np.ndarray | None = None) -> None:
         if self.is_open:
             return
         with self.lock:
-            self._robot.command_pose(frame, T_world_target, track_orientation=track_orientation)
+            self._robot.command_pose(frame, T_world_target, track_orientation=track_orientation,
+                                     posture=posture)
 
     def command_joints(self, q: Sequence[float] | np.ndarray) -> None:
         if self.is_open:
