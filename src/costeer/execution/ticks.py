@@ -83,7 +83,10 @@ class Tick:
         self.q_set: np.ndarray = snap.q
         self.posture: PostureGuide | None = None
         """The configurations the state's Cartesian path was checked with at its entry: the
-        controller's posture targets along it (None: the controller's own, home)."""
+        controller's posture targets along it (None: see :meth:`_posture`)."""
+        self._q_still = snap.q.copy() if state.target.kind != "frame" else None
+        """The arm at the entry of a state that moves no frame (the fingers close): the
+        check leaves it there, and so does the controller's posture task."""
         self._entry_fault: Fault | None = None
         if ex.motion is not None:
             self.follow = self._plan_motion(snap)
@@ -276,8 +279,13 @@ class Tick:
                 recoverable=True)
 
     def _posture(self) -> np.ndarray | None:
-        """The checked posture at the link's set-point (None: no checked path)."""
-        return None if self.posture is None else self.posture.at(self.T_w_link_set)
+        """The controller's posture target: the checked posture at the link's set-point;
+        in a state that moves no frame, the arm as it entered (the check keeps it there:
+        towards home, the elbow drifted 0.3 rad while the fingers closed on demo 2's mug,
+        and the lift then started where no checked motion did); else None (home)."""
+        if self.posture is not None:
+            return self.posture.at(self.T_w_link_set)
+        return self._q_still
 
     def _follow(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
         """Advance along the planned path at the rate the command asks for."""
