@@ -9,6 +9,8 @@ otherwise drove link 5 into link 2 at 20 N), and integrates them into the joint 
 sent to the arm's servos. The controller integrates its own commanded configuration (not
 the measured one), so a blocked arm presses with the servos' stiffness; the commanded
 configuration is kept within ``max_lag_rad`` of the measured one, which bounds that press.
+A posture task resolves what the target leaves free (a redundant arm's elbow) towards the
+posture given with the target, or home (:meth:`DiffIKController.set_pose_target`).
 
 The kinematic model is the robot alone (any MuJoCo model whose joints are the robot's),
 placed where the robot stands, with sites for the frames that can be commanded.
