@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from costeer.geometry import Box, Pose, rotation_exp
-from costeer.motion.constraints import PoseConstraint
+from costeer.motion.constraints import MinimumDistanceConstraint, PoseConstraint
 from costeer.motion.ik import IkResult, solve_ik
 from costeer.motion.model import KinematicModel
 from costeer.motion.motion_check import (
@@ -40,8 +40,9 @@ from costeer.robot.controllers import DEFAULT_LIMITS
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["CONTACT_ALLOWANCE_M", "SELF_CLEARANCE_M", "TRACK_M", "TRACK_RAD", "advance",
-           "check_cartesian", "waypoints"]
+__all__ = ["ARM_CLEARANCE_M", "CONTACT_ALLOWANCE_M", "SELF_CLEARANCE_M", "TRACK_M",
+           "TRACK_RAD", "advance", "arm_clearance", "check_cartesian", "place_contact",
+           "waypoints"]
 
 CONTACT_ALLOWANCE_M = 0.01
 """How deep the check's arm posture along a Cartesian path may graze the scene before the
@@ -66,6 +67,17 @@ execution (the Jaco backing off from the button with joint 3 near its limit: lin
 3.8 mm apart in the check, ``not_tracking`` 5 cm short in the run). For arms of at most 6
 joints, whose posture along a full-pose path is the check's; no graze allowance."""
 
+ARM_CLEARANCE_M = 0.01
+"""How far the check keeps the arm's links (all but the hand, its fingers and what they
+hold) from the scene along a Cartesian path [m], where the arm's redundancy allows it: a
+waypoint whose IK answer brings a link closer is solved again with a minimum-distance
+constraint on the arm's links, seeded with that answer and staying near the previous
+waypoint's configuration (the controller follows the check's postures,
+:mod:`costeer.motion.path_posture`). The hand's pose is the path's whatever the posture;
+what it may touch is the state's (a place's target is touched by the hand and the held
+object only: the cupboard's open door, which link 5 pushed 0.08 rad in the run when the
+check's posture had it 2.4 cm into the door)."""
+
 _STEP_M = 0.01
 _STEP_RAD = 0.05
 _MAX_JUMP_RAD = 0.35
@@ -74,6 +86,7 @@ TRACK_M = 0.002
 TRACK_RAD = 0.03
 """Tolerance of the intermediate waypoints (the controller's tracking, not the target)."""
 _NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
+_CLEAR = SolverOptions(restarts=2, local_restarts=2, local_spread_rad=0.05)
 _HALVINGS = 2
 """How often a waypoint that is missed or jumps to is tried again in two half steps."""
 
@@ -115,39 +128,92 @@ def _unwrapped(model: KinematicModel, q_prev: np.ndarray, q: np.ndarray) -> np.n
     return np.where(inside, moved, q)
 
 
+def arm_clearance(model: KinematicModel, q: np.ndarray, hand: frozenset[str],
+                  within_m: float = ARM_CLEARANCE_M) -> float:
+    """The smallest distance [m] within ``within_m`` (``inf`` beyond) between the scene and
+    the robot's links other than the ``hand`` bodies (and not a held object) at ``q``."""
+    best = math.inf
+    for d, a, b in model.distances(model.clip(q), within_m):
+        robot = [n for n in (a, b) if not n.startswith("world:")]
+        if len(robot) == 1 and ":held/" not in robot[0] and \
+                robot[0].split(":", 1)[0] not in hand:
+            best = min(best, d)
+    return best
+
+
+def place_contact(model: KinematicModel, link: str, held: Sequence[str]) -> frozenset[str]:
+    """The robot bodies that may touch a Cartesian state's target (``allow_contact``'s
+    ``bodies``): while ``held`` is not empty (a place, an insertion, a pour), the hand
+    the path moves (``link`` and what rides with it, the held objects on it) makes the
+    contact the state is meant to make, and the arm's other links stay checked against
+    the target too (the cupboard's open door); empty (every robot part may) otherwise."""
+    return riding_with(model, link) if held else frozenset()
+
+
+def _clear_posture(model: KinematicModel, q: np.ndarray, ik: IkResult, c: PoseConstraint,
+                   hand: frozenset[str]) -> IkResult:
+    """``ik`` (an answer near ``q``), or the same waypoint solved with the arm's links at
+    least :data:`ARM_CLEARANCE_M` from the scene when ``ik`` brings one closer and the
+    redundancy allows it: seeded with ``ik``, staying near ``q``, within a step the
+    controller follows."""
+    near = arm_clearance(model, np.asarray(ik.q), hand)
+    if near >= ARM_CLEARANCE_M:
+        return ik
+    with model.ignore_bodies(hand):
+        clear = solve_ik(model, [c, MinimumDistanceConstraint(min_m=ARM_CLEARANCE_M)],
+                         nominal_q=q, seed_q=ik.q, options=_CLEAR)
+    if not clear.ok:
+        return ik
+    q_clear = _unwrapped(model, q, np.asarray(clear.q))
+    if _jump(model, q, q_clear)[0] > _MAX_JUMP_RAD or \
+            arm_clearance(model, q_clear, hand) <= near:
+        return ik
+    return replace(clear, q=q_clear)
+
+
 def _solve(model: KinematicModel, q: np.ndarray, c: PoseConstraint,
-           relax: tuple[float, float]) -> tuple[IkResult, bool]:
+           relax: tuple[float, float], hand: frozenset[str] | None = None
+           ) -> tuple[IkResult, bool]:
     """IK of one waypoint seeded with and staying near ``q``, else relaxed by at most
-    ``relax``: (answer with its turns unwrapped, whether it was relaxed)."""
+    ``relax``: (answer with its turns unwrapped, whether it was relaxed). ``hand``: the
+    bodies the path fixes; the arm's other links are kept clear of the scene where they
+    can be (:data:`ARM_CLEARANCE_M`); None: no collision geometry is consulted."""
     ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
     wide = False
+    used = c
     if not ik.ok and any(r > 0 for r in relax):  # a fraction beyond: relax, at most
-        ik_wide = solve_ik(model, [c.relaxed(*relax)], nominal_q=q, seed_q=ik.q,
+        wider = c.relaxed(*relax)
+        ik_wide = solve_ik(model, [wider], nominal_q=q, seed_q=ik.q,
                            options=_NEAR)       # by the state's own tolerance
         if ik_wide.ok:
-            ik, wide = ik_wide, True
-    return replace(ik, q=_unwrapped(model, q, np.asarray(ik.q))), wide
+            ik, wide, used = ik_wide, True, wider
+    ik = replace(ik, q=_unwrapped(model, q, np.asarray(ik.q)))
+    if ik.ok and hand is not None:
+        ik = _clear_posture(model, q, ik, used, hand)
+    return ik, wide
 
 
 def advance(model: KinematicModel, q: np.ndarray, T_from: Pose, c: PoseConstraint,
-             relax: tuple[float, float], depth: int = _HALVINGS
+             relax: tuple[float, float], depth: int = _HALVINGS,
+             hand: frozenset[str] | None = None
              ) -> tuple[IkResult, list[np.ndarray], bool]:
     """Move from ``q`` (the frame at ``T_from``) to the waypoint ``c``: (answer, the
     configurations on the way, relaxed). A miss or a jump is tried again in two half steps
     (``depth`` times), as a controller moves continuously: a joint that moves fast near a
     singularity passes, a change of arm posture stays a jump at any step. On failure the
-    answer is the first attempt's (its miss or jump is the reason)."""
-    ik, wide = _solve(model, q, c, relax)
+    answer is the first attempt's (its miss or jump is the reason). ``hand``: see
+    :func:`_solve`."""
+    ik, wide = _solve(model, q, c, relax, hand)
     if ik.ok and _jump(model, q, np.asarray(ik.q))[0] <= _MAX_JUMP_RAD:
         return ik, [np.asarray(ik.q)], wide
     if depth <= 0:
         return ik, [], wide
     T_mid = T_from.interpolate(c.target, 0.5)
     c_mid = replace(c, target=T_mid, position_tol_m=TRACK_M, angle_tol_rad=TRACK_RAD)
-    _, on_way, _ = advance(model, q, T_from, c_mid, relax, depth - 1)
+    _, on_way, _ = advance(model, q, T_from, c_mid, relax, depth - 1, hand)
     if not on_way:
         return ik, [], wide
-    end, rest, wide_end = advance(model, on_way[-1], T_mid, c, relax, depth - 1)
+    end, rest, wide_end = advance(model, on_way[-1], T_mid, c, relax, depth - 1, hand)
     if not rest:
         return ik, [], wide
     return end, on_way + rest, wide_end
@@ -177,11 +243,12 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     qs = [q]
     relaxed = None
     T_from = model.fk(q, c_goal.frame)
+    hand = riding_with(model, c_goal.frame.link) if collisions else None
     for k, T in enumerate(path):
         last = k == len(path) - 1
         c = c_goal if last else replace(c_goal, target=T, position_tol_m=TRACK_M,
                                          angle_tol_rad=TRACK_RAD)
-        ik, on_way, wide = advance(model, q, T_from, c, relax)
+        ik, on_way, wide = advance(model, q, T_from, c, relax, hand=hand)
         if on_way and wide and last:
             v = c.violations(model, np.array(ik.q))
             relaxed = (v.get("position_m", 0.0), v.get("angle_rad", 0.0))

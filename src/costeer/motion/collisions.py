@@ -58,14 +58,16 @@ class CollisionQueries:
         return f"{owner}:{inspector.GetName(gid)}"
 
     @contextmanager
-    def allow_contact(self, prefixes: Iterable[str], by: Iterable[str] = ()) -> Iterator[None]:
+    def allow_contact(self, prefixes: Iterable[str], by: Iterable[str] = (),
+                      bodies: Iterable[str] = ()) -> Iterator[None]:
         """Within the block, ignore robot contact with obstacles named ``<prefix>/...``.
 
         For a state meant to touch an object (press its button, hold it): the object's
         geometry leaves distance queries and minimum-distance constraints, then comes back.
-        ``by``: only these held objects may touch it (a place: the mug on the cavity floor),
-        the arm's links stay checked against it (the open door an elbow pushes); empty:
-        every robot part may.
+        ``by``: only these held objects may touch it (a place: the mug on the cavity floor);
+        ``bodies``: only the geometry of these robot bodies (the hand, its fingers) and the
+        objects held on them may; with either, the arm's other links stay checked against
+        it (the open door an elbow pushes). Both empty: every robot part may.
         """
         from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
 
@@ -73,8 +75,10 @@ class CollisionQueries:
         by_name = self._geometry_by_name
         objects = [g for n, g in by_name.items() if n.startswith(wanted)] if wanted else []
         held = tuple(f":held/{h}/" for h in by)
+        owners = frozenset(bodies)
         robot = [g for n, g in by_name.items() if not n.startswith("world:")
-                 and (not held or any(h in n for h in held))]
+                 and ((not held and not owners) or any(h in n for h in held)
+                      or n.split(":", 1)[0] in owners)]
         if not objects:
             yield
             return
@@ -82,6 +86,30 @@ class CollisionQueries:
             self.scene_graph.GetMyMutableContextFromRoot(self.root_context))
         filter_id = manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
             GeometrySet(robot), GeometrySet(objects)))
+        try:
+            yield
+        finally:
+            manager.RemoveDeclaration(filter_id)
+
+    @contextmanager
+    def ignore_bodies(self, bodies: Iterable[str]) -> Iterator[None]:
+        """Within the block, the geometry of these robot bodies (and the objects held on
+        them) leaves distance queries and minimum-distance constraints: they see the arm's
+        other links (a Cartesian path's posture, chosen clear of the scene while the hand's
+        pose is the path's, :mod:`costeer.motion.cartesian`)."""
+        from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+
+        owners = frozenset(bodies)
+        by_name = self._geometry_by_name
+        robot = [g for n, g in by_name.items() if not n.startswith("world:")
+                 and n.split(":", 1)[0] in owners]
+        if not robot:
+            yield
+            return
+        manager = self.scene_graph.collision_filter_manager(
+            self.scene_graph.GetMyMutableContextFromRoot(self.root_context))
+        filter_id = manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
+            GeometrySet(robot), GeometrySet(list(by_name.values()))))
         try:
             yield
         finally:

@@ -26,11 +26,20 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
-from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, check_cartesian, waypoints
+from costeer.motion.cartesian import (
+    CONTACT_ALLOWANCE_M,
+    check_cartesian,
+    place_contact,
+    waypoints,
+)
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel, Obstacle
-from costeer.motion.motion_check import MotionVerdict, check_motion, start_collision
+from costeer.motion.motion_check import (
+    MotionVerdict,
+    check_motion,
+    start_collision,
+)
 from costeer.motion.online import (
     CLEARANCES_M,
     LIMIT_MARGIN_RAD,
@@ -213,7 +222,8 @@ def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: 
         return verdict
     allowed = list(may_touch(state))
     path = waypoints(state, model.fk(q_prev, frame), goal, T_target)
-    with model.allow_contact(allowed), allow_support_contact(model, loose.fresh):
+    hand = place_contact(model, frame.link, loose.held_names)
+    with model.allow_contact(allowed, bodies=hand), allow_support_contact(model, loose.fresh):
         return check_cartesian(model, q_prev, c, path, collisions=how.collisions,
                                min_distance_m=how.min_distance_m, workspace=how.workspace,
                                relax=relax)

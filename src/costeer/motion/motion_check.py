@@ -104,16 +104,25 @@ def start_collision(model: KinematicModel, q: np.ndarray, allowance_m: float = 0
 
 
 def riding_with(model: KinematicModel, link: str) -> frozenset[str]:
-    """The bodies whose pose the pose of ``link`` fixes: ``link`` and every body after it in
-    the kinematic tree (the fingers, what is welded to the hand)."""
+    """The bodies whose pose the pose of ``link`` fixes: ``link``, every body after it in
+    the kinematic tree (the fingers, what is welded to the hand) and the bodies it is
+    welded to (the Jaco's hand geometry is on ``link_6``, its end-effector frame a body
+    welded after it)."""
     from pydrake.multibody.tree import JointIndex
 
     plant = model.plant
     children: dict[str, list[str]] = {}
+    welded_to: dict[str, str] = {}
+    world = plant.world_body().name()
     for j in range(plant.num_joints()):
         joint = plant.get_joint(JointIndex(j))
         children.setdefault(joint.parent_body().name(), []).append(joint.child_body().name())
-    out, todo = set(), [link]
+        if joint.num_velocities() == 0 and joint.parent_body().name() != world:
+            welded_to[joint.child_body().name()] = joint.parent_body().name()
+    root = link
+    while root in welded_to:
+        root = welded_to[root]
+    out, todo = set(), [root]
     while todo:
         body = todo.pop()
         if body not in out:
