@@ -31,6 +31,7 @@ from costeer.motion.motion_check import (
     closest,
     closest_riding,
     closest_self,
+    hand_bodies,
     miss_text,
     riding_with,
 )
@@ -147,7 +148,7 @@ def place_contact(model: KinematicModel, link: str, held: Sequence[str]) -> froz
     the path moves (``link`` and what rides with it, the held objects on it) makes the
     contact the state is meant to make, and the arm's other links stay checked against
     the target too (the cupboard's open door); empty (every robot part may) otherwise."""
-    return riding_with(model, link) if held else frozenset()
+    return hand_bodies(model, link) if held else frozenset()
 
 
 def _clear_posture(model: KinematicModel, q: np.ndarray, ik: IkResult, c: PoseConstraint,
@@ -243,7 +244,8 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     qs = [q]
     relaxed = None
     T_from = model.fk(q, c_goal.frame)
-    hand = riding_with(model, c_goal.frame.link) if collisions else None
+    redundant = int(np.count_nonzero(model.active)) > 6  # a posture to choose at a pose
+    hand = hand_bodies(model, c_goal.frame.link) if collisions and redundant else None
     for k, T in enumerate(path):
         last = k == len(path) - 1
         c = c_goal if last else replace(c_goal, target=T, position_tol_m=TRACK_M,

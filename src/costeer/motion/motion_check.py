@@ -104,31 +104,42 @@ def start_collision(model: KinematicModel, q: np.ndarray, allowance_m: float = 0
 
 
 def riding_with(model: KinematicModel, link: str) -> frozenset[str]:
-    """The bodies whose pose the pose of ``link`` fixes: ``link``, every body after it in
-    the kinematic tree (the fingers, what is welded to the hand) and the bodies it is
-    welded to (the Jaco's hand geometry is on ``link_6``, its end-effector frame a body
-    welded after it)."""
+    """The bodies whose pose the pose of ``link`` fixes: ``link`` and every body after it in
+    the kinematic tree (the fingers, what is welded to the hand)."""
     from pydrake.multibody.tree import JointIndex
 
     plant = model.plant
     children: dict[str, list[str]] = {}
-    welded_to: dict[str, str] = {}
-    world = plant.world_body().name()
     for j in range(plant.num_joints()):
         joint = plant.get_joint(JointIndex(j))
         children.setdefault(joint.parent_body().name(), []).append(joint.child_body().name())
-        if joint.num_velocities() == 0 and joint.parent_body().name() != world:
-            welded_to[joint.child_body().name()] = joint.parent_body().name()
-    root = link
-    while root in welded_to:
-        root = welded_to[root]
-    out, todo = set(), [root]
+    out, todo = set(), [link]
     while todo:
         body = todo.pop()
         if body not in out:
             out.add(body)
             todo.extend(children.get(body, []))
     return frozenset(out)
+
+
+def hand_bodies(model: KinematicModel, link: str) -> frozenset[str]:
+    """The hand a path moving ``link`` places: :func:`riding_with` the first body at or
+    above ``link`` (through welds) that has collision geometry (the Panda's ``panda_hand``
+    itself; the Jaco's end-effector frame is a body without geometry welded after
+    ``link_6``, which carries the hand's)."""
+    from pydrake.multibody.tree import JointIndex
+
+    plant = model.plant
+    welded_to: dict[str, str] = {}
+    for j in range(plant.num_joints()):
+        joint = plant.get_joint(JointIndex(j))
+        if joint.num_velocities() == 0 and joint.parent_body() != plant.world_body():
+            welded_to[joint.child_body().name()] = joint.parent_body().name()
+    body = link
+    while not plant.GetCollisionGeometriesForBody(plant.GetBodyByName(body)) and \
+            body in welded_to:
+        body = welded_to[body]
+    return riding_with(model, body)
 
 
 def closest_riding(model: KinematicModel, qs: Iterable[np.ndarray], bodies: frozenset[str],
