@@ -156,7 +156,9 @@ def _clear_posture(model: KinematicModel, q: np.ndarray, ik: IkResult, c: PoseCo
     """``ik`` (an answer near ``q``), or the same waypoint solved with the arm's links at
     least :data:`ARM_CLEARANCE_M` from the scene when ``ik`` brings one closer and the
     redundancy allows it: seeded with ``ik``, staying near ``q``, within a step the
-    controller follows."""
+    controller follows. A clear posture further than a step is approached: the answer
+    nearest the part of the way a step allows, when it is clearer than ``ik`` (the next
+    waypoints go on from there)."""
     near = arm_clearance(model, np.asarray(ik.q), hand)
     if near >= ARM_CLEARANCE_M:
         return ik
@@ -166,8 +168,14 @@ def _clear_posture(model: KinematicModel, q: np.ndarray, ik: IkResult, c: PoseCo
     if not clear.ok:
         return ik
     q_clear = _unwrapped(model, q, np.asarray(clear.q))
-    if _jump(model, q, q_clear)[0] > _MAX_JUMP_RAD or \
-            arm_clearance(model, q_clear, hand) <= near:
+    jump = _jump(model, q, q_clear)[0]
+    if jump > _MAX_JUMP_RAD:  # too far for one step: the part of the way a step allows,
+        q_part = q + (q_clear - q) * (0.8 * _MAX_JUMP_RAD / jump)  # back on the path
+        clear = solve_ik(model, [c], nominal_q=q_part, seed_q=q_part, options=_NEAR)
+        q_clear = _unwrapped(model, q, np.asarray(clear.q))
+        if not clear.ok or _jump(model, q, q_clear)[0] > _MAX_JUMP_RAD:
+            return ik
+    if arm_clearance(model, q_clear, hand) <= near:
         return ik
     return replace(clear, q=q_clear)
 
