@@ -87,7 +87,7 @@ TRACK_M = 0.002
 TRACK_RAD = 0.03
 """Tolerance of the intermediate waypoints (the controller's tracking, not the target)."""
 _NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
-_CLEAR = SolverOptions(restarts=2, local_restarts=2, local_spread_rad=0.05)
+_CLEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.2)
 _HALVINGS = 2
 """How often a waypoint that is missed or jumps to is tried again in two half steps."""
 
@@ -163,8 +163,11 @@ def _clear_posture(model: KinematicModel, q: np.ndarray, ik: IkResult, c: PoseCo
     if near >= ARM_CLEARANCE_M:
         return ik
     with model.ignore_bodies(hand):
-        clear = solve_ik(model, [c, MinimumDistanceConstraint(min_m=ARM_CLEARANCE_M)],
-                         nominal_q=q, seed_q=ik.q, options=_CLEAR)
+        for min_m in (ARM_CLEARANCE_M, 0.0):
+            clear = solve_ik(model, [c, MinimumDistanceConstraint(min_m=min_m)],
+                             nominal_q=q, seed_q=ik.q, options=_CLEAR)
+            if clear.ok:
+                break
     if not clear.ok:
         return ik
     q_clear = _unwrapped(model, q, np.asarray(clear.q))
@@ -245,9 +248,28 @@ def _self_blocked(model: KinematicModel, qs: Sequence[np.ndarray]) -> tuple[floa
 
 def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
                     path: Sequence[Pose], *, collisions: bool, min_distance_m: float = 0.0,
-                    workspace: Box | None = None, relax: tuple[float, float] = (0.0, 0.0)
+                    workspace: Box | None = None, relax: tuple[float, float] = (0.0, 0.0),
+                    may_touch: Sequence[str] = (), held: Sequence[str] = ()
                     ) -> MotionVerdict:
-    """Follow ``path`` (poses of ``c_goal.frame``, the goal last) from ``q_prev``."""
+    """Follow ``path`` (poses of ``c_goal.frame``, the goal last) from ``q_prev``.
+
+    ``may_touch``: the instances the state may touch (:func:`costeer.motion.targets
+    .may_touch`), ``held``: the objects on the hand. The postures are chosen clear of
+    the scene with the target visible to the arm's links whenever something is held
+    (:func:`place_contact`: a place's contact is the hand's and the held object's); the
+    verdict lets every robot part touch the target, as before."""
+    with model.allow_contact(may_touch, bodies=place_contact(model, c_goal.frame.link, held)):
+        follow = _follow(model, q_prev, c_goal, path, collisions, relax)
+    if isinstance(follow, MotionVerdict):
+        return follow
+    with model.allow_contact(may_touch):
+        return _judge(model, follow, c_goal, collisions, min_distance_m, workspace)
+
+
+def _follow(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
+            path: Sequence[Pose], collisions: bool, relax: tuple[float, float]
+            ) -> MotionVerdict | tuple[list[np.ndarray], tuple[float, float] | None]:
+    """The configurations along ``path`` and the goal's relaxation, or why it fails."""
     q = np.array(q_prev, dtype=float)
     qs = [q]
     relaxed = None
@@ -281,6 +303,15 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
         q = on_way[-1]
         qs.extend(on_way)
         T_from = T
+    return qs, relaxed
+
+
+def _judge(model: KinematicModel, follow: tuple[list[np.ndarray], tuple[float, float] | None],
+           c_goal: PoseConstraint, collisions: bool, min_distance_m: float,
+           workspace: Box | None) -> MotionVerdict:
+    """The verdict on the configurations :func:`_follow` found."""
+    qs, relaxed = follow
+    q = qs[-1]
     if workspace is not None:  # the set-point is clamped into the box: the goal must be in it
         outside = workspace.distance(model.fk(q, c_goal.frame.link))
         if outside > 1e-6:

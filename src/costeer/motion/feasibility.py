@@ -29,7 +29,6 @@ from costeer.motion.attached import LooseObjects, allow_support_contact, detach,
 from costeer.motion.cartesian import (
     CONTACT_ALLOWANCE_M,
     check_cartesian,
-    place_contact,
     waypoints,
 )
 from costeer.motion.constraints import PoseConstraint
@@ -222,11 +221,10 @@ def _verdict(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: 
         return verdict
     allowed = list(may_touch(state))
     path = waypoints(state, model.fk(q_prev, frame), goal, T_target)
-    hand = place_contact(model, frame.link, loose.held_names)
-    with model.allow_contact(allowed, bodies=hand), allow_support_contact(model, loose.fresh):
+    with allow_support_contact(model, loose.fresh):
         return check_cartesian(model, q_prev, c, path, collisions=how.collisions,
                                min_distance_m=how.min_distance_m, workspace=how.workspace,
-                               relax=relax)
+                               relax=relax, may_touch=allowed, held=loose.held_names)
 
 
 def _check_state(model: KinematicModel, state: SCTState, q_prev: np.ndarray, frame: LinkFrame,

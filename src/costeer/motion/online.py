@@ -26,7 +26,7 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import allow_start_contact, attach, detach, rest
-from costeer.motion.cartesian import check_cartesian, place_contact
+from costeer.motion.cartesian import check_cartesian
 from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
@@ -342,13 +342,12 @@ class OnlinePlanner:
         c = PoseConstraint(frame, request.path_w[-1], position_tol_m=request.position_tol_m,
                            angle_tol_rad=request.angle_tol_rad, name="target")
         with self._scene(model, request, q0, swept=False), \
-                model.allow_contact(request.allowed, bodies=place_contact(
-                    model, request.link, request.held)), \
                 allow_start_contact(model, q0):
             verdict = check_cartesian(model, q0, c, request.path_w, collisions=True,
                                       min_distance_m=-request.contact_allowance_m,
                                       workspace=request.workspace,
-                                      relax=(request.relax_position_m, request.relax_angle_rad))
+                                      relax=(request.relax_position_m, request.relax_angle_rad),
+                                      may_touch=request.allowed, held=request.held)
         path = None
         if verdict.ok and verdict.path_q is not None:
             path = self._joint_path(model, verdict.path_q, request.joint_names, request.link,
