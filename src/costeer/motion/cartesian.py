@@ -10,7 +10,9 @@ branch change on the way), a waypoint out of reach, a target outside the workspa
 set-point is clamped into it), a waypoint in collision deeper than
 :data:`CONTACT_ALLOWANCE_M`, or the arm's own links closer than the controller keeps them
 (:data:`SELF_CLEARANCE_M`) fails the state; the final waypoint is the state's target, which
-may be relaxed up to the state's own tolerance (reported).
+may be relaxed up to the state's own tolerance (reported). A redundant arm's posture at a
+waypoint is chosen clear of the scene where it can be (:data:`ARM_CLEARANCE_M`): the
+controller follows the check's postures (:mod:`costeer.motion.path_posture`).
 """
 
 from __future__ import annotations
@@ -75,9 +77,9 @@ waypoint whose IK answer brings a link closer is solved again with a minimum-dis
 constraint on the arm's links, seeded with that answer and staying near the previous
 waypoint's configuration (the controller follows the check's postures,
 :mod:`costeer.motion.path_posture`). The hand's pose is the path's whatever the posture;
-what it may touch is the state's (a place's target is touched by the hand and the held
-object only: the cupboard's open door, which link 5 pushed 0.08 rad in the run when the
-check's posture had it 2.4 cm into the door)."""
+while something is held the target is part of the scene the arm's links are kept from
+(:func:`place_contact`: the cupboard's open door, which link 5 pushed 0.08 rad in the run
+when the check's posture had it 2.4 cm into the door)."""
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
@@ -143,11 +145,14 @@ def arm_clearance(model: KinematicModel, q: np.ndarray, hand: frozenset[str],
 
 
 def place_contact(model: KinematicModel, link: str, held: Sequence[str]) -> frozenset[str]:
-    """The robot bodies that may touch a Cartesian state's target (``allow_contact``'s
-    ``bodies``): while ``held`` is not empty (a place, an insertion, a pour), the hand
-    the path moves (``link`` and what rides with it, the held objects on it) makes the
-    contact the state is meant to make, and the arm's other links stay checked against
-    the target too (the cupboard's open door); empty (every robot part may) otherwise."""
+    """The robot bodies that may touch a Cartesian state's target while its postures are
+    chosen (``allow_contact``'s ``bodies``): while ``held`` is not empty (a place, an
+    insertion, a pour), the hand the path moves (``link`` and what rides with it, the held
+    objects on it) makes the contact the state is meant to make, and the arm's other links
+    are kept from the target too (the cupboard's open door); empty (every robot part may)
+    otherwise. The verdict lets every part touch it (docs/motion.md: with this rule in
+    the verdict the Panda's demo 2 wide seeds 12 and 13 were rejected, link 5 in the table
+    where no posture clears it)."""
     return hand_bodies(model, link) if held else frozenset()
 
 
