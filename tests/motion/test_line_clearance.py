@@ -1,4 +1,5 @@
-"""The line check chooses the arm's posture clear of the scene where the redundancy allows.
+"""The line check chooses the arm's posture clear of the scene where the redundancy allows
+(while the hand holds something: a place, an insertion, a pour).
 
 Along a Cartesian line the hand's pose is the path's; the Panda's seventh joint leaves the
 elbow free, and the controller follows the posture the check chose
@@ -42,7 +43,7 @@ def test_the_line_check_moves_the_elbow_out_of_a_block_the_nearest_posture_enter
     assert {"panda_hand", "panda_leftfinger", "panda_rightfinger"} <= arm
     assert min(arm_clearance(model, q, arm, 0.1) for q in nearest) < -CONTACT_ALLOWANCE_M
     verdict = check_cartesian(model, q0, c, path, collisions=True,
-                              min_distance_m=-CONTACT_ALLOWANCE_M)
+                              min_distance_m=-CONTACT_ALLOWANCE_M, held=("mug",))
     assert verdict.ok, verdict.reason
     assert verdict.path_q is not None
     clearances = [arm_clearance(model, q, arm, 0.1) for q in verdict.path_q]

@@ -264,7 +264,7 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     (:func:`place_contact`: a place's contact is the hand's and the held object's); the
     verdict lets every robot part touch the target, as before."""
     with model.allow_contact(may_touch, bodies=place_contact(model, c_goal.frame.link, held)):
-        follow = _follow(model, q_prev, c_goal, path, collisions, relax)
+        follow = _follow(model, q_prev, c_goal, path, collisions and bool(held), relax)
     if isinstance(follow, MotionVerdict):
         return follow
     with model.allow_contact(may_touch):
@@ -272,15 +272,18 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
 
 
 def _follow(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
-            path: Sequence[Pose], collisions: bool, relax: tuple[float, float]
+            path: Sequence[Pose], choose: bool, relax: tuple[float, float]
             ) -> MotionVerdict | tuple[list[np.ndarray], tuple[float, float] | None]:
-    """The configurations along ``path`` and the goal's relaxation, or why it fails."""
+    """The configurations along ``path`` and the goal's relaxation, or why it fails.
+    ``choose``: the postures are chosen clear of the scene (while something is held: on
+    demo 2's grasp approach into the microwave, wide seed 13, the chosen postures ended in
+    ``force_limit`` at 80 N where main's run succeeds; not understood yet)."""
     q = np.array(q_prev, dtype=float)
     qs = [q]
     relaxed = None
     T_from = model.fk(q, c_goal.frame)
     redundant = int(np.count_nonzero(model.active)) > 6  # a posture to choose at a pose
-    hand = hand_bodies(model, c_goal.frame.link) if collisions and redundant else None
+    hand = hand_bodies(model, c_goal.frame.link) if choose and redundant else None
     for k, T in enumerate(path):
         last = k == len(path) - 1
         c = c_goal if last else replace(c_goal, target=T, position_tol_m=TRACK_M,
