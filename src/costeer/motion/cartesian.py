@@ -263,10 +263,15 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     the scene with the target visible to the arm's links whenever something is held
     (:func:`place_contact`: a place's contact is the hand's and the held object's); the
     verdict lets every robot part touch the target, as before."""
+    choose = collisions and bool(held)
     with model.allow_contact(may_touch, bodies=place_contact(model, c_goal.frame.link, held)):
-        follow = _follow(model, q_prev, c_goal, path, collisions and bool(held), relax)
-    if isinstance(follow, MotionVerdict):
-        return follow
+        follow = _follow(model, q_prev, c_goal, path, choose, relax)
+        if choose and not isinstance(follow, MotionVerdict) and min(
+                (arm_clearance(model, q, hand_bodies(model, c_goal.frame.link))
+                 for q in follow[0][1:]), default=math.inf) < -CONTACT_ALLOWANCE_M:
+            follow = _follow(model, q_prev, c_goal, path, False, relax)  # no clear posture:
+    if isinstance(follow, MotionVerdict):  # the nearest ones (demo 2's place, seed 13: link
+        return follow                      # 5 in the table either way; chosen, it stuck)
     with model.allow_contact(may_touch):
         return _judge(model, follow, c_goal, collisions, min_distance_m, workspace)
 
