@@ -107,39 +107,45 @@ instances:
           # The hand comes along the mug's -X onto the handle's upright bar (its centre 0.064
           # m out on +X), the mug's body ahead of the hand; the fingers close across the bar
           # (mug Y) at the height of the body grasp, so a place that targets the hand puts
-          # the mug at the same height, 0.073 m further along the hand's approach. The bar's
-          # centre 0.108 m along hand Z: the pads (0.095-0.113) still hold it when a person
-          # stops 10 mm short, and the fingertips stay 2 cm clear of the body.
+          # the mug at the same height, 0.063 m further along the hand's approach. The bar's
+          # centre 0.098 m along hand Z, as deep as the body grasp's axis (0.099): a person
+          # who stops 10 mm short (the grasp's tolerance; the simulated user stops 9-10 mm
+          # short) leaves it at 0.108, its 1 cm width still on the pads (0.095-0.113), and
+          # the fingertips stay 1 cm clear of the body. At 0.108 a stop 10 mm short put the
+          # bar past the pads' ends: the mug turned out of the pinch (wide bench seeds 0, 4,
+          # 9, 11, 20, simulated user).
           open_hand: {fingers: [0.04, 0.04]}
           # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
           # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [0.272, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
-          grasp: {xyz: [0.172, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
+          grasp: {xyz: [0.162, 0.0, 0.05], rpy: [0, 1.5708, 3.1416]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
       grasp_by_handle_left:
         edan_arm:
           # grasp_by_handle with the approach turned +30 deg about the handle's upright bar
-          # (through its centre, 0.064 m out on +X): where the straight approach meets the
-          # microwave or leaves the arm's reach.
+          # (through its centre, 0.064 m out on +X; the grasp 0.098 m from it, the
+          # pre-grasp 0.208 m): where the straight approach meets the microwave or leaves
+          # the arm's reach.
           open_hand: {fingers: [0.04, 0.04]}
           # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
           # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [0.2441, 0.1040, 0.05], rpy: [0, 1.5708, 3.6652]}
-          grasp: {xyz: [0.1575, 0.0540, 0.05], rpy: [0, 1.5708, 3.6652]}
+          grasp: {xyz: [0.1489, 0.0490, 0.05], rpy: [0, 1.5708, 3.6652]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
       grasp_by_handle_right:
         edan_arm:
           # grasp_by_handle with the approach turned -30 deg about the handle's upright bar
-          # (through its centre, 0.064 m out on +X): where the straight approach meets the
-          # microwave or leaves the arm's reach.
+          # (through its centre, 0.064 m out on +X; the grasp 0.098 m from it, the
+          # pre-grasp 0.208 m): where the straight approach meets the microwave or leaves
+          # the arm's reach.
           open_hand: {fingers: [0.04, 0.04]}
           # The fingers stop on the 1 cm bar 5 mm short of 0 m, the end of their travel:
           # commanded there, they squeeze with the hand's grasp force (docs/robot-format.md).
           closed_hand: {fingers: [0.0, 0.0]}
           pre_grasp: {xyz: [0.2441, -0.1040, 0.05], rpy: [0, 1.5708, 2.6180]}
-          grasp: {xyz: [0.1575, -0.0540, 0.05], rpy: [0, 1.5708, 2.6180]}
+          grasp: {xyz: [0.1489, -0.0490, 0.05], rpy: [0, 1.5708, 2.6180]}
           lift_axis: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
 
 init:

@@ -85,3 +85,51 @@ def test_a_grasp_anywhere_in_its_tolerance_carries_the_mug_without_creep(demo1, 
     now = sim.robot().frame_pose(HAND).inverse() @ sim.truth.object_pose("red_mug")
     slip_m = float(np.linalg.norm(now.translation_m - T_hand_mug.translation_m))
     assert _tilt_deg(sim) < 5.0 and slip_m < 0.003, (_tilt_deg(sim), slip_m)
+
+
+def _handle_towards_the_arm(demo1):  # type: ignore[no-untyped-def]
+    mug = demo1.instances["red_mug"].pose
+    assert mug is not None
+    return demo1.with_instance_pose("red_mug", Pose.from_xyz_rpy(mug.translation_m,
+                                                                 (0, 0, np.pi)))
+
+
+@pytest.mark.slow
+def test_a_handle_grasp_stopped_at_the_edge_of_its_tolerance_still_holds(demo1):
+    # The simulated user's approach slows near the grasp and the CAT's transition fires
+    # 1 cm short (its tolerance): the user's handle grasps in wide bench seeds 0, 4, 9, 11
+    # and 20 stopped 8.7-9.8 mm short. The handle's bar must still sit on the finger pads
+    # there; with the bar 0.108 m along hand Z it sat at 0.118, past the pads' ends
+    # (0.113), and the mug turned out of the pinch on the lift or the carry.
+    sim = Simulation(build_scene(_handle_towards_the_arm(demo1)))
+    fingers(sim, (0.04, 0.04), 0.5)
+    go_to_frame(sim, HAND, "red_mug/grasp_by_handle/edan_arm/pre_grasp")
+    grasp = sim.frame_pose("red_mug/grasp_by_handle/edan_arm/grasp")
+    go(sim, HAND, Pose(grasp.rotation, grasp.translation_m - 0.01 * grasp.axis("z")))
+    fingers(sim, (0.0, 0.0), 1.0)
+    T_hand_mug = sim.robot().frame_pose(HAND).inverse() @ sim.truth.object_pose("red_mug")
+    _carry(sim, np.array([0.0, 0.0, 0.08]), 1.0)
+    _carry(sim, np.array([-0.15, 0.0, 0.0]), 1.5)
+    _carry(sim, np.array([0.0, 0.15, -0.03]), 1.5)  # clear of the microwave's door
+    sim.robot().step(3.0)
+    now = sim.robot().frame_pose(HAND).inverse() @ sim.truth.object_pose("red_mug")
+    slip_m = float(np.linalg.norm(now.translation_m - T_hand_mug.translation_m))
+    turn = T_hand_mug.rotation.T @ now.rotation
+    turn_deg = float(np.degrees(np.arccos(np.clip((np.trace(turn) - 1) / 2, -1.0, 1.0))))
+    assert slip_m < 0.005 and turn_deg < 5.0, (slip_m, turn_deg)
+
+
+def test_the_handle_grasps_hold_the_bar_as_deep_as_the_body_grasp_holds_the_body(demo1):
+    # The rule of the body grasp (its axis 0.099 m along hand Z, 6 mm inside the fingertip
+    # centre, so that 10 mm short stays on the pads) holds for the handle's bar too, in
+    # all three approaches (straight, and turned 30 deg either way about the bar).
+    mug = demo1.instances["red_mug"]
+    bar = np.array([0.064, 0.0, 0.05])  # the upright bar's centre at the grasp height
+    depths = []
+    for name in ("grasp_by_handle", "grasp_by_handle_left", "grasp_by_handle_right"):
+        T_mug_grasp: Pose = mug.sets[name]["edan_arm"]["grasp"].offset
+        in_hand = T_mug_grasp.inverse().rotation @ (bar - T_mug_grasp.translation_m)
+        assert abs(in_hand[0]) < 1e-3 and abs(in_hand[1]) < 1e-3, (name, in_hand)
+        depths.append(float(in_hand[2]))
+    assert max(depths) - min(depths) < 1e-3, depths
+    assert 0.095 <= depths[0] <= 0.113 - 0.01 - 0.005, depths  # pads 0.095-0.113, bar 1 cm
