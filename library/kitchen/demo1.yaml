@@ -109,7 +109,7 @@ instances:
           # (mug Y) at the height of the body grasp, so a place that targets the hand puts
           # the mug at the same height, 0.063 m further along the hand's approach. The bar's
           # centre 0.098 m along hand Z, as deep as the body grasp's axis (0.099): a person
-          # who stops 10 mm short (the grasp's tolerance; the simulated user stops 9-10 mm
+          # who stops 10 mm short (the grasp's tolerance; the simulated user stops 8-10 mm
           # short) leaves it at 0.108, its 1 cm width still on the pads (0.095-0.113), and
           # the fingertips stay 1 cm clear of the body. At 0.108 a stop 10 mm short put the
           # bar past the pads' ends: the mug turned out of the pinch (wide bench seeds 0, 4,

@@ -98,7 +98,7 @@ def _handle_towards_the_arm(demo1):  # type: ignore[no-untyped-def]
 def test_a_handle_grasp_stopped_at_the_edge_of_its_tolerance_still_holds(demo1):
     # The simulated user's approach slows near the grasp and the CAT's transition fires
     # 1 cm short (its tolerance): the user's handle grasps in wide bench seeds 0, 4, 9, 11
-    # and 20 stopped 8.7-9.8 mm short. The handle's bar must still sit on the finger pads
+    # and 20 stopped 8-10 mm short. The handle's bar must still sit on the finger pads
     # there; with the bar 0.108 m along hand Z it sat at 0.118, past the pads' ends
     # (0.113), and the mug turned out of the pinch on the lift or the carry.
     sim = Simulation(build_scene(_handle_towards_the_arm(demo1)))
