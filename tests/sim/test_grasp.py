@@ -124,12 +124,12 @@ def test_the_handle_grasps_hold_the_bar_as_deep_as_the_body_grasp_holds_the_body
     # centre, so that 10 mm short stays on the pads) holds for the handle's bar too, in
     # all three approaches (straight, and turned 30 deg either way about the bar).
     mug = demo1.instances["red_mug"]
-    bar = np.array([0.064, 0.0, 0.05])  # the upright bar's centre at the grasp height
-    depths = []
+    bar_m = np.array([0.064, 0.0, 0.05])  # the upright bar's centre at the grasp height
+    depths_m = []
     for name in ("grasp_by_handle", "grasp_by_handle_left", "grasp_by_handle_right"):
         T_mug_grasp: Pose = mug.sets[name]["edan_arm"]["grasp"].offset
-        in_hand = T_mug_grasp.inverse().rotation @ (bar - T_mug_grasp.translation_m)
-        assert abs(in_hand[0]) < 1e-3 and abs(in_hand[1]) < 1e-3, (name, in_hand)
-        depths.append(float(in_hand[2]))
-    assert max(depths) - min(depths) < 1e-3, depths
-    assert 0.095 <= depths[0] <= 0.113 - 0.01 - 0.005, depths  # pads 0.095-0.113, bar 1 cm
+        bar_in_hand_m = T_mug_grasp.inverse().rotation @ (bar_m - T_mug_grasp.translation_m)
+        assert abs(bar_in_hand_m[0]) < 1e-3 and abs(bar_in_hand_m[1]) < 1e-3, (name, bar_in_hand_m)
+        depths_m.append(float(bar_in_hand_m[2]))
+    assert max(depths_m) - min(depths_m) < 1e-3, depths_m
+    assert 0.095 <= depths_m[0] <= 0.113 - 0.01 - 0.005, depths_m  # pads 0.095-0.113, bar 1 cm
