@@ -94,6 +94,8 @@ SCENES = [
     Scene("mw (0.76, 0.01) -0.15 rad, mug (0.67, -0.40)", "demo1.yaml",
           _both(_move("lab_microwave", at=(0.76, 0.01), dyaw_rad=-0.15),
                 _move("red_mug", at=(0.67, -0.40)))),
+    Scene("mw (0.738, 0.033) yaw 3.3716 (the finger at home in the shut door)", "demo1.yaml",
+          _move("lab_microwave", at=(0.738, 0.033), dyaw_rad=0.23)),
     Scene("mw (0.85, 0.01) +0.15 rad, mug (0.72, -0.45)", "demo1.yaml",
           _both(_move("lab_microwave", at=(0.85, 0.01), dyaw_rad=0.15),
                 _move("red_mug", at=(0.72, -0.45)))),
@@ -163,7 +165,8 @@ def _run_text(code: int, out: dict[str, Any]) -> tuple[bool, str]:
     kind = first.get("kind", "?") if isinstance(first, dict) else str(first)
     state = first.get("state", "?") if isinstance(first, dict) else "?"
     detail = first.get("message", "") if isinstance(first, dict) else ""
-    return False, f"exit {code}: {kind} in state {state}: {detail}"[:300] or str(out)[:300]
+    where = f" in state {state}" if state is not None else ""
+    return False, f"exit {code}: {kind}{where}: {detail}"[:300] or str(out)[:300]
 
 
 def main() -> int:

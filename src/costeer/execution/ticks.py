@@ -21,9 +21,15 @@ from costeer.execution.mappings import PathStartStop
 from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
 from costeer.execution.precheck import cartesian_request
-from costeer.execution.transitions import PressWatch, TransitionInputs, check_transition
+from costeer.execution.transitions import (
+    FINGER_TOLERANCE,
+    PressWatch,
+    TransitionInputs,
+    check_transition,
+)
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlan, MotionRequest
+from costeer.motion.path_posture import PostureGuide
 from costeer.motion.shortfall import goal_posture
 from costeer.motion.targets import planning_tolerances
 from costeer.robot.interface import RobotState
@@ -38,7 +44,6 @@ VIOLATION_M = 0.005
 """A measured actuated frame this far outside the active constraint counts as a violation."""
 ACTIVE_M = 1e-4
 """A projection that moves the set-point more than this makes the constraint "active" [m]."""
-_FINGER_STILL_MPS = 0.002
 STOP_AT_THRESHOLD = ("displacement", "angle_reached")
 """Transitions on a measured 1-D threshold: the motion stops where the transition fired
 (the set-point goes to the measured pose), as the force transitions' do and as ``plan
@@ -80,6 +85,12 @@ class Tick:
         self.T_w_link_set = self.active.link_for(self.T_w_set)
         self.follow: PathFollower | None = None
         self.q_set: np.ndarray = snap.q
+        self.posture: PostureGuide | None = None
+        """The configurations the state's Cartesian path was checked with at its entry: the
+        controller's posture targets along it (None: see :meth:`_posture`)."""
+        self._q_still = snap.q.copy() if state.target.kind != "frame" else None
+        """The arm at the entry of a state that moves no frame (the fingers close): the
+        check leaves it there, and so does the controller's posture task."""
         self._entry_fault: Fault | None = None
         if ex.motion is not None:
             self.follow = self._plan_motion(snap)
@@ -87,7 +98,8 @@ class Tick:
                 self._check_cartesian(snap)
         if self.active.finger_target is not None:
             robot.command_fingers(self.active.finger_target)
-        self._prev_fingers = snap.fingers
+        self._fingers_rest = snap.fingers
+        """Where the fingers last came to rest (the stall rule, see :meth:`_inputs`)."""
         self._finger_still_s = 0.0
         self._stale = False
         self._constrained = False
@@ -163,7 +175,7 @@ class Tick:
         if self.follow is not None:
             robot.command_joints(self.q_set)
         else:
-            robot.command_pose(a.command_frame, self.T_w_link_set)
+            robot.command_pose(a.command_frame, self.T_w_link_set, posture=self._posture())
 
         fault = self._monitor(snap, obs, measured, force_w, now)
         cause = None
@@ -191,7 +203,7 @@ class Tick:
                 # angle the check predicts.
                 self.T_w_link_set = snap.frames[a.command_frame]
                 robot.hold()
-                robot.command_pose(a.command_frame, self.T_w_link_set)
+                robot.command_pose(a.command_frame, self.T_w_link_set, posture=self._posture())
             return TickOutcome(cause=cause, duration_s=obs.state_time_s)
         robot.step(ex.dt_s)
         return None
@@ -257,8 +269,11 @@ class Tick:
         plan = check(request)
         ex.plan_s.append(plan.plan_time_s)
         if plan.ok:
+            if plan.path is not None and plan.path.joint_names == ex.robot.info.joint_names:
+                self.posture = PostureGuide(plan.path)  # the arm moves through these postures
             self._log("path_checked", snap.time_s, plan_ms=round(plan.plan_time_s * 1e3, 1),
-                      relaxed=plan.relaxed)
+                      relaxed=plan.relaxed,
+                      postures=0 if self.posture is None else len(self.posture.path.time_s))
             return
         self._log("motion_not_planned", snap.time_s, reason=plan.reason,
                   plan_ms=round(plan.plan_time_s * 1e3, 1), blocked=False)
@@ -267,6 +282,15 @@ class Tick:
                 "motion_not_planned", f"{state.operation} cannot be followed: {plan.reason} "
                 f"({state.grounded_action}, block {state.block})", state.index, snap.time_s,
                 recoverable=True)
+
+    def _posture(self) -> np.ndarray | None:
+        """The controller's posture target: the checked posture at the link's set-point;
+        in a state that moves no frame, the arm as it entered (the check keeps it there:
+        towards home, the elbow drifted 0.3 rad while the fingers closed on demo 2's mug,
+        and the lift then started where no checked motion did); else None (home)."""
+        if self.posture is not None:
+            return self.posture.at(self.T_w_link_set)
+        return self._q_still
 
     def _follow(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
         """Advance along the planned path at the rate the command asks for."""
@@ -277,6 +301,7 @@ class Tick:
         lag = float(np.linalg.norm(self.T_w_link_set.translation_m - measured.translation_m))
         if lag > self.ex.config.limits.max_lead_m:
             rate = 0.0  # the arm lags (contact, a limit): do not wind the set-point up
+        rate *= self._path_pace(snap)
         q, T = f.advance(rate, self.ex.dt_s)
         self.q_set, self.T_w_link_set, self.T_w_set = q, T, a.actuated(T)
         if not f.at_end:
@@ -289,6 +314,20 @@ class Tick:
                       f"{FOLLOW_SETTLE_S:g} s after the planned path ended")
             a.mapping.straight()
             self.follow = None
+
+    def _path_pace(self, snap: RobotState) -> float:
+        """The fraction of the asked rate the path may progress at: 1 while every arm joint
+        is within ``path_lead_rad`` of the set-point, falling to 0 at twice that (see
+        :attr:`~costeer.execution.monitors.SafetyLimits.path_lead_rad`)."""
+        f, limit = self.follow, self.ex.config.limits.path_lead_rad
+        assert f is not None
+        names = f.path.joint_names
+        pairs = [(names.index(n), i) for i, n in enumerate(snap.joint_names) if n in names]
+        if not pairs or limit <= 0 or len(self.q_set) != len(names):
+            return 1.0  # no path set-point yet (the entry tick)
+        path_i, arm_i = (list(v) for v in zip(*pairs, strict=True))
+        gap = float(np.max(np.abs(np.asarray(self.q_set)[path_i] - np.asarray(snap.q)[arm_i])))
+        return float(np.clip(2.0 - gap / limit, 0.0, 1.0))
 
     def _move(self, command: Command, obs: Observation, snap: RobotState, now: float) -> None:
         a, limits = self.active, self.ex.config.limits
@@ -362,13 +401,17 @@ class Tick:
         return None
 
     def _inputs(self, snap: RobotState, obs: Observation, measured: Pose) -> TransitionInputs:
+        # Still: within FINGER_TOLERANCE of where they last stopped (not "moved less than a
+        # speed in this tick"): fingers squeezing a handle's bar that turns slowly in the pads
+        # creep at 0.002 rad/s with contact chatter, and the per-tick rule never saw them
+        # stop (Jaco demo 1, wide seed 4: 10 s finger timeout holding the mug by its handle).
         fingers = snap.fingers
-        moved = float(np.max(np.abs(fingers - self._prev_fingers))) if fingers.size else 0.0
-        if moved <= _FINGER_STILL_MPS * self.ex.dt_s:
+        moved = float(np.max(np.abs(fingers - self._fingers_rest))) if fingers.size else 0.0
+        if moved <= FINGER_TOLERANCE:
             self._finger_still_s += self.ex.dt_s
         else:
             self._finger_still_s = 0.0
-        self._prev_fingers = fingers
+            self._fingers_rest = fingers
         advance = None
         force = self.state.transition.force
         if self.press is not None and force is not None:

@@ -15,6 +15,7 @@ Automaton asks for.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager, contextmanager, nullcontext
@@ -29,7 +30,12 @@ from costeer.motion.cartesian import check_cartesian
 from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
-from costeer.motion.motion_check import MotionVerdict, check_motion, samples_along
+from costeer.motion.motion_check import (
+    MotionVerdict,
+    check_motion,
+    samples_along,
+    start_collision,
+)
 from costeer.motion.program import readonly
 from costeer.motion.scene import MeasurementSource, SceneShapes
 from costeer.motion.trajectory import TrajectoryOptions, TrajectoryResult
@@ -39,7 +45,7 @@ if TYPE_CHECKING:
 
 __all__ = ["CLEARANCES_M", "LIMIT_MARGIN_RAD", "CartesianRequest", "JointPath", "MotionPlan",
            "MotionPlanner", "MotionRequest", "OnlinePlanner", "PlannerOptions",
-           "limit_margin", "plan_to_pose"]
+           "StartRequest", "limit_margin", "plan_to_pose"]
 
 _OPTIONS = TrajectoryOptions(knots=5)
 CLEARANCES_M = (0.01, 0.004, 0.0)
@@ -124,6 +130,29 @@ class CartesianRequest:
 
 
 @dataclass(frozen=True, eq=False)
+class StartRequest:
+    """Is ``robot``'s measured configuration clear of the scene as measured, before it moves?
+
+    The executor asks this once, before the first tick: a start inside an object (a home
+    posture with the fingers in a shut microwave door) would meet the first set-point with
+    the contact's full force. The rule is ``plan --check``'s first state
+    (:func:`costeer.motion.motion_check.start_collision`).
+    """
+
+    robot: str
+    link: str
+    """The hand link (``panda_hand``), which carries the ``held`` objects."""
+    joint_names: tuple[str, ...]
+    q: np.ndarray
+    finger_names: tuple[str, ...] = ()
+    fingers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    held: tuple[str, ...] = ()
+    """Objects the world state says the hand holds: they ride on ``link``, not in the scene."""
+    allowance_m: float = 0.0
+    """A penetration no deeper than this is touching, not a start inside the object [m]."""
+
+
+@dataclass(frozen=True, eq=False)
 class JointPath:
     """Joint-space samples of a planned motion, timed at full speed.
 
@@ -139,7 +168,10 @@ class JointPath:
     time_s: np.ndarray
     """(N,) increasing from 0 [s]."""
     method: str = "trajectory"
-    """``trajectory`` (the smooth optimum) or ``path`` (RRT-Connect around the scene)."""
+    """``trajectory`` (the smooth optimum), ``path`` (RRT-Connect around the scene),
+    ``checked`` (the whole-SCT check's motion), ``approved`` (an operator's) or
+    ``cartesian`` (the configurations a Cartesian state's path was checked with: the
+    controller's posture targets)."""
     min_distance_m: float | None = None
     """Closest approach to the scene along the path (None: nothing within 5 cm)."""
     clearance_m: float = 0.0
@@ -184,9 +216,10 @@ class MotionPlan:
 class MotionPlanner(Protocol):
     """What the executor asks for a point-to-point motion (see the module docstring).
 
-    A planner may also offer ``check_cartesian(CartesianRequest) -> MotionPlan``
-    (:class:`OnlinePlanner` does): the executor then checks each Cartesian state at its
-    entry as the whole-SCT check does."""
+    A planner may also offer ``check_cartesian(CartesianRequest) -> MotionPlan`` and
+    ``check_start(StartRequest) -> MotionPlan`` (:class:`OnlinePlanner` does): the executor
+    then checks each Cartesian state at its entry as the whole-SCT check does, and refuses
+    to start from a measured configuration inside the scene."""
 
     def plan(self, request: MotionRequest) -> MotionPlan:
         ...
@@ -296,7 +329,10 @@ class OnlinePlanner:
     def check_cartesian(self, request: CartesianRequest) -> MotionPlan:
         """Follow a Cartesian state's path from the measured configuration, as the check
         does (:func:`costeer.motion.cartesian.check_cartesian`: IK waypoints, no jumps, the
-        workspace box, collisions with the scene as measured); ``path`` stays None."""
+        workspace box, collisions with the scene as measured). When it can be followed,
+        ``path`` holds the configurations the check followed it with (method
+        ``cartesian``, timed by the fastest joint alone): the executor gives them to the
+        Cartesian controller as its posture targets, so that the arm moves through them."""
         t0 = time.perf_counter()
         model = self.models.get(request.robot)
         if model is None:
@@ -312,8 +348,25 @@ class OnlinePlanner:
                                       min_distance_m=-request.contact_allowance_m,
                                       workspace=request.workspace,
                                       relax=(request.relax_position_m, request.relax_angle_rad))
-        return MotionPlan(verdict.ok, verdict.reason, None, time.perf_counter() - t0,
+        path = None
+        if verdict.ok and verdict.path_q is not None:
+            path = self._joint_path(model, verdict.path_q, request.joint_names, request.link,
+                                    "cartesian", verdict.min_distance_m, 0.0)
+        return MotionPlan(verdict.ok, verdict.reason, path, time.perf_counter() - t0,
                           relaxed=verdict.relaxation_text())
+
+    def check_start(self, request: StartRequest) -> MotionPlan:
+        """Whether the measured start is clear of the scene as measured (moving parts and
+        loose objects where they are, the held ones on the hand); ``path`` stays None, the
+        reason names the pair and the depth when it is not."""
+        t0 = time.perf_counter()
+        model = self.models.get(request.robot)
+        if model is None:
+            return self._no_model(request.robot)
+        q0 = _full_q(model, request)
+        with self._scene(model, request, q0, swept=False):
+            reason = start_collision(model, q0, request.allowance_m, "the measured start")
+        return MotionPlan(not reason, reason or "ok", None, time.perf_counter() - t0)
 
     def _no_model(self, robot: str) -> MotionPlan:
         return MotionPlan(False, f"no motion model for robot {robot!r} "
@@ -321,7 +374,8 @@ class OnlinePlanner:
                           unsupported=True)
 
     @contextmanager
-    def _scene(self, model: KinematicModel, request: MotionRequest | CartesianRequest,
+    def _scene(self, model: KinematicModel,
+               request: MotionRequest | CartesianRequest | StartRequest,
                q0: np.ndarray, swept: bool = True) -> Iterator[None]:
         """The live scene in ``model`` for one request: moving parts and loose objects where
         they are measured, the held ones on the commanded link. ``swept``: with the copies
@@ -354,18 +408,27 @@ class OnlinePlanner:
     def _timed(self, model: KinematicModel, trajectory: TrajectoryResult,
                request: MotionRequest, method: str, min_distance_m: float | None,
                clearance_m: float) -> JointPath:
-        qs = samples_along(trajectory)
-        poses = [model.fk(q, request.link) for q in qs]
-        columns = [model.index(n) for n in request.joint_names]
+        return self._joint_path(model, samples_along(trajectory), request.joint_names,
+                                request.link, method, min_distance_m, clearance_m,
+                                request.max_speed_m_s, request.max_rate_rad_s)
+
+    def _joint_path(self, model: KinematicModel, qs: np.ndarray, joint_names: Sequence[str],
+                    link: str, method: str, min_distance_m: float | None, clearance_m: float,
+                    max_speed_m_s: float = math.inf, max_rate_rad_s: float = math.inf
+                    ) -> JointPath:
+        """Configurations ``qs`` (model positions) as a :class:`JointPath` over
+        ``joint_names``, each step timed by the slowest of its fastest joint at
+        ``joint_speed_rad_s``, the link at ``max_speed_m_s`` and ``max_rate_rad_s``."""
+        poses = [model.fk(q, link) for q in qs]
+        columns = [model.index(n) for n in joint_names]
         arm = np.asarray(qs)[:, columns]
         times = [0.0]
         for i in range(1, len(arm)):
             dq = float(np.max(np.abs(arm[i] - arm[i - 1]), initial=0.0))
             d_m, d_rad = poses[i - 1].distance_to(poses[i])
             times.append(times[-1] + max(dq / self.joint_speed_rad_s,
-                                         d_m / request.max_speed_m_s,
-                                         d_rad / request.max_rate_rad_s, 1e-6))
-        return JointPath(request.joint_names, readonly(arm), tuple(poses),
+                                         d_m / max_speed_m_s, d_rad / max_rate_rad_s, 1e-6))
+        return JointPath(tuple(joint_names), readonly(arm), tuple(poses),
                          readonly(np.asarray(times)), method, min_distance_m, clearance_m)
 
 
@@ -438,7 +501,8 @@ def _named_rows(model: KinematicModel, names: Sequence[str], rows_q: np.ndarray)
     return full
 
 
-def _full_q(model: KinematicModel, request: MotionRequest | CartesianRequest) -> np.ndarray:
+def _full_q(model: KinematicModel, request: MotionRequest | CartesianRequest | StartRequest
+            ) -> np.ndarray:
     """The model's configuration for the measured arm joints and fingers."""
     q = np.array(model.nominal_q, dtype=float)
     names: Sequence[str] = (*request.joint_names, *request.finger_names)
