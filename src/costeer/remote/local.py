@@ -21,10 +21,12 @@ def free_udp_port(host: str = "127.0.0.1") -> int:
 
     A port the kernel hands out for ``bind(0)`` lies in its ephemeral range, where any socket
     that sends before binding (LCM's, a browser's, Ray's) may take it before our endpoint binds
-    it: a CI run lost a shaper test that way. Ports below the range are only ever taken by an
-    explicit bind, so probing them is safe from that race.
+    it: a CI run lost a shaper test that way. Ports just below the range are only ever taken
+    by an explicit bind, so probing them is safe from that race (the 2,000 ports under it stay
+    clear of LCM's default 7667 and of the low ports other services are configured on).
     """
-    low, high = _EPHEMERAL_LOW, _ephemeral_start()
+    high = _ephemeral_start()
+    low = high - _PROBE_SPAN
     start = low + (os.getpid() * 7919 + next(_probe)) % (high - low)
     for i in range(high - low):
         port = low + (start - low + i) % (high - low)
@@ -39,7 +41,7 @@ def free_udp_port(host: str = "127.0.0.1") -> int:
     raise OSError(f"no free UDP port on {host} in {low}-{high - 1}")
 
 
-_EPHEMERAL_LOW = 20000
+_PROBE_SPAN = 2000
 _probe = itertools.count(0, 97)
 
 
@@ -47,7 +49,7 @@ def _ephemeral_start() -> int:
     """The first port of the kernel's ephemeral range (Linux's default when it cannot be read)."""
     try:
         with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
-            return max(_EPHEMERAL_LOW + 1000, int(f.read().split()[0]))
+            return max(2 * _PROBE_SPAN, int(f.read().split()[0]))
     except (OSError, ValueError, IndexError):
         return 32768
 
