@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy.typing as npt
 
@@ -69,8 +69,6 @@ class CollisionQueries:
         objects held on them may; with either, the arm's other links stay checked against
         it (the open door an elbow pushes). Both empty: every robot part may.
         """
-        from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
-
         wanted = tuple(f"world:{p}/" for p in prefixes)
         by_name = self._geometry_by_name
         objects = [g for n, g in by_name.items() if n.startswith(wanted)] if wanted else []
@@ -82,14 +80,8 @@ class CollisionQueries:
         if not objects:
             yield
             return
-        manager = self.scene_graph.collision_filter_manager(
-            self.scene_graph.GetMyMutableContextFromRoot(self.root_context))
-        filter_id = manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
-            GeometrySet(robot), GeometrySet(objects)))
-        try:
+        with self._excluded(robot, objects):
             yield
-        finally:
-            manager.RemoveDeclaration(filter_id)
 
     @contextmanager
     def ignore_bodies(self, bodies: Iterable[str]) -> Iterator[None]:
@@ -97,8 +89,6 @@ class CollisionQueries:
         them) leaves distance queries and minimum-distance constraints: they see the arm's
         other links (a Cartesian path's posture, chosen clear of the scene while the hand's
         pose is the path's, :mod:`costeer.motion.cartesian`)."""
-        from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
-
         owners = frozenset(bodies)
         by_name = self._geometry_by_name
         robot = [g for n, g in by_name.items() if not n.startswith("world:")
@@ -106,10 +96,19 @@ class CollisionQueries:
         if not robot:
             yield
             return
+        with self._excluded(robot, list(by_name.values())):
+            yield
+
+    @contextmanager
+    def _excluded(self, a: list[Any], b: list[Any]) -> Iterator[None]:
+        """Within the block, no collision or distance query sees a pair of geometry ``a`` x
+        ``b`` (a transient Drake collision filter, removed on exit)."""
+        from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+
         manager = self.scene_graph.collision_filter_manager(
             self.scene_graph.GetMyMutableContextFromRoot(self.root_context))
         filter_id = manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
-            GeometrySet(robot), GeometrySet(list(by_name.values()))))
+            GeometrySet(a), GeometrySet(b)))
         try:
             yield
         finally:
