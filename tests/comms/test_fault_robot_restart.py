@@ -37,7 +37,10 @@ def test_a_restarted_robot_side_shows_disconnected_and_loses_no_log(tmp_path, li
         report = json.loads(out.strip().splitlines()[-1])
         assert not report["success"] and report["phase"] == "lost", report
         assert "robot restarted" in report["reason"]
-        assert "robot disconnected: no state or heartbeat" in err.read_text()
+        # the station shows the loss: a silent gap as "disconnected" (when supervisord takes
+        # longer than the 2 s heartbeat timeout to restart it), the restart itself always
+        shown = err.read_text()
+        assert "robot lost: robot restarted" in shown, shown
     text = (rig.logs / "robot.jsonl").read_text()
     assert text.endswith("\n")
     events = [json.loads(line) for line in text.splitlines()]  # every line whole

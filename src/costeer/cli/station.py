@@ -113,6 +113,9 @@ def command(world_path: str | None, cats_dir: str | None, goal: str | None,
         click.echo("station: watching for an executing SCT", err=True)
     report = run_station(world, library, parsed, run, on_tick=tick,
                          say=lambda text: click.echo(text, err=True))
+    if report.phase == "lost" and not quiet:
+        # a fast restart may leave no silent gap to show as "disconnected": say why it ended
+        click.echo(f"robot lost: {report.reason}", err=True)
     click.echo(json.dumps(report.to_dict()))
     return 0 if report.success else 5
 
