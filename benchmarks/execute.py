@@ -25,6 +25,7 @@ the same seeds give the same JSON.
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from pathlib import Path
@@ -289,7 +290,8 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread:
         }
         results.append(entry)
         rows.append((d, r, s, entry["motion"], len(mine),
-                     f"{entry['rejected_rate']:.0%}", f"{entry['success_rate']:.0%}",
+                     _percent(entry["rejected_rate"]),
+                     "-" if s == "check" else _percent(entry["success_rate"]),
                      times["median"], entry["constraint_violations"]["runs_with_any"],
                      entry["recoveries"]))
     print_table(("demo", "robot", "source", "motion", "runs", "rejected", "success",
@@ -331,6 +333,11 @@ def command(runs: int, demos: str, sources: str, jobs: int, motion: str, spread:
         out["tick_ms_cartesian"] = {"median": base["median"], "p99": base.get("p99"),
                                     "ticks": len(ticks[False])}
     write_json(json_out, out)
+
+
+def _percent(rate: float) -> str:
+    """A rate as a table cell: "-" when there was nothing to count (nan)."""
+    return "-" if math.isnan(rate) else f"{rate:.0%}"
 
 
 def _summary_or_nan(values: list[float]) -> dict[str, float]:

@@ -26,7 +26,7 @@ import numpy as np
 from costeer.motion.online import MotionPlan, MotionRequest
 from costeer.motion.trajectory import TrajectoryResult
 
-__all__ = ["CheckedMotions", "Tolerance"]
+__all__ = ["CheckedMotions", "Tolerance", "differs_from"]
 
 
 @dataclass(frozen=True)
@@ -82,19 +82,30 @@ class CheckedMotions:
     def differs(self, traj: TrajectoryResult, names: tuple[str, ...],
                 request: MotionRequest) -> str:
         """Why the measured state is not the one the check planned ``traj`` from ('' if it is)."""
-        tol = self.tolerance
-        index = {n: i for i, n in enumerate(names)}
-        if any(n not in index for n in request.joint_names):
-            return "the checked motion does not name every arm joint"
-        start = np.array([traj.knots_q[0][index[n]] for n in request.joint_names])
-        dq = float(np.max(np.abs(start - np.asarray(request.q, float)), initial=0.0))
-        if dq > tol.start_rad:
-            return f"the arm is {dq:.3f} rad from the checked motion's start"
-        found = self.inner.goal_distance(request, names, traj.knots_q[-1])
-        if found is None:
-            return "no model to compare the checked motion's end"
-        d_m, d_rad = found
-        if d_m > tol.goal_m or d_rad > tol.goal_rad:
-            return (f"the goal as measured is {d_m * 1e3:.0f} mm, {np.degrees(d_rad):.1f} deg "
-                    "from the checked motion's end")
-        return ""
+        return differs_from(self.inner, self.tolerance, names, traj.knots_q, request, "checked")
+
+
+def differs_from(planner: Any, tolerance: Tolerance, names: tuple[str, ...],
+                 knots_q: Any, request: MotionRequest, what: str) -> str:
+    """Why the measured state is not the one a motion (``knots_q`` over ``names``) was
+    planned from ('' if it is): the arm beyond ``tolerance.start_rad`` of its start, or the
+    goal as measured (``planner.goal_distance``) beyond ``goal_m`` / ``goal_rad`` of its end.
+    ``what`` names the motion in the reason ("checked", "approved")."""
+    index = {n: i for i, n in enumerate(names)}
+    if any(n not in index for n in request.joint_names):
+        return f"the {what} motion does not name every arm joint"
+    start = np.array([knots_q[0][index[n]] for n in request.joint_names], float)
+    dq = float(np.max(np.abs(start - np.asarray(request.q, float)), initial=0.0))
+    if dq > tolerance.start_rad:
+        return (f"the arm is {dq:.3f} rad from the {what} motion's start "
+                f"(tolerance {tolerance.start_rad:g} rad)")
+    distance = getattr(planner, "goal_distance", None)
+    found = distance(request, names, knots_q[-1]) if distance is not None else None
+    if found is None:
+        return f"no model to compare the {what} motion's end"
+    d_m, d_rad = found
+    if d_m > tolerance.goal_m or d_rad > tolerance.goal_rad:
+        return (f"the goal as measured is {d_m * 1e3:.0f} mm, {np.degrees(d_rad):.1f} deg "
+                f"from the {what} motion's end (tolerance {tolerance.goal_m * 1e3:g} mm, "
+                f"{np.degrees(tolerance.goal_rad):.1f} deg)")
+    return ""

@@ -32,12 +32,12 @@ obeys Stop.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from costeer.comms.lcmtypes import costeer_lcm as t
+from costeer.motion.checked_motions import Tolerance, differs_from
 from costeer.motion.online import MotionPlan, MotionRequest
 from costeer.remote.bus import Bus, now_us
 from costeer.remote.guard import Shutdown
@@ -47,21 +47,6 @@ __all__ = ["ApprovalGate", "ApprovingPlanner", "Tolerance"]
 
 AWAITING = "awaiting_approval"
 """The hold reason the robot state shows while a replanned motion waits for the operator."""
-
-
-@dataclass(frozen=True)
-class Tolerance:
-    """How far the measured state may be from an approved motion's and it still runs."""
-
-    start_rad: float = 0.1
-    """Largest joint difference between the measured arm and the motion's start [rad]
-    (demo 1 supervised: 0.057 rad at the third motion, the arm's posture after the
-    Cartesian states before it, which resolve its redundancy their own way). The approved
-    knots are then followed with the first one moved to the measured arm: no jump."""
-    goal_m: float = 0.01
-    """Distance between the motion's end and the goal as measured now [m]."""
-    goal_rad: float = 0.05
-    """Angle between them [rad] (about 3 degrees)."""
 
 
 class ApprovalGate:
@@ -201,21 +186,5 @@ class ApprovingPlanner:
 
     def _differs(self, motion: ApprovedMotion, request: MotionRequest) -> str:
         """Why the measured state is not the one ``motion`` was planned from ('' when it is)."""
-        tol = self.gate.tolerance
-        start = motion.at(request.joint_names, 0)
-        if np.isnan(start).any():
-            return "the approved motion does not name every arm joint"
-        dq = float(np.max(np.abs(start - np.asarray(request.q, float)), initial=0.0))
-        if dq > tol.start_rad:
-            return (f"the arm is {dq:.3f} rad from the approved motion's start "
-                    f"(tolerance {tol.start_rad:g} rad)")
-        distance = getattr(self.inner, "goal_distance", None)
-        found = distance(request, motion.names, motion.knots_q[-1]) if distance else None
-        if found is None:
-            return "the robot side has no model to compare the approved motion's end"
-        d_m, d_rad = found
-        if d_m > tol.goal_m or d_rad > tol.goal_rad:
-            return (f"the goal as measured is {d_m * 1e3:.0f} mm, {np.degrees(d_rad):.1f} deg "
-                    f"from the approved motion's end (tolerance {tol.goal_m * 1e3:g} mm, "
-                    f"{np.degrees(tol.goal_rad):.1f} deg)")
-        return ""
+        return differs_from(self.inner, self.gate.tolerance, motion.names, motion.knots_q,
+                            request, "approved")
