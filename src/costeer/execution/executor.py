@@ -32,12 +32,14 @@ from costeer.execution.effects import (
     missing,
     pressed_effect,
 )
+from costeer.execution.grasp_check import asserted_holds, grasp_fault
 from costeer.execution.log import EventLog
 from costeer.execution.monitors import Fault, GraspWatch, SafetyLimits
 from costeer.execution.observation import Observation
 from costeer.execution.recovery import MOTION_FAULTS, Recovery
 from costeer.execution.sources.arbiter import Arbiter
 from costeer.execution.ticks import Tick, TickOutcome
+from costeer.execution.transitions import FINGER_TOLERANCE
 from costeer.geometry import Pose
 from costeer.motion.online import MotionPlanner, StartRequest
 from costeer.robot.interface import Robot, RobotState
@@ -46,13 +48,18 @@ from costeer.sct.model import SCT, SCTBlock, SCTState
 from costeer.world.facts import Atom, Literal
 from costeer.world.state import WorldState
 
-__all__ = ["START_ALLOWANCE_M", "ExecutionResult", "Executor", "ExecutorConfig", "Failure"]
+__all__ = ["RELEASE_MAX_S", "START_ALLOWANCE_M", "ExecutionResult", "Executor", "ExecutorConfig",
+           "Failure"]
 
 START_ALLOWANCE_M = 0.002
 """How deep the measured start may penetrate the scene as measured before execution refuses
 to start [m]: touching (fingertips resting on a surface, within the models' and the
 measurement's error) is allowed, being inside an object is not. ``plan --check`` allows none
 at home (``docs/execution.md``, "Safety")."""
+
+RELEASE_MAX_S = 3.0
+"""How long the fingers may take to open after a missed grasp [s] (the Jaco's: about 1.5 s
+from closed)."""
 
 
 @dataclass(frozen=True)
@@ -334,6 +341,8 @@ class Executor:
             block = block_ends.get(state.index)
             press = block is not None and bool(pressed_effect(state, block))
             outcome, T_w_hand_set = self._run_state(state, T_w_hand_set, t_start, press)
+            if outcome.fault is None and block is not None:
+                outcome = self._grasp_held(state, block, outcome)
             if outcome.fault is not None:
                 return outcome.fault, T_w_hand_set
             self.states_done += 1
@@ -375,6 +384,47 @@ class Executor:
                            cause=outcome.cause, duration_s=outcome.duration_s,
                            source=self.arbiter.active)
         return outcome, runner.T_w_hand_set
+
+    def _grasp_held(self, state: SCTState, block: SCTBlock,
+                    outcome: TickOutcome) -> TickOutcome:
+        """A grasp's fingers, measured before its block asserts the hold: a finger that
+        closed on nothing fails the state (:mod:`costeer.execution.grasp_check`)."""
+        predicate = self.config.limits.held_predicate
+        if state.target.kind != "fingers" or not asserted_holds(block, state.robot, predicate):
+            return outcome
+        snap = self.robot.state([self.hand_frame])
+        fault = grasp_fault(state, block, self.robot.info, snap.fingers, predicate,
+                            snap.time_s)
+        self.log.write("grasp_checked", snap.time_s, self.tick, state=state.index,
+                       fingers=[round(float(v), 4) for v in snap.fingers], held=fault is None)
+        if fault is None:
+            return outcome
+        self._release(state)
+        return TickOutcome(fault=fault)
+
+    def _release(self, state: SCTState) -> None:
+        """After a missed grasp: the fingers back to where the action opened them, the arm
+        held, before recovery reads the scene. A finger left pressing on the object's side
+        keeps it off its rest; opened later, at the next plan's first state, it pushed the
+        mug 8 cm from where recovery had measured it (Jaco demo 1, wide seed 9)."""
+        opened = [s for s in self.sct.states[:state.index]
+                  if s.action_index == state.action_index and s.target.kind == "fingers"
+                  and s.target.fingers is not None]
+        if not opened:
+            return
+        target = np.asarray(opened[-1].target.fingers, dtype=float)
+        self.robot.hold()
+        self.robot.command_fingers(target)
+        waited = 0.0
+        while waited < RELEASE_MAX_S:
+            fingers = self.robot.state(()).fingers
+            if fingers.shape != target.shape or \
+                    float(np.max(np.abs(fingers - target))) <= FINGER_TOLERANCE:
+                break
+            self.robot.step(EFFECT_POLL_S)
+            waited += EFFECT_POLL_S
+        self.log.write("fingers_released", self.robot.time_s, self.tick, state=state.index,
+                       fingers=[round(float(v), 4) for v in self.robot.state(()).fingers])
 
     def _observed(self, literals: tuple[Literal, ...]) -> list[Literal]:
         """Hold still up to :data:`EFFECT_WAIT_S` until the estimate shows ``literals``;

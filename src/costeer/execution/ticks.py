@@ -392,7 +392,10 @@ class Tick:
                          f"behind its set-point without moving for {limits.not_tracking_s:g} s "
                          "(blocked, or at a joint limit)", self.state.index, now,
                          recoverable=True)
-        if self.held:
+        if self.held and self.state.target.kind != "fingers":
+            # A state that moves the fingers while holding opens them to release: the object
+            # settling in the opening hand is what it does, not a slip (a mug set down tilted
+            # in the microwave moved 3 cm in the hand as the fingers let go).
             poses = {n: snap.frames[n] for n in self.held if n in snap.frames}
             slipped = ex.grasps.update(self.held, snap.frames[ex.hand_frame], poses)
             if slipped is not None:
