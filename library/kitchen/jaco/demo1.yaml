@@ -76,6 +76,19 @@ instances:
           # 8 cm inside the opening at most, clear of the door (docs/motion.md).
           place_shortfall: 0.06
           open_hand: {fingers: [0.0, 0.0]}
+          # When the straight insertion is beyond the arm's reach (docs/motion.md): the
+          # Jaco has no joint to spare at a full hand pose, and with the microwave further
+          # away or turned the line ends with the elbow straight short of the stop.
+          alternatives: [place_from_panel_side]
+      place_from_panel_side:
+        edan_arm:
+          # `place` with the approach turned +25 deg about the vertical through the place
+          # point, from the panel's side (+Y), where the arm is: the wrist nearer the
+          # shoulder, the mug's centre (0.030, -0.142) clear of the left wall and the door.
+          pre_place: {xyz: [0.3466, 0.0057, 0.075], rpy: [0, 1.5708, 3.5779]}
+          place: {xyz: [0.12, -0.10, 0.075], rpy: [0, 1.5708, 3.5779]}
+          place_shortfall: 0.06
+          open_hand: {fingers: [0.0, 0.0]}
       close:
         edan_arm:
           # Hand pointing down, fingertips at mid-door height; the sweep stays in the
