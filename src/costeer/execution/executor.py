@@ -32,7 +32,7 @@ from costeer.execution.effects import (
     missing,
     pressed_effect,
 )
-from costeer.execution.grasp_check import asserted_holds, grasp_fault
+from costeer.execution.grasp_check import asserted_holds, grasp_fault, opening_of
 from costeer.execution.log import EventLog
 from costeer.execution.monitors import Fault, GraspWatch, SafetyLimits
 from costeer.execution.observation import Observation
@@ -407,12 +407,9 @@ class Executor:
         held, before recovery reads the scene. A finger left pressing on the object's side
         keeps it off its rest; opened later, at the next plan's first state, it pushed the
         mug 8 cm from where recovery had measured it (Jaco demo 1, wide seed 9)."""
-        opened = [s for s in self.sct.states[:state.index]
-                  if s.action_index == state.action_index and s.target.kind == "fingers"
-                  and s.target.fingers is not None]
-        if not opened:
+        target = opening_of(self.sct.states, state)
+        if target is None:
             return
-        target = np.asarray(opened[-1].target.fingers, dtype=float)
         self.robot.hold()
         self.robot.command_fingers(target)
         waited = 0.0

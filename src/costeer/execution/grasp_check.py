@@ -22,6 +22,8 @@ grasp sets close past the object (``docs/world-format.md``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from costeer.execution.monitors import Fault
@@ -29,7 +31,8 @@ from costeer.execution.transitions import FINGER_TOLERANCE
 from costeer.robot.interface import RobotInfo
 from costeer.sct.model import SCTBlock, SCTState
 
-__all__ = ["GRASP_MISS_FRACTION", "asserted_holds", "fingers_on_nothing", "grasp_fault"]
+__all__ = ["GRASP_MISS_FRACTION", "asserted_holds", "fingers_on_nothing", "grasp_fault",
+           "opening_of"]
 
 GRASP_MISS_FRACTION = 0.03
 """A closing finger that ends within this fraction of its joint range of its target, beyond
@@ -78,3 +81,13 @@ def grasp_fault(state: SCTState, block: SCTBlock, info: RobotInfo, fingers: np.n
                  f"{', '.join(f'{float(v):g}' for v in target)}) "
                  f"({state.grounded_action}, block {block.name})",
                  state.index, time_s, recoverable=True)
+
+
+def opening_of(states: Sequence[SCTState], state: SCTState) -> np.ndarray | None:
+    """The finger target of the last state before ``state`` in its grounded action that
+    moves the fingers (the approach's opening): where a missed grasp's fingers go back to
+    before recovery reads the scene; None when the action has none."""
+    opened = [s.target.fingers for s in states[:state.index]
+              if s.action_index == state.action_index and s.target.kind == "fingers"
+              and s.target.fingers is not None]
+    return np.asarray(opened[-1], dtype=float) if opened else None
