@@ -128,12 +128,15 @@ class ActiveState:
     def enter(cls, state: SCTState, hand_frame: str, frames: Mapping[str, Pose],
               T_w_hand_set: Pose, force_w: np.ndarray, time_s: float,
               shaping: Shaping | None = None, path: PathShape | None = None,
-              workspace: Box | None = None) -> ActiveState:
+              workspace: Box | None = None, T_hand_grip: Pose | None = None
+              ) -> ActiveState:
         """Build the runtime of ``state`` from the frames read at entry.
 
         ``frames`` holds the poses of :meth:`frames_needed`; ``T_w_hand_set`` is the hand
         link's current set-point (kept continuous from state to state). ``path`` adds
-        retreat and approach via-points to point-to-point motions.
+        retreat and approach via-points to point-to-point motions. ``T_hand_grip``: a
+        state that moves a frame of the hand actuates it as if the hand were there, in the
+        hand's frame (the held object's planned grip, :mod:`costeer.execution.grip`).
         """
         ref = state.motion_ref
         if ref is None:
@@ -143,6 +146,9 @@ class ActiveState:
         else:  # a frame of a held object (a bottle's tip): rigid with the hand while held
             command_frame = hand_frame
             T_link_act = frames[hand_frame].inverse() @ _pose_of(ref, frames)
+        if T_hand_grip is not None and command_frame == hand_frame and \
+                (ref is None or ref.link is not None):
+            T_link_act = T_hand_grip @ T_link_act
         if command_frame not in frames:
             raise ExecutionError(f"state {state.index}: frame {command_frame!r} was not read")
         T_w_link_set = T_w_hand_set if command_frame == hand_frame else frames[command_frame]

@@ -32,6 +32,7 @@ from costeer.execution.effects import (
     missing,
     pressed_effect,
 )
+from costeer.execution.grip import Grips
 from costeer.execution.log import EventLog
 from costeer.execution.monitors import Fault, GraspWatch, SafetyLimits
 from costeer.execution.observation import Observation
@@ -167,6 +168,9 @@ class Executor:
         self.hand_frame = robot.info.hand_frame
         self.wrist_frame = robot.info.wrist_frame
         self.grasps = GraspWatch(self.config.limits)
+        self.grips = Grips()
+        """The planned grip of each held object: states after a grasp put the object where
+        the plan has it (:mod:`costeer.execution.grip`)."""
         self.tick = 0
         self.states_done = 0
         self.recoveries = 0

@@ -17,6 +17,7 @@ from costeer.errors import CosteerError
 from costeer.execution.active import ActiveState
 from costeer.execution.command import Command
 from costeer.execution.follow import PathFollower
+from costeer.execution.grip import corrects
 from costeer.execution.mappings import PathStartStop
 from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
@@ -49,6 +50,12 @@ STOP_AT_THRESHOLD = ("displacement", "angle_reached")
 (the set-point goes to the measured pose), as the force transitions' do and as ``plan
 --check`` predicts it: a door swung to ``threshold`` is left at ``threshold``, not where the
 set-point leading the arm was (1.255 rad for the cupboard's 1.2)."""
+REACHED = ("pose_reached", "position_reached")
+"""Transitions on reaching the target within a tolerance: a state that follows a planned
+path takes them at the path's end, not on the way (within 5 mm and 3 deg of it): the check
+plans the next state from the goal, and the set-point the next state starts from would
+keep the difference (demo 2's wide seed 24: the place's line began 1 deg turned, the mug
+in the microwave's base on it)."""
 FOLLOW_SETTLE_S = 1.0
 """After a planned path ends, the transition has this long [s] before the state goes on
 with a straight Cartesian motion to the target (the target moved, or tracking fell short)."""
@@ -78,9 +85,12 @@ class Tick:
         self.frames = tuple(dict.fromkeys((*needed, ex.wrist_frame, *held)))
         self.held = held
         snap = robot.state(self.frames)
+        ex.grips.update(held, ex.sct.states, state.index)
+        grip = (ex.grips.correction(held, snap.frames[ex.hand_frame], snap.frames)
+                if corrects(state, held) else None)
         self.active = ActiveState.enter(state, ex.hand_frame, snap.frames, T_w_link_set,
                                         self._force_w(snap), snap.time_s, ex.config.shaping,
-                                        ex.config.path, ex.config.limits.workspace)
+                                        ex.config.path, ex.config.limits.workspace, grip)
         self.T_w_set = self.active.T_w_entry_set
         self.T_w_link_set = self.active.link_for(self.T_w_set)
         self.follow: PathFollower | None = None
@@ -182,6 +192,8 @@ class Tick:
         if fault is None:
             cause = check_transition(self.state.transition, self._inputs(snap, obs, measured),
                                      press=self.press is not None)
+            if cause in REACHED and self.follow is not None and not self.follow.at_end:
+                cause = None  # within tolerance on the way: the planned path ends at the goal
             if cause is None and obs.state_time_s > self.state.transition.timeout_s:
                 fault = Fault("timeout", f"{self.state.operation} not done after "
                               f"{self.state.transition.timeout_s:g} s "
