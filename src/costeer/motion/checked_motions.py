@@ -11,7 +11,12 @@ follows the check's motion of a state, as the operator's approved motions are fo
 (:mod:`costeer.remote.approval`), when the measured state is the one the check planned it
 from (the arm within :attr:`Tolerance.start_rad` of its start, the goal as measured within
 :attr:`Tolerance.goal_m` / ``goal_rad`` of its end) and the SCT is still the checked one;
-otherwise it plans afresh from the measured state, as before.
+otherwise it plans afresh from the measured state, as before. The checked motion's last
+knot is moved onto the goal as measured (IK seeded with it, within a step of it) when they
+differ: the goal of a state that carries an object moves with the object's measured grip
+(:mod:`costeer.execution.grip`: demo 2's wide seed 24, the mug 7 mm further out in the hand
+and turned 1.1 deg), and a motion that ended where the check's did would leave the object
+there, the line after it holding the turn.
 """
 
 from __future__ import annotations
@@ -23,10 +28,16 @@ from typing import Any
 
 import numpy as np
 
+from costeer.motion.constraints import PoseConstraint
+from costeer.motion.frames import LinkFrame
+from costeer.motion.ik import solve_ik
 from costeer.motion.online import MotionPlan, MotionRequest
+from costeer.motion.program import SolverOptions
 from costeer.motion.trajectory import TrajectoryResult
 
 __all__ = ["CheckedMotions", "Tolerance"]
+
+_NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
 
 
 @dataclass(frozen=True)
@@ -40,6 +51,16 @@ class Tolerance:
     """Distance between the checked motion's end and the goal as measured now [m]."""
     goal_rad: float = 0.05
     """Angle between them [rad]."""
+    end_m: float = 0.001
+    """Distance beyond which the motion's last knot is moved onto the goal [m]."""
+    end_rad: float = 0.01
+    """Angle beyond which it is [rad]."""
+    on_goal_m: float = 2e-4
+    """How near the goal the moved knot puts the link [m]: the next state starts from this
+    set-point and a line keeps its rotation (a knot moved to within ``end_rad`` left the
+    mug 1 deg turned on demo 2's place line)."""
+    on_goal_rad: float = 2e-3
+    """The angle of the moved knot from the goal [rad]."""
 
 
 class CheckedMotions:
@@ -73,11 +94,38 @@ class CheckedMotions:
                                    strict=True):
                 if name in index:
                     knots[0, index[name]] = value
+            knots[-1] = self.end_at_goal(request, names, knots[-1])
             path = self.inner.path_from_knots(request, names, np.asarray(traj.times_s),
                                               knots, method="checked")
             if path is not None:
                 return MotionPlan(True, "as checked", path, time.perf_counter() - t0)
         return self.inner.plan(request)
+
+    def end_at_goal(self, request: MotionRequest, names: tuple[str, ...],
+                    q_end: np.ndarray) -> np.ndarray:
+        """``q_end`` (the positions ``names``) moved onto ``request``'s goal when it ends
+        further than :attr:`Tolerance.end_m` / ``end_rad`` from it, by IK seeded with it and
+        no joint further than :attr:`Tolerance.start_rad` from it; else ``q_end``."""
+        tol = self.tolerance
+        found = self.inner.goal_distance(request, names, q_end)
+        model = getattr(self.inner, "models", {}).get(request.robot)
+        if found is None or model is None or (found[0] <= tol.end_m
+                                               and found[1] <= tol.end_rad):
+            return q_end
+        q = np.array(model.nominal_q, float)
+        at = [(j, model.index(n)) for j, n in enumerate(names) if n in model.position_names]
+        for j, i in at:
+            q[i] = q_end[j]
+        c = PoseConstraint(LinkFrame(request.link), request.T_w_link_goal,
+                           position_tol_m=tol.on_goal_m, angle_tol_rad=tol.on_goal_rad,
+                           name="target")
+        ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
+        moved = np.array(q_end, float)
+        for j, i in at:
+            moved[j] = ik.q[i]
+        if not ik.ok or float(np.max(np.abs(moved - q_end), initial=0.0)) > tol.start_rad:
+            return q_end
+        return moved
 
     def differs(self, traj: TrajectoryResult, names: tuple[str, ...],
                 request: MotionRequest) -> str:
