@@ -43,7 +43,7 @@ from costeer.robot.controllers import DEFAULT_LIMITS
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["ARM_CLEARANCE_M", "CONTACT_ALLOWANCE_M", "SELF_CLEARANCE_M", "TRACK_M",
+__all__ = ["ARM_CLEARANCE_M", "CONTACT_ALLOWANCE_M", "HELD_GRAZE_M", "SELF_CLEARANCE_M", "TRACK_M",
            "TRACK_RAD", "advance", "arm_clearance", "check_cartesian", "place_contact",
            "waypoints"]
 
@@ -80,6 +80,17 @@ waypoint's configuration (the controller follows the check's postures,
 while something is held the target is part of the scene the arm's links are kept from
 (:func:`place_contact`: the cupboard's open door, which link 5 pushed 0.08 rad in the run
 when the check's posture had it 2.4 cm into the door)."""
+
+HELD_GRAZE_M = 0.001
+"""How deep execution's check at a state's entry lets a held object graze what the state
+may not touch along a Cartesian path [m] (``plan --check`` lets it graze nothing): the
+check plans with the grip the grasp target gives, execution moves the hand so that the
+object follows the checked path (:mod:`costeer.execution.grip`), and what it still cannot
+resolve (the object turning in the fingers during a state, the arm lagging its set-point)
+is about a tenth of a millimetre on demo 2's place. A place line the check accepted with
+the mug's handle 0.07 mm from the microwave's base (wide seed 24) then failed at its entry,
+the handle 0.04 mm in it on the measured line: a difference the measurements do not
+resolve, not a collision the check missed."""
 
 _STEP_M = 0.01
 _STEP_RAD = 0.05
@@ -254,10 +265,12 @@ def _self_blocked(model: KinematicModel, qs: Sequence[np.ndarray]) -> tuple[floa
 def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
                     path: Sequence[Pose], *, collisions: bool, min_distance_m: float = 0.0,
                     workspace: Box | None = None, relax: tuple[float, float] = (0.0, 0.0),
-                    may_touch: Sequence[str] = (), held: Sequence[str] = ()
-                    ) -> MotionVerdict:
+                    may_touch: Sequence[str] = (), held: Sequence[str] = (),
+                    held_graze_m: float = 0.0) -> MotionVerdict:
     """Follow ``path`` (poses of ``c_goal.frame``, the goal last) from ``q_prev``.
 
+    ``held_graze_m``: how deep the held objects may graze what the state may not touch
+    (``plan --check``: 0; execution: :data:`HELD_GRAZE_M`).
     ``may_touch``: the instances the state may touch (:func:`costeer.motion.targets
     .may_touch`), ``held``: the objects on the hand. The postures are chosen clear of
     the scene with the target visible to the arm's links whenever something is held
@@ -273,7 +286,8 @@ def check_cartesian(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConst
     if isinstance(follow, MotionVerdict):  # the nearest ones (demo 2's place, seed 13: link
         return follow                      # 5 in the table either way; chosen, it stuck)
     with model.allow_contact(may_touch):
-        return _judge(model, follow, c_goal, collisions, min_distance_m, workspace)
+        return _judge(model, follow, c_goal, collisions, min_distance_m, workspace,
+                      held_graze_m)
 
 
 def _follow(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
@@ -321,7 +335,7 @@ def _follow(model: KinematicModel, q_prev: np.ndarray, c_goal: PoseConstraint,
 
 def _judge(model: KinematicModel, follow: tuple[list[np.ndarray], tuple[float, float] | None],
            c_goal: PoseConstraint, collisions: bool, min_distance_m: float,
-           workspace: Box | None) -> MotionVerdict:
+           workspace: Box | None, held_graze_m: float = 0.0) -> MotionVerdict:
     """The verdict on the configurations :func:`_follow` found."""
     qs, relaxed = follow
     q = qs[-1]
@@ -338,8 +352,11 @@ def _judge(model: KinematicModel, follow: tuple[list[np.ndarray], tuple[float, f
             return MotionVerdict(False, f"collision on the straight path: {pair} "
                                  f"({distance * 100:.1f} cm)", 0.0, None, distance, "-", q)
         if distance < 0.0:  # the allowance is the arm's: the hand's path is the path itself
-            touch, pair = closest_riding(model, qs[1:], riding_with(model, c_goal.frame.link),
-                                         within_m=0.0)
+            riding = riding_with(model, c_goal.frame.link)
+            touch, pair = closest_riding(model, qs[1:], riding, within_m=0.0, held=False)
+            if touch >= 0.0:  # the hand clear: what it holds, within what is not resolved
+                touch, pair = closest_riding(model, qs[1:], riding, within_m=0.0)
+                touch = 0.0 if touch >= -held_graze_m else touch
             if touch < 0.0:
                 return MotionVerdict(False, f"collision on the straight path: {pair} "
                                      f"({touch * 100:.1f} cm; the hand's own path)", 0.0,

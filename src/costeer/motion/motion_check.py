@@ -143,13 +143,16 @@ def hand_bodies(model: KinematicModel, link: str) -> frozenset[str]:
 
 
 def closest_riding(model: KinematicModel, qs: Iterable[np.ndarray], bodies: frozenset[str],
-                   within_m: float = 0.01) -> tuple[float, str]:
+                   within_m: float = 0.01, held: bool = True) -> tuple[float, str]:
     """(smallest distance [m] within ``within_m``, the pair) between the scene and the
-    geometry on ``bodies`` (and objects held by them) over configurations ``qs``."""
+    geometry on ``bodies`` (and objects held by them, unless ``held`` is False) over
+    configurations ``qs``."""
     best, pair = math.inf, ""
     for q in qs:
         for d, a, b in model.distances(model.clip(q), within_m):
             owners = {n.split(":", 1)[0] for n in (a, b)}
+            if not held and (":held/" in a or ":held/" in b):
+                continue
             if d < best and "world" in owners and owners & bodies:
                 best, pair = d, f"{a.split('::')[-1]} / {b.split('::')[-1]}"
     return best, pair

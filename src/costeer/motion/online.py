@@ -26,7 +26,7 @@ import numpy as np
 
 from costeer.geometry import Box, Pose
 from costeer.motion.attached import allow_start_contact, attach, detach, rest
-from costeer.motion.cartesian import check_cartesian
+from costeer.motion.cartesian import HELD_GRAZE_M, check_cartesian
 from costeer.motion.constraints import JointLimits, PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.model import KinematicModel
@@ -347,7 +347,8 @@ class OnlinePlanner:
                                       min_distance_m=-request.contact_allowance_m,
                                       workspace=request.workspace,
                                       relax=(request.relax_position_m, request.relax_angle_rad),
-                                      may_touch=request.allowed, held=request.held)
+                                      may_touch=request.allowed, held=request.held,
+                                      held_graze_m=HELD_GRAZE_M)
         path = None
         if verdict.ok and verdict.path_q is not None:
             path = self._joint_path(model, verdict.path_q, request.joint_names, request.link,
