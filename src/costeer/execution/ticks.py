@@ -50,12 +50,6 @@ STOP_AT_THRESHOLD = ("displacement", "angle_reached")
 (the set-point goes to the measured pose), as the force transitions' do and as ``plan
 --check`` predicts it: a door swung to ``threshold`` is left at ``threshold``, not where the
 set-point leading the arm was (1.255 rad for the cupboard's 1.2)."""
-REACHED = ("pose_reached", "position_reached")
-"""Transitions on reaching the target within a tolerance: a state that follows a planned
-path takes them at the path's end, not on the way (within 5 mm and 3 deg of it): the check
-plans the next state from the goal, and the set-point the next state starts from would
-keep the difference (demo 2's wide seed 24: the place's line began 1 deg turned, the mug
-in the microwave's base on it)."""
 FOLLOW_SETTLE_S = 1.0
 """After a planned path ends, the transition has this long [s] before the state goes on
 with a straight Cartesian motion to the target (the target moved, or tracking fell short)."""
@@ -192,8 +186,6 @@ class Tick:
         if fault is None:
             cause = check_transition(self.state.transition, self._inputs(snap, obs, measured),
                                      press=self.press is not None)
-            if cause in REACHED and self.follow is not None and not self.follow.at_end:
-                cause = None  # within tolerance on the way: the planned path ends at the goal
             if cause is None and obs.state_time_s > self.state.transition.timeout_s:
                 fault = Fault("timeout", f"{self.state.operation} not done after "
                               f"{self.state.transition.timeout_s:g} s "
