@@ -161,3 +161,30 @@ def test_demo1_turned_minus_20_deg_runs_the_insertion_the_check_accepts(tmp_path
     assert not [e for e in events if e["event"] == "motion_not_planned"]
     checked = {e["state"] for e in events if e["event"] == "path_checked"}
     assert {3, 4, 9, 11, 13} <= checked
+
+
+def test_the_entry_check_follows_the_set_points_path_when_the_arm_lags_it() -> None:
+    """The controller follows the set-point: the path checked at a state's entry starts at
+    the set-point the state begins at (on its line), keeps that set-point's rotation, and has
+    the measured pose's catch-up before it (demo 2's place: the arm 1 cm and 1.5 deg behind
+    at the line's start, the mug on the measured line in the microwave's base)."""
+    from costeer.execution.active import ActiveState
+    from costeer.execution.precheck import cartesian_request
+
+    robot = press_robot()
+    state = press_sct().states[2]  # the push along the contact frame's z
+    T_contact = robot.objects["box"] @ CONTACT.offset
+    T_set = T_contact @ Pose.from_xyz_rpy([0.0, 0.0, -0.08])  # 8 cm back on the line
+    robot.hand = T_set @ Pose.from_xyz_rpy([0.01, 0.0, -0.005], [0.0, 0.0, 0.05])  # lagging
+    snap = robot.state(ActiveState.frames_needed(state, robot.info.hand_frame))
+    active = ActiveState.enter(state, robot.info.hand_frame, snap.frames, T_set,
+                               np.zeros(3), 0.0)
+    request = cartesian_request(state, active, snap, robot.info, (), None)
+    assert request is not None
+    first, goal = request.path_w[0], request.path_w[-1]
+    assert first.distance_to(T_set) == pytest.approx((0.0, 0.0), abs=1e-9)  # catch up first
+    assert np.allclose(goal.translation_m, T_contact.translation_m, atol=1e-9)
+    assert np.allclose(goal.rotation, T_set.rotation, atol=1e-9)  # the set-point's rotation
+    along = [T_contact.inverse() @ T for T in request.path_w]
+    assert all(abs(T.translation_m[0]) < 1e-9 and abs(T.translation_m[1]) < 1e-9
+               for T in along)  # every waypoint on the line

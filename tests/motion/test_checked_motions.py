@@ -65,3 +65,38 @@ def test_elsewhere_or_after_a_replan_the_motion_is_planned_afresh():
     assert not _planner(other_state).plan(_request([0.0, 0.0], state=8)).ok
     assert not (far.followed or moved_goal.followed or replanned.followed
                 or other_state.followed)
+
+
+class PandaInner(Inner):
+    """Measures the goal distance on a real model (the Panda's), as OnlinePlanner does."""
+
+    def __init__(self, model):  # type: ignore[no-untyped-def]
+        super().__init__()
+        self.models = {"arm": model}
+
+    def goal_distance(self, request, names, q_end):  # type: ignore[no-untyped-def]
+        model = self.models["arm"]
+        q = np.array(model.nominal_q, float)
+        for j, n in enumerate(names):
+            q[model.index(n)] = q_end[j]
+        return model.fk(q, request.link).distance_to(request.T_w_link_goal)
+
+
+def test_the_checked_motion_ends_on_the_goal_as_measured(panda) -> None:  # type: ignore[no-untyped-def]
+    """A goal that moved a little since the check (with the held object's measured grip)
+    is where the followed motion ends: its last knot moved onto it, near the checked one."""
+    names = tuple(n for n, a in zip(panda.position_names, panda.active, strict=True) if a)
+    q_end = np.array([panda.nominal_q[panda.index(n)] for n in names])
+    q_full = np.array(panda.nominal_q, float)
+    goal = panda.fk(q_full, "panda_hand") @ Pose.from_xyz_rpy([0.004, -0.003, 0.006],
+                                                             [0.0, 0.02, 0.01])
+    request = MotionRequest("arm", "panda_hand", names, q_end, goal, 0.003, 0.05, seed=12,
+                            state_index=12)
+    planner = CheckedMotions(PandaInner(panda), {}, {"arm": names})
+    moved = planner.end_at_goal(request, names, q_end)
+    d_m, d_rad = planner.inner.goal_distance(request, names, moved)
+    assert d_m <= 2.5e-4 and d_rad <= 2.5e-3
+    assert 0 < np.max(np.abs(moved - q_end)) <= 0.1
+    near = panda.fk(q_full, "panda_hand")  # a goal within a millimetre: the knot stays
+    request = MotionRequest("arm", "panda_hand", names, q_end, near, 0.003, 0.05)
+    assert np.array_equal(planner.end_at_goal(request, names, q_end), q_end)
