@@ -208,3 +208,30 @@ def test_a_back_off_that_folds_the_arm_onto_itself_is_blocked_as_the_controller_
     half = check_cartesian(jaco, q_press, replace(c, target=path[3]), path[:4],
                            collisions=True, min_distance_m=-CONTACT_ALLOWANCE_M)
     assert half.ok, half.reason
+
+
+def test_a_held_object_may_graze_a_millimetre_at_the_entry_check_only(panda_with_table, hand):
+    # a 2 cm cube held 12 cm along the hand's approach, lowered 1.05 cm towards the table:
+    # its bottom 0.5 mm into the top. plan --check lets a held object graze nothing; the
+    # entry check lets it graze HELD_GRAZE_M (what the measured grip leaves unresolved)
+    from costeer.motion import Obstacle
+    from costeer.motion.attached import attach, detach
+    from costeer.motion.cartesian import HELD_GRAZE_M
+
+    T0 = Pose.from_xyz_rpy([0.6, -0.1, 0.86], [np.pi, 0, 0])
+    start = PoseConstraint(hand, T0, position_tol_m=1e-4, angle_tol_rad=1e-3, name="start")
+    ik = solve_ik(panda_with_table, [start], nominal_q=panda_with_table.nominal_q)
+    assert ik.ok
+    q0 = np.array(ik.q)
+    cube = Obstacle("cube/body", "box", (0.02, 0.02, 0.02), T0 @ Pose.from_xyz_rpy([0, 0, 0.12]))
+    held = attach(panda_with_table, "cube", [cube], "panda_hand", q0)
+    try:
+        c = _moved(hand, T0, [0.0, 0.0, -0.0105], tol_m=1e-4, tol_rad=1e-3)
+        verdicts = [check_cartesian(panda_with_table, q0, c, [c.target], collisions=True,
+                                    min_distance_m=-CONTACT_ALLOWANCE_M, held=("cube",),
+                                    held_graze_m=graze) for graze in (0.0, HELD_GRAZE_M)]
+    finally:
+        detach(panda_with_table, held)
+    assert not verdicts[0].ok and "held/cube/body" in verdicts[0].reason
+    assert verdicts[1].ok, verdicts[1].reason
+    assert 0.0 < HELD_GRAZE_M <= 0.001
