@@ -164,10 +164,10 @@ def test_demo1_turned_minus_20_deg_runs_the_insertion_the_check_accepts(tmp_path
 
 
 def test_the_entry_check_follows_the_set_points_path_when_the_arm_lags_it() -> None:
-    """The controller follows the set-point: the path checked at a state's entry is the
-    set-point's from where the state begins (on its line) and keeps that set-point's
-    rotation, not the measured pose's (demo 2's place: the arm 1 cm and 1.5 deg behind at
-    the line's start, the mug on the measured line in the microwave's base)."""
+    """The controller follows the set-point: the path checked at a state's entry starts at
+    the set-point the state begins at (on its line), keeps that set-point's rotation, and has
+    the measured pose's catch-up before it (demo 2's place: the arm 1 cm and 1.5 deg behind
+    at the line's start, the mug on the measured line in the microwave's base)."""
     from costeer.execution.active import ActiveState
     from costeer.execution.precheck import cartesian_request
 
@@ -182,7 +182,7 @@ def test_the_entry_check_follows_the_set_points_path_when_the_arm_lags_it() -> N
     request = cartesian_request(state, active, snap, robot.info, (), None)
     assert request is not None
     first, goal = request.path_w[0], request.path_w[-1]
-    assert first.distance_to(T_set)[0] == pytest.approx(0.01, abs=1e-3)  # 1 cm on from it
+    assert first.distance_to(T_set) == pytest.approx((0.0, 0.0), abs=1e-9)  # catch up first
     assert np.allclose(goal.translation_m, T_contact.translation_m, atol=1e-9)
     assert np.allclose(goal.rotation, T_set.rotation, atol=1e-9)  # the set-point's rotation
     along = [T_contact.inverse() @ T for T in request.path_w]

@@ -12,12 +12,10 @@ so that the planner (``OnlinePlanner.check_cartesian``) can answer it with the s
 measured now, and a state that cannot be followed fails at once (reason logged,
 recovery starts).
 
-The path is the set-point's, as the executor commands it: its waypoints from the set-point
-the state begins at (the previous state's, continuous; on the active constraint, which the
-first tick projects it onto), keeping its rotation where the state holds it, followed from
-the measured arm (a lagging arm joins the moving set-point; it does not go back to where
-the set-point began: with that first waypoint, demo 2's wide seed 23 pressed the just
-grasped mug 3 mm into the microwave's floor on the lift). A path from
+The path is the set-point's, as the executor commands it: from the set-point the state
+begins at (the previous state's, continuous; on the active constraint, which the first tick
+projects it onto), keeping its rotation where the state holds it, with the arm's measured
+pose before it when the arm lags the set-point (it catches up, then follows). A path from
 the measured pose with the measured rotation is not the one the controller follows: demo
 2's wide seed 24, the arm 1 cm and 1.5 deg behind the set-point at the end of the place's
 approach, the mug on that line 2 mm in the microwave's base, on the set-point's line clear.
@@ -28,7 +26,7 @@ from __future__ import annotations
 from typing import Any
 
 from costeer.execution.active import ActiveState
-from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, waypoints
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, TRACK_M, TRACK_RAD, waypoints
 from costeer.motion.online import CartesianRequest
 from costeer.motion.targets import goal_pose, is_planned, may_touch, planning_tolerances
 from costeer.robot.interface import RobotState
@@ -59,6 +57,9 @@ def cartesian_request(state: SCTState, active: ActiveState, snap: RobotState, in
     if goal is None:
         return None
     path = waypoints(state, T_start, goal, T_target)
+    d_m, d_rad = active.T_w_entry_measured.distance_to(T_start)
+    if d_m > TRACK_M or d_rad > TRACK_RAD:  # the arm lags its set-point: it catches up first
+        path = [T_start, *path]
     tol = planning_tolerances(state.transition)
     return CartesianRequest(
         info.instance, active.command_frame[len(prefix):], active.T_link_actuated,
