@@ -33,6 +33,7 @@ from costeer.execution.effects import (
     pressed_effect,
 )
 from costeer.execution.grasp_check import asserted_holds, grasp_fault, opening_of
+from costeer.execution.grip import Grips
 from costeer.execution.log import EventLog
 from costeer.execution.monitors import Fault, GraspWatch, SafetyLimits
 from costeer.execution.observation import Observation
@@ -174,6 +175,9 @@ class Executor:
         self.hand_frame = robot.info.hand_frame
         self.wrist_frame = robot.info.wrist_frame
         self.grasps = GraspWatch(self.config.limits)
+        self.grips = Grips()
+        """The planned grip of each held object: states after a grasp put the object where
+        the plan has it (:mod:`costeer.execution.grip`)."""
         self.tick = 0
         self.states_done = 0
         self.recoveries = 0

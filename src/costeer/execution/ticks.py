@@ -17,6 +17,7 @@ from costeer.errors import CosteerError
 from costeer.execution.active import ActiveState
 from costeer.execution.command import Command
 from costeer.execution.follow import PathFollower
+from costeer.execution.grip import corrects
 from costeer.execution.mappings import PathStartStop
 from costeer.execution.monitors import Fault
 from costeer.execution.observation import Observation
@@ -78,9 +79,12 @@ class Tick:
         self.frames = tuple(dict.fromkeys((*needed, ex.wrist_frame, *held)))
         self.held = held
         snap = robot.state(self.frames)
+        ex.grips.update(held, ex.sct.states, state.index)
+        grip = (ex.grips.correction(held, snap.frames[ex.hand_frame], snap.frames)
+                if corrects(state, held) else None)
         self.active = ActiveState.enter(state, ex.hand_frame, snap.frames, T_w_link_set,
                                         self._force_w(snap), snap.time_s, ex.config.shaping,
-                                        ex.config.path, ex.config.limits.workspace)
+                                        ex.config.path, ex.config.limits.workspace, grip)
         self.T_w_set = self.active.T_w_entry_set
         self.T_w_link_set = self.active.link_for(self.T_w_set)
         self.follow: PathFollower | None = None
