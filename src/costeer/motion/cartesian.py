@@ -45,7 +45,7 @@ if TYPE_CHECKING:
 
 __all__ = ["ARM_CLEARANCE_M", "CONTACT_ALLOWANCE_M", "SELF_CLEARANCE_M", "TRACK_M",
            "TRACK_RAD", "advance", "arm_clearance", "check_cartesian", "place_contact",
-           "waypoints"]
+           "unwrap_turns", "waypoints"]
 
 CONTACT_ALLOWANCE_M = 0.01
 """How deep the check's arm posture along a Cartesian path may graze the scene before the
@@ -119,7 +119,7 @@ def _jump(model: KinematicModel, a: np.ndarray, b: np.ndarray) -> tuple[float, s
     return float(d[i]), model.position_names[i]
 
 
-def _unwrapped(model: KinematicModel, q_prev: np.ndarray, q: np.ndarray) -> np.ndarray:
+def unwrap_turns(model: KinematicModel, q_prev: np.ndarray, q: np.ndarray) -> np.ndarray:
     """``q`` with each joint whose range spans more than a turn (the Jaco's) taken by whole
     turns nearest ``q_prev``: the same posture, not a jump of 2 pi."""
     q = np.array(q, dtype=float)
@@ -175,12 +175,12 @@ def _clear_posture(model: KinematicModel, q: np.ndarray, ik: IkResult, c: PoseCo
                 break
     if not clear.ok:
         return ik
-    q_clear = _unwrapped(model, q, np.asarray(clear.q))
+    q_clear = unwrap_turns(model, q, np.asarray(clear.q))
     jump = _jump(model, q, q_clear)[0]
     if jump > _MAX_JUMP_RAD:  # too far for one step: the part of the way a step allows,
         q_part = q + (q_clear - q) * (0.8 * _MAX_JUMP_RAD / jump)  # back on the path
         clear = solve_ik(model, [c], nominal_q=q_part, seed_q=q_part, options=_NEAR)
-        q_clear = _unwrapped(model, q, np.asarray(clear.q))
+        q_clear = unwrap_turns(model, q, np.asarray(clear.q))
         if not clear.ok or _jump(model, q, q_clear)[0] > _MAX_JUMP_RAD:
             return ik
     if arm_clearance(model, q_clear, hand) <= near:
@@ -204,7 +204,7 @@ def _solve(model: KinematicModel, q: np.ndarray, c: PoseConstraint,
                            options=_NEAR)       # by the state's own tolerance
         if ik_wide.ok:
             ik, wide, used = ik_wide, True, wider
-    ik = replace(ik, q=_unwrapped(model, q, np.asarray(ik.q)))
+    ik = replace(ik, q=unwrap_turns(model, q, np.asarray(ik.q)))
     if ik.ok and hand is not None:
         ik = _clear_posture(model, q, ik, used, hand)
     return ik, wide

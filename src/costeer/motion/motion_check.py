@@ -253,8 +253,16 @@ def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
     options = PathOptions(clearance_m=clearance_m, random_seed=seed,
                           min_duration_s=float(trajectory.times_s[-1]))
     path = plan_path(model, q_prev, goal, options)
+    if path is None:  # out of a cavity first: the hand backs out along its approach axis
+        from costeer.motion.retreat import retreat_branches  # (it builds on cartesian.py)
+
+        branches = retreat_branches(model, q_prev, goal, options)
+        if branches:
+            path = plan_path(model, q_prev, goal, options, branches)
     if path is None:
-        return None, f"no collision-free path within {options.max_samples} samples"
+        return None, (f"no collision-free path within {options.max_samples} samples"
+                      + (" (also with the hand's retreat along its approach axis first)"
+                         if branches else ""))
     path = shortcut(model, path, options)
     final = c.violations(model, goal)
     result = path_trajectory(model, path, options, {"target": final})

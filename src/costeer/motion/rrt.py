@@ -103,11 +103,15 @@ def _extend(model: KinematicModel, tree: _Tree, q: np.ndarray, options: PathOpti
 
 
 def plan_path(model: KinematicModel, q_start: npt.ArrayLike, q_goal: npt.ArrayLike,
-              options: PathOptions = DEFAULT_PATH) -> list[np.ndarray] | None:
+              options: PathOptions = DEFAULT_PATH,
+              branches: Sequence[Sequence[np.ndarray]] = ()) -> list[np.ndarray] | None:
     """RRT-Connect from ``q_start`` to ``q_goal``; None when no path within the budget.
 
     Both ends are trusted (the caller checked them); every edge is checked at
-    ``resolution_rad``.
+    ``resolution_rad``. ``branches``: chains of configurations out of ``q_start`` that the
+    start tree holds from the beginning, each step of them already checked (a Cartesian
+    retreat out of a cavity, :mod:`costeer.motion.retreat`): the tree grows from any of
+    their nodes, and the goal tree first tries to connect to each chain's end.
     """
     start, goal = np.asarray(q_start, float), np.asarray(q_goal, float)
     if edge_free(model, start, goal, options):
@@ -115,20 +119,35 @@ def plan_path(model: KinematicModel, q_start: npt.ArrayLike, q_goal: npt.ArrayLi
     rng = np.random.default_rng(options.random_seed)
     active = np.asarray(model.active)
     a, b = _Tree(start), _Tree(goal)
+    for chain in branches:
+        parent = 0
+        for q in chain:
+            parent = a.add(np.asarray(q, float), parent)
+        path = _connect(model, a, b, parent, options, active)
+        if path is not None:
+            return path
     for _ in range(options.max_samples):
         sample = model.random_q(rng)
         i, _reached = _extend(model, a, sample, options, active)
         if i >= 0:
-            target = a.nodes[i]
-            while True:  # connect: grow the other tree towards the new node
-                j, reached = _extend(model, b, target, options, active)
-                if j < 0:
-                    break
-                if reached:
-                    path = a.path_to(i) + b.path_to(j)[::-1][1:]
-                    return path if a.nodes[0] is start else path[::-1]
+            path = _connect(model, a, b, i, options, active)
+            if path is not None:
+                return path if a.nodes[0] is start else path[::-1]
         a, b = b, a
     return None
+
+
+def _connect(model: KinematicModel, a: _Tree, b: _Tree, i: int, options: PathOptions,
+             active: np.ndarray) -> list[np.ndarray] | None:
+    """Grow ``b`` towards node ``i`` of ``a`` until it reaches it (the path from ``a``'s
+    root to ``b``'s) or is blocked (None)."""
+    target = a.nodes[i]
+    while True:
+        j, reached = _extend(model, b, target, options, active)
+        if j < 0:
+            return None
+        if reached:
+            return a.path_to(i) + b.path_to(j)[::-1][1:]
 
 
 def shortcut(model: KinematicModel, path: Sequence[np.ndarray], options: PathOptions = DEFAULT_PATH
