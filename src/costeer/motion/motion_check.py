@@ -5,8 +5,10 @@ home with restarts); the motion into it is a 5-knot trajectory from the previous
 configuration, sampled for collisions at a fixed joint-space resolution. When that smooth
 motion touches the scene, a collision-free goal configuration is looked for (IK with a
 minimum-distance constraint, if the first one collides) and a joint-space path is planned
-to it (:mod:`costeer.motion.rrt`): RRT-Connect, shortcuts, and a knot trajectory through the
-path. Contact with the target's own object is allowed where the state is meant to touch it.
+to it (:mod:`costeer.motion.rrt`): RRT-Connect (when it finds none, again with the hand's
+retreat along its approach axis in its start tree, :mod:`costeer.motion.retreat`: out of a
+cavity), shortcuts, and a knot trajectory through the path. Contact with the target's own
+object is allowed where the state is meant to touch it.
 """
 
 from __future__ import annotations
@@ -237,12 +239,14 @@ def _clear_goal(model: KinematicModel, q_goal: np.ndarray, c: PoseConstraint,
 
 def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: PoseConstraint,
             trajectory: TrajectoryResult, clearance_m: float, seed: int,
-            extra: Sequence[Constraint] = (), wide: PoseConstraint | None = None
-            ) -> tuple[TrajectoryResult | None, str]:
+            extra: Sequence[Constraint] = (), wide: PoseConstraint | None = None,
+            retreat: bool = False) -> tuple[TrajectoryResult | None, str]:
     """A joint-space path around the scene to a clear goal: (trajectory, why not).
 
     ``wide``: the target relaxed within the state's own tolerance, tried for a clear goal
-    when ``c`` has none (a carried mug's handle a few millimetres into an open door)."""
+    when ``c`` has none (a carried mug's handle a few millimetres into an open door).
+    ``retreat``: RRT-Connect with the hand's retreat along its approach axis in its start
+    tree (:mod:`costeer.motion.retreat`) instead of without."""
     if model.in_collision(q_prev, clearance_m):
         return None, "the motion starts in collision"
     goal = _clear_goal(model, q_goal, c, clearance_m, extra)
@@ -252,17 +256,15 @@ def _detour(model: KinematicModel, q_prev: np.ndarray, q_goal: np.ndarray, c: Po
         return None, _BLOCKED
     options = PathOptions(clearance_m=clearance_m, random_seed=seed,
                           min_duration_s=float(trajectory.times_s[-1]))
-    path = plan_path(model, q_prev, goal, options)
-    if path is None:  # out of a cavity first: the hand backs out along its approach axis
+    if retreat:  # out of a cavity first: the hand backs out along its approach axis
         from costeer.motion.retreat import retreat_branches  # (it builds on cartesian.py)
 
         branches = retreat_branches(model, q_prev, goal, options)
-        if branches:
-            path = plan_path(model, q_prev, goal, options, branches)
+        path = plan_path(model, q_prev, goal, options, branches) if branches else None
+    else:
+        path = plan_path(model, q_prev, goal, options)
     if path is None:
-        return None, (f"no collision-free path within {options.max_samples} samples"
-                      + (" (also with the hand's retreat along its approach axis first)"
-                         if branches else ""))
+        return None, f"no collision-free path within {options.max_samples} samples"
     path = shortcut(model, path, options)
     final = c.violations(model, goal)
     result = path_trajectory(model, path, options, {"target": final})
@@ -273,7 +275,7 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
                  options: TrajectoryOptions, collisions: bool, min_distance_m: float = 0.0,
                  seed: int = 0, goal_constraints: Sequence[Constraint] = (),
                  relax: tuple[float, float] = (0.0, 0.0),
-                 prefer_q: np.ndarray | None = None) -> MotionVerdict:
+                 prefer_q: np.ndarray | None = None, retreat: bool = False) -> MotionVerdict:
     """Reach ``c`` from ``q_prev`` (contact filters already applied by the caller).
 
     ``goal_constraints`` hold at the goal configuration only (a margin from the joint
@@ -281,6 +283,8 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
     (position [m], angle [rad]) ``c`` may widen when it is out of reach (reported in
     :attr:`MotionVerdict.relaxed`). ``prefer_q``: the goal's first seed (the posture the
     next state's line is followed from, :func:`costeer.motion.shortfall.goal_posture`).
+    ``retreat``: the way around the scene, when the smooth motion touches it, is searched
+    with the hand's retreat out of where it is first (:func:`_detour`).
     """
     ik, c_goal, relaxed = _reach(model, q_prev, c, goal_constraints, relax, prefer_q)
     residual = max(ik.violations["target"].values())
@@ -289,7 +293,7 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
                              np.array(ik.q))
     wide = c.relaxed(*relax) if any(r > 0 for r in relax) else None
     verdict = _move(model, q_prev, ik, c_goal, options, collisions, min_distance_m, seed,
-                    goal_constraints, residual, wide)
+                    goal_constraints, residual, wide, retreat)
     if verdict.ok and verdict.q is not None:  # report any answer beyond the aimed tolerance
         v = c.violations(model, np.array(verdict.q))
         beyond = (v.get("position_m", 0.0), v.get("angle_rad", 0.0))
@@ -301,7 +305,7 @@ def check_motion(model: KinematicModel, q_prev: np.ndarray, c: PoseConstraint, *
 def _move(model: KinematicModel, q_prev: np.ndarray, ik: IkResult, c: PoseConstraint,
           options: TrajectoryOptions, collisions: bool, min_distance_m: float, seed: int,
           goal_constraints: Sequence[Constraint], residual: float,
-          wide: PoseConstraint | None = None) -> MotionVerdict:
+          wide: PoseConstraint | None = None, retreat: bool = False) -> MotionVerdict:
     """The motion from ``q_prev`` into the goal ``ik.q``: smooth, else around the scene."""
     traj = _smooth(model, q_prev, np.array(ik.q), c, options, goal_constraints)
     if not traj.ok:
@@ -313,7 +317,7 @@ def _move(model: KinematicModel, q_prev: np.ndarray, ik: IkResult, c: PoseConstr
     method = "trajectory"
     if distance < min_distance_m:
         detour, why = _detour(model, q_prev, traj.q_final, c, traj, min_distance_m, seed,
-                              goal_constraints, wide)
+                              goal_constraints, wide, retreat)
         if detour is None:
             blocked = why == _BLOCKED
             if blocked:  # name what the target itself touches, not only the way there

@@ -19,7 +19,7 @@ import math
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import AbstractContextManager, contextmanager, nullcontext
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Protocol, TypedDict, Unpack, runtime_checkable
 
 import numpy as np
@@ -52,6 +52,8 @@ CLEARANCES_M = (0.01, 0.004, 0.0)
 """Clearances a planned motion tries to keep from the scene, widest first [m]."""
 LIMIT_MARGIN_RAD = 0.15
 """How far inside its joint limits a planned goal keeps the arm where it can [rad]."""
+_NO_PATH = "no collision-free path within"
+"""How :func:`~costeer.motion.motion_check.check_motion` says that RRT-Connect found no way."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -443,28 +445,41 @@ def plan_to_pose(model: KinematicModel, q0: np.ndarray, c: PoseConstraint, *,
     are ignored for this motion; the motion keeps the first of ``clearances_m`` it can; its
     goal keeps ``limit_margin`` where it can (last resort: a goal at a joint limit). Loose
     and held objects must already be in the model. ``prefer_q``: the goal's first seed.
+    When no try finds a way around the scene, the tries that failed for want of one are
+    made again with the hand's retreat along its approach axis first
+    (:mod:`costeer.motion.retreat`: out of a cavity); every motion found without it is
+    found as before.
     """
     tries = [(clearance, list(limit_margin)) for clearance in clearances_m]
     if limit_margin:
         tries.append((clearances_m[-1], []))
     verdict: MotionVerdict | None = None
+    first: MotionVerdict | None = None
     unreachable: set[bool] = set()  # with / without the margin (IK has no collision terms)
-    for clearance, goal_constraints in tries:  # widest first: targets may sit closer
-        if bool(goal_constraints) in unreachable:
-            continue
-        keep = (model.keep_inside(c.frame.link, workspace) if workspace is not None
-                else nullcontext())
-        with keep, allow_start_contact(model, q0, clearance + 0.002):
-            verdict = check_motion(model, q0, c, options=options, collisions=True,
-                                   min_distance_m=clearance, seed=seed,
-                                   goal_constraints=goal_constraints, relax=relax,
-                                   prefer_q=prefer_q)
-        if verdict.ok and verdict.trajectory is not None:
-            return verdict, clearance
-        if verdict.reason.startswith("target out of reach"):
-            unreachable.add(bool(goal_constraints))
-    assert verdict is not None
-    return verdict, clearances_m[-1]
+    no_path: list[tuple[float, list[JointLimits]]] = []
+    for retreat, attempts in ((False, tries), (True, no_path)):
+        for clearance, goal_constraints in attempts:  # widest first: targets sit closer
+            if bool(goal_constraints) in unreachable:
+                continue
+            keep = (model.keep_inside(c.frame.link, workspace) if workspace is not None
+                    else nullcontext())
+            with keep, allow_start_contact(model, q0, clearance + 0.002):
+                verdict = check_motion(model, q0, c, options=options, collisions=True,
+                                       min_distance_m=clearance, seed=seed,
+                                       goal_constraints=goal_constraints, relax=relax,
+                                       prefer_q=prefer_q, retreat=retreat)
+            if verdict.ok and verdict.trajectory is not None:
+                return verdict, clearance
+            if verdict.reason.startswith("target out of reach"):
+                unreachable.add(bool(goal_constraints))
+            if not retreat and _NO_PATH in verdict.reason:
+                no_path.append((clearance, goal_constraints))
+        first = first or verdict
+    assert first is not None
+    if no_path:  # the first pass's verdict, as without the retreat, which did not help
+        first = replace(first, reason=f"{first.reason} (also with the hand's retreat along "
+                        "its approach axis first)")
+    return first, clearances_m[-1]
 
 
 def limit_margin(model: KinematicModel, joint_names: Sequence[str], margin_rad: float
