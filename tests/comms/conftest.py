@@ -15,7 +15,9 @@ from costeer.remote.local import free_udp_port
 
 __all__ = ["BANDS_CONFIG", "Listener", "free_udp_port", "state_bytes"]
 
-_PORTS = itertools.count(21000 + (os.getpid() % 500) * 8, 2)
+_WORKER = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0").removeprefix("gw") or 0)
+_PORTS = itertools.count(21000 + (_WORKER % 2) * 2400 + (os.getpid() % 250) * 8, 2)
+"""LCM ports for this test process: apart for the two pytest-xdist workers (2,400 each)."""
 
 BANDS_CONFIG = """
 target_bps: 95000
