@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from costeer.execution import Arbiter, Automaton, CallbackRecovery, Executor
+from costeer.execution.grasp_check import fingers_on_nothing
 from costeer.world.state import WorldState
 
 from .fakes import PointRobot, atom, fingers, lit, sct_of
@@ -53,3 +54,12 @@ def test_a_finger_that_closes_on_nothing_fails_the_grasp_and_opens_again(
     released = ex.log.of("fingers_released")[0]["fingers"]
     assert released == pytest.approx([0.04, 0.04], abs=0.002)
     assert robot.finger_target.tolist() == [0.04, 0.04]
+
+
+def test_a_target_beyond_the_limit_counts_as_the_limit_and_an_unbounded_finger_is_not_judged():
+    lower, upper = np.array([0.0, 0.0]), np.array([1.51, 1.51])
+    # asked to close to 1.6, past the limit: at the limit is empty, 0.3 short is held
+    assert fingers_on_nothing(np.array([1.51, 1.2]), np.array([1.6, 1.6]), lower, upper) == (0,)
+    unbounded = np.array([np.inf, 1.51])
+    assert fingers_on_nothing(np.array([1.6, 1.51]), np.array([1.6, 1.51]), lower,
+                              unbounded) == (1,)

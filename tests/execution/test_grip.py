@@ -87,3 +87,20 @@ def test_the_planned_grip_is_the_grasp_targets_and_states_on_the_object_are_not_
                             ).distance_to(Pose.identity())[0] < 1e-12
     grips.update([], sct.states, 3)  # released: forgotten
     assert grips.correction(["mug"], T_w_hand, {"mug": measured}) == Pose.identity()
+
+
+def test_a_correction_beyond_a_grasps_slack_is_not_applied_and_a_recovery_forgets_the_grips():
+    """A mug 3 cm or 15 deg off its planned grip was not gripped by that plan's grasp (a
+    recovery's plan, a grasp not seen): the hand is not moved to make up for it."""
+    sct = _sct()
+    grips = Grips()
+    grips.update(["mug"], sct.states, 3)
+    T_w_hand = Pose.from_xyz_rpy([0.2, 0.0, 0.6], [0.1, 1.2, 0.0])
+    for off in (Pose.from_xyz_rpy([0.0, 0.0, 0.03], [0.0, 0.0, 0.0]),
+                Pose.from_xyz_rpy([0.0, 0.0, 0.0], [0.0, 0.0, np.radians(15.0)])):
+        C = grips.correction(["mug"], T_w_hand, {"mug": T_w_hand @ off @ GRASP.inverse()})
+        assert C == Pose.identity()
+    small = T_w_hand @ SHIFT @ GRASP.inverse()
+    assert grips.correction(["mug"], T_w_hand, {"mug": small}) != Pose.identity()
+    grips.clear()
+    assert grips.correction(["mug"], T_w_hand, {"mug": small}) == Pose.identity()

@@ -501,6 +501,7 @@ class Executor:
                       and not (changed is not None and changed()))
         self.world_state = WorldState(frozenset(facts), self.world_state.poses)
         self.grasps.grips.clear()  # holds are re-measured from where the objects are now
+        self.grips.clear()  # and the new plan's grips are its own, not the old plan's
         new = self.recovery.replan(self.world_state, tuple(self.excluded))
         excluded = [str(g) for g in self.excluded]
         if new is None:

@@ -53,11 +53,17 @@ def asserted_holds(block: SCTBlock, robot: str, predicate: str) -> tuple[str, ..
 def fingers_on_nothing(fingers: np.ndarray, target: np.ndarray, lower: np.ndarray,
                        upper: np.ndarray) -> tuple[int, ...]:
     """Indices of the fingers that ended at their target (within :data:`GRASP_MISS_FRACTION`
-    of their range ``upper - lower``): nothing stopped them."""
-    margin = FINGER_TOLERANCE + GRASP_MISS_FRACTION * np.abs(np.asarray(upper, float)
-                                                             - np.asarray(lower, float))
-    gap = np.abs(np.asarray(fingers, float) - np.asarray(target, float))
-    return tuple(int(i) for i in np.flatnonzero(gap <= margin))
+    of their range ``upper - lower``): nothing stopped them. A target beyond a limit counts
+    as the limit (a finger closing on nothing stops there); a finger without a finite range
+    is never judged (no margin to judge it by)."""
+    lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+    finite = np.isfinite(lo) & np.isfinite(hi)
+    span = np.where(finite, np.abs(hi - lo), 0.0)
+    goal = np.where(finite, np.clip(np.asarray(target, float), np.minimum(lo, hi),
+                                    np.maximum(lo, hi)), np.asarray(target, float))
+    gap = np.abs(np.asarray(fingers, float) - goal)
+    return tuple(int(i) for i in np.flatnonzero(finite & (gap <= FINGER_TOLERANCE
+                                                          + GRASP_MISS_FRACTION * span)))
 
 
 def grasp_fault(state: SCTState, block: SCTBlock, info: RobotInfo, fingers: np.ndarray,

@@ -27,10 +27,19 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
-from costeer.geometry import Pose
+import numpy as np
+
+from costeer.geometry import Pose, angle_between_rotations
 from costeer.sct.model import SCTState
 
-__all__ = ["Grips", "corrects", "planned_grip"]
+__all__ = ["MAX_CORRECTION_M", "MAX_CORRECTION_RAD", "Grips", "corrects", "planned_grip"]
+
+MAX_CORRECTION_M = 0.02
+"""Largest correction applied [m]: a grasp stops within its 1 cm tolerance and the fingers
+shift the object by millimetres (7 mm in demo 2's seed 8); more means the planned grip is
+not this hold's (a recovery's plan, a grasp the executor did not see), and none is applied."""
+MAX_CORRECTION_RAD = np.radians(10.0)
+"""Largest correction's angle applied [rad] (seed 8: 1.1 degrees)."""
 
 
 def corrects(state: SCTState, held: Sequence[str]) -> bool:
@@ -89,4 +98,12 @@ class Grips:
         if len(known) != 1 or len(held) != 1:
             return Pose.identity()
         name = known[0]
-        return T_w_hand.inverse() @ frames[name] @ self.planned[name].inverse()
+        T = T_w_hand.inverse() @ frames[name] @ self.planned[name].inverse()
+        if float(np.linalg.norm(T.translation_m)) > MAX_CORRECTION_M or \
+                angle_between_rotations(T.rotation, np.eye(3)) > MAX_CORRECTION_RAD:
+            return Pose.identity()
+        return T
+
+    def clear(self) -> None:
+        """Forget every planned grip: a recovery's new plan starts from the objects as measured."""
+        self.planned.clear()

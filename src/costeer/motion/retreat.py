@@ -41,7 +41,7 @@ from costeer.motion.rrt import PathOptions, edge_free
 if TYPE_CHECKING:
     from costeer.motion.model import KinematicModel
 
-__all__ = ["RETREAT_M", "retreat_branches"]
+__all__ = ["RETREAT_M", "retreat_axis", "retreat_branches"]
 
 RETREAT_M = 0.30
 """Longest retreat along the approach axis [m]: past the depth of the cavities the kitchen
