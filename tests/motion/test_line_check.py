@@ -100,6 +100,9 @@ def _scene(tmp_path: Path, microwave: str, mug: str, shortfall: str = SHORTFALL,
     text = (KITCHEN / world).read_text()
     assert MICROWAVE in text and MUG in text and SHORTFALL in text
     text = text.replace(MICROWAVE, microwave).replace(MUG, mug).replace(SHORTFALL, shortfall)
+    # the authored straight place alone: its shortfall is the subject here (the Jaco's turned
+    # alternative, which the check falls back to, is tests/execution/test_jaco_demos.py's)
+    text = text.replace("alternatives: [place_from_panel_side]", "# (no alternatives)")
     path = tmp_path / "scene.yaml"
     path.write_text(text)
     world, library, _ = load_inputs(path, KITCHEN / "cats")
