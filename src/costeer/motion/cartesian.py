@@ -43,9 +43,9 @@ from costeer.robot.controllers import DEFAULT_LIMITS
 if TYPE_CHECKING:
     from costeer.sct.model import SCTState
 
-__all__ = ["ARM_CLEARANCE_M", "CONTACT_ALLOWANCE_M", "HELD_GRAZE_M", "SELF_CLEARANCE_M", "TRACK_M",
-           "TRACK_RAD", "advance", "arm_clearance", "check_cartesian", "place_contact",
-           "unwrap_turns", "waypoints"]
+__all__ = ["ARM_CLEARANCE_M", "CONTACT_ALLOWANCE_M", "HELD_GRAZE_M", "NEAR_IK",
+           "SELF_CLEARANCE_M", "STEP_M", "TRACK_M", "TRACK_RAD", "advance", "arm_clearance",
+           "check_cartesian", "place_contact", "unwrap_turns", "waypoints"]
 
 CONTACT_ALLOWANCE_M = 0.01
 """How deep the check's arm posture along a Cartesian path may graze the scene before the
@@ -92,14 +92,16 @@ the mug's handle 0.07 mm from the microwave's base (wide seed 24) then failed at
 the handle 0.04 mm in it on the measured line: a difference the measurements do not
 resolve, not a collision the check missed."""
 
-_STEP_M = 0.01
+STEP_M = 0.01
+"""Waypoint spacing along a line [m] (and :data:`_STEP_RAD` in angle)."""
 _STEP_RAD = 0.05
 _MAX_JUMP_RAD = 0.35
 """Largest joint change between neighbouring waypoints a controller would follow [rad]."""
 TRACK_M = 0.002
 TRACK_RAD = 0.03
 """Tolerance of the intermediate waypoints (the controller's tracking, not the target)."""
-_NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
+NEAR_IK = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
+"""IK options for a configuration near a known one (the next waypoint, a moved end)."""
 _CLEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.2)
 _HALVINGS = 2
 """How often a waypoint that is missed or jumps to is tried again in two half steps."""
@@ -119,7 +121,7 @@ def waypoints(state: SCTState, T_start: Pose, T_goal: Pose, T_target: Pose) -> l
                             p_t + R @ (T_start.translation_m - p_t)))
         return [*out[:-1], T_goal]
     d_m, d_rad = T_start.distance_to(T_goal)
-    n = max(2, math.ceil(max(d_m / _STEP_M, d_rad / _STEP_RAD)) + 1)
+    n = max(2, math.ceil(max(d_m / STEP_M, d_rad / _STEP_RAD)) + 1)
     return [T_start.interpolate(T_goal, float(s)) for s in np.linspace(0.0, 1.0, n)[1:-1]] + [
         T_goal]
 
@@ -190,7 +192,7 @@ def _clear_posture(model: KinematicModel, q: np.ndarray, ik: IkResult, c: PoseCo
     jump = _jump(model, q, q_clear)[0]
     if jump > _MAX_JUMP_RAD:  # too far for one step: the part of the way a step allows,
         q_part = q + (q_clear - q) * (0.8 * _MAX_JUMP_RAD / jump)  # back on the path
-        clear = solve_ik(model, [c], nominal_q=q_part, seed_q=q_part, options=_NEAR)
+        clear = solve_ik(model, [c], nominal_q=q_part, seed_q=q_part, options=NEAR_IK)
         q_clear = unwrap_turns(model, q, np.asarray(clear.q))
         if not clear.ok or _jump(model, q, q_clear)[0] > _MAX_JUMP_RAD:
             return ik
@@ -206,13 +208,13 @@ def _solve(model: KinematicModel, q: np.ndarray, c: PoseConstraint,
     ``relax``: (answer with its turns unwrapped, whether it was relaxed). ``hand``: the
     bodies the path fixes; the arm's other links are kept clear of the scene where they
     can be (:data:`ARM_CLEARANCE_M`); None: no collision geometry is consulted."""
-    ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
+    ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=NEAR_IK)
     wide = False
     used = c
     if not ik.ok and any(r > 0 for r in relax):  # a fraction beyond: relax, at most
         wider = c.relaxed(*relax)
         ik_wide = solve_ik(model, [wider], nominal_q=q, seed_q=ik.q,
-                           options=_NEAR)       # by the state's own tolerance
+                           options=NEAR_IK)       # by the state's own tolerance
         if ik_wide.ok:
             ik, wide, used = ik_wide, True, wider
     ik = replace(ik, q=unwrap_turns(model, q, np.asarray(ik.q)))

@@ -28,16 +28,15 @@ from typing import Any
 
 import numpy as np
 
+from costeer.motion.cartesian import NEAR_IK
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.ik import solve_ik
 from costeer.motion.online import MotionPlan, MotionRequest
-from costeer.motion.program import SolverOptions
 from costeer.motion.trajectory import TrajectoryResult
 
 __all__ = ["CheckedMotions", "Tolerance", "differs_from"]
 
-_NEAR = SolverOptions(restarts=4, local_restarts=4, local_spread_rad=0.05)
 
 
 @dataclass(frozen=True)
@@ -119,7 +118,7 @@ class CheckedMotions:
         c = PoseConstraint(LinkFrame(request.link), request.T_w_link_goal,
                            position_tol_m=tol.on_goal_m, angle_tol_rad=tol.on_goal_rad,
                            name="target")
-        ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=_NEAR)
+        ik = solve_ik(model, [c], nominal_q=q, seed_q=q, options=NEAR_IK)
         moved = np.array(q_end, float)
         for j, i in at:
             moved[j] = ik.q[i]

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from costeer.geometry import Pose
-from costeer.motion.cartesian import TRACK_M, TRACK_RAD, advance, unwrap_turns
+from costeer.motion.cartesian import STEP_M, TRACK_M, TRACK_RAD, advance, unwrap_turns
 from costeer.motion.constraints import PoseConstraint
 from costeer.motion.frames import LinkFrame
 from costeer.motion.ik import solve_ik
@@ -47,8 +47,6 @@ RETREAT_M = 0.30
 """Longest retreat along the approach axis [m]: past the depth of the cavities the kitchen
 reaches into (a microwave 0.36 m deep, the mug's centre at most 0.2 m inside), within the
 workspace box the executor keeps the hand in (which ends a line earlier)."""
-_STEP_M = 0.01
-"""Waypoint spacing along a retreat line, the Cartesian check's [m]."""
 _DISTINCT_RAD = 0.05
 """A start posture this far from the others (max-norm over the active joints) is another."""
 _POSTURE = SolverOptions(restarts=4, local_restarts=4)
@@ -97,8 +95,8 @@ def _line(model: KinematicModel, q0: np.ndarray, link: str, direction_w: np.ndar
                        angle_tol_rad=TRACK_RAD, name="retreat")
     q, T_from = q0, T0
     out: list[np.ndarray] = []
-    for k in range(1, round(RETREAT_M / _STEP_M) + 1):
-        T = Pose(T0.rotation, T0.translation_m + direction_w * (_STEP_M * k))
+    for k in range(1, round(RETREAT_M / STEP_M) + 1):
+        T = Pose(T0.rotation, T0.translation_m + direction_w * (STEP_M * k))
         ik, on_way, _ = advance(model, q, T_from, replace(c, target=T), (0.0, 0.0))
         if not ik.ok or not on_way:
             break
