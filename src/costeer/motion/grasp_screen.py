@@ -32,7 +32,12 @@ in the judged states), and its clearance: the smallest distance of the arm to th
 its planned goals (the pre-grasp, where the turn decides where the wrist and elbow go). The
 straight lines are judged by collision alone: at the grasp the hand is as close to the
 table under the mug for every turn (link 7 of the Panda 6 mm above it), which says nothing
-about which turn to take.
+about which turn to take. A copy that is not clear is still *acceptable* when its lines
+pass the check's own rule (an arm link grazing the scene by at most the check's allowance,
+nothing out of reach, no jump): where no copy is clear, the choice takes the first
+acceptable one before one whose line the check would reject (Panda demo 2, wide seeds 15
+and 22: the authored grasp line into the cavity is out of reach mid-line, the copy turned
+10 degrees grazes the microwave's floor by 3 mm with link 5 and is followed).
 """
 
 from __future__ import annotations
@@ -46,7 +51,7 @@ import numpy as np
 
 from costeer.geometry import Pose
 from costeer.motion.attached import LooseObjects, allow_support_contact, detach, rest
-from costeer.motion.cartesian import check_cartesian, waypoints
+from costeer.motion.cartesian import CONTACT_ALLOWANCE_M, check_cartesian, waypoints
 from costeer.motion.constraints import MinimumDistanceConstraint, PoseConstraint
 from costeer.motion.ik import solve_ik
 from costeer.motion.model import KinematicModel
@@ -112,6 +117,11 @@ class CopyVerdict:
     goal_taken: bool = False
     """A planned goal touches the scene wherever the IK looked (a search with more
     restarts may still find a clear one; a line that collides it would not change)."""
+    acceptable: bool = False
+    """Not clear, but every judged state passes the check's own rule from the screen's
+    configurations: its lines graze the scene with the arm's links by at most the check's
+    allowance (:data:`~costeer.motion.cartesian.CONTACT_ALLOWANCE_M`), none is out of reach
+    or jumps, no planned goal touches the scene."""
 
 
 @lru_cache(maxsize=8)
@@ -240,6 +250,7 @@ class GraspScreen:
         q = np.array(model.nominal_q if self.start_q is None else self.start_q)
         link = ""
         clearance = _NEAR_M
+        graze = ""
         for s in states:
             target = state_target(s, model, q)
             if target is not None:
@@ -268,11 +279,14 @@ class GraspScreen:
                     path = waypoints(s, model.fk(q, frame), goal, T_target)
                     with model.allow_contact(may_touch(s)), \
                             allow_support_contact(model, loose.fresh):
-                        v = check_cartesian(model, q, c, path, collisions=True)
+                        v = check_cartesian(model, q, c, path, collisions=True,
+                                            min_distance_m=-CONTACT_ALLOWANCE_M)
                     loose.fresh = []
+                    if v.min_distance_m is not None and v.min_distance_m < 0.0:
+                        clearance = min(clearance, v.min_distance_m)
+                        graze = graze or f"state {s.index}: the arm's links graze the " \
+                            f"scene on the straight path ({v.min_distance_m * 100:.1f} cm)"
                     if not v.ok or v.q is None:
-                        if v.min_distance_m is not None:
-                            clearance = min(clearance, v.min_distance_m)
                         return CopyVerdict(True, False, clearance, f"state {s.index}: {v.reason}")
                     q = np.array(v.q)
             for lit in s.block_effect:  # the grasped object rides on the hand from here
@@ -280,6 +294,8 @@ class GraspScreen:
                 if (atom.predicate == _GRASPED and len(atom.args) == 2 and lit.positive
                         and atom.args[1] == s.robot and link):
                     loose.grasp(atom.args[0], link, q)
+        if graze:  # what the check accepts, not clear: taken when no copy is clear
+            return CopyVerdict(True, False, clearance, graze, acceptable=True)
         return CopyVerdict(True, True, clearance, "ok")
 
     def _clear_goal(self, c: PoseConstraint, q: np.ndarray, search: SolverOptions

@@ -8,8 +8,10 @@ the axis that keeps the excepted shapes (the handle) behind the body grasps the 
 check's scene (:class:`~costeer.motion.grasp_screen.GraspScreen`: the pre-grasp, the straight
 grasp line and the lift). It keeps the authored set when it is free of collisions, else takes
 the first turned copy that keeps :data:`~costeer.motion.grasp_screen.PREFERRED_CLEARANCE_M`
-from the scene; else the clearest copy free of collisions; else the first reachable one (or
-the authored one), so that the check names what is in the way (or what is out of reach).
+from the scene; else the clearest copy free of collisions; else the first acceptable one
+(its lines graze the scene within the check's allowance,
+:attr:`~costeer.motion.grasp_screen.CopyVerdict.acceptable`); else the first reachable one
+(or the authored one), so that the check names what is in the way (or what is out of reach).
 It runs inside :func:`costeer.pipeline.plan_task`, so ``plan --check``, execution and every
 replan read the same, turned frames (one rule, one place).
 """
@@ -115,7 +117,7 @@ def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetr
     restarts) only when no copy is clear, on the :data:`_THOROUGH` least colliding ones
     whose goal was taken."""
     clearest: tuple[CopyVerdict, SCT] | None = None
-    touching: list[tuple[float, int, SCT, bool]] = []
+    touching: list[tuple[float, int, SCT, bool, bool]] = []
     for k, turn in enumerate(turns):
         candidate = turn_set_frames(sct, index, prefix, sym.turn(turn)) if turn else sct
         verdict = screen.judge(judged_states(candidate, index, first))
@@ -127,12 +129,13 @@ def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetr
                               or verdict.clearance_m > clearest[0].clearance_m):
             clearest = (verdict, candidate)
         if not verdict.clear:
-            touching.append((-verdict.clearance_m, k, candidate, verdict.goal_taken))
+            touching.append((-verdict.clearance_m, k, candidate, verdict.goal_taken,
+                             verdict.acceptable))
     if clearest is not None:
         return clearest[1]
-    reachable = min(touching, key=lambda t: t[1])[2] if touching else sct
+    reachable = min(touching, key=lambda t: (not t[4], t[1]))[2] if touching else sct
     taken = sorted((t for t in touching if t[3]), key=lambda t: t[:2])
-    for _depth, _k, candidate, _taken in taken[:_THOROUGH]:
+    for _depth, _k, candidate, _taken, _ok in taken[:_THOROUGH]:
         verdict = screen.judge(judged_states(candidate, index, first), thorough=True)
         if verdict.clear:
             return candidate
