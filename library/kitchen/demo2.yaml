@@ -82,6 +82,18 @@ instances:
           microwave_pinch: {fingers: [0.0, 0.0]}
           start_button: {xyz: [0.36, 0.19, 0.20], rpy: [1.5708, 0, -1.5708], relative_to: lab_microwave}
           fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
+          alternatives: [open_from_arm_side]
+      open_from_arm_side:
+        edan_arm:
+          # `open` with the hand's approach turned 10 deg about the vertical (its Y), from the
+          # side the arm stands on (the microwave's -Y): the fingertip starts at the same
+          # point on the button's axis and presses along it, the two pinched fingertips at
+          # the same depth. Where the microwave stands close and turned, the straight
+          # approach asks the wrist (joint 5) past its limit (bench execute --spread wide).
+          open_hand: {fingers: [0.04, 0.04]}
+          microwave_pinch: {fingers: [0.0, 0.0]}
+          start_button: {xyz: [0.3584, 0.1718, 0.20], rpy: [1.5708, 0, -1.7453], relative_to: lab_microwave}
+          fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
       place:
         edan_arm:
           pre_place: {xyz: [0.37, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}

@@ -25,10 +25,16 @@ _POSES = {  # seed 10 of ``bench execute --spread wide`` (Panda, demo 1), writte
 }
 
 
-def _world():  # type: ignore[no-untyped-def]
-    world, library, _ = load_inputs(library_dir() / "kitchen" / "demo1.yaml", default_cats())
+_DEMO2_SEED15 = {  # seed 15 of ``bench execute --spread wide`` (Panda, demo 2), written out
+    "lab_microwave": Pose.from_xyz_rpy([0.8385, 0.1132, 0.72], (0.0, 0.0, 3.0058)),
+    "red_mug": Pose.from_xyz_rpy([0.8236, 0.2164, 0.735], (0.0, 0.0, -0.2065)),
+}
+
+
+def _world(demo: str = "demo1.yaml", poses=_POSES):  # type: ignore[no-untyped-def]
+    world, library, _ = load_inputs(library_dir() / "kitchen" / demo, default_cats())
     instances = {**world.instances,
-                 **{n: replace(world.instances[n], pose=p) for n, p in _POSES.items()}}
+                 **{n: replace(world.instances[n], pose=p) for n, p in poses.items()}}
     return replace(world, instances=instances), library
 
 
@@ -118,3 +124,42 @@ def test_the_screen_judges_from_where_the_check_leaves_the_arm_before_the_grasp(
     last = max(s.index for s in _grasp_states(sct))
     failure = report.failure
     assert verdict.clear == (failure is None or failure.index > last), (verdict, failure)
+
+
+@pytest.mark.slow
+def test_a_copy_the_check_accepts_comes_before_one_whose_line_is_out_of_reach():
+    # demo 2, the mug deep in the microwave set back: no copy is clear. The authored grasp's
+    # line into the cavity stops mid-way with the wrist at its limit; a turned copy's line
+    # grazes the microwave's floor with link 5, within the check's allowance. The screen
+    # used to fall back to the authored copy (the check rejected the scene); it takes the
+    # one the check accepts.
+    from costeer.motion.grasp_screen import arm_model
+    from costeer.robot.models import robot_spec
+
+    world, library = _world("demo2.yaml", _DEMO2_SEED15)
+    sct = plan_task(world, library).sct
+    assert sct is not None
+    grasp = _grasp_states(sct)
+    first = min(s.index for s in grasp if s.target.kind == "frame")
+    prefix = set_frame_prefix(sct.states[first].target.frame)
+    assert prefix == "red_mug/grasp/edan_arm/"
+    chosen = _turn_of(sct, world)
+    assert abs(chosen) > 1e-6, "the authored grasp was kept"
+    sym = symmetry_of(world, "red_mug")
+    assert sym is not None
+    arm = world.instance("edan_arm")
+    model = arm_model(arm.robot, arm.pose)
+    index = grasp[0].action_index
+    authored = turn_set_frames(sct, index, prefix, sym.turn(-chosen))
+    with GraspScreen(model, world, sct, first) as screen:
+        old = screen.judge([s for s in authored.states
+                            if s.action_index == index and s.index >= first])
+        mine = screen.judge([s for s in sct.states
+                             if s.action_index == index and s.index >= first])
+    assert old.reachable and not old.clear and not old.acceptable, old
+    assert "out of reach" in old.reason, old.reason
+    assert mine.acceptable or mine.clear, mine
+    report = check_sct(sct, world, workspace=robot_spec(arm.robot).workspace_in_world(arm.pose))
+    last = max(s.index for s in grasp)
+    failure = report.failure
+    assert failure is None or failure.index > last, failure

@@ -12,6 +12,10 @@ from the scene; else the clearest copy free of collisions; else the first accept
 (its lines graze the scene within the check's allowance,
 :attr:`~costeer.motion.grasp_screen.CopyVerdict.acceptable`); else the first reachable one
 (or the authored one), so that the check names what is in the way (or what is out of reach).
+When no copy is clear or acceptable, the copies half-way between (every 5 degrees) are
+judged the same way, and the first of them that is clear or acceptable is taken (Panda demo
+2, wide seed 22: turned 10 degrees the lift out of the cavity is out of reach, 20 degrees
+puts link 5 into the microwave's divider, 15 degrees passes).
 It runs inside :func:`costeer.pipeline.plan_task`, so ``plan --check``, execution and every
 replan read the same, turned frames (one rule, one place).
 """
@@ -33,7 +37,7 @@ from costeer.motion.grasp_screen import (
     set_states,
 )
 from costeer.motion.model import KinematicModel
-from costeer.objects.symmetry import Symmetry, clear_turns, symmetry_of
+from costeer.objects.symmetry import TURN_STEP_RAD, Symmetry, clear_turns, symmetry_of
 from costeer.robot.models import any_robot_spec
 from costeer.robot.spec import RobotSpec
 from costeer.sct.model import SCT, SCTState
@@ -106,16 +110,23 @@ def choose_symmetric_grasps(sct: SCT, world: Any,
         first = min(s.index for s in states)
         with GraspScreen(built[robot], world, chosen, first, facts, robot=robot,
                          q_start=(q_start or {}).get(robot)) as screen:
-            chosen = _choose(screen, chosen, index, prefix, sym, clear_turns(sym, side), first)
+            turns = clear_turns(sym, side)
+            pick, good = _choose(screen, chosen, index, prefix, sym, turns, first)
+            if not good:  # none clear or accepted: the copies half-way between too
+                finer = tuple(t for t in clear_turns(sym, side, step_rad=TURN_STEP_RAD / 2)
+                              if all(abs(t - u) > 1e-9 for u in turns))
+                between, good = _choose(screen, chosen, index, prefix, sym, finer, first)
+                pick = between if good else pick
+            chosen = pick
     return chosen
 
 
 def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetry,
-            turns: tuple[float, ...], first: int) -> SCT:
-    """The copy of the set to use, by the order of preference of the module's docstring:
-    the quick judgement of every copy first; the thorough one (a clear goal searched with
-    restarts) only when no copy is clear, on the :data:`_THOROUGH` least colliding ones
-    whose goal was taken."""
+            turns: tuple[float, ...], first: int) -> tuple[SCT, bool]:
+    """The copy of the set to use among ``turns``, by the order of preference of the
+    module's docstring, and whether it is clear or acceptable: the quick judgement of every
+    copy first; the thorough one (a clear goal searched with restarts) only when no copy is
+    clear, on the :data:`_THOROUGH` least colliding ones whose goal was taken."""
     clearest: tuple[CopyVerdict, SCT] | None = None
     touching: list[tuple[float, int, SCT, bool, bool]] = []
     for k, turn in enumerate(turns):
@@ -124,7 +135,7 @@ def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetr
         if not verdict.reachable:
             continue
         if verdict.clear and (turn == 0.0 or verdict.clearance_m >= PREFERRED_CLEARANCE_M):
-            return candidate  # the author's word stands while it is clear
+            return candidate, True  # the author's word stands while it is clear
         if verdict.clear and (clearest is None
                               or verdict.clearance_m > clearest[0].clearance_m):
             clearest = (verdict, candidate)
@@ -132,11 +143,12 @@ def _choose(screen: GraspScreen, sct: SCT, index: int, prefix: str, sym: Symmetr
             touching.append((-verdict.clearance_m, k, candidate, verdict.goal_taken,
                              verdict.acceptable))
     if clearest is not None:
-        return clearest[1]
-    reachable = min(touching, key=lambda t: (not t[4], t[1]))[2] if touching else sct
+        return clearest[1], True
+    best = min(touching, key=lambda t: (not t[4], t[1])) if touching else None
+    reachable = sct if best is None else best[2]
     taken = sorted((t for t in touching if t[3]), key=lambda t: t[:2])
     for _depth, _k, candidate, _taken, _ok in taken[:_THOROUGH]:
         verdict = screen.judge(judged_states(candidate, index, first), thorough=True)
         if verdict.clear:
-            return candidate
-    return reachable
+            return candidate, True
+    return reachable, best is not None and best[4]
