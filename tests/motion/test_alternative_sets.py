@@ -119,3 +119,30 @@ def test_an_excluded_variant_is_replaced_by_the_next_and_the_last_gives_the_grou
     assert _grasp_step(task.sct) in every[2:]  # the turned handle grasps are left
     none = plan_task(world, library, exclude=every)
     assert not none.found  # the only grasp of the mug is given up: no plan
+
+
+@pytest.mark.slow
+def test_the_panda_presses_the_button_turned_from_the_arm_side_where_straight_is_out_of_reach():
+    # demo 2 with the microwave close and turned (wide seed 16 of bench execute, written
+    # out): the straight approach to the button asks joint 5 past its limit (0.8 cm and
+    # 2.5 deg beyond after 65 attempts); the set's alternative, turned 10 deg about the
+    # vertical, is chosen and the check passes it
+    from costeer.motion.feasibility import check_sct
+    from costeer.robot.models import robot_spec
+
+    world, library, _ = load_inputs(library_dir() / "kitchen" / "demo2.yaml", default_cats())
+    world = world.with_instance_pose(
+        "lab_microwave", Pose.from_xyz_rpy([0.8605, -0.013, 0.72], (0.0, 0.0, -2.9709)))
+    world = world.with_instance_pose(
+        "red_mug", Pose.from_xyz_rpy([0.8184, 0.0887, 0.735], (0.0, 0.0, 0.2624)))
+    opening = GroundedAction("_microwave.open", ("lab_microwave", "edan_arm"))
+    turned = replace(opening, sets=(("lab_microwave", "open", "open_from_arm_side"),))
+    assert variants(library, world, opening) == [opening, turned]
+    sct = plan_task(world, library).sct
+    assert sct is not None
+    assert sct.plan[0] == turned
+    arm = world.instance("edan_arm")
+    workspace = robot_spec(arm.robot).workspace_in_world(arm.pose)
+    states = [s for s in sct.states if s.action_index == 0]
+    report = check_sct(replace(sct, states=tuple(states)), world, workspace=workspace)
+    assert report.ok, report.failure
