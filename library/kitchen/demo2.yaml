@@ -2,7 +2,8 @@
 # goal: the mug on the table. Executed in shared control.
 #
 # Frames: as in demo1.yaml (the three demo files share every instance; only the mug's pose,
-# init and goal differ).
+# init and goal differ, and the microwave's `open_from_arm_side`, the button press turned
+# for a microwave close and turned).
 description: "Demo 2: closed microwave with the mug inside -> (on red_mug lab_table)"
 
 classes:

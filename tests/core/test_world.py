@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -91,7 +93,14 @@ def test_demo_worlds_share_instances_and_differ_in_state(kitchen) -> None:
     assert str(d2.goal) == "(on red_mug lab_table)"
     assert str(d3.goal) == "(not (enclosed lab_microwave))"
     assert Atom("on", ("red_mug", "lab_microwave")) in d2.init
-    assert d1.instance("lab_microwave") == d2.instance("lab_microwave")
+    # demo 2 adds one set, the Panda's button press turned from the arm's side, declared as
+    # the open set's alternative; the rest of the microwave is demo 1's
+    mw2 = d2.instance("lab_microwave")
+    sets2 = {k: v for k, v in mw2.sets.items() if k != "open_from_arm_side"}
+    sets2["open"] = {r: {k: v for k, v in e.items() if k != "alternatives"}
+                     for r, e in sets2["open"].items()}
+    assert mw2.sets["open"]["edan_arm"]["alternatives"] == ["open_from_arm_side"]
+    assert d1.instance("lab_microwave") == replace(mw2, sets=sets2)
 
 
 def test_world_state_applies_deletes_then_adds(kitchen) -> None:
