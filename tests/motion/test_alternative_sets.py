@@ -50,7 +50,10 @@ def test_the_grasp_has_the_handle_grasp_as_its_variant():
     assert variants(library, world, GRASP) == [GRASP, BY_HANDLE, *turned]  # in file order
     assert variants(library, world, BY_HANDLE) == variants(library, world, GRASP)
     opening = GroundedAction("_microwave.open", ("lab_microwave", "edan_arm"))
-    assert variants(library, world, opening) == [opening]  # its set declares none
+    turned = replace(opening, sets=(("lab_microwave", "open", "open_turned"),))
+    assert variants(library, world, opening) == [opening, turned]  # the hand turned 20 deg
+    closing = GroundedAction("_microwave.close", ("lab_microwave", "edan_arm"))
+    assert variants(library, world, closing) == [closing]  # its set declares none
     assert str(BY_HANDLE) == str(GRASP) + " using red_mug.sets.grasp_by_handle"
     assert BY_HANDLE.base == GRASP and GRASP.base is GRASP
     assert BY_HANDLE.to_dict()["sets"] == [["red_mug", "grasp", "grasp_by_handle"]]
@@ -70,7 +73,7 @@ def test_a_bad_alternatives_entry_is_refused_at_its_line(tmp_path, old, new, say
     with pytest.raises(WorldError) as err:
         load_world(path)
     line = next(i for i, t in enumerate(path.read_text().splitlines(), 1)
-                if "alternatives:" in t)
+                if "alternatives:" in t and "grasp" in t)  # the mug's (the open set's first)
     assert says in str(err.value) and f"demo1.yaml:{line}:" in str(err.value)
 
 
@@ -119,3 +122,30 @@ def test_an_excluded_variant_is_replaced_by_the_next_and_the_last_gives_the_grou
     assert _grasp_step(task.sct) in every[2:]  # the turned handle grasps are left
     none = plan_task(world, library, exclude=every)
     assert not none.found  # the only grasp of the mug is given up: no plan
+
+
+@pytest.mark.slow
+def test_the_panda_presses_with_the_hand_turned_where_square_to_the_panel_is_out_of_reach():
+    """Wide scene 16 (the microwave 6 cm further, turned 10 deg towards the arm): the hand
+    square to the panel puts joint 5 at its limit, out of reach; the open set's alternative,
+    the hand turned 20 deg about the vertical through the fingertip, is accepted, its
+    fingertip starting on the button's normal, 2 cm out."""
+    from costeer.run.check import check_as_executed
+    from costeer.sim import sample_wide_scene
+
+    world, library = _world()
+    report = check_as_executed(sample_wide_scene(world, 16).world, library)
+    assert report.ok and report.task is not None  # chosen when planning: the IK screen
+    sct = report.task.sct
+    assert str(sct.plan[0]) == "_microwave.open(lab_microwave, edan_arm) using " \
+        "lab_microwave.sets.open_turned"
+    start, approach = sct.states[1], sct.states[3]
+    assert start.target.frame.name == "lab_microwave/open_turned/edan_arm/start_button"
+    assert approach.target.frame.name == "lab_microwave/button_approach"
+    hand, button = start.target.frame.pose_world, approach.target.frame.pose_world
+    normal = button.axis("z")
+    turn = math.degrees(math.acos(float(np.dot(-hand.axis("z"), normal))))
+    assert turn == pytest.approx(20.0, abs=0.1)
+    tip = hand.translation_m + 0.105 * hand.axis("z") - button.translation_m
+    assert np.linalg.norm(np.cross(tip, normal)) < 1e-3
+    assert float(np.dot(tip, normal)) == pytest.approx(0.02, abs=1e-3)
