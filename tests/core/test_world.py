@@ -91,7 +91,21 @@ def test_demo_worlds_share_instances_and_differ_in_state(kitchen) -> None:
     assert str(d2.goal) == "(on red_mug lab_table)"
     assert str(d3.goal) == "(not (enclosed lab_microwave))"
     assert Atom("on", ("red_mug", "lab_microwave")) in d2.init
-    assert d1.instance("lab_microwave") == d2.instance("lab_microwave")
+    # the same microwave, but for the alternative sets a world adds for its arm's reach
+    # (demo 1's turned press and place, docs/motion.md): pose, properties, frames and every
+    # set the other has
+    m1, m2 = d1.instance("lab_microwave"), d2.instance("lab_microwave")
+    assert set(m2.sets) <= set(m1.sets)
+    assert _without_alternatives(m1, m2.sets) == _without_alternatives(m2, m2.sets)
+
+
+def _without_alternatives(instance, names):  # type: ignore[no-untyped-def]
+    from dataclasses import replace
+
+    return replace(instance, sets={name: {robot: {k: v for k, v in entries.items()
+                                                  if k != "alternatives"}
+                                          for robot, entries in instance.sets[name].items()}
+                                   for name in names})
 
 
 def test_world_state_applies_deletes_then_adds(kitchen) -> None:
