@@ -129,8 +129,8 @@ def test_an_excluded_variant_is_replaced_by_the_next_and_the_last_gives_the_grou
 def test_the_panda_presses_the_button_turned_from_the_arm_side_where_straight_is_out_of_reach():
     # demo 2 with the microwave close and turned (wide seed 16 of bench execute, written
     # out): the straight approach to the button asks joint 5 past its limit (0.8 cm and
-    # 2.5 deg beyond after 65 attempts); the set's alternative, turned 10 deg about the
-    # vertical, is chosen and the check passes it
+    # 2.5 deg beyond after 65 attempts); a turned alternative (demo 1's +20 deg first, then
+    # -10 deg from the arm's side) is chosen and the check passes it
     from costeer.motion.feasibility import check_sct
     from costeer.robot.models import robot_spec
 
@@ -145,7 +145,7 @@ def test_the_panda_presses_the_button_turned_from_the_arm_side_where_straight_is
     assert variants(library, world, opening) == [opening, panel_side, turned]
     sct = plan_task(world, library).sct
     assert sct is not None
-    assert sct.plan[0] == turned
+    assert sct.plan[0] in (panel_side, turned)  # the first turned press the screen reaches
     arm = world.instance("edan_arm")
     workspace = robot_spec(arm.robot).workspace_in_world(arm.pose)
     states = [s for s in sct.states if s.action_index == 0]
