@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -98,7 +98,24 @@ class CheckedMotions:
                                               knots, method="checked")
             if path is not None:
                 return MotionPlan(True, "as checked", path, time.perf_counter() - t0)
+        if traj is not None and names is not None and self.current():
+            request = self.toward_checked_end(request, names, traj)
         return self.inner.plan(request)
+
+    @staticmethod
+    def toward_checked_end(request: MotionRequest, names: tuple[str, ...],
+                           traj: TrajectoryResult) -> MotionRequest:
+        """``request`` with its goal first sought in the posture the checked motion ends in
+        (:attr:`~costeer.motion.online.MotionRequest.goal_posture`): the check followed the
+        next states from there. A motion planned afresh because the goal moved (a held
+        object's grip, :mod:`costeer.execution.grip`) otherwise ends wherever the goal's IK
+        from the measured arm lands: demo 2's wide seed 17, the goal 4.4 deg from the
+        checked end, a fresh plan put joints 2 and 5 at their limits, and the place line the
+        check had accepted from its own posture was out of reach from there."""
+        end = np.asarray(traj.knots_q[-1], float)
+        index = {n: i for i, n in enumerate(names)}
+        posture = tuple((n, float(end[index[n]])) for n in request.joint_names if n in index)
+        return replace(request, goal_posture=posture) if posture else request
 
     def end_at_goal(self, request: MotionRequest, names: tuple[str, ...],
                     q_end: np.ndarray) -> np.ndarray:
