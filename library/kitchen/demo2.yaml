@@ -32,7 +32,8 @@ instances:
           # In front of the microwave's opening, 4 cm to the right of the line the mug
           # slides out on: the door stands open at the left, and with the scene perturbed
           # by a few cm (bench execute) the hand at y = 0.15 touched it (1 seed in 30).
-          # Where a moved or turned microwave stands on this spot, beside it (below).
+          # Where a moved or turned microwave stands on this spot, beside it (below), and
+          # where neither is free or in reach, in front further right (place_front_right).
           # The hand turned 15 deg about its Y as in the grasp (red_mug below): the mug
           # upright, its axis where the level hand put it; pre_place 0.105 m back along
           # the hand's X, the line the place lowers the mug on.
@@ -40,7 +41,7 @@ instances:
           place: {xyz: [-0.3716, 0.11, 0.7906], rpy: [0, 1.8326, 0]}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
-          alternatives: [place_beside_microwave]
+          alternatives: [place_beside_microwave, place_front_right]
       place_beside_microwave:
         edan_arm:
           # Beside the microwave, on the side of its control panel (the door hinges on the
@@ -57,6 +58,20 @@ instances:
           # table, and the place ends on the touch.
           pre_place: {xyz: [0.1684, 0.38, 0.172], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
           place: {xyz: [0.1956, 0.38, 0.0706], rpy: [0, 1.8326, 3.1416], relative_to: lab_microwave}
+          open_hand: {fingers: [0.04, 0.04]}
+          touch_force: 2.0
+      place_front_right:
+        edan_arm:
+          # In front of the microwave like `place`, 16 cm further right (the panel's side),
+          # in the table's frame: where a microwave standing right of its nominal pose puts
+          # its open door over `place` and the spot beside it asks the arm for more than its
+          # stretch (wide seed 26: the hand 2 mm into the door at `place`; beside, joint 5 at
+          # its limit, 3.7 deg beyond the line's tolerance). Tried last: where the microwave
+          # stands forward, over this spot, the check rejects it (`place` shares that: each
+          # is within 6 cm of the microwave's footprint in about a quarter of the wide
+          # scenes). The hand, the mug and the line as in `place`.
+          pre_place: {xyz: [-0.3444, -0.05, 0.892], rpy: [0, 1.8326, 0]}
+          place: {xyz: [-0.3716, -0.05, 0.7906], rpy: [0, 1.8326, 0]}
           open_hand: {fingers: [0.04, 0.04]}
           touch_force: 2.0
 
