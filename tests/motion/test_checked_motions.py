@@ -67,6 +67,18 @@ def test_elsewhere_or_after_a_replan_the_motion_is_planned_afresh():
                 or other_state.followed)
 
 
+def test_a_motion_planned_afresh_seeks_its_goal_in_the_checked_motions_end_posture():
+    """The check followed the next states from where its motion ends: a motion planned
+    afresh (the goal moved with the grip, or the arm off the checked start) seeks its goal
+    there first; a replan's new SCT does not (the checked motion is not its)."""
+    for inner, q in ((Inner(goal_off_m=0.05), [0.0, 0.0]), (Inner(), [0.3, 0.0])):
+        _planner(inner).plan(_request(q))
+        assert dict(inner.planned[0].goal_posture) == {"j1": 1.0, "j2": 0.4}
+    replanned = Inner()
+    _planner(replanned, current=False).plan(_request([0.0, 0.0]))
+    assert replanned.planned[0].goal_posture == ()
+
+
 class PandaInner(Inner):
     """Measures the goal distance on a real model (the Panda's), as OnlinePlanner does."""
 
