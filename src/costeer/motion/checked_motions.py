@@ -11,7 +11,8 @@ follows the check's motion of a state, as the operator's approved motions are fo
 (:mod:`costeer.remote.approval`), when the measured state is the one the check planned it
 from (the arm within :attr:`Tolerance.start_rad` of its start, the goal as measured within
 :attr:`Tolerance.goal_m` / ``goal_rad`` of its end) and the SCT is still the checked one;
-otherwise it plans afresh from the measured state, as before. The checked motion's last
+otherwise it plans afresh from the measured state, its goal sought first in the posture the
+checked motion ends in (:meth:`CheckedMotions.toward_checked_end`). The checked motion's last
 knot is moved onto the goal as measured (IK seeded with it, within a step of it) when they
 differ: the goal of a state that carries an object moves with the object's measured grip
 (:mod:`costeer.execution.grip`: demo 2's wide seed 24, the mug 7 mm further out in the hand
