@@ -18,7 +18,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, TypedDict, Unpack
 
@@ -499,6 +499,27 @@ class CheckOptions(TypedDict, total=False):
     limit_margin_rad: float
 
 
+def _from_line_posture(task: PlannedTask, report: FeasibilityReport, world: World,
+                       check: CheckOptions) -> tuple[PlannedTask, FeasibilityReport]:
+    """``task`` checked again with the pose state before its failing line seeded with a
+    posture that follows the whole line (:func:`~costeer.motion.shortfall.seed_line_posture`),
+    when there is one and the check then gets further; else ``task`` and ``report`` as they
+    were. Execution runs the seeded SCT: its planner seeds that state's goal alike."""
+    from costeer.motion.shortfall import seed_line_posture
+
+    failure = report.failure
+    if failure is None or task.sct is None:
+        return task, report
+    seeded = seed_line_posture(task.sct, world, failure.index)
+    if seeded is None:
+        return task, report
+    again = check_sct(seeded, world, **check)
+    later = again.failure
+    if again.ok or (later is not None and later.index > failure.index):
+        return replace(task, sct=seeded), again
+    return task, report
+
+
 def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | None = None, *,
                      max_attempts: int = 4, timeout_s: float = 30.0,
                      state: WorldState | None = None, max_recoveries: int = 2,
@@ -543,6 +564,11 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
         if report.ok:
             attempts.append(RepairAttempt(plan, names, report, "feasible"))
             return RepairReport(True, tuple(attempts), task)
+        if checker is None:  # a line the pose state's posture cannot follow: another posture
+            task, report = _from_line_posture(task, report, world, check)
+            if report.ok:
+                attempts.append(RepairAttempt(plan, names, report, "feasible"))
+                return RepairReport(True, tuple(attempts), task)
         failure = report.failure
         assert failure is not None
         if failure.at_start:  # not a CAT's fault: every plan starts there
@@ -563,6 +589,7 @@ def check_and_repair(world: World, library: CatLibrary, goal: Formula | str | No
                 f"({failure.operation}) fails ({failure.reason}); replanned from the facts "
                 f"then, as execution's recovery does, {resumed.attempts[-1].reason}"))
             return RepairReport(True, tuple(attempts), task)  # execution runs this plan
+        assert task.sct is not None
         bad = task.sct.plan[task.sct.states[failure.index].action_index]
         attempts.append(RepairAttempt(plan, names, report,
                                       f"state {failure.index} ({failure.operation}) of {bad}: "

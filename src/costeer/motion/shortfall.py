@@ -50,7 +50,7 @@ from costeer.robot.spec import RobotSpec
 from costeer.sct.model import SCT, FrameRef, SCTState
 
 __all__ = ["GOAL_POSTURE", "MARGIN_M", "STEP_M", "STOPPED_SHORT", "choose_shortfalls",
-           "goal_posture", "shortfall_of", "stopped_short"]
+           "goal_posture", "seed_line_posture", "shortfall_of", "stopped_short"]
 
 STEP_M = 0.01
 """Spacing of the candidate stops along the line [m]."""
@@ -245,4 +245,55 @@ def choose_shortfalls(sct: SCT, world: Any) -> SCT:
             keywords = {**state.keywords, STOPPED_SHORT: round(float(np.linalg.norm(d)), 4)}
             states[i] = replace(state, target=replace(state.target, frame=_moved(ref, d)),
                                 keywords=keywords)
+    return replace(sct, states=tuple(states))
+
+
+def seed_line_posture(sct: SCT, world: Any, index: int) -> SCT | None:
+    """``sct`` with the pose state before line state ``index`` (its CAT's last
+    ``reach_full_pose``: the pre-grasp, the pre-place) seeded with an arm posture from which
+    the arm follows the whole line (:data:`GOAL_POSTURE`, found as :func:`choose_shortfalls`
+    finds one: the posture library's at the line's start, each line followed as the check
+    follows it, clear of the static scene and the jointed parts as the states before leave
+    them); None when the state is no line after a pose state, that state has a posture
+    already, or no posture follows the whole line.
+
+    Why: the pose state's goal is the IK answer nearest the previous configuration, and a
+    straight line can leave that posture's range part way (the Panda's wrist, joint 7,
+    turning past its limit 7 cm into the microwave: a jump of 3.2 rad) where another posture
+    at the same pose follows it. :func:`~costeer.motion.feasibility.check_and_repair` asks
+    for one when a line fails and checks the plan again with it; execution plans the pose
+    state's goal from the same seed."""
+    state = sct.states[index]
+    ref = state.target.frame if state.target.kind == "frame" else None
+    if (state.operation != "reach_position" or state.constraint.kind != "line" or ref is None
+            or ref.pose_world is None):
+        return None
+    j = _previous_index(sct, index)
+    start = _previous_pose(sct, index)
+    inst = world.instance(state.robot)
+    if (j is None or start is None or start.pose_world is None or inst.robot is None
+            or GOAL_POSTURE in sct.states[j].keywords
+            or not isinstance(any_robot_spec(inst.robot), RobotSpec)):
+        return None
+    line = start.pose_world.translation_m - ref.pose_world.translation_m
+    length = float(np.linalg.norm(line))
+    if length < STEP_M:
+        return None
+    moving = MovingParts(world)
+    for s in sct.states[:index]:  # the jointed parts as the states before leave them
+        moving.apply(s.block_effect)
+    model = _arm(inst.robot, inst.pose or Pose.identity(), world)
+    parts = [rest(model, name, shapes) for name, shapes in moving.shapes().items()]
+    try:
+        reached, q = _depth(model, state, start.pose_world, line / length,
+                            ref.pose_world.translation_m, length)
+    finally:
+        for part in parts:
+            detach(model, part)
+    if q is None or reached < length - STEP_M:
+        return None
+    arm = tuple((n, round(float(v), 4)) for n, v, a
+                in zip(model.position_names, q, model.active, strict=True) if a)
+    states = list(sct.states)
+    states[j] = replace(states[j], keywords={**states[j].keywords, GOAL_POSTURE: arm})
     return replace(sct, states=tuple(states))
