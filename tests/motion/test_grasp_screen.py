@@ -51,16 +51,22 @@ def _turn_of(sct, world) -> float:  # type: ignore[no-untyped-def]
     return math.atan2(R[1, 0], R[0, 0])
 
 
-@pytest.mark.slow
-def test_the_screen_skips_turns_whose_pre_grasp_touches_the_microwave():
-    world, library = _world()
+def _planned_grasp(world, library):  # type: ignore[no-untyped-def]
+    """The planned SCT, its grasp states, the first frame target's index, its set-frame
+    prefix (the authored grasp set's) and the turn of the copy the screen chose [rad]."""
     sct = plan_task(world, library).sct
     assert sct is not None
     grasp = _grasp_states(sct)
     first = min(s.index for s in grasp if s.target.kind == "frame")
     prefix = set_frame_prefix(sct.states[first].target.frame)
     assert prefix == "red_mug/grasp/edan_arm/"
-    chosen = _turn_of(sct, world)
+    return sct, grasp, first, prefix, _turn_of(sct, world)
+
+
+@pytest.mark.slow
+def test_the_screen_skips_turns_whose_pre_grasp_touches_the_microwave():
+    world, library = _world()
+    sct, grasp, first, prefix, chosen = _planned_grasp(world, library)
 
     # judge the copies nearer the authored grasp than the chosen one, as the screen does
     sym = symmetry_of(world, "red_mug")
@@ -137,13 +143,7 @@ def test_a_copy_the_check_accepts_comes_before_one_whose_line_is_out_of_reach():
     from costeer.robot.models import robot_spec
 
     world, library = _world("demo2.yaml", _DEMO2_SEED15)
-    sct = plan_task(world, library).sct
-    assert sct is not None
-    grasp = _grasp_states(sct)
-    first = min(s.index for s in grasp if s.target.kind == "frame")
-    prefix = set_frame_prefix(sct.states[first].target.frame)
-    assert prefix == "red_mug/grasp/edan_arm/"
-    chosen = _turn_of(sct, world)
+    sct, grasp, first, prefix, chosen = _planned_grasp(world, library)
     assert abs(chosen) > 1e-6, "the authored grasp was kept"
     sym = symmetry_of(world, "red_mug")
     assert sym is not None
