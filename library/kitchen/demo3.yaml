@@ -57,34 +57,6 @@ instances:
           microwave_pinch: {fingers: [0.0, 0.0]}
           start_button: {xyz: [0.36, 0.19, 0.20], rpy: [1.5708, 0, -1.5708], relative_to: lab_microwave}
           fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
-          # When the hand square to the panel is beyond the arm (docs/motion.md): with the
-          # microwave further away or turned towards the arm, the approach along the
-          # button's normal folds the elbow and puts joint 5 at its limit. The two turns
-          # face opposite sides: each reaches scenes the other does not (wide seeds 16 and 26
-          # of demo 1 take open_turned, seed 16 of demo 2 open_from_arm_side).
-          alternatives: [open_turned, open_from_arm_side]
-      open_turned:
-        edan_arm:
-          # `open` with the hand turned +20 deg about the vertical through the fingertip
-          # (0.255, 0.19, 0.20), from the panel's outer side (the hand's body beyond the
-          # button, clear of the door's swing): the fingertip starts where the authored one
-          # does, on the button's normal (the press's cone axis), and the push and the
-          # back-off keep the hand's turn (a translation holds the entry rotation).
-          open_hand: {fingers: [0.04, 0.04]}
-          microwave_pinch: {fingers: [0.0, 0.0]}
-          start_button: {xyz: [0.3537, 0.2259, 0.20], rpy: [1.5708, 0, -1.2217], relative_to: lab_microwave}
-          fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
-      open_from_arm_side:
-        edan_arm:
-          # `open` with the hand's approach turned 10 deg about the vertical (its Y), from the
-          # side the arm stands on (the microwave's -Y): the fingertip starts at the same
-          # point on the button's axis and presses along it, the two pinched fingertips at
-          # the same depth. Where the microwave stands close and turned, the straight
-          # approach asks the wrist (joint 5) past its limit (bench execute --spread wide).
-          open_hand: {fingers: [0.04, 0.04]}
-          microwave_pinch: {fingers: [0.0, 0.0]}
-          start_button: {xyz: [0.3584, 0.1718, 0.20], rpy: [1.5708, 0, -1.7453], relative_to: lab_microwave}
-          fingertip: {link: panda_hand, xyz: [0, 0, 0.105]}
       place:
         edan_arm:
           pre_place: {xyz: [0.37, -0.10, 0.075], rpy: [0, 1.5708, 3.1416]}
@@ -92,19 +64,6 @@ instances:
           # The mug may stop up to 6 cm short of `place` on the line from pre_place when the
           # arm cannot reach that deep (a microwave further away or turned): its centre
           # 8 cm inside the opening at most, clear of the door (docs/motion.md).
-          place_shortfall: 0.06
-          open_hand: {fingers: [0.04, 0.04]}
-          # When the straight insertion is beyond the arm (docs/motion.md): with the
-          # microwave's door turned away from the arm, the line lowers link 5 onto the
-          # table top or flips joint 3 before its stop.
-          alternatives: [place_from_panel_side]
-      place_from_panel_side:
-        edan_arm:
-          # `place` with the approach turned +25 deg about the vertical through the place
-          # point, from the panel's side (+Y), where the arm is: the wrist nearer the
-          # shoulder, the mug's centre (0.030, -0.142) clear of the left wall and the door.
-          pre_place: {xyz: [0.3466, 0.0057, 0.075], rpy: [0, 1.5708, 3.5779]}
-          place: {xyz: [0.12, -0.10, 0.075], rpy: [0, 1.5708, 3.5779]}
           place_shortfall: 0.06
           open_hand: {fingers: [0.04, 0.04]}
       close:
