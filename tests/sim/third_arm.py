@@ -111,7 +111,8 @@ def write_ur5(folder: Path) -> dict[str, Path]:
         if n == 2:
             world = yaml.safe_load(text)
             for name, sets in yaml.safe_load(UR5_DEMO2_SETS).items():
-                assert set(sets) == set(world["instances"][name]["sets"])
+                # the UR5's own sets, named as the Panda's (which may have more spots)
+                assert set(sets) <= set(world["instances"][name]["sets"])
                 world["instances"][name]["sets"] = sets
             text = yaml.safe_dump(world, sort_keys=False)
         out[f"demo{n}"] = folder / f"demo{n}.yaml"

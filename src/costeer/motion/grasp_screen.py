@@ -42,6 +42,7 @@ and 22: the authored grasp line into the cavity is out of reach mid-line, the co
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from functools import lru_cache
@@ -124,6 +125,12 @@ class CopyVerdict:
     or jumps, no planned goal touches the scene."""
 
 
+_SCREENS = threading.RLock()
+"""Held while a :class:`GraspScreen` has its scene registered in a model: the models of
+:func:`arm_model` are shared by every thread of a process (a planner thread still screening
+when the next plan starts registered the same geometry names twice in Drake)."""
+
+
 @lru_cache(maxsize=8)
 def arm_model(robot: str, T_world_robot: Pose) -> KinematicModel:
     """The arm's kinematics without obstacles (``robot``: its spec's name or file), kept per
@@ -181,6 +188,7 @@ class GraspScreen:
         self._margin = limit_margin(model, arm, LIMIT_MARGIN_RAD)
 
     def __enter__(self) -> GraspScreen:
+        _SCREENS.acquire()  # the cached arm model holds one screen's scene at a time
         parts = MovingParts(self.world)
         if self.facts is not None:  # a replan starts where the task is now (a door open)
             init = frozenset(self.world.init)
@@ -228,9 +236,12 @@ class GraspScreen:
         return q.copy()
 
     def __exit__(self, *exc: object) -> None:
-        for a in self._registered:
-            detach(self.model, a)
-        self._registered = []
+        try:
+            for a in self._registered:
+                detach(self.model, a)
+            self._registered = []
+        finally:
+            _SCREENS.release()
 
     def judge(self, states: Sequence[SCTState], thorough: bool = False) -> CopyVerdict:
         """Judge ``states`` (one copy: the set's CAT from its first target on), in order.
