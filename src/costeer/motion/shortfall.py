@@ -238,9 +238,7 @@ def choose_shortfalls(sct: SCT, world: Any) -> SCT:
                 detach(model, part)
         j = _previous_index(sct, i)
         if q is not None and j is not None:  # the pre-place ends in the posture followed
-            arm = tuple((n, round(float(v), 4)) for n, v, a
-                        in zip(model.position_names, q, model.active, strict=True) if a)
-            states[j] = replace(states[j], keywords={**states[j].keywords, GOAL_POSTURE: arm})
+            states[j] = _seeded(states[j], model, q)
         if d is not None:
             keywords = {**state.keywords, STOPPED_SHORT: round(float(np.linalg.norm(d)), 4)}
             states[i] = replace(state, target=replace(state.target, frame=_moved(ref, d)),
@@ -292,8 +290,13 @@ def seed_line_posture(sct: SCT, world: Any, index: int) -> SCT | None:
             detach(model, part)
     if q is None or reached < length - STEP_M:
         return None
+    states = list(sct.states)
+    states[j] = _seeded(states[j], model, q)
+    return replace(sct, states=tuple(states))
+
+
+def _seeded(state: SCTState, model: KinematicModel, q: np.ndarray) -> SCTState:
+    """``state`` with its goal seeded with the arm posture ``q`` (:data:`GOAL_POSTURE`)."""
     arm = tuple((n, round(float(v), 4)) for n, v, a
                 in zip(model.position_names, q, model.active, strict=True) if a)
-    states = list(sct.states)
-    states[j] = replace(states[j], keywords={**states[j].keywords, GOAL_POSTURE: arm})
-    return replace(sct, states=tuple(states))
+    return replace(state, keywords={**state.keywords, GOAL_POSTURE: arm})
